@@ -1,0 +1,51 @@
+# Base configuration of one closed-loop run (Section 4 of the paper).
+# Every key maps onto a field of replication/params.py; D-... tags refer to REPORT.md's deviations.
+defaults:
+  - plant: qbot2
+  - trajectory: circle
+  - controller: proposed
+  - _self_
+
+speed: 0.5        # nominal reference speed [m/s] (D-SPEED)
+neso: true        # NESO feedforward compensation (-x3^) on/off; the observer always runs
+seed: 0           # disturbance noise seed
+
+observer:         # NESO, eqs (24)-(25), Remark 3
+  omega0: 150.0
+  fal_alpha: 0.5
+  fal_sigma: 1.0  # not given in the paper (D-FAL)
+
+disturbance:      # Section 4.1 (D-DIST)
+  enabled: true
+  entry: lumped   # lumped | force | wheel_torque
+  mean: 5.0
+  variance: 0.1
+  sample_time: 0.1
+  t1: 0.4         # window start, fraction of the run
+  t2: 0.6         # window end, fraction of the run
+
+command_filter:   # source of V_c, dV_c/dt, d2V_c/dt2 (D-VCDOT)
+  omega: 200.0
+
+sim:
+  step: 2.0e-4    # fixed RK4 step [s] (D-STEP, see `make convergence`)
+  laps: 1.0       # duration in laps of the reference (D-TSIM)
+  record_dt: 0.01
+  u_max: .inf     # armature-voltage limit [V]; none in the paper
+  divergence_limit: 1.0e6
+
+run_name: ${trajectory.name}_${controller.name}_v${speed}_neso${neso}
+out_dir: results/runs
+
+hydra:
+  run:
+    dir: ${out_dir}/${run_name}
+  sweep:
+    dir: ${out_dir}
+    subdir: ${run_name}
+  output_subdir: null
+  job:
+    chdir: false
+  job_logging:
+    root:
+      handlers: [console]

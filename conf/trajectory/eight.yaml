@@ -1,0 +1,5 @@
+# Section 4.2: x = 2 sin(a t), y = sin(2 a t), robot starts at (0.5, 0, 0) (the sign of 0.5 may be lost: D-EIGHT0).
+name: eight
+initial_pose: [0.5, 0.0, 0.0]
+amp_x: 2.0
+amp_y: 1.0

@@ -1,0 +1,67 @@
+"""Kinematic (outer-loop) laws: Theorem 1 of the paper and the classical law of Groups 1 and 2.
+
+Pose error (eq. 14) with the standard rotation (deviation D-R14; the printed R has lost its layout):
+    [e_x, e_y, e_th]^T = [[cos th, sin th, 0], [-sin th, cos th, 0], [0, 0, 1]] (q_ref - q),
+e_th wrapped to (-pi, pi].  Its dynamics (eq. 15), for robot velocities (v, omega):
+    de_x  = e_y omega + v_ref cos e_th - v
+    de_y  = -e_x omega + v_ref sin e_th
+    de_th = omega_ref - omega
+(the controllers' V_c stands where the robot's V is when velocity tracking is ideal).
+
+Theorem 1 (eqs 16-17), minus signs and fraction bars restored (see nonlinearities.py for b1..b6):
+    omega_c = omega_ref + k2 atan(e_y) + b1 e_th + b2 sig(e_th)^(1-eps) + b3 sig(e_th)^(1+eps)
+    phi_x   = (k1 + b1) e_x - k2 atan(e_y) + b2 sig(e_x)^(1-eps) + b3 sig(e_x)^(1+eps)
+    zeta    = e_x + z,  dz/dt = phi_x                                                       (17)
+    v_c     = v_ff + phi_x + b4 zeta + b5 sig(zeta)^(1-eps) + b6 sig(zeta)^(1+eps) + b7 sgn(zeta)
+  with  v_ff = v_ref cos e_th + omega_c e_y   (vc_form = exact: the cancellation that (18) claims)
+   or   v_ff = v_ref + omega_ref e_y          (vc_form = printed: eq. (16) as printed, D-VC).
+  Then  dzeta/dt = de_x + phi_x = -(b4 zeta + b5 sig^(1-eps) + b6 sig^(1+eps) + b7 sgn zeta)  exactly
+  for the exact form, so by Lemma 1 zeta = 0 before T2 (eqs 18-19).  (16) prints sig(xi) for sig(zeta).
+
+  On zeta = 0:  de_x = -phi_x  and  de_th = -(k2 atan(e_y) + b1 e_th + b2 sig^(1-eps) + b3 sig^(1+eps)).
+  Each is the Lemma-1 law with time T1 plus the input +-k2 atan(e_y); the proof of Theorem 1 drops
+  these cross terms (D-PROOF1).  What does hold: e_x and e_th are input-to-state stable with respect to
+  k2 atan(e_y), settle before 2 T1 into |e| <= rho(2 k2 |atan e_y|) (rho the inverse of the Lemma-1
+  rate), and e_y itself decays only asymptotically via de_y = -e_x omega_c + v_ref sin e_th.
+  tests/test_kinematic_theory.py measures all three.
+
+Classical law of Groups 1 and 2 (Section 4, Kanayama):
+    v_c = v_r cos e_th + kx e_x,   omega_c = omega_r + v_r ky e_y + v_r k_theta sin e_th.
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+from .nonlinearities import sig, switch
+
+
+@nb.njit(cache=True)
+def pose_error(x, y, th, xr, yr, thr):
+    """(e_x, e_y, e_th) of eq. (14) in the robot frame [m, m, rad]; e_th wrapped to (-pi, pi]."""
+    dx, dy = xr - x, yr - y
+    c, s = np.cos(th), np.sin(th)
+    d = thr - th
+    return c * dx + s * dy, -s * dx + c * dy, np.arctan2(np.sin(d), np.cos(d))
+
+
+@nb.njit(cache=True)
+def theorem1(ex, ey, eth, z, vr, wr, p):
+    """Theorem 1: (v_c [m/s], omega_c [rad/s], zeta [m], dz/dt [m/s]) for integral state z [m]."""
+    e = p.eps1
+    w_c = wr + p.k2 * np.arctan(ey) + p.b1 * eth + p.b2 * sig(eth, 1.0 - e) + p.b3 * sig(eth, 1.0 + e)
+    phi_x = (p.k1 + p.b1) * ex - p.k2 * np.arctan(ey) + p.b2 * sig(ex, 1.0 - e) + p.b3 * sig(ex, 1.0 + e)
+    zeta = ex + z
+    reach = (p.b4 * zeta + p.b5 * sig(zeta, 1.0 - e) + p.b6 * sig(zeta, 1.0 + e)
+             + p.b7 * switch(zeta, p.zeta_layer))
+    if p.vc_exact > 0.5:
+        v_ff = vr * np.cos(eth) + w_c * ey
+    else:
+        v_ff = vr + wr * ey
+    return v_ff + phi_x + reach, w_c, zeta, phi_x
+
+
+@nb.njit(cache=True)
+def classical(ex, ey, eth, vr, wr, p):
+    """Groups 1 and 2: (v_c [m/s], omega_c [rad/s])."""
+    return vr * np.cos(eth) + p.kx * ex, wr + vr * p.ky * ey + vr * p.ktheta * np.sin(eth)

@@ -1,0 +1,25 @@
+"""Evaluation metrics of Section 4 (eq. 44), with the square root the extraction dropped:
+
+    RMS_xy    = sqrt( (1/T_sim) Int_0^T_sim (x_e^2 + y_e^2) dt )
+    RMS_theta = sqrt( (1/T_sim) Int_0^T_sim theta_e^2 dt )
+
+x_e^2 + y_e^2 is the same in the world and the robot frame (R of (14) is a rotation), so e_x^2 + e_y^2 is
+used; theta_e is the wrapped heading error.  The integrals are accumulated by the simulation at every
+integration step (trapezoid rule); ``rms_of_signal`` recomputes them from recorded samples.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def rms(integral_of_square: float, T: float) -> float:
+    """sqrt(Int e^2 dt / T)."""
+    return math.sqrt(integral_of_square / T)
+
+
+def rms_of_signal(t: np.ndarray, *components: np.ndarray) -> float:
+    """RMS over [t0, t_end] of the Euclidean norm of the given error components (trapezoid rule)."""
+    sq = sum(np.asarray(c, float) ** 2 for c in components)
+    return rms(float(np.trapezoid(sq, t)), float(t[-1] - t[0]))

@@ -1,0 +1,48 @@
+"""Nonlinear extended state observer (NESO), eqs (23)-(30).
+
+Extended state (23): x1 = V, x2 = dV/dt, x3 = F_m;  dx1 = x2, dx2 = B_m u + g_m(x1, x2) + x3, dx3 = dF_m.
+Observer (24), per channel, with x1~ = x1 - x1^ (V and dV/dt measured):
+    dx1^ = x2^ + kappa1 fal(x1~)
+    dx2^ = x3^ + kappa2 fal(x1~) + B_m u + g_m(x1, x2)
+    dx3^ = kappa3 fal(x1~)
+fal as in (25) with the second case |e| <= sigma (D-FAL).  Bandwidth gains (Remark 3, ref. [41]):
+kappa1 = 3 w0, kappa2 = 3 w0^2, kappa3 = w0^3, w0 = 150 rad/s.
+
+Error system (26)-(27), with fal replaced by its linear part (exact for |x1~| <= sigma when
+sigma = 1, our default), state X~ = (x1~, x2~, x3~) in R^6:
+    dX~ = A X~ + B dF_m,  A = [[-kappa1 I, I, 0], [-kappa2 I, 0, I], [-kappa3 I, 0, 0]],  B = [0; 0; I].
+det(sI - A) = (s^3 + kappa1 s^2 + kappa2 s + kappa3)^2 = (s + w0)^6 (eqs 28-29): Hurwitz, and
+A^T P + P A + Q = 0 has P > 0 for any Q > 0 (eq. 30).  (The proof cites Assumption 1 where
+Assumption 2, bounded dF_m, is meant; and writes V2-dot for V3-dot.)
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+from scipy.linalg import solve_continuous_lyapunov
+
+from .nonlinearities import fal
+
+
+def bandwidth_gains(omega0: float) -> tuple[float, float, float]:
+    """(kappa1, kappa2, kappa3) of Remark 3 for bandwidth omega0 [rad/s]."""
+    return 3.0 * omega0, 3.0 * omega0**2, omega0**3
+
+
+def error_matrix(k1: float, k2: float, k3: float) -> np.ndarray:
+    """The 6x6 matrix A of eq. (27) (two decoupled channels)."""
+    I2, Z = np.eye(2), np.zeros((2, 2))
+    return np.block([[-k1 * I2, I2, Z], [-k2 * I2, Z, I2], [-k3 * I2, Z, Z]])
+
+
+def lyapunov_P(A: np.ndarray, Q: np.ndarray | None = None) -> np.ndarray:
+    """P solving A^T P + P A + Q = 0 (eq. 30); Q = I unless given."""
+    Q = np.eye(A.shape[0]) if Q is None else Q
+    return solve_continuous_lyapunov(A.T, -Q)
+
+
+@nb.njit(cache=True)
+def neso_rhs(V, xh1, xh2, xh3, bu, g, p):
+    """One channel of (24): (dx1^, dx2^, dx3^) for measured V, B_m u (bu) and g_m (g)."""
+    f = fal(V - xh1, p.fal_alpha, p.fal_sigma)
+    return xh2 + p.kappa1 * f, xh3 + p.kappa2 * f + bu + g, p.kappa3 * f

@@ -1,0 +1,128 @@
+"""The wheeled mobile robot with its two geared DC motors: full-order physics and the reduced model (7).
+
+Kinematics (eq. 3), q = (x, y, theta), V = (v, omega):
+    dx/dt = v cos(theta),  dy/dt = v sin(theta),  dtheta/dt = omega.
+
+Rigid body (eqs 4-5). M = diag(m, m, I), C = 0, S(q) = [[cos th, 0], [sin th, 0], [0, 1]],
+E(q) = (1/r) [[cos th, cos th], [sin th, sin th], [R, -R]], tau = (tau_r, tau_l):
+    Mbar = S^T M S = diag(m, I),  Ebar = S^T E = (1/r) [[1, 1], [R, -R]],  F = S^T tau_d,
+    dV/dt = Mbar^-1 (Ebar tau - F):
+        m dv/dt     = (tau_r + tau_l) / r - F1
+        I domega/dt = R (tau_r - tau_l) / r - F2
+  R is half of the wheel track ("the distance between the two driving wheels is 2R").
+
+DC motors with gearbox (eq. 6), i in {r, l}:
+    L_m di_i/dt = u_i - R_m i_i - k_e omega_mi,   wheel torque tau_i = N k_tau i_i,
+    motor speed omega_mi = N omega_wi,  omega_wr = (v + R omega) / r,  omega_wl = (v - R omega) / r.
+
+State of the full-order plant: (x, y, theta, v, omega, i_r, i_l).  It is integrated as is; no reduced
+form is used for the truth.
+
+Reduced design model (7), derived by differentiating the body equations and substituting di/dt, with the
+currents eliminated through  N k_tau (i_r + i_l) / r = m dv/dt + F1  (and the omega analogue):
+    d2V/dt2 = B_m u + g_m(V, dV/dt) + F_m,   g_m = A_m dV/dt + C_m V,
+    A_m = diag(-R_m/L_m, -R_m/L_m)
+    B_m = [[ N k_tau/(m r L_m),    N k_tau/(m r L_m)],
+           [ R N k_tau/(r I L_m), -R N k_tau/(r I L_m)]]
+    C_m = diag(-2 N^2 k_e k_tau/(m r^2 L_m), -2 R^2 N^2 k_e k_tau/(r^2 I L_m))
+    F_m = (-(dF1/dt)/m - R_m F1/(m L_m),  -(dF2/dt)/I - R_m F2/(I L_m)).
+  This reproduces the printed A_m, B_m, C_m with their lost minus signs restored.  The printed F_m is
+  this formula with F1 = f1/r and F2 = R f2/r, i.e. a disturbance entering as wheel torques
+  (disturbance.py, entry "wheel_torque").
+
+The velocity derivative dV/dt is treated as measured (it is the x2 of the NESO (23) and the controllers
+use g_m(V, dV/dt)); in the full-order plant it is the body acceleration computed from the currents and
+the disturbance force.
+"""
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+
+N_PLANT = 7  # x, y, theta, v, omega, i_r, i_l
+
+
+def reduced_matrices(p) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(A_m, B_m, C_m) of eq. (7) for plant parameters ``p`` (PlantParams or Kernel)."""
+    a = -p.R_m / p.L_m
+    bv = p.N * p.k_tau / (p.m * p.r * p.L_m)
+    bw = p.R * p.N * p.k_tau / (p.r * p.I * p.L_m)
+    A = np.diag([a, a])
+    B = np.array([[bv, bv], [bw, -bw]])
+    C = np.diag([-2 * p.N**2 * p.k_e * p.k_tau / (p.m * p.r**2 * p.L_m),
+                 -2 * p.R**2 * p.N**2 * p.k_e * p.k_tau / (p.r**2 * p.I * p.L_m)])
+    return A, B, C
+
+
+@nb.njit(cache=True)
+def acceleration(x, F1, F2, p):
+    """Measured body acceleration dV/dt = Mbar^-1 (Ebar N k_tau i - F) [m/s^2, rad/s^2]."""
+    g = p.N * p.k_tau / p.r
+    vdot = (g * (x[5] + x[6]) - F1) / p.m
+    wdot = (p.R * g * (x[5] - x[6]) - F2) / p.I
+    return vdot, wdot
+
+
+@nb.njit(cache=True)
+def plant_rhs(x, u_r, u_l, F1, F2, p, dx):
+    """d/dt of the full-order state (x, y, th, v, w, i_r, i_l) into dx[0:7].
+
+    u_r, u_l: armature voltages [V];  F1 [N], F2 [N m]: generalised disturbance F = S^T tau_d of (5).
+    """
+    th, v, w = x[2], x[3], x[4]
+    dx[0] = v * np.cos(th)
+    dx[1] = v * np.sin(th)
+    dx[2] = w
+    dx[3], dx[4] = acceleration(x, F1, F2, p)
+    emf = p.k_e * p.N / p.r
+    dx[5] = (u_r - p.R_m * x[5] - emf * (v + p.R * w)) / p.L_m
+    dx[6] = (u_l - p.R_m * x[6] - emf * (v - p.R * w)) / p.L_m
+
+
+@nb.njit(cache=True)
+def g_m(v, w, vdot, wdot, p):
+    """g_m(V, dV/dt) = A_m dV/dt + C_m V of eq. (7) [m/s^3, rad/s^3]."""
+    a = -p.R_m / p.L_m
+    cv = -2.0 * p.N**2 * p.k_e * p.k_tau / (p.m * p.r**2 * p.L_m)
+    cw = -2.0 * p.R**2 * p.N**2 * p.k_e * p.k_tau / (p.r**2 * p.I * p.L_m)
+    return a * vdot + cv * v, a * wdot + cw * w
+
+
+@nb.njit(cache=True)
+def B_m_times(u_r, u_l, p):
+    """B_m u of eq. (7)."""
+    bv = p.N * p.k_tau / (p.m * p.r * p.L_m)
+    bw = p.R * p.N * p.k_tau / (p.r * p.I * p.L_m)
+    return bv * (u_r + u_l), bw * (u_r - u_l)
+
+
+@nb.njit(cache=True)
+def B_m_solve(a1, a2, p):
+    """u = B_m^-1 (a1, a2): the voltages [V] that produce d2V/dt2 contribution (a1, a2)."""
+    bv = p.N * p.k_tau / (p.m * p.r * p.L_m)
+    bw = p.R * p.N * p.k_tau / (p.r * p.I * p.L_m)
+    s, d = a1 / bv, a2 / bw      # u_r + u_l, u_r - u_l
+    return 0.5 * (s + d), 0.5 * (s - d)
+
+
+@nb.njit(cache=True)
+def reduced_rhs(x, u_r, u_l, Fm1, Fm2, p, dx):
+    """d/dt of the reduced state (x, y, th, v, w, dv/dt, dw/dt) under eq. (7) into dx[0:7]."""
+    th, v, w = x[2], x[3], x[4]
+    dx[0] = v * np.cos(th)
+    dx[1] = v * np.sin(th)
+    dx[2] = w
+    dx[3] = x[5]
+    dx[4] = x[6]
+    gv, gw = g_m(v, w, x[5], x[6], p)
+    bv, bw = B_m_times(u_r, u_l, p)
+    dx[5] = bv + gv + Fm1
+    dx[6] = bw + gw + Fm2
+
+
+def currents_from_acceleration(vdot: float, wdot: float, F1: float, F2: float, p) -> tuple[float, float]:
+    """Armature currents [A] that give body acceleration (vdot, wdot) under force F (inverse of acceleration)."""
+    g = p.N * p.k_tau / p.r
+    s = (p.m * vdot + F1) / g          # i_r + i_l
+    d = (p.I * wdot + F2) / (p.R * g)  # i_r - i_l
+    return 0.5 * (s + d), 0.5 * (s - d)
