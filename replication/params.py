@@ -290,7 +290,7 @@ class CommandFilterParams:
 
 @dataclass(frozen=True)
 class SimParams:
-    step: float = 2e-4          # fixed RK4 step [s]; chosen by the convergence study (D-STEP)
+    step: float = 1e-3          # fixed RK4 step [s]; chosen by the convergence study (D-STEP)
     laps: float = 1.0           # run duration in laps of the reference (D-TSIM)
     record_dt: float = 0.01     # output sample period of the recorded signals [s]
     u_max: float = math.inf     # armature-voltage limit [V]; the paper has none

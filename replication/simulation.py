@@ -205,3 +205,77 @@ def run_params(params, label: str = ""):
     signals.update({n: rec_out[:, i] for i, n in enumerate(OUT_NAMES)})
     metrics = {"RMS_xy": rms(sq_xy, T), "RMS_theta": rms(sq_th, T), "T_sim": T, "steps": n_steps}
     return SimResult(signals=signals, metrics=metrics, config=params.as_dict())
+
+
+# ----------------------------------------------------------------------------------------------
+# Reduced closed loops used to check the theory (tests/), each the object of one proof.
+
+@nb.njit(cache=True)
+def _kinematic_rhs(t, x, p, dx, out):
+    """Theorem 1 closed loop with ideal velocity tracking (V = V_c): state (x, y, theta, z)."""
+    xr, yr, thr, vr, wr = reference(t, p)
+    ex, ey, eth = pose_error(x[0], x[1], x[2], xr, yr, thr)
+    vc, wc, zeta, dz = theorem1(ex, ey, eth, x[3], vr, wr, p)
+    dx[0] = vc * np.cos(x[2])
+    dx[1] = vc * np.sin(x[2])
+    dx[2] = wc
+    dx[3] = dz
+    out[0], out[1], out[2], out[3] = ex, ey, eth, zeta
+
+
+@nb.njit(cache=True)
+def _rk4_record(rhs, x, p, h, n_steps):
+    """Fixed-step RK4 of rhs(t, x, p, dx, out) recording rows (t, out[0..3]) at every step."""
+    n = x.shape[0]
+    rec = np.empty((n_steps + 1, 5))
+    k1, k2, k3, k4, xs, out = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(4)
+    for i in range(n_steps + 1):
+        t = i * h
+        rhs(t, x, p, k1, out)
+        rec[i, 0] = t
+        rec[i, 1:] = out
+        if i == n_steps:
+            break
+        xs[:] = x + 0.5 * h * k1
+        rhs(t + 0.5 * h, xs, p, k2, out)
+        xs[:] = x + 0.5 * h * k2
+        rhs(t + 0.5 * h, xs, p, k3, out)
+        xs[:] = x + h * k3
+        rhs(t + h, xs, p, k4, out)
+        x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    return rec
+
+
+def kinematic_loop(pose0, p, h: float, n_steps: int) -> np.ndarray:
+    """Theorem-1 loop from robot pose (x, y, theta) [m, m, rad]; rows (t, e_x, e_y, e_theta, zeta)."""
+    x = np.zeros(4)
+    x[0:3] = pose0
+    return _rk4_record(_kinematic_rhs, x, p, h, n_steps)
+
+
+@nb.njit(cache=True)
+def _velocity_rhs(t, x, p, dx, out):
+    """Dynamic law on the ideal reduced model (7) (F_m = 0, no NESO) tracking
+    V_c(t) = (0.5 + 0.1 sin t, 0.2 cos t); state (v, omega, dv, domega)."""
+    vc, wc = 0.5 + 0.1 * np.sin(t), 0.2 * np.cos(t)
+    dvc, dwc = 0.1 * np.cos(t), -0.2 * np.sin(t)
+    ddvc, ddwc = -0.1 * np.sin(t), -0.2 * np.cos(t)
+    ev, ew, dev, dew = vc - x[0], wc - x[1], dvc - x[2], dwc - x[3]
+    if p.strategy == 0:
+        wv, Sv = ptnftsmc(ev, dev, p)
+        ww, Sw = ptnftsmc(ew, dew, p)
+    else:
+        wv, Sv = ftnftsmc(ev, dev, p)
+        ww, Sw = ftnftsmc(ew, dew, p)
+    gv, gw = g_m(x[0], x[1], x[2], x[3], p)
+    u_r, u_l = B_m_solve(ddvc - gv + wv, ddwc - gw + ww, p)
+    bv, bw = B_m_times(u_r, u_l, p)
+    dx[0], dx[1] = x[2], x[3]
+    dx[2], dx[3] = bv + gv, bw + gw
+    out[0], out[1], out[2], out[3] = Sv, Sw, ev, ew
+
+
+def velocity_loop(e0, de0, p, h: float, n_steps: int) -> np.ndarray:
+    """Dynamic loop from velocity errors e0, de0 (2 each); rows (t, S_v, S_w, e_v, e_w)."""
+    x = np.array([0.5 - e0[0], 0.2 - e0[1], 0.1 - de0[0], 0.0 - de0[1]])  # V_c(0) - e0, dV_c(0) - de0
+    return _rk4_record(_velocity_rhs, x, p, h, n_steps)

@@ -1,0 +1,80 @@
+"""Run many configurations in one process: the 54 cells of Tables 3-8, or any list of override sets.
+
+    python -m replication.batch                 # the 54 table runs -> results/runs/<run_name>/result.npz
+    python -m replication.batch --workers 2 sim.step=1e-4
+
+One process compiles the loop once and runs the jobs on threads (the compiled loop releases the GIL),
+which is what makes the full replication take seconds.  Every config is composed and validated
+before the first simulation starts.  ``python -m replication.simulate -m ...`` (Hydra multirun) runs
+the same jobs one process per job and writes the same files.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+
+from .params import RunParams
+from .result import SimResult
+from .simulation import SimulationDiverged, run_params
+
+CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
+STRATEGIES = ("group2", "group1", "proposed")        # column order of Tables 3-8
+SPEEDS = {"circle": (0.25, 0.5, 1.0), "eight": (0.25, 0.5, 1.0), "square": (0.15, 0.3, 0.6)}
+TABLE = {("circle", False): 3, ("eight", False): 4, ("square", False): 5,
+         ("circle", True): 6, ("eight", True): 7, ("square", True): 8}
+
+
+def table_overrides(extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:
+    """Override lists for the 54 runs of Tables 3-8 (3 paths x 3 speeds x 3 strategies x NESO off/on)."""
+    return [[f"trajectory={traj}", f"controller={c}", f"speed={v}", f"neso={str(neso).lower()}", *extra]
+            for (traj, neso) in TABLE for c in STRATEGIES for v in SPEEDS[traj]]
+
+
+def compose_all(override_sets: list[list[str]]) -> list:
+    """Compose (and so type-check) one config per override set with Hydra's compose API."""
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        return [compose("config", overrides=list(o)) for o in override_sets]
+
+
+def run_many(cfgs: list, workers: int = 2, keep_going: bool = False) -> list[SimResult | SimulationDiverged]:
+    """Validate every config first (ConfigError before any run), then simulate on ``workers`` threads.
+
+    With ``keep_going`` a diverged run is returned as its SimulationDiverged instead of raising.
+    """
+    params = [RunParams.from_cfg(c) for c in cfgs]
+    labels = [str(c.run_name) for c in cfgs]
+
+    def one(pl):
+        try:
+            return run_params(*pl)
+        except SimulationDiverged as exc:
+            if keep_going:
+                return exc
+            raise
+
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(one, zip(params, labels)))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
+    ap.add_argument("overrides", nargs="*", help="Hydra overrides applied to every run")
+    a = ap.parse_args(argv)
+    cfgs = compose_all(table_overrides(a.overrides))
+    results = run_many(cfgs, a.workers)
+    for cfg, res in zip(cfgs, results):
+        res.save(Path(cfg.out_dir) / cfg.run_name / "result.npz")
+        print(f"{cfg.run_name:40s} RMS_xy = {res.metrics['RMS_xy']:.5f}  RMS_theta = {res.metrics['RMS_theta']:.5f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,134 @@
+"""Benchmark (``make bench``): prints its figures; never a timed unit test.
+
+1. compilation (or cache load) of the compiled loop, reported on its own;
+2. the 54 runs of Tables 3-8 at the default step on 1 and on 2 threads: wall time, time per RK4 step;
+3. one of the same closed-loop runs with a straightforward ``scipy.integrate.solve_ivp`` (RK45) on the
+   same equations as plain Python (a subprocess with NUMBA_DISABLE_JIT=1, so no code is duplicated),
+   at matched accuracy: rtol is tightened until its RMS error against a fine-step reference is no
+   larger than ours; the ratio of wall times is printed.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+from .batch import compose_all, run_many, table_overrides
+
+REF_RUN = ["trajectory=circle", "controller=proposed", "speed=1.0", "neso=true"]
+
+
+def _solve_ivp_run(rtol: float) -> dict:
+    """(In a NUMBA_DISABLE_JIT=1 process) the REF_RUN closed loop with solve_ivp RK45; returns RMS and time."""
+    from scipy.integrate import solve_ivp
+
+    from .disturbance import noise_sequence
+    from .params import RunParams
+    from .simulation import N_OUT, N_STATE, _O, closed_loop, initial_state
+
+    params = RunParams.from_cfg(compose_all([REF_RUN])[0])
+    k = params.kernel()
+    T = params.duration
+    noise = noise_sequence(params, T)
+    Ts = params.disturbance.sample_time
+    dx, out = np.empty(N_STATE), np.empty(N_OUT)
+
+    def f(t, x):
+        j = min(int(t / Ts + 1e-9), noise.shape[0] - 1)
+        closed_loop(t, x, noise[j, 0], noise[j, 1], k, dx, out)
+        return dx.copy()
+
+    x0 = initial_state(params, k)
+    t0 = time.perf_counter()
+    sol = solve_ivp(f, (0.0, T), x0, method="RK45", rtol=rtol, atol=rtol * 1e-2, dense_output=True)
+    wall = time.perf_counter() - t0
+    tt = np.linspace(0.0, T, 20001)
+    e = np.empty((tt.size, 3))
+    for i, (ti, xi) in enumerate(zip(tt, sol.sol(tt).T)):
+        j = min(int(ti / Ts + 1e-9), noise.shape[0] - 1)
+        closed_loop(ti, xi, noise[j, 0], noise[j, 1], k, dx, out)
+        e[i] = out[_O["e_x"]], out[_O["e_y"]], out[_O["e_theta"]]
+    rms_xy = float(np.sqrt(np.trapezoid(e[:, 0] ** 2 + e[:, 1] ** 2, tt) / T))
+    rms_th = float(np.sqrt(np.trapezoid(e[:, 2] ** 2, tt) / T))
+    return {"wall": wall, "nfev": int(sol.nfev), "RMS_xy": rms_xy, "RMS_theta": rms_th, "status": int(sol.status)}
+
+
+def _ours(extra: list[str]) -> tuple[float, dict]:
+    cfg = compose_all([REF_RUN + extra])[0]
+    t0 = time.perf_counter()
+    res = run_many([cfg], 1)[0]
+    return time.perf_counter() - t0, res.metrics
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--solve-ivp-child", type=float, help=argparse.SUPPRESS)
+    ap.add_argument("--skip-solve-ivp", action="store_true")
+    a = ap.parse_args(argv)
+    if a.solve_ivp_child is not None:
+        print(json.dumps(_solve_ivp_run(a.solve_ivp_child)))
+        return 0
+
+    print(f"machine: {os.cpu_count()} cores; numpy {np.__version__}")
+    t0 = time.perf_counter()
+    cfgs = compose_all(table_overrides())
+    tiny = compose_all([REF_RUN + ["sim.laps=0.001"]])
+    t_compose = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    run_many(tiny, 1)
+    t_compile = time.perf_counter() - t0
+    print(f"compose 54 configs: {t_compose:.2f} s; first call (compile or cache load): {t_compile:.2f} s")
+
+    steps = None
+    walls = {}
+    for workers in (1, 2):
+        t0 = time.perf_counter()
+        results = run_many(cfgs, workers)
+        walls[workers] = time.perf_counter() - t0
+        steps = sum(r.metrics["steps"] for r in results)
+    print(f"54 table runs, {steps:,} RK4 steps (4 closed-loop evaluations each):")
+    for w, s in walls.items():
+        print(f"  {w} thread(s): {s:6.2f} s wall, {1e9 * s * w / steps:6.0f} ns per step per core")
+    print(f"  parallel speed-up 2 vs 1 thread: {walls[1] / walls[2]:.2f}x; target <= 10 s: "
+          f"{'met' if walls[2] <= 10 else 'NOT met'}")
+
+    if a.skip_solve_ivp:
+        return 0
+    wall_ours, m_ours = _ours([])
+    _, m_ref = _ours(["sim.step=6.25e-5"])
+    err = lambda m: max(abs(m["RMS_xy"] - m_ref["RMS_xy"]) / m_ref["RMS_xy"],  # noqa: E731
+                        abs(m["RMS_theta"] - m_ref["RMS_theta"]) / m_ref["RMS_theta"])
+    e_ours = err(m_ours)
+    print(f"reference run {' '.join(REF_RUN)}: ours {wall_ours * 1e3:.1f} ms at the default step, "
+          f"relative RMS error {100 * e_ours:.3f} % against h = 6.25e-5 s")
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    for rtol in (1e-3, 1e-4, 1e-5, 1e-6):
+        out = subprocess.run([sys.executable, "-m", "replication.bench", "--solve-ivp-child", str(rtol)], env=env,
+                             capture_output=True, text=True, check=True)
+        s = json.loads(out.stdout.strip().splitlines()[-1])
+        e_ivp = err(s)
+        print(f"  solve_ivp RK45 rtol={rtol:g}: {s['wall']:8.2f} s, {s['nfev']:,} evaluations, "
+              f"relative RMS error {100 * e_ivp:.3f} %")
+        if e_ivp <= e_ours:
+            print(f"  matched accuracy at rtol={rtol:g}: speed-up {s['wall'] / wall_ours:,.0f}x (target >= 100x)")
+            break
+    else:
+        print(f"  solve_ivp did not reach our accuracy; speed-up at rtol=1e-6 is {s['wall'] / wall_ours:,.0f}x")
+    # The other direction: our step that is at least as accurate as that solve_ivp run.
+    for h in (5e-4, 2.5e-4, 1.25e-4):
+        wall_h, m_h = _ours([f"sim.step={h}"])
+        if err(m_h) <= e_ivp:
+            break
+    print(f"  ours at h = {h:g} s: {wall_h * 1e3:.1f} ms, relative RMS error {100 * err(m_h):.3f} % "
+          f"(<= solve_ivp's {100 * e_ivp:.3f} %: {'yes' if err(m_h) <= e_ivp else 'no'}): "
+          f"speed-up {s['wall'] / wall_h:,.0f}x")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

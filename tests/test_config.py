@@ -1,0 +1,98 @@
+"""Bad input is rejected before any simulation, with the key and the allowed range in the message;
+the YAML defaults and the dataclass defaults agree; same config and seed give bit-identical results."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from replication.params import ConfigError, RunParams
+from replication.simulate import run
+
+BAD = [
+    # (override, key named in the message, fragment of the allowed range)
+    ("controller.kinematic.eps=1.0", "controller.kinematic.eps", "0 < eps < 1"),
+    ("controller.kinematic.eps=0", "controller.kinematic.eps", "0 < eps < 1"),
+    ("controller.kinematic.T1=0", "controller.kinematic.T1", "> 0"),
+    ("controller.kinematic.T2=-1", "controller.kinematic.T2", "> 0"),
+    ("controller.dynamic.T3=0", "controller.dynamic.T3", "> 0"),
+    ("controller.dynamic.eps=1.5", "controller.dynamic.eps", "0 < eps < 1"),
+    ("controller.dynamic.q1=2.5", "controller.dynamic.q1", "0 < q1 < 2"),
+    ("controller.dynamic.q1=0", "controller.dynamic.q1", "0 < q1 < 2"),
+    ("controller.dynamic.p1=0.9", "controller.dynamic.p1", "p1 > 1"),
+    ("controller.dynamic.reaching=inside", "controller.dynamic.reaching", "proof, nonsingular"),
+    ("controller.kinematic.vc_form=linear", "controller.kinematic.vc_form", "exact, printed"),
+    ("sim.step=0", "sim.step", "> 0"),
+    ("sim.step=-1e-3", "sim.step", "> 0"),
+    ("sim.step=0.003", "sim.record_dt", "whole multiple"),
+    ("disturbance.sample_time=0.0105", "disturbance.sample_time", "whole multiple"),
+    ("speed=-0.5", "speed", "0 < speed"),
+    ("speed=0", "speed", "0 < speed"),
+    ("disturbance.t1=0.7", "disturbance.t2", "t1 (0.7) <= t2"),
+    ("disturbance.t2=1.5", "disturbance.t2", "<= 1"),
+    ("disturbance.variance=-0.1", "disturbance.variance", ">= 0"),
+    ("disturbance.entry=torque", "disturbance.entry", "force, wheel_torque, lumped"),
+    ("observer.omega0=0", "observer.omega0", "> 0"),
+    ("observer.fal_sigma=-1", "observer.fal_sigma", "> 0"),
+    ("plant.m=0", "plant.m", "> 0"),
+    ("plant.L_m=-1e-3", "plant.L_m", "> 0"),
+    ("+plant.mass=3", "plant.mass", "allowed keys"),
+    ("trajectory.name=spiral", "trajectory.name", "circle, eight, square"),
+    ("controller.name=pid", "controller.name", "proposed, group1, group2"),
+    ("seed=-1", "seed", ">= 0"),
+    ("neso=maybe", "neso", "true or false"),
+    ("sim.step=1e-2", "sim.step", "bandwidth"),
+]
+
+
+@pytest.mark.parametrize("override,key,allowed", BAD, ids=[b[0] for b in BAD])
+def test_bad_input_names_key_and_range(compose_cfg, override, key, allowed):
+    cfg = compose_cfg(override)
+    with pytest.raises(ConfigError) as info:
+        run(cfg)
+    msg = str(info.value)
+    assert f"'{key}'" in msg and allowed in msg, f"override {override!r} gave: {msg}"
+
+
+BAD_GROUP = [
+    ("controller=group1", "controller.dynamic.gamma2=2.0", "controller.dynamic.gamma2", "1 < gamma2 < 2"),
+    ("controller=group1", "controller.dynamic.c2=0.5", "controller.dynamic.c2", "c2 > 1"),
+    ("controller=group2", "controller.dynamic.m_ratio=1.2", "controller.dynamic.m_ratio", "0 < m1/m2 < 1"),
+    ("controller=group2", "controller.dynamic.surface=other", "controller.dynamic.surface", "printed, damped"),
+]
+
+
+@pytest.mark.parametrize("group,override,key,allowed", BAD_GROUP, ids=[b[1] for b in BAD_GROUP])
+def test_bad_baseline_input(compose_cfg, group, override, key, allowed):
+    with pytest.raises(ConfigError) as info:
+        run(compose_cfg(group, override))
+    assert f"'{key}'" in str(info.value) and allowed in str(info.value), str(info.value)
+
+
+@pytest.mark.parametrize("controller", ["proposed", "group1", "group2"])
+@pytest.mark.parametrize("trajectory", ["circle", "eight", "square"])
+def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajectory):
+    """The YAML files and the dataclass defaults describe the same paper; a drift between them is a bug."""
+    from replication.params import DYNAMIC, KINEMATIC
+
+    p = params_of(f"controller={controller}", f"trajectory={trajectory}")
+    d = RunParams()
+    for block in ("plant", "observer", "disturbance", "command_filter", "sim"):
+        assert getattr(p, block) == getattr(d, block), block
+    assert p.controller.kinematic == KINEMATIC[controller](), controller
+    assert p.controller.dynamic == DYNAMIC[controller](), controller
+    defaults = {f.name: f.default for f in dataclasses.fields(p.trajectory)}
+    yaml = dataclasses.asdict(p.trajectory)
+    for k in ("radius", "center_y", "amp_x", "amp_y", "side"):
+        assert yaml[k] == defaults[k], k
+
+
+def test_same_seed_bit_identical_other_seed_differs(compose_cfg):
+    o = ("trajectory=square", "speed=0.6", "controller=group1", "neso=true", "disturbance.entry=force")
+    a, b = run(compose_cfg(*o)), run(compose_cfg(*o))
+    c = run(compose_cfg(*o, "seed=1"))
+    for k in a.signals:
+        assert np.array_equal(a.signals[k], b.signals[k]), k
+    assert a.metrics == b.metrics
+    assert a.metrics["RMS_xy"] != c.metrics["RMS_xy"]
