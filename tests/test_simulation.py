@@ -1,0 +1,88 @@
+"""Closed-loop numerics and plumbing: step convergence, sat vs sign, divergence reporting, the RMS
+definition, the result file, and fixed Hydra multirun folders."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from replication.metrics import rms_of_signal
+from replication.result import SimResult
+from replication.simulate import run
+from replication.simulation import SimulationDiverged
+
+FAST = ("sim.laps=0.5",)
+
+
+@pytest.mark.parametrize("ctrl", ["proposed", "group1", "group2"])
+@pytest.mark.parametrize("traj,speed", [("circle", 1.0), ("eight", 1.0), ("square", 0.6)])
+def test_step_halving_changes_rms_below_one_percent(compose_cfg, ctrl, traj, speed):
+    o = (f"controller={ctrl}", f"trajectory={traj}", f"speed={speed}", "neso=true")
+    a, b = run(compose_cfg(*o)), run(compose_cfg(*o, "sim.step=5e-4"))
+    for m in ("RMS_xy", "RMS_theta"):
+        rel = abs(a.metrics[m] - b.metrics[m]) / b.metrics[m]
+        assert rel < 0.01, f"{o}: {m} {a.metrics[m]:.6f} at h vs {b.metrics[m]:.6f} at h/2 ({100 * rel:.2f} %)"
+
+
+@pytest.mark.parametrize("traj", ["circle", "square"])
+def test_sat_tends_to_sign_and_chatters_less(compose_cfg, traj):
+    """sat(S/phi) -> sign(S) as phi -> 0 in RMS, and the boundary layer reduces the control's total variation."""
+    o = ("controller=proposed", f"trajectory={traj}", "controller.dynamic.c4=2.0", "sim.step=2.5e-4")
+    sign = run(compose_cfg(*o, "controller.dynamic.sat_layer=0.0"))
+    small = run(compose_cfg(*o, "controller.dynamic.sat_layer=1e-3"))
+    wide = run(compose_cfg(*o, "controller.dynamic.sat_layer=0.2"))
+    rel = abs(small.metrics["RMS_xy"] - sign.metrics["RMS_xy"]) / sign.metrics["RMS_xy"]
+    assert rel < 0.01, (traj, sign.metrics, small.metrics)
+    tv = lambda r: np.abs(np.diff(r["u_r"])).sum()  # noqa: E731
+    assert tv(wide) < tv(sign), (traj, tv(wide), tv(sign))
+
+
+def test_divergence_stops_with_time_and_state(compose_cfg):
+    cfg = compose_cfg("controller=group1", "speed=1.0", "sim.step=2e-3")  # RK4 unstable at this step
+    with pytest.raises(SimulationDiverged) as info:
+        run(cfg)
+    exc = info.value
+    assert 0 < exc.t < 1.0 and "diverged at t =" in str(exc) and "omega=" in str(exc)
+    assert any(not np.isfinite(v) or abs(v) > 1e6 for v in exc.state.values()), exc.state
+
+
+def test_divergence_limit_is_honoured(compose_cfg):
+    with pytest.raises(SimulationDiverged) as info:
+        run(compose_cfg("sim.divergence_limit=2.0"))       # the robot passes y = 2 m on the circle
+    assert max(abs(v) for v in info.value.state.values()) > 2.0
+
+
+@pytest.mark.parametrize("ctrl", ["proposed", "group2"])
+def test_rms_matches_recorded_signals(compose_cfg, ctrl):
+    """RMS accumulated at the step equals the RMS of eq. (44) recomputed from the 10 ms record (to 1 %)."""
+    res = run(compose_cfg(f"controller={ctrl}", "trajectory=eight"))
+    s = res.signals
+    assert abs(rms_of_signal(s["t"], s["e_x"], s["e_y"]) / res.metrics["RMS_xy"] - 1) < 0.01
+    assert abs(rms_of_signal(s["t"], s["e_theta"]) / res.metrics["RMS_theta"] - 1) < 0.01
+    # e_x^2 + e_y^2 is frame independent: the world-frame error gives the same number
+    world = rms_of_signal(s["t"], s["x_ref"] - s["x"], s["y_ref"] - s["y"])
+    assert abs(world / res.metrics["RMS_xy"] - 1) < 0.01
+
+
+def test_result_file_round_trip(compose_cfg, tmp_path):
+    res = run(compose_cfg("trajectory=square", *FAST))
+    path = res.save(tmp_path / "r" / "result.npz")
+    back = SimResult.load(path)
+    assert back.metrics == res.metrics and back.config["controller"]["name"] == "proposed"
+    assert back.config["trajectory"]["name"] == "square" and back.config["derived"]["duration"] > 0
+    for k, v in res.signals.items():
+        assert np.array_equal(back.signals[k], v), k
+    assert not list(tmp_path.rglob("*.tmp"))
+
+
+def test_multirun_writes_fixed_folders(tmp_path):
+    cmd = [sys.executable, "-m", "replication.simulate", "-m", "controller=proposed,group1", "trajectory=circle",
+           "speed=1.0", "sim.laps=0.05", f"out_dir={tmp_path}"]
+    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=Path(__file__).parent.parent)
+    for c in ("proposed", "group1"):
+        f = tmp_path / f"circle_{c}_v1.0_nesoTrue" / "result.npz"
+        assert f.exists(), sorted(p.name for p in tmp_path.iterdir())
+        assert SimResult.load(f).config["controller"]["name"] == c
