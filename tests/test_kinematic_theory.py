@@ -16,43 +16,16 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from replication.nonlinearities import lemma1_settling_time
-from replication.simulation import kinematic_loop
+from replication.nonlinearities import lemma1_settling_time, predefined_time_gains
+from replication.theory import ZETA_TOL, initial_errors, kinematic_run, settle_time
 
-from conftest import pose_for_error
-
-H = 1e-3          # integration step [s]
-ZETA_TOL = 1e-4   # [m]; the sgn(zeta) ripple is about b7 h = 1e-5
-
-
-def initial_errors(n_random: int = 48, seed: int = 2025) -> np.ndarray:
-    """Extremes (all sign patterns of the largest and smallest errors) plus a seeded log-uniform set.
-
-    e_x, e_y in [1e-2, 1e2] m; e_theta in [1e-2, 3.1] rad (it is wrapped to (-pi, pi]).
-    """
-    signs = np.array([[sx, sy, st] for sx in (-1, 1) for sy in (-1, 1) for st in (-1, 1)])
-    big, small = signs * [100.0, 100.0, 3.1], signs * [1e-2, 1e-2, 1e-2]
-    rng = np.random.default_rng(seed)
-    mag = 10 ** rng.uniform(-2, 2, (n_random, 3))
-    mag[:, 2] = 10 ** rng.uniform(-2, np.log10(3.1), n_random)
-    rand = mag * rng.choice([-1.0, 1.0], (n_random, 3))
-    return np.vstack([big, small, rand])
-
-
+H = 1e-3
 CASES = initial_errors()
 
 
 def run_case(params_of, e0, T2=2.0, T1=2.0, duration=None, traj="circle"):
     p = params_of(f"trajectory={traj}", f"controller.kinematic.T1={T1}", f"controller.kinematic.T2={T2}")
-    k = p.kernel()
-    duration = duration or 2 * T2 + 2 * T1 + 2.0
-    return kinematic_loop(pose_for_error(e0, k), k, H, int(round(duration / H))), p
-
-
-def settle_time(t, y, tol):
-    """Last time |y| > tol (0 if never): after it, |y| stays <= tol until the end of the run."""
-    above = np.nonzero(np.abs(y) > tol)[0]
-    return 0.0 if above.size == 0 else float(t[min(above[-1] + 1, t.size - 1)])
+    return kinematic_run(p, e0, duration or 2 * T2 + 2 * T1 + 2.0), p
 
 
 def test_case_grid_spans_the_required_range():
@@ -93,8 +66,6 @@ def test_ex_etheta_input_to_state_bound_after_zeta(params_of, T1):
     for e0 in CASES[::2]:
         rec, p = run_case(params_of, e0, T1=T1, duration=2.0 + 2 * T1 + 4.0)
         kin = p.controller.kinematic
-        from replication.nonlinearities import predefined_time_gains
-
         b1, b2, b3 = predefined_time_gains(kin.eps, kin.T1)
         b4 = predefined_time_gains(kin.eps, kin.T2)[0]
         t, ex, ey, eth, zeta = rec.T

@@ -1,0 +1,102 @@
+"""Measured settling times against the predefined-time bounds T1, T2, T3 of the proofs.
+
+    python -m replication.theory        # prints the table used in REPORT.md's theory section
+
+The tests (tests/test_*_theory.py) assert on the same measurements; this module holds the pieces
+both use: the initial-condition grids, the error-to-pose map, and the settling-time definition.
+"""
+from __future__ import annotations
+
+import argparse
+import itertools
+import sys
+
+import numpy as np
+
+from .nonlinearities import lemma1_settling_time
+from .params import ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
+from .simulation import kinematic_loop, velocity_loop
+from .trajectory import reference
+
+KIN_STEP = 1e-3     # [s]
+VEL_STEP = 1e-4     # [s]
+ZETA_TOL = 1e-4     # [m]; the sgn(zeta) ripple is about b7 h = 1e-5
+VEL_E0 = (-10.0, -1.0, -1e-2, 1e-2, 1.0, 10.0)
+VEL_DE0 = (-10.0, -1.0, 0.0, 1e-2, 1.0, 10.0)
+
+
+def initial_errors(n_random: int = 48, seed: int = 2025) -> np.ndarray:
+    """Pose errors (e_x, e_y, e_theta): all sign patterns of the largest and smallest, plus a seeded
+    log-uniform set; e_x, e_y in [1e-2, 1e2] m, e_theta in [1e-2, 3.1] rad (it is wrapped to (-pi, pi])."""
+    signs = np.array(list(itertools.product((-1, 1), repeat=3)), float)
+    big, small = signs * [100.0, 100.0, 3.1], signs * [1e-2, 1e-2, 1e-2]
+    rng = np.random.default_rng(seed)
+    mag = 10 ** rng.uniform(-2, 2, (n_random, 3))
+    mag[:, 2] = 10 ** rng.uniform(-2, np.log10(3.1), n_random)
+    return np.vstack([big, small, mag * rng.choice([-1.0, 1.0], (n_random, 3))])
+
+
+def pose_for_error(e, kernel, t: float = 0.0) -> np.ndarray:
+    """Robot pose q with R(theta)(q_ref(t) - q) = e: the inverse of eq. (14)."""
+    xr, yr, thr, _, _ = reference(t, kernel)
+    th = thr - e[2]
+    c, s = np.cos(th), np.sin(th)
+    return np.array([xr - (c * e[0] - s * e[1]), yr - (s * e[0] + c * e[1]), th])
+
+
+def settle_time(t: np.ndarray, y: np.ndarray, tol: float) -> float:
+    """The time after which |y| <= tol until the end of the record (0 if always)."""
+    above = np.nonzero(np.abs(y) > tol)[0]
+    return 0.0 if above.size == 0 else float(t[min(above[-1] + 1, t.size - 1)])
+
+
+def kinematic_run(params: RunParams, e0, duration: float) -> np.ndarray:
+    """Theorem-1 loop with ideal velocity tracking from pose error e0; rows (t, e_x, e_y, e_th, zeta)."""
+    k = params.kernel()
+    return kinematic_loop(pose_for_error(np.asarray(e0, float), k), k, KIN_STEP, int(round(duration / KIN_STEP)))
+
+
+def reach_times(params: RunParams, layer: float, duration: float) -> list[tuple[float, float, float]]:
+    """(reaching time of |S| <= layer, e0, de0) per grid point and channel on the ideal reduced model.
+
+    Channel v starts from (e0, de0), channel omega from (-e0, de0), so both signs meet every de0.
+    """
+    k = params.kernel()
+    n = int(round(duration / VEL_STEP))
+    out = []
+    for e0, de0 in itertools.product(VEL_E0, VEL_DE0):
+        rec = velocity_loop(np.array([e0, -e0]), np.array([de0, de0]), k, VEL_STEP, n)
+        out += [(settle_time(rec[:, 0], rec[:, c], layer), e, de0) for c, e in ((1, e0), (2, -e0))]
+    return out
+
+
+def with_kinematic(**kw) -> RunParams:
+    return RunParams(controller=ControllerParams("proposed", Theorem1Params(**kw), PTNFTSMCParams()))
+
+
+def with_dynamic(**kw) -> RunParams:
+    return RunParams(controller=ControllerParams("proposed", Theorem1Params(), PTNFTSMCParams(**kw)))
+
+
+def main(argv: list[str] | None = None) -> int:
+    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
+    cases = initial_errors()
+    print(f"| bound | value [s] | measured worst [s] | Lemma 1 for the worst case [s] | cases |")
+    print("|---|---|---|---|---|")
+    for T2 in (0.5, 1.0, 2.0, 4.0):
+        p = with_kinematic(T2=T2)
+        ts = [(settle_time(r[:, 0], r[:, 4], ZETA_TOL), e) for e in cases
+              for r in [kinematic_run(p, e, T2 + 3.0)]]
+        worst, e = max(ts, key=lambda x: x[0])
+        print(f"| T2 (zeta, tol {ZETA_TOL:g} m) | {T2} | {worst:.3f} | {lemma1_settling_time(abs(e[0]), 0.5, T2):.3f} | {len(cases)} |")
+    for T3 in (0.25, 0.5, 1.0):
+        for reach in ("proof", "nonsingular"):
+            p = with_dynamic(T3=T3, reaching=reach)
+            res = reach_times(p, p.controller.dynamic.sat_layer, 2 * T3 + 3.0)
+            worst = max(r[0] for r in res)
+            print(f"| T3 (S, layer {p.controller.dynamic.sat_layer}, reaching={reach}) | {T3} | {worst:.3f} | - | {len(res)} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
