@@ -1,6 +1,7 @@
 """Run many configurations in one process: the 54 cells of Tables 3-8, or any list of override sets.
 
-    python -m replication.batch                 # the 54 table runs -> results/runs/<run_name>/result.npz
+    python -m replication.batch                       # the 54 table runs -> results/runs/<run_name>/result.npz
+    python -m replication.batch --experiment circle   # the 18 runs of conf/experiment/circle.yaml
     python -m replication.batch --workers 2 sim.step=1e-4
 
 One process compiles the loop once and runs the jobs on threads (the compiled loop releases the GIL),
@@ -11,6 +12,7 @@ the same jobs one process per job and writes the same files.
 from __future__ import annotations
 
 import argparse
+import itertools
 import os
 import sys
 from concurrent.futures import ThreadPoolExecutor
@@ -30,17 +32,33 @@ TABLE = {("circle", False): 3, ("eight", False): 4, ("square", False): 5,
          ("circle", True): 6, ("eight", True): 7, ("square", True): 8}
 
 
+def experiment_overrides(name: str, extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:
+    """One override list per job of ``conf/experiment/<name>.yaml``: the product of its
+    ``hydra.sweeper.params`` (what ``-m`` would launch), or the union of its ``experiment_runs``."""
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=[f"+experiment={name}", *extra], return_hydra_config=True)
+    GlobalHydra.instance().clear()
+    if "experiment_runs" in cfg:
+        return [o for sub in cfg.experiment_runs for o in experiment_overrides(str(sub), extra)]
+    params = cfg.hydra.sweeper.params or {}
+    keys = list(params)
+    grid = itertools.product(*[str(params[k]).split(",") for k in keys])
+    return [[f"+experiment={name}", *(f"{k}={v.strip()}" for k, v in zip(keys, values)), *extra] for values in grid]
+
+
 def table_overrides(extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:
-    """Override lists for the 54 runs of Tables 3-8 (3 paths x 3 speeds x 3 strategies x NESO off/on)."""
-    return [[f"trajectory={traj}", f"controller={c}", f"speed={v}", f"neso={str(neso).lower()}", *extra]
-            for (traj, neso) in TABLE for c in STRATEGIES for v in SPEEDS[traj]]
+    """The 54 runs of Tables 3-8 (Section 4.4 = the circle, eight and square experiments)."""
+    return experiment_overrides("rms", extra)
 
 
 def compose_all(override_sets: list[list[str]]) -> list:
     """Compose (and so type-check) one config per override set with Hydra's compose API."""
     GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        return [compose("config", overrides=list(o)) for o in override_sets]
+        cfgs = [compose("config", overrides=list(o)) for o in override_sets]
+    GlobalHydra.instance().clear()
+    return cfgs
 
 
 def run_many(cfgs: list, workers: int = 2, keep_going: bool = False) -> list[SimResult | SimulationDiverged]:
@@ -66,9 +84,10 @@ def run_many(cfgs: list, workers: int = 2, keep_going: bool = False) -> list[Sim
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
+    ap.add_argument("--experiment", default="rms", help="conf/experiment/<name>.yaml (default: all 54 table runs)")
     ap.add_argument("overrides", nargs="*", help="Hydra overrides applied to every run")
     a = ap.parse_args(argv)
-    cfgs = compose_all(table_overrides(a.overrides))
+    cfgs = compose_all(experiment_overrides(a.experiment, a.overrides))
     results = run_many(cfgs, a.workers)
     for cfg, res in zip(cfgs, results):
         res.save(Path(cfg.out_dir) / cfg.run_name / "result.npz")

@@ -366,7 +366,7 @@ class RunParams:
                 cfg = OmegaConf.to_container(cfg, resolve=True)
         except ImportError:  # pragma: no cover - omegaconf is a dependency
             pass
-        cfg = {k: v for k, v in cfg.items() if k not in ("hydra", "out_dir", "run_name")}
+        cfg = {k: v for k, v in cfg.items() if k not in ("hydra", "out_dir", "run_name", "experiment_runs")}
         ctrl = cfg.get("controller", {})
         if not isinstance(ctrl, Mapping):
             raise ConfigError(f"config key 'controller' must be a mapping, got {ctrl!r}")
