@@ -81,12 +81,26 @@ def run_many(cfgs: list, workers: int = 2, keep_going: bool = False) -> list[Sim
         return list(pool.map(one, zip(params, labels)))
 
 
+def warm() -> None:
+    """Compile every compiled loop once, so that parallel Make recipes only read the numba cache."""
+    from . import theory
+
+    run_many(compose_all([[f"controller={c}", "sim.laps=0.002"] for c in STRATEGIES]), workers=1)
+    theory.kinematic_run(theory.with_kinematic(), (0.1, 0.1, 0.1), 0.01)
+    theory.reach_times(theory.with_dynamic(), 0.05, 1e-3)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
     ap.add_argument("--experiment", default="rms", help="conf/experiment/<name>.yaml (default: all 54 table runs)")
+    ap.add_argument("--warm", action="store_true",
+                    help="only compile (fill the numba cache) with one short run of every loop, then exit")
     ap.add_argument("overrides", nargs="*", help="Hydra overrides applied to every run")
     a = ap.parse_args(argv)
+    if a.warm:
+        warm()
+        return 0
     cfgs = compose_all(experiment_overrides(a.experiment, a.overrides))
     results = run_many(cfgs, a.workers)
     for cfg, res in zip(cfgs, results):

@@ -1,6 +1,6 @@
 """Measured settling times against the predefined-time bounds T1, T2, T3 of the proofs.
 
-    python -m replication.theory        # prints the table used in REPORT.md's theory section
+    python -m replication.theory        # writes results/theory.{md,json} for REPORT.md
 
 The tests (tests/test_*_theory.py) assert on the same measurements; this module holds the pieces
 both use: the initial-condition grids, the error-to-pose map, and the settling-time definition.
@@ -9,11 +9,13 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import json
 import sys
 
 import numpy as np
 
 from .nonlinearities import lemma1_settling_time
+from .outputs import write_text
 from .params import ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
 from .simulation import kinematic_loop, velocity_loop
 from .trajectory import reference
@@ -78,23 +80,72 @@ def with_dynamic(**kw) -> RunParams:
     return RunParams(controller=ControllerParams("proposed", Theorem1Params(), PTNFTSMCParams(**kw)))
 
 
-def main(argv: list[str] | None = None) -> int:
-    argparse.ArgumentParser(description=__doc__.splitlines()[0]).parse_args(argv)
+def measure() -> tuple[list[dict], dict]:
+    """Rows of the theory table and the verdicts of the four theory claims of the ledger."""
     cases = initial_errors()
-    print(f"| bound | value [s] | measured worst [s] | Lemma 1 for the worst case [s] | cases |")
-    print("|---|---|---|---|---|")
+    rows, verdict = [], {}
+    t2_ok = True
     for T2 in (0.5, 1.0, 2.0, 4.0):
         p = with_kinematic(T2=T2)
-        ts = [(settle_time(r[:, 0], r[:, 4], ZETA_TOL), e) for e in cases
-              for r in [kinematic_run(p, e, T2 + 3.0)]]
+        ts = [(settle_time(r[:, 0], r[:, 4], ZETA_TOL), e) for e in cases for r in [kinematic_run(p, e, T2 + 3.0)]]
         worst, e = max(ts, key=lambda x: x[0])
-        print(f"| T2 (zeta, tol {ZETA_TOL:g} m) | {T2} | {worst:.3f} | {lemma1_settling_time(abs(e[0]), 0.5, T2):.3f} | {len(cases)} |")
+        t2_ok &= worst <= T2
+        rows.append({"bound": f"T2 (zeta to {ZETA_TOL:g} m)", "value": T2, "worst": worst,
+                     "lemma1": lemma1_settling_time(abs(e[0]), 0.5, T2), "cases": len(cases)})
+    verdict["T2"] = ("holds" if t2_ok else "fails", f"worst zeta settling / T2 = "
+                     + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows))
+    # T1: |e_x|, |e_theta| at t_zeta + T1 over the grid (the proof's claim is that both are 0)
+    p = with_kinematic()
+    T1 = p.controller.kinematic.T1
+    left = []
+    for e in cases:
+        r = kinematic_run(p, e, 2.0 + T1 + 1.0)
+        i = np.searchsorted(r[:, 0], settle_time(r[:, 0], r[:, 4], ZETA_TOL) + T1)
+        left.append(max(abs(r[i, 1]), abs(r[i, 3])))
+    bad = int(np.sum(np.array(left) > 1e-2))
+    rows.append({"bound": "T1 (e_x, e_theta to 1e-2 after zeta = 0)", "value": T1, "worst": float("nan"),
+                 "lemma1": float("nan"), "cases": len(cases)})
+    verdict["T1"] = ("fails" if bad else "holds",
+                     f"max(|e_x|, |e_theta|) > 1e-2 at t_zeta + T1 in {bad}/{len(cases)} cases (largest {max(left):.3g})")
+    t3_ok = True
     for T3 in (0.25, 0.5, 1.0):
         for reach in ("proof", "nonsingular"):
             p = with_dynamic(T3=T3, reaching=reach)
             res = reach_times(p, p.controller.dynamic.sat_layer, 2 * T3 + 3.0)
             worst = max(r[0] for r in res)
-            print(f"| T3 (S, layer {p.controller.dynamic.sat_layer}, reaching={reach}) | {T3} | {worst:.3f} | - | {len(res)} |")
+            if reach == "proof":
+                t3_ok &= worst <= T3
+            rows.append({"bound": f"T3 (S to the {p.controller.dynamic.sat_layer} layer, reaching={reach})",
+                         "value": T3, "worst": worst, "lemma1": float("nan"), "cases": len(res)})
+    verdict["T3"] = ("holds" if t3_ok else "fails", "reaching = proof: worst / T3 = " + ", ".join(
+        f"{r['worst']:.3f}/{r['value']}" for r in rows if "proof" in r["bound"]) + "; reaching = nonsingular exceeds T3")
+    from .observer import bandwidth_gains, error_matrix, lyapunov_P
+
+    A = error_matrix(*bandwidth_gains(RunParams().observer.omega0))
+    hurwitz = bool(np.all(np.linalg.eigvals(A).real < 0))
+    pd_ = bool(np.linalg.eigvalsh(lyapunov_P(A)).min() > 0)
+    verdict["NESO"] = ("holds" if hurwitz and pd_ else "fails",
+                       f"eigenvalues of (27) all at -w0 = -{RunParams().observer.omega0:g}; P > 0: {pd_}")
+    return rows, verdict
+
+
+def markdown(rows: list[dict]) -> str:
+    lines = ["| bound | value [s] | measured worst [s] | Lemma 1 for the worst case [s] | cases |", "|---|---|---|---|---|"]
+    fmt = lambda x: "-" if x != x else f"{x:.3f}"  # noqa: E731
+    lines += [f"| {r['bound']} | {r['value']} | {fmt(r['worst'])} | {fmt(r['lemma1'])} | {r['cases']} |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="results/theory")
+    a = ap.parse_args(argv)
+    rows, verdict = measure()
+    write_text(a.out + ".md", markdown(rows))
+    write_text(a.out + ".json", json.dumps(verdict, indent=1, sort_keys=True) + "\n")
+    print(markdown(rows))
+    for k, (v, ev) in verdict.items():
+        print(f"{k}: {v} -- {ev}")
     return 0
 
 

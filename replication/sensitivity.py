@@ -1,0 +1,77 @@
+"""Sensitivity of the claims ledger to the choices the paper leaves open.
+
+    python -m replication.sensitivity [--out results/sensitivity.csv]
+
+For each alternative reading (one deviation of REPORT.md at a time, everything else at its default) the
+54 table runs are simulated again and every claim of claims.py re-evaluated.  The result is the
+choice x claim -> verdict table of REPORT.md.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+import pandas as pd
+
+from .batch import compose_all, run_many, table_overrides
+from .claims import CLAIMS, feature_table, ledger
+from .outputs import write_text
+from .result import SimResult
+
+ALL = ("group2", "group1", "proposed")
+# (deviation id, description, overrides, strategies they apply to, trajectories they apply to)
+VARIANTS = [
+    ("-", "defaults", [], ALL, None),
+    ("D-DIST", "disturbance enters as a force", ["disturbance.entry=force"], ALL, None),
+    ("D-DIST", "disturbance enters as wheel torques", ["disturbance.entry=wheel_torque"], ALL, None),
+    ("D-DIST", "disturbance window [0.1, 0.3]", ["disturbance.t1=0.1", "disturbance.t2=0.3"], ALL, None),
+    ("D-DIST", "no disturbance", ["disturbance.enabled=false"], ALL, None),
+    ("D-TSIM", "two laps", ["sim.laps=2"], ALL, None),
+    ("D-SAT", "sign instead of sat (layer 0)", ["controller.dynamic.sat_layer=0.0"], ("proposed",), None),
+    ("D-SAT", "wide sat layer 0.2", ["controller.dynamic.sat_layer=0.2"], ("proposed",), None),
+    ("D-VC", "v_c as printed in (16)", ["controller.kinematic.vc_form=printed"], ("proposed",), None),
+    ("D-PQ", "Remark 4 exponents p1 = 1.5, q1 = 0.5", ["controller.dynamic.p1=1.5", "controller.dynamic.q1=0.5"],
+     ("proposed",), None),
+    ("D-REACH", "reaching terms outside (nonsingular)", ["controller.dynamic.reaching=nonsingular"], ("proposed",), None),
+    ("D-VCDOT", "command filter 50 rad/s", ["command_filter.omega=50"], ALL, None),
+    ("D-EIGHT0", "figure-eight start x0 = -0.5", ["trajectory.initial_pose=[-0.5,0.0,0.0]"], ALL, "eight"),
+    ("D-AITSMC", "Group 2 surface as printed (undamped)", ["controller.dynamic.surface=printed"], ("group2",), None),
+    ("D-ADAPT", "Group 2 integral adaptive law", ["controller.dynamic.adaptive_law=integral"], ("group2",), None),
+]
+
+
+def key(overrides: list[str]) -> tuple:
+    d = dict(o.lstrip("+").split("=", 1) for o in overrides)
+    return (d["experiment"], d["controller"], float(d["speed"]), d["neso"] == "true")
+
+
+def evaluate(overrides: list[str], strategies, trajectory) -> pd.DataFrame:
+    sets = []
+    for o in table_overrides():
+        traj, ctrl = key(o)[0], key(o)[1]
+        applies = ctrl in strategies and (trajectory is None or traj == trajectory)
+        sets.append(o + (overrides if applies else []))
+    results = run_many(compose_all(sets), keep_going=True)
+    runs = {key(o): (r if isinstance(r, SimResult) else None) for o, r in zip(sets, results)}
+    return ledger(feature_table(runs))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="results/sensitivity.csv")
+    a = ap.parse_args(argv)
+    rows = []
+    for dev, desc, overrides, strategies, traj in VARIANTS:
+        L = evaluate(overrides, strategies, traj)
+        for r in L.itertuples():
+            rows.append({"deviation": dev, "choice": desc, "overrides": " ".join(overrides), "claim": r.id,
+                         "verdict": r.verdict, "evidence": r.evidence})
+        print(f"{dev:9s} {desc:40s} " + " ".join(f"{r.id}:{r.verdict}" for r in L.itertuples()), flush=True)
+    write_text(a.out, pd.DataFrame(rows).to_csv(index=False))
+    return 0
+
+
+assert len({c.id for c in CLAIMS}) == len(CLAIMS)
+
+if __name__ == "__main__":
+    sys.exit(main())
