@@ -11,9 +11,11 @@ export SOURCE_DATE_EPOCH := 0
 export MPLBACKEND := Agg
 
 STRATEGIES := group2 group1 proposed
-SPEEDS_circle := 0.25 0.5 1.0
-SPEEDS_eight := 0.25 0.5 1.0
-SPEEDS_square := 0.15 0.3 0.6
+# the paper's three speeds per path, read from conf/trajectory/<path>.yaml (the single source)
+speeds_of = $(shell sed -n 's/^speeds: *\[\(.*\)\].*/\1/p' conf/trajectory/$(1).yaml | tr -d ,)
+SPEEDS_circle := $(call speeds_of,circle)
+SPEEDS_eight := $(call speeds_of,eight)
+SPEEDS_square := $(call speeds_of,square)
 # runs(traj, neso-list): the result files of one trajectory
 runs = $(foreach c,$(STRATEGIES),$(foreach n,$(2),$(foreach v,$(SPEEDS_$(1)),results/runs/$(1)_$(c)_v$(v)_neso$(n)/result.npz)))
 RUNS_circle := $(call runs,circle,False True)

@@ -6,9 +6,14 @@ defaults:
   - controller: proposed
   - _self_
 
-speed: 0.5        # nominal reference speed [m/s] (D-SPEED)
+speed_level: 1    # which of the path's three paper speeds (trajectory.speeds) to run: 0, 1 or 2
+speed: ${pick:${trajectory.speeds},${speed_level}}   # reference speed [m/s] (D-SPEED); may be set directly
 neso: true        # NESO feedforward compensation (-x3^) on/off; the observer always runs
 seed: 0           # disturbance noise seed
+
+mismatch:         # true robot vs the controllers' model (beyond the paper): m_true = m * m_factor
+  m_factor: 1.0
+  I_factor: 1.0
 
 observer:         # NESO, eqs (24)-(25), Remark 3
   omega0: 150.0

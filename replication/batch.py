@@ -20,6 +20,7 @@ from pathlib import Path
 
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
+from omegaconf import OmegaConf
 
 from .params import RunParams
 from .result import SimResult
@@ -27,7 +28,9 @@ from .simulation import SimulationDiverged, run_params
 
 CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
 STRATEGIES = ("group2", "group1", "proposed")        # column order of Tables 3-8
-SPEEDS = {"circle": (0.25, 0.5, 1.0), "eight": (0.25, 0.5, 1.0), "square": (0.15, 0.3, 0.6)}
+# the paper's three speeds per path, from conf/trajectory/<path>.yaml (the single source)
+SPEEDS = {t: tuple(float(v) for v in OmegaConf.load(Path(CONF_DIR) / "trajectory" / f"{t}.yaml").speeds)
+          for t in ("circle", "eight", "square")}
 TABLE = {("circle", False): 3, ("eight", False): 4, ("square", False): 5,
          ("circle", True): 6, ("eight", True): 7, ("square", True): 8}
 
@@ -50,6 +53,11 @@ def experiment_overrides(name: str, extra: list[str] | tuple[str, ...] = ()) -> 
 def table_overrides(extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:
     """The 54 runs of Tables 3-8 (Section 4.4 = the circle, eight and square experiments)."""
     return experiment_overrides("rms", extra)
+
+
+def cell_key(cfg) -> tuple[str, str, float, bool]:
+    """(trajectory, strategy, speed, neso) of a composed config: the table cell it fills."""
+    return str(cfg.trajectory.name), str(cfg.controller.name), float(cfg.speed), bool(cfg.neso)
 
 
 def compose_all(override_sets: list[list[str]]) -> list:

@@ -16,6 +16,16 @@ from typing import Any, Mapping, NamedTuple
 
 from .nonlinearities import predefined_time_gains
 
+try:  # config resolvers: ${pick:list,index} (a path's speed by level 0, 1, 2), ${plus:a,b}
+    from omegaconf import OmegaConf
+
+    if not OmegaConf.has_resolver("pick"):
+        OmegaConf.register_new_resolver("pick", lambda seq, i: seq[int(i)])
+    if not OmegaConf.has_resolver("plus"):
+        OmegaConf.register_new_resolver("plus", lambda a, b: float(a) + float(b))
+except ImportError:  # pragma: no cover - omegaconf is a dependency
+    pass
+
 
 class ConfigError(ValueError):
     """A config value outside its allowed range; the message names the key."""
@@ -94,6 +104,23 @@ class PlantParams:
         _positive(self, prefix, *[f.name for f in fields(self)])
 
 
+@dataclass(frozen=True)
+class MismatchParams:
+    """The true robot against the controllers' model (beyond the paper): m_true = m * m_factor, I likewise.
+
+    ``plant`` is the model every controller and the NESO use; the simulated physics uses the scaled
+    values, so the difference enters the lumped disturbance F_m seen by the reduced model.
+    """
+
+    m_factor: float = 1.0
+    I_factor: float = 1.0
+
+    def validate(self, prefix: str) -> None:
+        for n in ("m_factor", "I_factor"):
+            v = getattr(self, n)
+            _require(math.isfinite(v) and 0.1 <= v <= 10.0, f"{prefix}.{n}", v, "must satisfy 0.1 <= factor <= 10")
+
+
 # ---------------------------------------------------------------------------------------- trajectory
 @dataclass(frozen=True)
 class TrajectoryParams:
@@ -114,9 +141,12 @@ class TrajectoryParams:
     amp_y: float = 1.0
     side: float = 2.0
     start: tuple = (2.0, 0.0)
+    speeds: tuple = (0.25, 0.5, 1.0)       # the paper's three speeds for this path [m/s] (speed_level 0, 1, 2)
 
     def validate(self, prefix: str) -> None:
         _choice(self, prefix, "name", ("circle", "eight", "square"))
+        for i, v in enumerate(self.speeds):
+            _require(math.isfinite(v) and v > 0, f"{prefix}.speeds[{i}]", v, "must be > 0")
         _positive(self, prefix, "radius", "amp_x", "amp_y", "side")
         for i, v in enumerate(self.initial_pose):
             _require(math.isfinite(v), f"{prefix}.initial_pose[{i}]", v, "must be finite")
@@ -309,8 +339,9 @@ class SimParams:
 class Kernel(NamedTuple):
     """Flat numeric view of RunParams for the compiled loop (see simulation.py)."""
 
-    # plant
+    # plant model (controllers, NESO) and the true inertias of the simulated physics
     R: float; r: float; R_m: float; L_m: float; I: float; m: float; N: float; k_e: float; k_tau: float
+    m_true: float; I_true: float
     # strategy
     strategy: int; neso_on: float
     # trajectory
@@ -344,6 +375,7 @@ ENTRY_ID = {"force": 0, "wheel_torque": 1, "lumped": 2}
 @dataclass(frozen=True)
 class RunParams:
     plant: PlantParams = field(default_factory=PlantParams)
+    mismatch: MismatchParams = field(default_factory=MismatchParams)
     trajectory: TrajectoryParams = field(default_factory=TrajectoryParams)
     controller: ControllerParams = field(
         default_factory=lambda: ControllerParams("proposed", Theorem1Params(), PTNFTSMCParams()))
@@ -366,7 +398,8 @@ class RunParams:
                 cfg = OmegaConf.to_container(cfg, resolve=True)
         except ImportError:  # pragma: no cover - omegaconf is a dependency
             pass
-        cfg = {k: v for k, v in cfg.items() if k not in ("hydra", "out_dir", "run_name", "experiment_runs")}
+        cfg = {k: v for k, v in cfg.items()
+               if k not in ("hydra", "out_dir", "run_name", "experiment_runs", "speed_level", "study")}
         ctrl = cfg.get("controller", {})
         if not isinstance(ctrl, Mapping):
             raise ConfigError(f"config key 'controller' must be a mapping, got {ctrl!r}")
@@ -452,6 +485,7 @@ class RunParams:
         kin, dyn = c.kinematic, c.dynamic
         k = dict(
             R=p.R, r=p.r, R_m=p.R_m, L_m=p.L_m, I=p.I, m=p.m, N=p.N, k_e=p.k_e, k_tau=p.k_tau,
+            m_true=p.m * self.mismatch.m_factor, I_true=p.I * self.mismatch.I_factor,
             strategy=STRATEGY_ID[c.name], neso_on=1.0 if self.neso else 0.0,
             traj=TRAJ_ID[t.name], rate=self.rate, radius=t.radius, center_y=t.center_y, amp_x=t.amp_x,
             amp_y=t.amp_y, side=t.side, speed=self.speed, start_x=t.start[0], start_y=t.start[1],

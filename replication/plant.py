@@ -56,10 +56,11 @@ def reduced_matrices(p) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 @nb.njit(cache=True)
 def acceleration(x, F1, F2, p):
-    """Measured body acceleration dV/dt = Mbar^-1 (Ebar N k_tau i - F) [m/s^2, rad/s^2]."""
+    """Measured body acceleration dV/dt = Mbar^-1 (Ebar N k_tau i - F) [m/s^2, rad/s^2] of the true
+    robot (mass m_true, inertia I_true; equal to the model's m, I unless mismatch is configured)."""
     g = p.N * p.k_tau / p.r
-    vdot = (g * (x[5] + x[6]) - F1) / p.m
-    wdot = (p.R * g * (x[5] - x[6]) - F2) / p.I
+    vdot = (g * (x[5] + x[6]) - F1) / p.m_true
+    wdot = (p.R * g * (x[5] - x[6]) - F2) / p.I_true
     return vdot, wdot
 
 
@@ -123,6 +124,6 @@ def reduced_rhs(x, u_r, u_l, Fm1, Fm2, p, dx):
 def currents_from_acceleration(vdot: float, wdot: float, F1: float, F2: float, p) -> tuple[float, float]:
     """Armature currents [A] that give body acceleration (vdot, wdot) under force F (inverse of acceleration)."""
     g = p.N * p.k_tau / p.r
-    s = (p.m * vdot + F1) / g          # i_r + i_l
-    d = (p.I * wdot + F2) / (p.R * g)  # i_r - i_l
+    s = (p.m_true * vdot + F1) / g          # i_r + i_l
+    d = (p.I_true * wdot + F2) / (p.R * g)  # i_r - i_l
     return 0.5 * (s + d), 0.5 * (s - d)

@@ -13,7 +13,7 @@ import sys
 
 import pandas as pd
 
-from .batch import compose_all, run_many, table_overrides
+from .batch import cell_key, compose_all, run_many, table_overrides
 from .claims import CLAIMS, feature_table, ledger
 from .outputs import write_text
 from .result import SimResult
@@ -40,19 +40,15 @@ VARIANTS = [
 ]
 
 
-def key(overrides: list[str]) -> tuple:
-    d = dict(o.lstrip("+").split("=", 1) for o in overrides)
-    return (d["experiment"], d["controller"], float(d["speed"]), d["neso"] == "true")
-
-
 def evaluate(overrides: list[str], strategies, trajectory) -> pd.DataFrame:
     sets = []
-    for o in table_overrides():
-        traj, ctrl = key(o)[0], key(o)[1]
+    for o, cfg in zip(table_overrides(), compose_all(table_overrides())):
+        traj, ctrl = cell_key(cfg)[:2]
         applies = ctrl in strategies and (trajectory is None or traj == trajectory)
         sets.append(o + (overrides if applies else []))
-    results = run_many(compose_all(sets), keep_going=True)
-    runs = {key(o): (r if isinstance(r, SimResult) else None) for o, r in zip(sets, results)}
+    cfgs = compose_all(sets)
+    results = run_many(cfgs, keep_going=True)
+    runs = {cell_key(c): (r if isinstance(r, SimResult) else None) for c, r in zip(cfgs, results)}
     return ledger(feature_table(runs))
 
 

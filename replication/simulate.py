@@ -1,22 +1,28 @@
 """Hydra entry point: one closed-loop run per job, written to a fixed folder.
 
     python -m replication.simulate trajectory=eight speed=0.5 controller=proposed neso=true
-    python -m replication.simulate -m controller=proposed,group1,group2 trajectory=circle,eight,square \
-        speed=0.25,0.5,1.0 neso=false,true
+    python -m replication.simulate -m +experiment=circle                # Section 4.1's 18 runs
+    python -m replication.simulate -m +study=montecarlo hydra/launcher=joblib
 
-Each job writes ``${out_dir}/${run_name}/result.npz`` (no timestamps), so Make can depend on it.
-``run(cfg)`` is pure: config in, SimResult out; the decorated ``main`` only saves.
+A run writes ``result.npz`` into Hydra's output folder: ``${out_dir}/${run_name}`` for a single run,
+``<sweep dir>/<sweep subdir>`` in a multirun (no timestamps, so Make can depend on them).  In a
+multirun a job that fails (bad config, diverged simulation) writes ``failed.json`` with the reason
+instead and the sweep goes on.  ``run(cfg)`` is pure: config in, SimResult out.
 """
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from .params import RunParams
+from .outputs import write_text
+from .params import ConfigError, RunParams
 from .result import SimResult
-from .simulation import run_params
+from .simulation import SimulationDiverged, run_params
 
 
 def run(cfg) -> SimResult:
@@ -25,14 +31,21 @@ def run(cfg) -> SimResult:
     return run_params(params, label=str(cfg.get("run_name", "")))
 
 
-def result_path(cfg) -> Path:
-    return Path(cfg.out_dir) / cfg.run_name / "result.npz"
-
-
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> None:
-    res = run(cfg)
-    path = res.save(result_path(cfg))
+    hc = HydraConfig.get()
+    out = Path(hc.runtime.output_dir)
+    try:
+        res = run(cfg)
+    except (ConfigError, SimulationDiverged) as exc:
+        if hc.mode != RunMode.MULTIRUN:
+            raise
+        reason = {"status": "failed", "error": type(exc).__name__, "reason": str(exc),
+                  "overrides": list(hc.overrides.task)}
+        write_text(out / "failed.json", json.dumps(reason, indent=1) + "\n")
+        print(f"{cfg.get('run_name', '')}: FAILED ({type(exc).__name__}) {exc}")
+        return
+    path = res.save(out / "result.npz")
     print(f"{cfg.run_name}: RMS_xy = {res.metrics['RMS_xy']:.5f} m, RMS_theta = {res.metrics['RMS_theta']:.5f} rad -> {path}")
 
 

@@ -100,8 +100,8 @@ def closed_loop(t, x, f1, f2, p, dx, out):
 
     # lumped disturbance seen by the reduced model (7): d2V - B_m u - g_m (dF/dt = 0 between noise jumps)
     gain = p.N * p.k_tau / p.r
-    vddot = gain * (dx[5] + dx[6]) / p.m
-    wddot = p.R * gain * (dx[5] - dx[6]) / p.I
+    vddot = gain * (dx[5] + dx[6]) / p.m_true
+    wddot = p.R * gain * (dx[5] - dx[6]) / p.I_true
     out[0], out[1], out[2], out[3], out[4] = xr, yr, thr, vr, wr
     out[5], out[6], out[7] = ex, ey, eth
     out[8], out[9], out[10], out[11], out[12], out[13] = vc, wc, ev, ew, dev, dew

@@ -5,16 +5,14 @@ from __future__ import annotations
 
 import pytest
 
-from replication.batch import compose_all, run_many, table_overrides
+from replication.batch import cell_key, compose_all, run_many, table_overrides
 from replication.claims import CLAIMS, EXPECTED, feature_table
-from replication.sensitivity import key
 
 
 @pytest.fixture(scope="module")
 def features():
-    sets = table_overrides()
-    results = run_many(compose_all(sets))
-    return feature_table({key(o): r for o, r in zip(sets, results)})
+    cfgs = compose_all(table_overrides())
+    return feature_table({cell_key(c): r for c, r in zip(cfgs, run_many(cfgs))})
 
 
 def test_every_claim_has_a_stated_verdict():

@@ -41,6 +41,7 @@ BAD = [
     ("trajectory.name=spiral", "trajectory.name", "circle, eight, square"),
     ("controller.name=pid", "controller.name", "proposed, group1, group2"),
     ("seed=-1", "seed", ">= 0"),
+    ("mismatch.m_factor=0", "mismatch.m_factor", "0.1 <= factor <= 10"),
     ("neso=maybe", "neso", "true or false"),
     ("sim.step=1e-2", "sim.step", "bandwidth"),
 ]
@@ -78,7 +79,7 @@ def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajector
 
     p = params_of(f"controller={controller}", f"trajectory={trajectory}")
     d = RunParams()
-    for block in ("plant", "observer", "disturbance", "command_filter", "sim"):
+    for block in ("plant", "mismatch", "observer", "disturbance", "command_filter", "sim"):
         assert getattr(p, block) == getattr(d, block), block
     assert p.controller.kinematic == KINEMATIC[controller](), controller
     assert p.controller.dynamic == DYNAMIC[controller](), controller
@@ -86,6 +87,13 @@ def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajector
     yaml = dataclasses.asdict(p.trajectory)
     for k in ("radius", "center_y", "amp_x", "amp_y", "side"):
         assert yaml[k] == defaults[k], k
+
+
+def test_speed_lists_are_the_papers():
+    """conf/trajectory/*.yaml hold the paper's three speeds per path (Sections 4.1-4.3)."""
+    from replication.batch import SPEEDS
+
+    assert SPEEDS == {"circle": (0.25, 0.5, 1.0), "eight": (0.25, 0.5, 1.0), "square": (0.15, 0.3, 0.6)}
 
 
 def test_same_seed_bit_identical_other_seed_differs(compose_cfg):

@@ -28,16 +28,29 @@ def test_step_halving_changes_rms_below_one_percent(compose_cfg, ctrl, traj, spe
 
 
 @pytest.mark.parametrize("traj", ["circle", "square"])
-def test_sat_tends_to_sign_and_chatters_less(compose_cfg, traj):
-    """sat(S/phi) -> sign(S) as phi -> 0 in RMS, and the boundary layer reduces the control's total variation."""
+def test_sat_tends_to_sign(compose_cfg, traj):
+    """sat(S/phi) -> sign(S) as phi -> 0: the closed-loop RMS with a tiny layer equals sign's to 1 %."""
     o = ("controller=proposed", f"trajectory={traj}", "controller.dynamic.c4=2.0", "sim.step=2.5e-4")
     sign = run(compose_cfg(*o, "controller.dynamic.sat_layer=0.0"))
     small = run(compose_cfg(*o, "controller.dynamic.sat_layer=1e-3"))
-    wide = run(compose_cfg(*o, "controller.dynamic.sat_layer=0.2"))
-    rel = abs(small.metrics["RMS_xy"] - sign.metrics["RMS_xy"]) / sign.metrics["RMS_xy"]
-    assert rel < 0.01, (traj, sign.metrics, small.metrics)
-    tv = lambda r: np.abs(np.diff(r["u_r"])).sum()  # noqa: E731
-    assert tv(wide) < tv(sign), (traj, tv(wide), tv(sign))
+    for m in ("RMS_xy", "RMS_theta"):
+        rel = abs(small.metrics[m] - sign.metrics[m]) / sign.metrics[m]
+        assert rel < 0.01, (traj, m, sign.metrics, small.metrics)
+
+
+@pytest.mark.parametrize("c4", [0.5, 2.0])
+def test_sat_removes_chattering_of_S(params_of, c4):
+    """On the ideal reduced model, sign(S) makes S zig-zag about 0 once reached; sat(S/phi) does not."""
+    from replication.simulation import velocity_loop
+
+    h, n = 1e-4, 20000
+    tv = {}
+    for layer in (0.0, 0.2):
+        k = params_of(f"controller.dynamic.c4={c4}", f"controller.dynamic.sat_layer={layer}").kernel()
+        rec = velocity_loop(np.array([1.0, -1.0]), np.array([0.0, 0.0]), k, h, n)
+        late = rec[:, 0] > 1.0                      # well after reaching (T3 = 0.5 s)
+        tv[layer] = np.abs(np.diff(rec[late, 1])).sum()
+    assert tv[0.2] < 0.01 * tv[0.0], f"c4={c4}: total variation of S after reaching: {tv}"
 
 
 def test_divergence_stops_with_time_and_state(compose_cfg):

@@ -10,7 +10,7 @@ kinematic:
   vc_form: exact       # exact | printed (D-VC)
   sign_layer: 0.0      # sat() layer for sgn(zeta); 0 = sgn (D-SAT)
 dynamic:
-  eps: 0.5
+  eps: ${controller.kinematic.eps}   # Table 2 has one epsilon (0.5) for both theorems
   T3: 0.5
   alpha: 30.0
   beta: 10.0

@@ -9,5 +9,5 @@ hydra:
   sweeper:
     params:
       controller: group2,group1,proposed
-      speed: 0.25,0.5,1.0
+      speed_level: 0,1,2
       neso: false,true

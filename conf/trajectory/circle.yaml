@@ -3,3 +3,4 @@ name: circle
 initial_pose: [0.0, 0.0, 0.0]
 radius: 2.5
 center_y: 3.5
+speeds: [0.25, 0.5, 1.0]   # the paper's three speeds for this path [m/s]

@@ -3,3 +3,4 @@ name: eight
 initial_pose: [0.5, 0.0, 0.0]
 amp_x: 2.0
 amp_y: 1.0
+speeds: [0.25, 0.5, 1.0]   # the paper's three speeds for this path [m/s]

@@ -3,3 +3,4 @@ name: square
 initial_pose: [2.0, 0.0, 0.0]
 side: 2.0
 start: [2.0, 0.0]
+speeds: [0.15, 0.3, 0.6]   # the paper's three speeds for this path [m/s]
