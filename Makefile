@@ -9,10 +9,14 @@ PY := $(VENV)/bin/python
 export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 export SOURCE_DATE_EPOCH := 0
 export MPLBACKEND := Agg
+# single-threaded numerics everywhere: parallelism comes from jobs (threads, joblib workers), not BLAS
+export OMP_NUM_THREADS := 1
+export OPENBLAS_NUM_THREADS := 1
+export MKL_NUM_THREADS := 1
 
 STRATEGIES := group2 group1 proposed
 # the paper's three speeds per path, read from conf/trajectory/<path>.yaml (the single source)
-speeds_of = $(shell sed -n 's/^speeds: *\[\(.*\)\].*/\1/p' conf/trajectory/$(1).yaml | tr -d ,)
+speeds_of = $(shell sed -n 's/^speeds: *\[\([^]]*\)\].*/\1/p' conf/trajectory/$(1).yaml | tr -d ,)
 SPEEDS_circle := $(call speeds_of,circle)
 SPEEDS_eight := $(call speeds_of,eight)
 SPEEDS_square := $(call speeds_of,square)
@@ -41,7 +45,11 @@ FIGS_square := $(call fig,14,square_paths_noneso) $(call fig,15,square_paths_nes
 FIGURES := $(FIGS_circle) $(FIGS_eight) $(FIGS_square)
 ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv results/convergence.csv
 
-.PHONY: all help test bench results figures tables report clean venv
+STUDIES := predefined_times eps omega0 sat_layer step disturbance montecarlo saturation mismatch
+ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
+LAUNCHER ?= local
+
+.PHONY: all help test bench results figures tables report ablations clean venv
 
 all: results figures tables report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, sensitivity, REPORT.md
 
@@ -106,8 +114,22 @@ results/convergence.csv: $(SIM_SRC) $(M)/convergence.py $(BASE_CONF) $(wildcard 
 	$(PY) -m replication.convergence
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md $(M)/report.py $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md
+REPORT.md: report/REPORT.src.md $(M)/report.py $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(wildcard results/ablations/*.md)
 	$(PY) -m replication.report
+
+ablations: $(ABL_MD) ## Hydra multirun studies (conf/study/*.yaml) -> tables, figures/ablations/, REPORT.md sections
+	$(MAKE) REPORT.md
+
+# One multirun per study (LAUNCHER=local: joblib on both cores; LAUNCHER=slurm on a cluster).
+define study_rule
+results/ablations/$(1)/.done: conf/study/$(1).yaml conf/hydra/launcher/$(LAUNCHER).yaml $(BASE_CONF) $(SIM_SRC) $(M)/simulate.py $(WARM)
+	rm -rf results/ablations/$(1)
+	time $(PY) -m replication.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER)
+	touch $$@
+results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf figures/ablations/$(1).png &: results/ablations/$(1)/.done $(M)/aggregate.py $(FIG_SRC) $(M)/claims.py
+	$(PY) -m replication.aggregate $(1)
+endef
+$(foreach s,$(STUDIES),$(eval $(call study_rule,$(s))))
 
 test: $(VENV)/.installed ## The test suite: theory, model, numerics, config checks, claims ledger
 	$(PY) -m pytest -q
@@ -116,5 +138,5 @@ bench: $(VENV)/.installed ## Benchmark: 54 runs wall time, time per step, ratio 
 	$(PY) -m replication.bench
 
 clean: ## Remove everything `make all` makes (keeps .venv)
-	rm -rf results figures/*.pdf figures/*.png tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache
+	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +

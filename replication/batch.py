@@ -35,19 +35,29 @@ TABLE = {("circle", False): 3, ("eight", False): 4, ("square", False): 5,
          ("circle", True): 6, ("eight", True): 7, ("square", True): 8}
 
 
-def experiment_overrides(name: str, extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:
-    """One override list per job of ``conf/experiment/<name>.yaml``: the product of its
+def experiment_overrides(name: str, extra: list[str] | tuple[str, ...] = (), group: str = "experiment") -> list[list[str]]:
+    """One override list per job of ``conf/<group>/<name>.yaml``: the product of its
     ``hydra.sweeper.params`` (what ``-m`` would launch), or the union of its ``experiment_runs``."""
     GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=[f"+experiment={name}", *extra], return_hydra_config=True)
+        cfg = compose("config", overrides=[f"+{group}={name}", *extra], return_hydra_config=True)
     GlobalHydra.instance().clear()
     if "experiment_runs" in cfg:
-        return [o for sub in cfg.experiment_runs for o in experiment_overrides(str(sub), extra)]
+        return [o for sub in cfg.experiment_runs for o in experiment_overrides(str(sub), extra, group)]
     params = cfg.hydra.sweeper.params or {}
     keys = list(params)
-    grid = itertools.product(*[str(params[k]).split(",") for k in keys])
-    return [[f"+experiment={name}", *(f"{k}={v.strip()}" for k, v in zip(keys, values)), *extra] for values in grid]
+    grid = itertools.product(*[_sweep_values(str(params[k])) for k in keys])
+    return [[f"+{group}={name}", *(f"{k}={v}" for k, v in zip(keys, values)), *extra] for values in grid]
+
+
+def _sweep_values(spec: str) -> list[str]:
+    """The values of one sweep parameter, parsed by Hydra's own override grammar (lists, range(), ...)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    ov = OverridesParser.create().parse_override(f"k={spec}")
+    if not ov.is_sweep_override():
+        return [spec]
+    return list(ov.sweep_string_iterator())
 
 
 def table_overrides(extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:

@@ -443,6 +443,15 @@ class RunParams:
         fastest = max(self.command_filter.omega, 3.0 * self.observer.omega0 / self.observer.fal_sigma ** (1 - self.observer.fal_alpha))
         _require(fastest * h < 1.0, "sim.step", h,
                  f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)")
+        # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped and the model's m, I
+        # are the robot's: a voltage limit exposes the whole pole, a mass error the fraction |1 - 1/factor|.
+        pole = self.plant.R_m / self.plant.L_m
+        exposed = max(abs(1 - 1 / self.mismatch.m_factor), abs(1 - 1 / self.mismatch.I_factor),
+                      1.0 if math.isfinite(self.sim.u_max) else 0.0)
+        if exposed > 0:
+            _require(exposed * pole * h < 2.0, "sim.step", h,
+                     f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max or mismatch set, the electrical pole "
+                     f"{exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2")
 
     def as_dict(self) -> dict:
         """Plain-dict form of the resolved parameters (YAML keys), plus the derived run quantities."""

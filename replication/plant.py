@@ -30,6 +30,12 @@ currents eliminated through  N k_tau (i_r + i_l) / r = m dv/dt + F1  (and the om
   this formula with F1 = f1/r and F2 = R f2/r, i.e. a disturbance entering as wheel torques
   (disturbance.py, entry "wheel_torque").
 
+Model mismatch (beyond the paper, ``mismatch`` config): the physics uses m_true = m * m_factor and
+I_true = I * I_factor, every controller and the NESO keep the Table-1 m and I.  Because the laws cancel
+A_m dV/dt with the model's B_m, a mass error leaves (1 - m/m_true) A_m dV/dt uncancelled: for m_true < m
+this is an unstable electrical mode of rate 0.25 R_m/L_m = 3700 1/s at m_factor = 0.8 (positive current
+feedback through the acceleration measurement), not a numerical artefact.
+
 The velocity derivative dV/dt is treated as measured (it is the x2 of the NESO (23) and the controllers
 use g_m(V, dV/dt)); in the full-order plant it is the body acceleration computed from the currents and
 the disturbance force.

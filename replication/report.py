@@ -108,7 +108,26 @@ def convergence_block() -> str:
     return "\n".join(lines) + "\n"
 
 
-BLOCKS = {"tables": tables_block, "figures": figures_block, "ledger": ledger_block,
+STUDY_TITLES = {
+    "predefined_times": "Predefined times T1, T2, T3 in the closed loop",
+    "eps": "epsilon of Lemma 1", "omega0": "NESO bandwidth omega0", "sat_layer": "sat() boundary layer",
+    "step": "Integration step", "disturbance": "Disturbance amplitude and window",
+    "montecarlo": "Monte Carlo over the disturbance seed (30 seeds x 54 cells)",
+    "saturation": "Input saturation (beyond the paper)", "mismatch": "Model mismatch: mass and inertia +-20 % (beyond the paper)",
+}
+
+
+def ablations_block() -> str:
+    out = []
+    for study, title in STUDY_TITLES.items():
+        md = Path(f"results/ablations/{study}.md")
+        body = md.read_text() if md.exists() else "Not run in this build: `make ablations`.\n"
+        out.append(f"### {title}\n\n`conf/study/{study}.yaml`; `python -m replication.simulate -m +study={study} "
+                   f"hydra/launcher=local`.\n\n{body}")
+    return "\n".join(out)
+
+
+BLOCKS = {"ablations": ablations_block, "tables": tables_block, "figures": figures_block, "ledger": ledger_block,
           "sensitivity": sensitivity_block, "theory": lambda: Path("results/theory.md").read_text(),
           "convergence": convergence_block}
 

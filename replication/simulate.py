@@ -45,6 +45,7 @@ def main(cfg: DictConfig) -> None:
         write_text(out / "failed.json", json.dumps(reason, indent=1) + "\n")
         print(f"{cfg.get('run_name', '')}: FAILED ({type(exc).__name__}) {exc}")
         return
+    res.config["overrides"] = list(hc.overrides.task)   # what this job of a sweep changed
     path = res.save(out / "result.npz")
     print(f"{cfg.run_name}: RMS_xy = {res.metrics['RMS_xy']:.5f} m, RMS_theta = {res.metrics['RMS_theta']:.5f} rad -> {path}")
 

@@ -42,6 +42,8 @@ BAD = [
     ("controller.name=pid", "controller.name", "proposed, group1, group2"),
     ("seed=-1", "seed", ">= 0"),
     ("mismatch.m_factor=0", "mismatch.m_factor", "0.1 <= factor <= 10"),
+    ("sim.u_max=12", "sim.step", "electrical pole"),
+    ("mismatch.m_factor=0.8", "sim.step", "electrical pole"),
     ("neso=maybe", "neso", "true or false"),
     ("sim.step=1e-2", "sim.step", "bandwidth"),
 ]

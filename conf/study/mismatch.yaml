@@ -2,6 +2,8 @@
 # Beyond the paper: the true mass and inertia off by +-20 % from the controllers' model, all
 # strategies, NESO off and on, circle and square at their middle speed.
 study: mismatch
+sim:
+  step: 1.0e-4   # a mass error exposes part of the electrical pole (see params.py)
 hydra:
   sweep:
     dir: results/ablations/${study}

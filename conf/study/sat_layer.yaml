@@ -5,6 +5,8 @@ study: sat_layer
 controller:
   dynamic:
     c4: 1.0
+sim:
+  record_dt: 1.0e-3   # record at the step: the chattering of u is invisible at 10 ms
 hydra:
   sweep:
     dir: results/ablations/${study}

@@ -3,6 +3,8 @@
 # the three paths at their highest speed; u_max = inf gives the peak voltages each strategy needs.
 study: saturation
 speed_level: 2
+sim:
+  step: 1.0e-4   # a clipped u exposes the electrical pole R_m/L_m = 14890 1/s (see params.py)
 hydra:
   sweep:
     dir: results/ablations/${study}

@@ -1,0 +1,334 @@
+"""Aggregate a multirun study folder into one tidy table, its figure and its REPORT.md section.
+
+    python -m replication.aggregate STUDY [--root results/ablations]
+
+Reads every job folder of ``results/ablations/STUDY/``: ``result.npz`` (metrics, config and the job's
+overrides) or ``failed.json`` (a job that failed: its error and reason; it is listed, never dropped).
+Writes ``results/ablations/STUDY.csv`` (one row per job), ``figures/ablations/STUDY.{pdf,png}`` and
+``results/ablations/STUDY.md`` (the generated REPORT.md section with its verdict).  Reads files only.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import yaml  # noqa: E402
+
+from matplotlib.ticker import NullFormatter  # noqa: E402
+
+from .batch import STRATEGIES  # noqa: E402
+from .claims import features  # noqa: E402
+from .figures import LINES, STYLE, WIDTH  # noqa: E402
+from .outputs import save_figure, write_text  # noqa: E402
+from .result import SimResult  # noqa: E402
+from .theory import settle_time  # noqa: E402
+
+
+def _value(text: str):
+    """An override's value as Hydra reads it: numbers (inf included), booleans, strings; lists as text."""
+    v = yaml.safe_load(text)
+    if isinstance(v, str):
+        try:
+            return float(v)        # "inf", "1e-3": YAML 1.1 reads these as strings
+        except ValueError:
+            return v
+    return str(v) if isinstance(v, list) else v
+
+
+def parse_overrides(overrides: list[str]) -> dict:
+    return {o.lstrip("+").split("=", 1)[0]: _value(o.split("=", 1)[1]) for o in overrides}
+
+
+def pt_features(res: SimResult) -> dict:
+    """Closed-loop settling against the predefined times: zeta (T2), e_x and e_theta after zeta (T1), S (T3)."""
+    s = res.signals
+    t = s["t"]
+    tz = settle_time(t, s["zeta"], 1e-3)
+    after = t >= tz
+    t_ex = settle_time(t[after], np.maximum(np.abs(s["e_x"][after]), np.abs(s["e_theta"][after])), 1e-2) - tz
+    t_S = max(settle_time(t, s["S_v"], 0.05), settle_time(t, s["S_w"], 0.05))
+    return {"t_zeta": tz, "t_ex_etheta_after_zeta": max(t_ex, 0.0), "t_S": t_S}
+
+
+def collect(folder: Path) -> pd.DataFrame:
+    rows = []
+    for job in sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        if (job / "result.npz").exists():
+            res = SimResult.load(job / "result.npz")
+            row = {"job": job.name, "status": "ok", "reason": "", **parse_overrides(res.config.get("overrides", [])),
+                   "trajectory_name": res.config["trajectory"]["name"], "strategy": res.config["controller"]["name"],
+                   "speed": res.config["speed"], "neso_on": res.config["neso"], **features(res)}
+            if "zeta" in res.signals and res.config["controller"]["name"] == "proposed":
+                row.update(pt_features(res))
+            du = np.abs(np.diff(res.signals["u_r"])).sum()
+            row["u_total_variation"] = float(du)
+        elif (job / "failed.json").exists():
+            f = json.loads((job / "failed.json").read_text())
+            row = {"job": job.name, "status": "failed", "reason": f"{f['error']}: {f['reason']}",
+                   **parse_overrides(f["overrides"])}
+        else:
+            row = {"job": job.name, "status": "failed", "reason": "no result file (job did not finish)"}
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+# ------------------------------------------------------------------------- per-study figure + text
+def _lines(ax, df, x, y, by="strategy", logx=False):
+    for c in STRATEGIES:
+        d = df[df[by] == c].sort_values(x)
+        if len(d):
+            label, colour, ls = LINES[c]
+            ax.plot(d[x], d[y], color=colour, linestyle=ls, marker="o", ms=3, label=label)
+    if logx:
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel(x)
+    ax.set_ylabel(y)
+
+
+def _panels(n, height=2.3):
+    fig, axes = plt.subplots(1, n, figsize=(WIDTH, height), layout="constrained", squeeze=False)
+    return fig, axes[0]
+
+
+def study_predefined_times(df):
+    ok = df[df.status == "ok"]
+    fig, ax = _panels(3)
+    for a, col, bound, name in ((ax[0], "t_zeta", "controller.kinematic.T2", "zeta (T2)"),
+                                (ax[1], "t_ex_etheta_after_zeta", "controller.kinematic.T1", "e_x, e_theta after zeta (T1)"),
+                                (ax[2], "t_S", "controller.dynamic.T3", "S (T3)")):
+        a.scatter(ok[bound], ok[col], s=8, color=LINES["proposed"][1])
+        lim = [0, ok[bound].max() * 1.1]
+        a.plot(lim, lim, color="black", ls=":", label="bound = T")
+        a.set_xlabel(f"{bound.split('.')[-1]} [s]")
+        a.set_ylabel("measured settling [s]")
+        a.set_title(name)
+    ax[0].legend(frameon=False)
+    parts = []
+    for name, col, bound in (("zeta before T2", "t_zeta", "controller.kinematic.T2"),
+                             ("S in its 0.05 layer before T3", "t_S", "controller.dynamic.T3"),
+                             ("e_x, e_theta within 1e-2 by T1 after zeta", "t_ex_etheta_after_zeta", "controller.kinematic.T1")):
+        per = ok.groupby(bound).apply(lambda g: f"{int((g[col] <= g.name).sum())}/{len(g)} (worst {g[col].max():.2f} s)",
+                                      include_groups=False)
+        parts.append(f"{name}: " + ", ".join(f"T = {k:g}: {v}" for k, v in per.items()))
+    text = ("In the closed loop (filtered commands, real velocity dynamics, 4 initial poses): " + "; ".join(parts) +
+            ". The kinematic bound T2 is met only when T2 leaves room for the velocity loop (T3) and the command "
+            "filter; T3 is met everywhere; T1 is not a bound on e_x, e_theta (see section 6).")
+    return fig, text
+
+
+def _by_param(df, param, label, logx=False, metric="RMS_xy"):
+    ok = df[df.status == "ok"]
+    trajs = sorted(ok.trajectory_name.unique())
+    fig, ax = _panels(len(trajs))
+    for a, traj in zip(ax, trajs):
+        _lines(a, ok[ok.trajectory_name == traj], param, metric, logx=logx)
+        a.set_title(traj)
+        a.set_xlabel(label)
+    _top_legend(fig, ax[0])
+    return fig
+
+
+def _top_legend(fig, ax, ncol=3):
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 1.0))
+
+
+def study_eps(df):
+    fig = _by_param(df, "controller.kinematic.eps", "epsilon")
+    ok = df[df.status == "ok"]
+    best = ok.loc[ok.groupby("trajectory_name").RMS_xy.idxmin()][["trajectory_name", "controller.kinematic.eps", "RMS_xy"]]
+    text = "Lowest RMS_xy at epsilon = " + ", ".join(f"{r.trajectory_name}: {r._2}" for r in best.itertuples()) + \
+        " (Table 2: 0.5)."
+    return fig, text
+
+
+def study_omega0(df):
+    fig = _by_param(df, "observer.omega0", "omega0 [rad/s]", logx=True)
+    ok = df[df.status == "ok"]
+    g = ok.groupby(["strategy", "observer.omega0"]).RMS_xy.mean().unstack()
+    failed = df[df.status == "failed"].groupby("observer.omega0").size()
+    text = ("Under the force reading, mean RMS_xy (circle, square) by omega0: " + "; ".join(
+        f"{c} " + ", ".join(f"{w:g}: {v:.3f}" for w, v in g.loc[c].items()) for c in g.index) + ". Failed (diverged) "
+        "jobs by omega0: " + (", ".join(f"{w:g}: {n}" for w, n in failed.items()) or "none") + ".")
+    return fig, text
+
+
+def study_sat_layer(df):
+    ok = df[df.status == "ok"]
+    fig, ax = _panels(2)
+    for traj, mk in zip(sorted(ok.trajectory_name.unique()), "os^"):
+        d = ok[ok.trajectory_name == traj].sort_values("controller.dynamic.sat_layer")
+        x = d["controller.dynamic.sat_layer"].replace(0.0, 1e-3)
+        ax[0].plot(x, d.RMS_xy, marker=mk, label=traj)
+        ax[1].plot(x, d.u_total_variation, marker=mk, label=traj)
+    for a, y in zip(ax, ("RMS_xy [m]", "total variation of u_r [V]")):
+        a.set_xscale("log")
+        a.xaxis.set_minor_formatter(NullFormatter())
+        a.set_xlabel("sat layer (0 plotted at 1e-3)")
+        a.set_ylabel(y)
+    ax[0].legend(frameon=False)
+    g = ok.groupby("controller.dynamic.sat_layer")[["RMS_xy", "u_total_variation"]].mean()
+    text = "Mean over the paths: " + "; ".join(f"layer {k:g}: RMS_xy {r.RMS_xy:.4f} m, TV(u_r) {r.u_total_variation:.0f} V"
+                                              for k, r in g.iterrows()) + "."
+    return fig, text
+
+
+def study_step(df):
+    fig = _by_param(df, "sim.step", "step [s]", logx=True)
+    failed = df[df.status == "failed"]
+    text = (f"{len(failed)} of {len(df)} jobs failed (listed with their reason in the table); "
+            + ("; ".join(f"{r['controller'] if 'controller' in r else '?'} {r.get('trajectory', '')} at h = {r['sim.step']:g}"
+                         for _, r in failed.iterrows()) or "none") + ".")
+    return fig, text
+
+
+def study_disturbance(df):
+    ok = df[(df.status == "ok") & (df["disturbance.t1"] == 0.4)]
+    fig, ax = _panels(2)
+    for a, entry in zip(ax, ("lumped", "force")):
+        for neso, ls in ((False, ":"), (True, "-")):
+            for c in STRATEGIES:
+                d = ok[(ok["disturbance.entry"] == entry) & (ok.neso == neso) & (ok.strategy == c)].sort_values("disturbance.mean")
+                x = d["disturbance.mean"].replace(0.0, 0.5)
+                a.plot(x, d.RMS_xy, color=LINES[c][1], ls=ls, marker="o", ms=3,
+                       label=f"{LINES[c][0].split(' (')[0]}, NESO {'on' if neso else 'off'}")
+        a.set_xscale("log")
+        a.set_yscale("log")
+        a.set_xlabel("disturbance mean (0 plotted at 0.5)")
+        a.set_ylabel("RMS_xy [m]")
+        a.set_title(f"entry = {entry}, window [0.4, 0.6]")
+    _top_legend(fig, ax[1])
+    okall = df[df.status == "ok"]
+    g = okall.groupby(["disturbance.entry", "disturbance.mean", "neso", "strategy"]).RMS_xy.mean().unstack()
+    fails = df[df.status == "failed"].groupby(["disturbance.entry", "disturbance.mean"]).size()
+    text = ("Mean RMS_xy over the three windows: " + "; ".join(
+        f"{e} {m:g} NESO {'on' if n else 'off'}: " + "/".join(f"{g.loc[(e, m, n)].get(c, float('nan')):.3g}" for c in STRATEGIES)
+        for (e, m, n) in g.index if m in (5.0, 500.0)) + " (Group 2/Group 1/proposed). Failed (diverged) jobs: "
+        + (", ".join(f"{e} mean {m:g}: {k}" for (e, m), k in fails.items()) or "none") + ".")
+    return fig, text
+
+
+def study_montecarlo(df):
+    ok = df[df.status == "ok"]
+    rows = []
+    for (traj, speed, neso), g in ok.groupby(["trajectory_name", "speed", "neso_on"]):
+        for m in ("RMS_xy", "RMS_theta"):
+            piv = g.pivot_table(index="seed", columns="strategy", values=m)
+            winners = piv.idxmin(axis=1)
+            stats = {c: (piv[c].mean(), 1.96 * piv[c].std(ddof=1) / math.sqrt(len(piv))) for c in STRATEGIES}
+            rows.append({"trajectory": traj, "speed": speed, "neso": neso, "metric": m, "seeds": len(piv),
+                         **{f"{c}_mean": stats[c][0] for c in STRATEGIES}, **{f"{c}_ci95": stats[c][1] for c in STRATEGIES},
+                         "proposed_wins_share": float((winners == "proposed").mean()),
+                         "best_by_mean": min(STRATEGIES, key=lambda c: stats[c][0])})
+    S = pd.DataFrame(rows)
+    fig, ax = _panels(3, height=2.4)
+    for a, traj in zip(ax, ("circle", "eight", "square")):
+        d = S[(S.trajectory == traj) & (S.metric == "RMS_xy") & (S.neso == False)]  # noqa: E712
+        for k, c in enumerate(STRATEGIES):
+            a.errorbar(np.arange(len(d)) + 0.2 * (k - 1), d[f"{c}_mean"], yerr=d[f"{c}_ci95"], fmt="o", ms=3,
+                       color=LINES[c][1], label=LINES[c][0], capsize=2)
+        a.set_xticks(range(len(d)), [f"{v:g}" for v in d.speed])
+        a.set_xlabel("speed [m/s]")
+        a.set_title(f"{traj}, NESO off")
+    ax[0].set_ylabel("RMS_xy [m], mean +- 95 % CI")
+    _top_legend(fig, ax[0])
+    seeds = int(S.seeds.min()) if len(S) else 0
+    stable = int((S.proposed_wins_share.isin([0.0, 1.0])).sum())
+    best = int((S.best_by_mean == "proposed").sum())
+    ci = max(float(S[[f"{c}_ci95" for c in STRATEGIES]].max().max()), 0.0) if len(S) else float("nan")
+    text = (f"{seeds} seeds per cell, {len(ok)} runs ({int((df.status == 'failed').sum())} failed). The proposed "
+            f"strategy has the lowest mean in {best}/{len(S)} cell-metrics; in {stable}/{len(S)} the winner is the same "
+            f"for every seed; the largest 95 % half-interval is {ci:.2e} (m or rad). The ranking of Tables 3-8 "
+            f"{'survives' if stable == len(S) else 'does not fully survive'} the disturbance noise.")
+    return fig, text, S
+
+
+def study_saturation(df):
+    ok = df[df.status == "ok"].copy()
+    ok["limit"] = ok["sim.u_max"].replace(math.inf, 100.0)
+    fig = _by_param(ok.assign(status="ok"), "limit", "u_max [V] (inf plotted at 100)", logx=True)
+    peak = ok[ok["sim.u_max"] == math.inf].pivot_table(index="strategy", columns="trajectory_name", values="u_peak")
+    rms = ok.pivot_table(index=["strategy", "trajectory_name"], columns="sim.u_max", values="RMS_xy")
+    text = ("Peak |u| without a limit [V]: " + "; ".join(f"{c} " + ", ".join(f"{t} {peak.loc[c, t]:.0f}" for t in peak.columns)
+                                                         for c in peak.index) +
+            ". RMS_xy with a 12 V limit relative to none: " + "; ".join(
+                f"{c} {t} {rms.loc[(c, t), 12.0] / rms.loc[(c, t), math.inf]:.2f}" for c, t in rms.index) +
+            f". {int((df.status == 'failed').sum())} jobs failed.")
+    return fig, text
+
+
+def study_mismatch(df):
+    ok = df[df.status == "ok"]
+    fig, ax = _panels(2)
+    for a, (fac, other) in zip(ax, (("mismatch.m_factor", "mismatch.I_factor"), ("mismatch.I_factor", "mismatch.m_factor"))):
+        d = ok[(ok[other] == 1.0) & (ok.neso == True)].groupby(["strategy", fac]).RMS_xy.mean().reset_index()  # noqa: E712
+        _lines(a, d, fac, "RMS_xy")
+        a.set_title(f"{fac.split('.')[-1]} varied, NESO on (mean of circle, square)")
+    _top_legend(fig, ax[0])
+    nominal = ok[(ok["mismatch.m_factor"] == 1.0) & (ok["mismatch.I_factor"] == 1.0)]
+    fails = df[df.status == "failed"].groupby(["mismatch.m_factor", "mismatch.I_factor"]).size()
+    worst = ok.groupby(["strategy", "neso"]).apply(
+        lambda g: g.RMS_xy.max() / nominal[(nominal.strategy == g.name[0]) & (nominal.neso == g.name[1])].RMS_xy.max(),
+        include_groups=False)
+    text = ("Failed (diverged) jobs by (m_factor, I_factor), of 12 each: " +
+            (", ".join(f"({m:g}, {i:g}): {k}" for (m, i), k in fails.items()) or "none") +
+            ". Failed runs per strategy over the 8 mismatched combinations (32 runs each): " +
+            ", ".join(f"{c} {int(((df.status == 'failed') & (df.controller == c)).sum())}" for c in STRATEGIES) +
+            ". A factor < 1 (the robot lighter than the model) leaves part of the electrical pole uncancelled with "
+            "the wrong sign (plant.py). Among the runs that finish, the worst RMS_xy relative to the nominal model: " +
+            "; ".join(f"{c} NESO {'on' if n else 'off'} {v:.2f}x" for (c, n), v in worst.items()) + ".")
+    return fig, text
+
+
+STUDIES = {"predefined_times": study_predefined_times, "eps": study_eps, "omega0": study_omega0,
+           "sat_layer": study_sat_layer, "step": study_step, "disturbance": study_disturbance,
+           "montecarlo": study_montecarlo, "saturation": study_saturation, "mismatch": study_mismatch}
+
+
+def aggregate(study: str, root: str | Path = "results/ablations", figdir: str | Path = "figures/ablations") -> pd.DataFrame:
+    folder = Path(root) / study
+    df = collect(folder)
+    write_text(Path(root) / f"{study}.csv", df.to_csv(index=False, float_format="%.6g"))
+    with plt.rc_context(STYLE):
+        out = STUDIES[study](df)
+        fig, text = out[0], out[1]
+        save_figure(fig, Path(figdir) / study)
+        plt.close(fig)
+    extra = ""
+    if len(out) > 2:
+        write_text(Path(root) / f"{study}_summary.csv", out[2].to_csv(index=False, float_format="%.6g"))
+        extra = f" Per-cell means and intervals: `results/ablations/{study}_summary.csv`."
+    failed = df[df.status == "failed"]
+    lines = [f"Jobs: {len(df)} ({len(failed)} failed). Table: `results/ablations/{study}.csv`.{extra}", "",
+             f"**Finding.** {text}", "", f"![{study}](figures/ablations/{study}.png)", ""]
+    if len(failed):
+        lines += ["| failed job | reason |", "|---|---|"] + \
+                 [f"| {r.job} | {str(r.reason)[:200].replace('|', '/')} |" for r in failed.head(10).itertuples()]
+    write_text(Path(root) / f"{study}.md", "\n".join(lines) + "\n")
+    return df
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("study", choices=sorted(STUDIES))
+    ap.add_argument("--root", default="results/ablations")
+    ap.add_argument("--figures", default="figures/ablations")
+    a = ap.parse_args(argv)
+    df = aggregate(a.study, a.root, a.figures)
+    print(f"{a.study}: {len(df)} jobs, {int((df.status == 'failed').sum())} failed")
+    print(Path(a.root, f"{a.study}.md").read_text())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,72 @@
+"""Ablation plumbing: every study composes, sweeps what its header says, keeps the launcher out of the
+experiment and study files, the SLURM launcher composes, and aggregation lists failed jobs with their
+reason instead of dropping them."""
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from hydra import compose, initialize_config_dir
+from hydra.core.global_hydra import GlobalHydra
+
+from replication.aggregate import STUDIES, collect
+from replication.batch import CONF_DIR, compose_all, experiment_overrides
+from replication.params import RunParams
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.parametrize("study", sorted(STUDIES))
+def test_study_composes_and_validates(study):
+    sets = experiment_overrides(study, group="study")
+    assert len(sets) >= 4, study
+    cfgs = compose_all(sets[:: max(1, len(sets) // 8)])
+    for c in cfgs:
+        if study == "step" and float(c.sim.step) > 1e-3:
+            continue   # deliberately unstable steps: they must fail at run time, not here
+        RunParams.from_cfg(c)
+
+
+def test_montecarlo_is_30_seeds_of_the_54_cells():
+    sets = experiment_overrides("montecarlo", group="study")
+    assert len(sets) == 54 * 30
+    cells = {tuple(o for o in s if not o.startswith("seed=")) for s in sets}
+    assert len(cells) == 54
+
+
+def test_launcher_is_chosen_outside_experiment_and_study_files():
+    """Hydra ignores a launcher set in an experiment file; ours must not try."""
+    import yaml
+
+    for f in list((ROOT / "conf" / "experiment").glob("*.yaml")) + list((ROOT / "conf" / "study").glob("*.yaml")):
+        d = yaml.safe_load(f.read_text())
+        assert "launcher" not in (d.get("hydra") or {}), f"{f.name} sets hydra.launcher"
+        assert not any("launcher" in str(e) for e in d.get("defaults", [])), f"{f.name} selects a launcher"
+
+
+@pytest.mark.parametrize("launcher,target", [("local", "JoblibLauncher"), ("slurm", "SlurmLauncher")])
+def test_launcher_configs_compose(launcher, target):
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        cfg = compose("config", overrides=["+study=montecarlo", f"hydra/launcher={launcher}"], return_hydra_config=True)
+    GlobalHydra.instance().clear()
+    assert cfg.hydra.launcher._target_.endswith(target), cfg.hydra.launcher._target_
+    if launcher == "slurm":
+        import hydra_plugins.hydra_submitit_launcher.submitit_launcher as sl  # the plugin is installed
+
+        assert hasattr(sl, "SlurmLauncher") and cfg.hydra.launcher.array_parallelism > 0
+
+
+def test_failed_job_is_listed_with_its_reason(tmp_path):
+    """A sweep with one diverging job: the others finish, the table lists it as failed with the reason."""
+    cmd = [sys.executable, "-m", "replication.simulate", "-m", "+study=step", "sim.step=2e-3,1e-3",
+           "controller=group1", "trajectory=circle", "sim.laps=0.02", f"hydra.sweep.dir={tmp_path}"]
+    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=ROOT)
+    df = collect(tmp_path)
+    assert len(df) == 2, df
+    bad = df[df.status == "failed"]
+    assert len(bad) == 1 and "SimulationDiverged" in bad.reason.iloc[0] and "diverged at t =" in bad.reason.iloc[0]
+    good = df[df.status == "ok"]
+    assert len(good) == 1 and good["sim.step"].iloc[0] == 1e-3 and good.RMS_xy.iloc[0] > 0
