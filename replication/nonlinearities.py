@@ -26,7 +26,6 @@ Lemma 1, re-derived (the extraction lost the fraction bars)
 from __future__ import annotations
 
 import numba as nb
-import numpy as np
 
 
 @nb.njit(cache=True, inline="always")

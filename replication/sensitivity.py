@@ -14,7 +14,7 @@ import sys
 import pandas as pd
 
 from .batch import cell_key, compose_all, run_many, table_overrides
-from .claims import CLAIMS, feature_table, ledger
+from .claims import feature_table, ledger
 from .outputs import write_text
 from .result import SimResult
 
@@ -66,8 +66,6 @@ def main(argv: list[str] | None = None) -> int:
     write_text(a.out, pd.DataFrame(rows).to_csv(index=False))
     return 0
 
-
-assert len({c.id for c in CLAIMS}) == len(CLAIMS)
 
 if __name__ == "__main__":
     sys.exit(main())

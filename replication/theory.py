@@ -92,7 +92,7 @@ def measure() -> tuple[list[dict], dict]:
         t2_ok &= worst <= T2
         rows.append({"bound": f"T2 (zeta to {ZETA_TOL:g} m)", "value": T2, "worst": worst,
                      "lemma1": lemma1_settling_time(abs(e[0]), 0.5, T2), "cases": len(cases)})
-    verdict["T2"] = ("holds" if t2_ok else "fails", f"worst zeta settling / T2 = "
+    verdict["T2"] = ("holds" if t2_ok else "fails", "worst zeta settling / T2 = "
                      + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows))
     # T1: |e_x|, |e_theta| at t_zeta + T1 over the grid (the proof's claim is that both are 0)
     p = with_kinematic()

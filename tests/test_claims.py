@@ -16,7 +16,8 @@ def features():
 
 
 def test_every_claim_has_a_stated_verdict():
-    assert set(EXPECTED) == {c.id for c in CLAIMS}
+    ids = [c.id for c in CLAIMS]
+    assert len(set(ids)) == len(ids) and set(EXPECTED) == set(ids)
 
 
 @pytest.mark.parametrize("claim", CLAIMS, ids=[c.id for c in CLAIMS])
