@@ -144,6 +144,8 @@ def velocity_errors(runs: Runs):
     for ax in axes.flat:
         ax.set_yscale("symlog", linthresh=1e-2)
         ax.yaxis.set_major_locator(SymmetricalLogLocator(base=100, linthresh=1e-2))
+        lo, hi = ax.get_ylim()   # keep the decade ticks when the data stay inside the linear band
+        ax.set_ylim(min(lo, -0.1), max(hi, 0.1))
     _legend(fig, axes)
     return fig
 
