@@ -142,9 +142,11 @@ class TrajectoryParams:
     side: float = 2.0
     start: tuple = (2.0, 0.0)
     speeds: tuple = (0.25, 0.5, 1.0)       # the paper's three speeds for this path [m/s] (speed_level 0, 1, 2)
+    eight_speed: str = "mean"              # what "speed" means on the eight: its lap mean or its peak (D-SPEED)
 
     def validate(self, prefix: str) -> None:
         _choice(self, prefix, "name", ("circle", "eight", "square"))
+        _choice(self, prefix, "eight_speed", ("mean", "peak"))
         for i, v in enumerate(self.speeds):
             _require(math.isfinite(v) and v > 0, f"{prefix}.speeds[{i}]", v, "must be > 0")
         _positive(self, prefix, "radius", "amp_x", "amp_y", "side")
@@ -462,8 +464,9 @@ class RunParams:
     # ------------------------------------------------------------------ derived quantities
     @property
     def eight_rate(self) -> float:
-        """a [1/s] of the figure-eight such that its mean speed over a lap equals ``speed``."""
-        return self.speed / eight_mean_speed_per_rate(self.trajectory.amp_x, self.trajectory.amp_y)
+        """a [1/s] of the figure-eight such that its lap-mean (or peak) speed equals ``speed``."""
+        t = self.trajectory
+        return self.speed / eight_speed_per_rate(t.amp_x, t.amp_y, t.eight_speed)
 
     @property
     def rate(self) -> float:
@@ -532,14 +535,16 @@ class RunParams:
         return Kernel(**{n: (int(v) if n in ints else float(v)) for n, v in k.items()})
 
 
-def eight_mean_speed_per_rate(amp_x: float, amp_y: float) -> float:
-    """Mean speed [m/s] of x = amp_x sin(a t), y = amp_y sin(2 a t) per unit rate a [1/s].
+def eight_speed_per_rate(amp_x: float, amp_y: float, which: str = "mean") -> float:
+    """Lap-mean (or peak) speed [m/s] of x = amp_x sin(a t), y = amp_y sin(2 a t) per unit rate a [1/s].
 
-    Speed = a sqrt(amp_x^2 cos^2(u) + 4 amp_y^2 cos^2(2u)); its lap mean is a times this number.
+    Speed = a sqrt(amp_x^2 cos^2(u) + 4 amp_y^2 cos^2(2u)), u = a t.
     """
     import numpy as np
     from scipy.integrate import quad
 
-    val, _ = quad(lambda u: np.sqrt(amp_x**2 * np.cos(u) ** 2 + 4 * amp_y**2 * np.cos(2 * u) ** 2), 0, 2 * np.pi,
-                  limit=200)
+    speed = lambda u: np.sqrt(amp_x**2 * np.cos(u) ** 2 + 4 * amp_y**2 * np.cos(2 * u) ** 2)  # noqa: E731
+    if which == "peak":
+        return float(speed(np.linspace(0.0, 2 * np.pi, 20001)).max())
+    val, _ = quad(speed, 0, 2 * np.pi, limit=200)
     return val / (2 * np.pi)

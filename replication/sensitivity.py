@@ -35,6 +35,7 @@ VARIANTS = [
     ("D-REACH", "reaching terms outside (nonsingular)", ["controller.dynamic.reaching=nonsingular"], ("proposed",), None),
     ("D-VCDOT", "command filter 50 rad/s", ["command_filter.omega=50"], ALL, None),
     ("D-EIGHT0", "figure-eight start x0 = -0.5", ["trajectory.initial_pose=[-0.5,0.0,0.0]"], ALL, "eight"),
+    ("D-SPEED", "figure-eight speed = its peak speed", ["trajectory.eight_speed=peak"], ALL, "eight"),
     ("D-AITSMC", "Group 2 surface as printed (undamped)", ["controller.dynamic.surface=printed"], ("group2",), None),
     ("D-ADAPT", "Group 2 integral adaptive law", ["controller.dynamic.adaptive_law=integral"], ("group2",), None),
 ]

@@ -3,6 +3,7 @@ the YAML defaults and the dataclass defaults agree; same config and seed give bi
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -39,6 +40,7 @@ BAD = [
     ("plant.L_m=-1e-3", "plant.L_m", "> 0"),
     ("+plant.mass=3", "plant.mass", "allowed keys"),
     ("trajectory.name=spiral", "trajectory.name", "circle, eight, square"),
+    ("+trajectory.eight_speed=median", "trajectory.eight_speed", "mean, peak"),
     ("controller.name=pid", "controller.name", "proposed, group1, group2"),
     ("seed=-1", "seed", ">= 0"),
     ("mismatch.m_factor=0", "mismatch.m_factor", "0.1 <= factor <= 10"),
@@ -89,6 +91,17 @@ def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajector
     yaml = dataclasses.asdict(p.trajectory)
     for k in ("radius", "center_y", "amp_x", "amp_y", "side"):
         assert yaml[k] == defaults[k], k
+
+
+@pytest.mark.parametrize("o", [("trajectory=circle", "controller=group2", "speed_level=0", "neso=false"),
+                               ("trajectory=square", "controller=proposed", "speed_level=2", "neso=true")])
+def test_run_folder_naming_agrees_with_the_readers(compose_cfg, o):
+    """tables/figures/claims find a run by run_dir(); it must be the folder that config.yaml's run_name names."""
+    from replication.batch import cell_key
+    from replication.tables import run_dir
+
+    cfg = compose_cfg(*o)
+    assert run_dir(Path("x"), *cell_key(cfg)).name == cfg.run_name
 
 
 def test_speed_lists_are_the_papers():

@@ -3,4 +3,5 @@ name: eight
 initial_pose: [0.5, 0.0, 0.0]
 amp_x: 2.0
 amp_y: 1.0
+eight_speed: mean   # "speed" is the lap-mean speed (D-SPEED); peak: the maximum speed along the lap
 speeds: [0.25, 0.5, 1.0]   # the paper's three speeds for this path [m/s]
