@@ -28,6 +28,7 @@ def _solve_ivp_run(rtol: float) -> dict:
     from scipy.integrate import solve_ivp
 
     from .disturbance import noise_sequence
+    from .metrics import rms_of_signal
     from .params import RunParams
     from .simulation import N_OUT, N_STATE, _O, closed_loop, initial_state
 
@@ -53,8 +54,7 @@ def _solve_ivp_run(rtol: float) -> dict:
         j = min(int(ti / Ts + 1e-9), noise.shape[0] - 1)
         closed_loop(ti, xi, noise[j, 0], noise[j, 1], k, dx, out)
         e[i] = out[_O["e_x"]], out[_O["e_y"]], out[_O["e_theta"]]
-    rms_xy = float(np.sqrt(np.trapezoid(e[:, 0] ** 2 + e[:, 1] ** 2, tt) / T))
-    rms_th = float(np.sqrt(np.trapezoid(e[:, 2] ** 2, tt) / T))
+    rms_xy, rms_th = rms_of_signal(tt, e[:, 0], e[:, 1]), rms_of_signal(tt, e[:, 2])
     return {"wall": wall, "nfev": int(sol.nfev), "RMS_xy": rms_xy, "RMS_theta": rms_th, "status": int(sol.status)}
 
 

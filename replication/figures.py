@@ -77,12 +77,16 @@ def _plot(ax, x, y, who, **kw):
 def paths(runs: Runs, neso: bool):
     speeds = SPEEDS[runs.traj]
     fig, axes = plt.subplots(1, 3, figsize=(WIDTH, 2.6), layout="constrained")
-    for ax, v, p in zip(axes, speeds, PANEL):
+    def draw_paths(target, v):
         ref = runs("proposed", v, neso)
-        _plot(ax, ref["x_ref"], ref["y_ref"], "reference", lw=1.2)
+        _plot(target, ref["x_ref"], ref["y_ref"], "reference", lw=1.2)
         for c in STRATEGIES:
             r = runs(c, v, neso)
-            _plot(ax, r["x"], r["y"], c)
+            _plot(target, r["x"], r["y"], c)
+        return ref
+
+    for ax, v, p in zip(axes, speeds, PANEL):
+        ref = draw_paths(ax, v)
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(f"({p}) {v} m/s")
         ax.set_xlabel("x [m]")
@@ -91,10 +95,7 @@ def paths(runs: Runs, neso: bool):
         i = int(frac * (ref["t"].size - 1))
         cx, cy, w = ref["x_ref"][i], ref["y_ref"][i], 0.15
         ins = ax.inset_axes(box)
-        _plot(ins, ref["x_ref"], ref["y_ref"], "reference", lw=1.2)
-        for c in STRATEGIES:
-            r = runs(c, v, neso)
-            _plot(ins, r["x"], r["y"], c)
+        draw_paths(ins, v)
         ins.set_xlim(cx - w, cx + w)
         ins.set_ylim(cy - w, cy + w)
         ins.set_xticks([])
