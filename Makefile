@@ -1,12 +1,12 @@
 # Replication of Zhao et al. (2025). `make help` lists the targets.
 # results -> figures, tables, claims -> REPORT.md. The first target that needs Python creates .venv.
+# The lists (strategies, paths, speeds, run files, figures, studies, each rule's sources) are not typed
+# here: `python -m replication.catalog make` writes them to .build/targets.mk from the package and conf/.
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
 PYTHON ?= python3.11
 VENV := .venv
 PY := $(VENV)/bin/python
-# One compilation cache for the project, filled by a single recipe (warm) before any parallel one reads it.
-export NUMBA_CACHE_DIR := $(CURDIR)/.numba_cache
 export SOURCE_DATE_EPOCH := 0
 export MPLBACKEND := Agg
 # single-threaded numerics everywhere: parallelism comes from jobs (threads, joblib workers), not BLAS
@@ -14,42 +14,31 @@ export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 
-STRATEGIES := group2 group1 proposed
-# the paper's three speeds per path, read from conf/trajectory/<path>.yaml (the single source)
-speeds_of = $(shell sed -n 's/^speeds: *\[\([^]]*\)\].*/\1/p' conf/trajectory/$(1).yaml | tr -d ,)
-SPEEDS_circle := $(call speeds_of,circle)
-SPEEDS_eight := $(call speeds_of,eight)
-SPEEDS_square := $(call speeds_of,square)
-# runs(traj, neso-list): the result files of one trajectory
-runs = $(foreach c,$(STRATEGIES),$(foreach n,$(2),$(foreach v,$(SPEEDS_$(1)),results/runs/$(1)_$(c)_v$(v)_neso$(n)/result.npz)))
-RUNS_circle := $(call runs,circle,False True)
-RUNS_eight := $(call runs,eight,False True)
-RUNS_square := $(call runs,square,False True)
-RESULTS := $(RUNS_circle) $(RUNS_eight) $(RUNS_square)
-
 M := replication
-SIM_SRC := $(addprefix $(M)/,__init__.py nonlinearities.py plant.py disturbance.py trajectory.py kinematic.py \
-  command_filter.py sliding_mode.py observer.py params.py simulation.py metrics.py result.py outputs.py batch.py)
+TARGETS_MK := .build/targets.mk
+NO_TARGETS := clean help venv lint
+ifeq ($(filter-out $(NO_TARGETS),$(or $(MAKECMDGOALS),all)),)
+else
+include $(TARGETS_MK)
+endif
+# (re)generated whenever the package or the configuration changes; make then restarts with it
+$(TARGETS_MK): $(wildcard $(M)/*.py conf/*.yaml conf/*/*.yaml) | $(VENV)/.installed
+	@mkdir -p $(@D)
+	$(PY) -m replication.catalog make > $@.tmp && mv $@.tmp $@
+
 BASE_CONF := conf/config.yaml $(wildcard conf/plant/*.yaml conf/controller/*.yaml)
-WARM := .numba_cache/.warm
-FIG_SRC := $(M)/figures.py $(M)/tables.py $(M)/outputs.py $(M)/result.py
-
-TABLES := $(foreach n,3 4 5 6 7 8,$(foreach e,csv md tex,tables/table$(n).$(e))) tables/all.csv
-fig = figures/fig$(1)_$(2).pdf figures/fig$(1)_$(2).png
-FIGS_circle := $(call fig,04,circle_paths_noneso) $(call fig,05,circle_paths_neso) $(call fig,06,circle_pose_errors) \
-  $(call fig,07,circle_velocity_errors) $(call fig,08,circle_control)
-FIGS_eight := $(call fig,09,eight_paths_noneso) $(call fig,10,eight_paths_neso) $(call fig,11,eight_pose_errors) \
-  $(call fig,12,eight_velocity_errors) $(call fig,13,eight_control)
-FIGS_square := $(call fig,14,square_paths_noneso) $(call fig,15,square_paths_neso) $(call fig,16,square_pose_errors) \
-  $(call fig,17,square_velocity_errors) $(call fig,18,square_control)
-FIGURES := $(FIGS_circle) $(FIGS_eight) $(FIGS_square)
+# One compilation per source tree (the numba cache folder is named by a hash of the package's sources),
+# filled by a single recipe before any parallel one reads it.
+WARM := $(CACHE_DIR)/.warm
+RESULTS := $(foreach p,$(PATHS),$(RUNS_$(p)))
+fig = figures/$(FIGURE_$(1)).pdf figures/$(FIGURE_$(1)).png
+FIGURES := $(foreach n,$(FIGURE_NUMBERS),$(call fig,$(n)))
+TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/table$(n).$(e))) tables/all.csv
 ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv results/convergence.csv
-
-STUDIES := predefined_times eps omega0 sat_layer step disturbance montecarlo saturation mismatch
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
 LAUNCHER ?= local
 
-.PHONY: all help test bench results figures tables report ablations clean venv
+.PHONY: all help test bench results figures tables report ablations clean venv lint
 
 all: results figures tables report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, sensitivity, REPORT.md
 
@@ -65,56 +54,42 @@ $(VENV)/.installed: requirements.lock pyproject.toml
 	$(PY) -m pip install --quiet --no-deps -e .
 	touch $@
 
-$(WARM): $(SIM_SRC) $(M)/theory.py | $(VENV)/.installed
+$(WARM): | $(VENV)/.installed
 	$(PY) -m replication.batch --warm
 	@mkdir -p $(@D) && touch $@
 
 results: $(RESULTS) ## The 54 result files under results/runs/ (one per Table 3-8 cell)
 
 # One process per experiment (one compilation load, two threads); each file is written atomically.
-$(RUNS_circle) &: conf/experiment/circle.yaml conf/trajectory/circle.yaml $(BASE_CONF) $(SIM_SRC) $(WARM)
-	$(PY) -m replication.batch --experiment circle
-$(RUNS_eight) &: conf/experiment/eight.yaml conf/trajectory/eight.yaml $(BASE_CONF) $(SIM_SRC) $(WARM)
-	$(PY) -m replication.batch --experiment eight
-$(RUNS_square) &: conf/experiment/square.yaml conf/trajectory/square.yaml $(BASE_CONF) $(SIM_SRC) $(WARM)
-	$(PY) -m replication.batch --experiment square
+define results_rule
+$(RUNS_$(1)) &: conf/experiment/$(1).yaml conf/trajectory/$(1).yaml $(BASE_CONF) $(SRC_batch) | $(WARM)
+	$(PY) -m replication.batch --experiment $(1)
+endef
+$(foreach p,$(PATHS),$(eval $(call results_rule,$(p))))
 
 tables: $(TABLES) ## Tables 3-8: paper, ours, ratio (CSV, Markdown, LaTeX)
-$(TABLES) &: $(RESULTS) data/paper_tables.csv $(M)/tables.py
+$(TABLES) &: $(RESULTS) data/paper_tables.csv $(SRC_tables)
 	$(PY) -m replication.tables
 
 figures: $(FIGURES) ## Figures 4-18 (PDF and PNG)
 define figure_rule
-$(call fig,$(1),$(2)) &: $(RUNS_$(3)) $(FIG_SRC)
+$(call fig,$(1)) &: $(RUNS_$(FIGURE_PATH_$(1))) $(SRC_figures)
 	$(PY) -m replication.figures $(1)
 endef
-$(eval $(call figure_rule,04,circle_paths_noneso,circle))
-$(eval $(call figure_rule,05,circle_paths_neso,circle))
-$(eval $(call figure_rule,06,circle_pose_errors,circle))
-$(eval $(call figure_rule,07,circle_velocity_errors,circle))
-$(eval $(call figure_rule,08,circle_control,circle))
-$(eval $(call figure_rule,09,eight_paths_noneso,eight))
-$(eval $(call figure_rule,10,eight_paths_neso,eight))
-$(eval $(call figure_rule,11,eight_pose_errors,eight))
-$(eval $(call figure_rule,12,eight_velocity_errors,eight))
-$(eval $(call figure_rule,13,eight_control,eight))
-$(eval $(call figure_rule,14,square_paths_noneso,square))
-$(eval $(call figure_rule,15,square_paths_neso,square))
-$(eval $(call figure_rule,16,square_pose_errors,square))
-$(eval $(call figure_rule,17,square_velocity_errors,square))
-$(eval $(call figure_rule,18,square_control,square))
+$(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 
-results/claims.csv results/features.csv &: $(RESULTS) $(M)/claims.py
+ALL_CONF := $(BASE_CONF) $(wildcard conf/experiment/*.yaml conf/trajectory/*.yaml)
+results/claims.csv results/features.csv &: $(RESULTS) $(SRC_claims)
 	$(PY) -m replication.claims
-results/theory.json results/theory.md &: $(SIM_SRC) $(M)/theory.py $(WARM)
+results/theory.json results/theory.md &: $(SRC_theory) | $(WARM)
 	$(PY) -m replication.theory
-results/sensitivity.csv: $(SIM_SRC) $(M)/claims.py $(M)/sensitivity.py $(BASE_CONF) $(wildcard conf/experiment/*.yaml conf/trajectory/*.yaml) $(WARM)
+results/sensitivity.csv: $(SRC_sensitivity) $(ALL_CONF) | $(WARM)
 	$(PY) -m replication.sensitivity
-results/convergence.csv: $(SIM_SRC) $(M)/convergence.py $(BASE_CONF) $(wildcard conf/experiment/*.yaml conf/trajectory/*.yaml) $(WARM)
+results/convergence.csv: $(SRC_convergence) $(ALL_CONF) | $(WARM)
 	$(PY) -m replication.convergence
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md $(M)/report.py $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(wildcard results/ablations/*.md)
+REPORT.md: report/REPORT.src.md $(SRC_report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(wildcard results/ablations/*.md)
 	$(PY) -m replication.report
 
 ablations: $(ABL_MD) ## Hydra multirun studies (conf/study/*.yaml) -> tables, figures/ablations/, REPORT.md sections
@@ -122,11 +97,11 @@ ablations: $(ABL_MD) ## Hydra multirun studies (conf/study/*.yaml) -> tables, fi
 
 # One multirun per study (LAUNCHER=local: joblib on both cores; LAUNCHER=slurm on a cluster).
 define study_rule
-results/ablations/$(1)/.done: conf/study/$(1).yaml conf/hydra/launcher/$(LAUNCHER).yaml $(BASE_CONF) $(SIM_SRC) $(M)/simulate.py $(WARM)
+results/ablations/$(1)/.done: conf/study/$(1).yaml conf/study_defaults.yaml conf/hydra/launcher/$(LAUNCHER).yaml $(ALL_CONF) $(SRC_simulate) | $(WARM)
 	rm -rf results/ablations/$(1)
 	time $(PY) -m replication.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER)
 	touch $$@
-results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf figures/ablations/$(1).png &: results/ablations/$(1)/.done $(M)/aggregate.py $(FIG_SRC) $(M)/claims.py
+results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf figures/ablations/$(1).png &: results/ablations/$(1)/.done $(SRC_aggregate)
 	$(PY) -m replication.aggregate $(1)
 endef
 $(foreach s,$(STUDIES),$(eval $(call study_rule,$(s))))
@@ -134,9 +109,13 @@ $(foreach s,$(STUDIES),$(eval $(call study_rule,$(s))))
 test: $(VENV)/.installed ## The test suite: theory, model, numerics, config checks, claims ledger
 	$(PY) -m pytest -q
 
+lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject.toml)
+	$(PY) -m ruff check replication tests
+	$(PY) -m ruff format --check replication tests
+
 bench: $(VENV)/.installed ## Benchmark: 54 runs wall time, time per step, ratio against solve_ivp
 	$(PY) -m replication.bench
 
 clean: ## Remove everything `make all` makes (keeps .venv)
-	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache
+	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +

@@ -25,12 +25,15 @@ import yaml  # noqa: E402
 
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
-from .batch import STRATEGIES  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+from typing import Callable  # noqa: E402
+
+from .catalog import STRATEGIES, studies  # noqa: E402
 from .claims import features  # noqa: E402
-from .figures import LINES, STYLE, WIDTH  # noqa: E402
+from .metrics import settle_time  # noqa: E402
 from .outputs import save_figure, write_text  # noqa: E402
 from .result import SimResult  # noqa: E402
-from .theory import settle_time  # noqa: E402
+from .style import LINES, STYLE, WIDTH, top_legend  # noqa: E402
 
 
 def _value(text: str):
@@ -82,6 +85,27 @@ def collect(folder: Path) -> pd.DataFrame:
 
 
 # ------------------------------------------------------------------------- per-study figure + text
+@dataclass
+class StudySummary:
+    """What a study handler returns: its figure, its finding (every count computed from the table) and,
+    for some studies, a per-cell summary table."""
+
+    figure: object
+    finding: str
+    summary: pd.DataFrame | None = None
+
+
+HANDLERS: dict[str, Callable[[pd.DataFrame], StudySummary]] = {}
+
+
+def handler(name: str):
+    """Register the aggregation of study ``name`` (conf/study/<name>.yaml)."""
+    def deco(fn):
+        HANDLERS[name] = fn
+        return fn
+    return deco
+
+
 def _lines(ax, df, x, y, by="strategy", logx=False):
     for c in STRATEGIES:
         d = df[df[by] == c].sort_values(x)
@@ -100,6 +124,7 @@ def _panels(n, height=2.3):
     return fig, axes[0]
 
 
+@handler("predefined_times")
 def study_predefined_times(df):
     ok = df[df.status == "ok"]
     fig, ax = _panels(3)
@@ -113,17 +138,28 @@ def study_predefined_times(df):
         a.set_ylabel("measured settling [s]")
         a.set_title(name)
     ax[0].legend(frameon=False)
-    parts = []
-    for name, col, bound in (("zeta before T2", "t_zeta", "controller.kinematic.T2"),
-                             ("S in its 0.05 layer before T3", "t_S", "controller.dynamic.T3"),
-                             ("e_x, e_theta within 1e-2 by T1 after zeta", "t_ex_etheta_after_zeta", "controller.kinematic.T1")):
+    parts, met = [], {}
+    for key, name, col, bound in (("T2", "zeta before T2", "t_zeta", "controller.kinematic.T2"),
+                                  ("T3", "S in its 0.05 layer before T3", "t_S", "controller.dynamic.T3"),
+                                  ("T1", "e_x, e_theta within 1e-2 by T1 after zeta", "t_ex_etheta_after_zeta",
+                                   "controller.kinematic.T1")):
+        share = ok.groupby(bound).apply(lambda g: float((g[col] <= g.name).mean()), include_groups=False)
         per = ok.groupby(bound).apply(lambda g: f"{int((g[col] <= g.name).sum())}/{len(g)} (worst {g[col].max():.2f} s)",
                                       include_groups=False)
         parts.append(f"{name}: " + ", ".join(f"T = {k:g}: {v}" for k, v in per.items()))
-    text = ("In the closed loop (filtered commands, real velocity dynamics, 4 initial poses): " + "; ".join(parts) +
-            ". The kinematic bound T2 is met only when T2 leaves room for the velocity loop (T3) and the command "
-            "filter; T3 is met everywhere; T1 is not a bound on e_x, e_theta (see section 6).")
-    return fig, text
+        met[key] = share
+    t2 = met["T2"]
+    t2_text = ("The kinematic bound T2 is met only when T2 leaves room for the velocity loop (T3) and the command "
+               "filter" if (t2 == 1).any() and (t2 < 1).any() else
+               ("The kinematic bound T2 is met for every T2" if (t2 == 1).all() else "The kinematic bound T2 is never met"))
+    t3_text = ("T3 is met everywhere" if (met["T3"] == 1).all() else
+               f"T3 is missed in {int(((ok.t_S > ok['controller.dynamic.T3'])).sum())}/{len(ok)} runs")
+    t1_text = ("T1 is not a bound on e_x, e_theta (see section 6)" if (met["T1"] < 1).any() else
+               "e_x, e_theta meet T1 after zeta in every run")
+    poses = ok["trajectory.initial_pose"].nunique()
+    text = (f"In the closed loop (filtered commands, real velocity dynamics, {poses} initial poses): " + "; ".join(parts)
+            + f". {t2_text}; {t3_text}; {t1_text}.")
+    return StudySummary(fig, text)
 
 
 def _by_param(df, param, label, logx=False, metric="RMS_xy"):
@@ -134,24 +170,21 @@ def _by_param(df, param, label, logx=False, metric="RMS_xy"):
         _lines(a, ok[ok.trajectory_name == traj], param, metric, logx=logx)
         a.set_title(traj)
         a.set_xlabel(label)
-    _top_legend(fig, ax[0])
+    top_legend(fig, ax[0])
     return fig
 
 
-def _top_legend(fig, ax, ncol=3):
-    handles, labels = ax.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 1.0))
-
-
+@handler("eps")
 def study_eps(df):
     fig = _by_param(df, "controller.kinematic.eps", "epsilon")
     ok = df[df.status == "ok"]
     best = ok.loc[ok.groupby("trajectory_name").RMS_xy.idxmin()][["trajectory_name", "controller.kinematic.eps", "RMS_xy"]]
     text = "Lowest RMS_xy at epsilon = " + ", ".join(f"{r.trajectory_name}: {r._2}" for r in best.itertuples()) + \
         " (Table 2: 0.5)."
-    return fig, text
+    return StudySummary(fig, text)
 
 
+@handler("omega0")
 def study_omega0(df):
     fig = _by_param(df, "observer.omega0", "omega0 [rad/s]", logx=True)
     ok = df[df.status == "ok"]
@@ -160,9 +193,10 @@ def study_omega0(df):
     text = ("Under the force reading, mean RMS_xy (circle, square) by omega0: " + "; ".join(
         f"{c} " + ", ".join(f"{w:g}: {v:.3f}" for w, v in g.loc[c].items()) for c in g.index) + ". Failed (diverged) "
         "jobs by omega0: " + (", ".join(f"{w:g}: {n}" for w, n in failed.items()) or "none") + ".")
-    return fig, text
+    return StudySummary(fig, text)
 
 
+@handler("sat_layer")
 def study_sat_layer(df):
     ok = df[df.status == "ok"]
     fig, ax = _panels(2)
@@ -180,18 +214,20 @@ def study_sat_layer(df):
     g = ok.groupby("controller.dynamic.sat_layer")[["RMS_xy", "u_total_variation"]].mean()
     text = "Mean over the paths: " + "; ".join(f"layer {k:g}: RMS_xy {r.RMS_xy:.4f} m, TV(u_r) {r.u_total_variation:.0f} V"
                                               for k, r in g.iterrows()) + "."
-    return fig, text
+    return StudySummary(fig, text)
 
 
+@handler("step")
 def study_step(df):
     fig = _by_param(df, "sim.step", "step [s]", logx=True)
     failed = df[df.status == "failed"]
     text = (f"{len(failed)} of {len(df)} jobs failed (listed with their reason in the table); "
             + ("; ".join(f"{r['controller'] if 'controller' in r else '?'} {r.get('trajectory', '')} at h = {r['sim.step']:g}"
                          for _, r in failed.iterrows()) or "none") + ".")
-    return fig, text
+    return StudySummary(fig, text)
 
 
+@handler("disturbance")
 def study_disturbance(df):
     ok = df[(df.status == "ok") & (df["disturbance.t1"] == 0.4)]
     fig, ax = _panels(2)
@@ -207,7 +243,7 @@ def study_disturbance(df):
         a.set_xlabel("disturbance mean (0 plotted at 0.5)")
         a.set_ylabel("RMS_xy [m]")
         a.set_title(f"entry = {entry}, window [0.4, 0.6]")
-    _top_legend(fig, ax[1])
+    top_legend(fig, ax[1])
     okall = df[df.status == "ok"]
     g = okall.groupby(["disturbance.entry", "disturbance.mean", "neso", "strategy"]).RMS_xy.mean().unstack()
     fails = df[df.status == "failed"].groupby(["disturbance.entry", "disturbance.mean"]).size()
@@ -215,9 +251,10 @@ def study_disturbance(df):
         f"{e} {m:g} NESO {'on' if n else 'off'}: " + "/".join(f"{g.loc[(e, m, n)].get(c, float('nan')):.3g}" for c in STRATEGIES)
         for (e, m, n) in g.index if m in (5.0, 500.0)) + " (Group 2/Group 1/proposed). Failed (diverged) jobs: "
         + (", ".join(f"{e} mean {m:g}: {k}" for (e, m), k in fails.items()) or "none") + ".")
-    return fig, text
+    return StudySummary(fig, text)
 
 
+@handler("montecarlo")
 def study_montecarlo(df):
     ok = df[df.status == "ok"]
     rows = []
@@ -241,7 +278,7 @@ def study_montecarlo(df):
         a.set_xlabel("speed [m/s]")
         a.set_title(f"{traj}, NESO off")
     ax[0].set_ylabel("RMS_xy [m], mean +- 95 % CI")
-    _top_legend(fig, ax[0])
+    top_legend(fig, ax[0])
     seeds = int(S.seeds.min()) if len(S) else 0
     stable = int((S.proposed_wins_share.isin([0.0, 1.0])).sum())
     best = int((S.best_by_mean == "proposed").sum())
@@ -250,9 +287,10 @@ def study_montecarlo(df):
             f"strategy has the lowest mean in {best}/{len(S)} cell-metrics; in {stable}/{len(S)} the winner is the same "
             f"for every seed; the largest 95 % half-interval is {ci:.2e} (m or rad). The ranking of Tables 3-8 "
             f"{'survives' if stable == len(S) else 'does not fully survive'} the disturbance noise.")
-    return fig, text, S
+    return StudySummary(fig, text, S)
 
 
+@handler("saturation")
 def study_saturation(df):
     ok = df[df.status == "ok"].copy()
     ok["limit"] = ok["sim.u_max"].replace(math.inf, 100.0)
@@ -264,9 +302,10 @@ def study_saturation(df):
             ". RMS_xy with a 12 V limit relative to none: " + "; ".join(
                 f"{c} {t} {rms.loc[(c, t), 12.0] / rms.loc[(c, t), math.inf]:.2f}" for c, t in rms.index) +
             f". {int((df.status == 'failed').sum())} jobs failed.")
-    return fig, text
+    return StudySummary(fig, text)
 
 
+@handler("mismatch")
 def study_mismatch(df):
     ok = df[df.status == "ok"]
     fig, ax = _panels(2)
@@ -274,25 +313,33 @@ def study_mismatch(df):
         d = ok[(ok[other] == 1.0) & (ok.neso == True)].groupby(["strategy", fac]).RMS_xy.mean().reset_index()  # noqa: E712
         _lines(a, d, fac, "RMS_xy")
         a.set_title(f"{fac.split('.')[-1]} varied, NESO on (mean of circle, square)")
-    _top_legend(fig, ax[0])
+    top_legend(fig, ax[0])
     nominal = ok[(ok["mismatch.m_factor"] == 1.0) & (ok["mismatch.I_factor"] == 1.0)]
     fails = df[df.status == "failed"].groupby(["mismatch.m_factor", "mismatch.I_factor"]).size()
     worst = ok.groupby(["strategy", "neso"]).apply(
         lambda g: g.RMS_xy.max() / nominal[(nominal.strategy == g.name[0]) & (nominal.neso == g.name[1])].RMS_xy.max(),
         include_groups=False)
-    text = ("Failed (diverged) jobs by (m_factor, I_factor), of 12 each: " +
+    factors = ["mismatch.m_factor", "mismatch.I_factor"]
+    per_combo = df.groupby(factors).size()
+    mismatched = df[(df[factors[0]] != 1.0) | (df[factors[1]] != 1.0)]
+    n_combos = mismatched.groupby(factors).ngroups
+    per_strategy = mismatched.groupby("controller").size()
+    text = (f"Failed (diverged) jobs by (m_factor, I_factor), {_of_each(per_combo)}: " +
             (", ".join(f"({m:g}, {i:g}): {k}" for (m, i), k in fails.items()) or "none") +
-            ". Failed runs per strategy over the 8 mismatched combinations (32 runs each): " +
+            f". Failed runs per strategy over the {n_combos} mismatched combinations ({_of_each(per_strategy, 'runs')}): " +
             ", ".join(f"{c} {int(((df.status == 'failed') & (df.controller == c)).sum())}" for c in STRATEGIES) +
             ". A factor < 1 (the robot lighter than the model) leaves part of the electrical pole uncancelled with "
             "the wrong sign (plant.py). Among the runs that finish, the worst RMS_xy relative to the nominal model: " +
             "; ".join(f"{c} NESO {'on' if n else 'off'} {v:.2f}x" for (c, n), v in worst.items()) + ".")
-    return fig, text
+    return StudySummary(fig, text)
 
 
-STUDIES = {"predefined_times": study_predefined_times, "eps": study_eps, "omega0": study_omega0,
-           "sat_layer": study_sat_layer, "step": study_step, "disturbance": study_disturbance,
-           "montecarlo": study_montecarlo, "saturation": study_saturation, "mismatch": study_mismatch}
+def _of_each(sizes: pd.Series, noun: str = "") -> str:
+    """'of 12 each' (or '32 runs each') when every group has the same size, else the range."""
+    lo, hi = int(sizes.min()), int(sizes.max())
+    if noun:
+        return f"{lo} {noun} each" if lo == hi else f"{lo}-{hi} {noun} each"
+    return f"of {lo} each" if lo == hi else f"of {lo}-{hi} each"
 
 
 def aggregate(study: str, root: str | Path = "results/ablations", figdir: str | Path = "figures/ablations") -> pd.DataFrame:
@@ -300,13 +347,13 @@ def aggregate(study: str, root: str | Path = "results/ablations", figdir: str | 
     df = collect(folder)
     write_text(Path(root) / f"{study}.csv", df.to_csv(index=False, float_format="%.6g"))
     with plt.rc_context(STYLE):
-        out = STUDIES[study](df)
-        fig, text = out[0], out[1]
-        save_figure(fig, Path(figdir) / study)
-        plt.close(fig)
+        out = HANDLERS[study](df)
+        text = out.finding
+        save_figure(out.figure, Path(figdir) / study)
+        plt.close(out.figure)
     extra = ""
-    if len(out) > 2:
-        write_text(Path(root) / f"{study}_summary.csv", out[2].to_csv(index=False, float_format="%.6g"))
+    if out.summary is not None:
+        write_text(Path(root) / f"{study}_summary.csv", out.summary.to_csv(index=False, float_format="%.6g"))
         extra = f" Per-cell means and intervals: `results/ablations/{study}_summary.csv`."
     failed = df[df.status == "failed"]
     lines = [f"Jobs: {len(df)} ({len(failed)} failed). Table: `results/ablations/{study}.csv`.{extra}", "",
@@ -320,7 +367,7 @@ def aggregate(study: str, root: str | Path = "results/ablations", figdir: str | 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("study", choices=sorted(STUDIES))
+    ap.add_argument("study", choices=studies())
     ap.add_argument("--root", default="results/ablations")
     ap.add_argument("--figures", default="figures/ablations")
     a = ap.parse_args(argv)

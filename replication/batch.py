@@ -12,71 +12,16 @@ the same jobs one process per job and writes the same files.
 from __future__ import annotations
 
 import argparse
-import itertools
 import os
 import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
-from omegaconf import OmegaConf
-
+from .compose import compose_all, experiment_overrides
+from .catalog import STRATEGIES
 from .params import RunParams
 from .result import SimResult
 from .simulation import SimulationDiverged, run_params
-
-CONF_DIR = str(Path(__file__).resolve().parent.parent / "conf")
-STRATEGIES = ("group2", "group1", "proposed")        # column order of Tables 3-8
-# the paper's three speeds per path, from conf/trajectory/<path>.yaml (the single source)
-SPEEDS = {t: tuple(float(v) for v in OmegaConf.load(Path(CONF_DIR) / "trajectory" / f"{t}.yaml").speeds)
-          for t in ("circle", "eight", "square")}
-TABLE = {("circle", False): 3, ("eight", False): 4, ("square", False): 5,
-         ("circle", True): 6, ("eight", True): 7, ("square", True): 8}
-
-
-def experiment_overrides(name: str, extra: list[str] | tuple[str, ...] = (), group: str = "experiment") -> list[list[str]]:
-    """One override list per job of ``conf/<group>/<name>.yaml``: the product of its
-    ``hydra.sweeper.params`` (what ``-m`` would launch), or the union of its ``experiment_runs``."""
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfg = compose("config", overrides=[f"+{group}={name}", *extra], return_hydra_config=True)
-    GlobalHydra.instance().clear()
-    if "experiment_runs" in cfg:
-        return [o for sub in cfg.experiment_runs for o in experiment_overrides(str(sub), extra, group)]
-    params = cfg.hydra.sweeper.params or {}
-    keys = list(params)
-    grid = itertools.product(*[_sweep_values(str(params[k])) for k in keys])
-    return [[f"+{group}={name}", *(f"{k}={v}" for k, v in zip(keys, values)), *extra] for values in grid]
-
-
-def _sweep_values(spec: str) -> list[str]:
-    """The values of one sweep parameter, parsed by Hydra's own override grammar (lists, range(), ...)."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-
-    ov = OverridesParser.create().parse_override(f"k={spec}")
-    if not ov.is_sweep_override():
-        return [spec]
-    return list(ov.sweep_string_iterator())
-
-
-def table_overrides(extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:
-    """The 54 runs of Tables 3-8 (Section 4.4 = the circle, eight and square experiments)."""
-    return experiment_overrides("rms", extra)
-
-
-def cell_key(cfg) -> tuple[str, str, float, bool]:
-    """(trajectory, strategy, speed, neso) of a composed config: the table cell it fills."""
-    return str(cfg.trajectory.name), str(cfg.controller.name), float(cfg.speed), bool(cfg.neso)
-
-
-def compose_all(override_sets: list[list[str]]) -> list:
-    """Compose (and so type-check) one config per override set with Hydra's compose API."""
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
-        cfgs = [compose("config", overrides=list(o)) for o in override_sets]
-    GlobalHydra.instance().clear()
-    return cfgs
 
 
 def run_many(cfgs: list, workers: int = 2, keep_going: bool = False) -> list[SimResult | SimulationDiverged]:

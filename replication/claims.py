@@ -20,22 +20,14 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from .batch import SPEEDS, STRATEGIES
+from .catalog import PATHS, STRATEGIES, cells, run_file, speeds
+from .metrics import settle_time
 from .outputs import write_text
 from .result import SimResult
-from .tables import run_dir
 
 POS_TOL = 0.05     # [m]   position error that counts as "converged"
 VEL_TOL = 0.01     # [m/s] and [rad/s] for e_v, e_omega
 IMPACT = 1.2       # in-window / pre-window error above which the disturbance has a measurable impact
-
-
-def settle(t: np.ndarray, y: np.ndarray, tol: float) -> float:
-    """Time after which |y| <= tol to the end of the given record (inf if never)."""
-    above = np.nonzero(np.abs(y) > tol)[0]
-    if above.size == 0:
-        return 0.0
-    return math.inf if above[-1] == y.size - 1 else float(t[above[-1] + 1])
 
 
 def features(res: SimResult) -> dict:
@@ -62,8 +54,8 @@ def features(res: SimResult) -> dict:
     rms = lambda m: float(np.sqrt(np.mean(pos[m] ** 2))) if m.any() else math.nan  # noqa: E731
     return {
         "RMS_xy": res.metrics["RMS_xy"], "RMS_theta": res.metrics["RMS_theta"],
-        "t_pos": settle(t[pre], pos[pre], POS_TOL),
-        "t_vel": max(settle(t[pre], s["e_v"][pre], VEL_TOL), settle(t[pre], s["e_omega"][pre], VEL_TOL)),
+        "t_pos": settle_time(t[pre], pos[pre], POS_TOL),
+        "t_vel": max(settle_time(t[pre], s["e_v"][pre], VEL_TOL), settle_time(t[pre], s["e_omega"][pre], VEL_TOL)),
         "overshoot": float(max(0.0, -s["e_theta"].min())),
         "win_err": rms(win), "pre_err": rms(before),
         "u_peak": float(max(np.abs(s["u_r"]).max(), np.abs(s["u_l"]).max())),
@@ -73,15 +65,17 @@ def features(res: SimResult) -> dict:
 def feature_table(results: dict) -> pd.DataFrame:
     """results: {(trajectory, strategy, speed, neso): SimResult or None (diverged)} -> one row per run."""
     rows = []
-    for (traj, ctrl, speed, neso), res in results.items():
+    # rows in the catalog's cell order whatever order the runs came in (ties are then broken the same way)
+    order = lambda cell: (PATHS.index(cell[0]), STRATEGIES.index(cell[1]), cell[2], cell[3])  # noqa: E731
+    for (traj, ctrl, speed, neso) in sorted(results, key=order):
+        res = results[(traj, ctrl, speed, neso)]
         f = features(res) if isinstance(res, SimResult) else {"RMS_xy": math.nan, "RMS_theta": math.nan}
         rows.append({"trajectory": traj, "strategy": ctrl, "speed": speed, "neso": neso, **f})
     return pd.DataFrame(rows)
 
 
 def load_results(root: str | Path) -> dict:
-    return {(traj, c, v, n): SimResult.load(run_dir(Path(root), traj, c, v, n) / "result.npz")
-            for traj in SPEEDS for c in STRATEGIES for v in SPEEDS[traj] for n in (False, True)}
+    return {cell: SimResult.load(run_file(root, *cell)) for cell in cells()}
 
 
 # ------------------------------------------------------------------------------------------ claims
@@ -171,20 +165,20 @@ def c_square_oscillation(F):
 
 
 def c_group2_square(F):
-    d = F[(F.trajectory == "square") & (F.speed == max(SPEEDS["square"]))]
+    d = F[(F.trajectory == "square") & (F.speed == max(speeds("square")))]
     worst = [d[d.neso == n].set_index("strategy")["RMS_xy"].idxmax() for n in (False, True)]
-    return all(w == "group2" for w in worst), f"highest RMS_xy on the square at {max(SPEEDS['square'])} m/s: {worst} (NESO off, on)"
+    return all(w == "group2" for w in worst), f"highest RMS_xy on the square at {max(speeds('square'))} m/s: {worst} (NESO off, on)"
 
 
 def c_low_speed_advantage(F):
     k, parts = 0, []
     d = F[F.neso == False]  # noqa: E712
-    for traj in SPEEDS:
+    for traj in PATHS:
         g = d[d.trajectory == traj].pivot_table(index="speed", columns="strategy", values="RMS_xy")
         ratio = g["proposed"] / g[["group1", "group2"]].min(axis=1)
-        k += ratio.idxmin() == min(SPEEDS[traj])
+        k += ratio.idxmin() == min(speeds(traj))
         parts.append(f"{traj} " + "/".join(f"{r:.2f}" for r in ratio))
-    return k == len(SPEEDS), "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
+    return k == len(PATHS), "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from .batch import compose_all, run_many, table_overrides
+from .batch import run_many
+from .catalog import cells, run_name
+from .compose import compose_all, table_overrides
 from .simulation import SimulationDiverged
 
 TOLERANCE = 0.01
@@ -30,7 +32,10 @@ def study(steps: list[float], extra: list[str], workers: int = 2) -> pd.DataFram
             diverged = isinstance(res, SimulationDiverged)
             rows.append({"run": str(cfg.run_name), "step": h, "diverged": diverged,
                          **{k: math.nan if diverged else res.metrics[k] for k in ("RMS_xy", "RMS_theta")}})
+    # rows in the tables' cell order (the sweep's job order is Hydra's, alphabetical for glob(*))
+    order = {run_name(*c): i for i, c in enumerate(cells())}
     df = pd.DataFrame(rows)
+    df = df.iloc[sorted(range(len(df)), key=lambda i: (-df.step.iloc[i], order[df.run.iloc[i]]))].reset_index(drop=True)
     wide = df.pivot(index="run", columns="step")
     out = []
     for a, b in zip(steps[:-1], steps[1:]):

@@ -20,6 +20,7 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
+from .params import ENTRY_FORCE, ENTRY_WHEEL_TORQUE
 from .plant import B_m_solve
 
 
@@ -40,10 +41,10 @@ def noise_sequence(params, duration: float) -> np.ndarray:
 
 @nb.njit(cache=True)
 def entry(f1, f2, p):
-    """(F1 [N], F2 [N m], du_r [V], du_l [V]) for disturbance sample (f1, f2) at entry level p.dist_entry."""
-    if p.dist_entry == 0:
+    """(F1 [N], F2 [N m], du_r [V], du_l [V]) for disturbance sample (f1, f2) at entry level p.disturbance.entry."""
+    if p.disturbance.entry == ENTRY_FORCE:
         return f1, f2, 0.0, 0.0
-    if p.dist_entry == 1:
-        return f1 / p.r, p.R * f2 / p.r, 0.0, 0.0
+    if p.disturbance.entry == ENTRY_WHEEL_TORQUE:
+        return f1 / p.plant.r, p.plant.R * f2 / p.plant.r, 0.0, 0.0
     du_r, du_l = B_m_solve(f1, f2, p)
     return 0.0, 0.0, du_r, du_l

@@ -8,7 +8,7 @@ e_th wrapped to (-pi, pi].  Its dynamics (eq. 15), for robot velocities (v, omeg
     de_th = omega_ref - omega
 (the controllers' V_c stands where the robot's V is when velocity tracking is ideal).
 
-Theorem 1 (eqs 16-17), minus signs and fraction bars restored (see nonlinearities.py for b1..b6):
+Theorem 1 (eqs 16-17), minus signs and fraction bars restored (b1..b6 from Lemma 1, gains.py):
     omega_c = omega_ref + k2 atan(e_y) + b1 e_th + b2 sig(e_th)^(1-eps) + b3 sig(e_th)^(1+eps)
     phi_x   = (k1 + b1) e_x - k2 atan(e_y) + b2 sig(e_x)^(1-eps) + b3 sig(e_x)^(1+eps)
     zeta    = e_x + z,  dz/dt = phi_x                                                       (17)
@@ -34,6 +34,7 @@ import numba as nb
 import numpy as np
 
 from .nonlinearities import sig, switch
+from .params import VC_EXACT
 
 
 @nb.njit(cache=True)
@@ -46,15 +47,16 @@ def pose_error(x, y, th, xr, yr, thr):
 
 
 @nb.njit(cache=True)
-def theorem1(ex, ey, eth, z, vr, wr, p):
-    """Theorem 1: (v_c [m/s], omega_c [rad/s], zeta [m], dz/dt [m/s]) for integral state z [m]."""
-    e = p.eps1
-    w_c = wr + p.k2 * np.arctan(ey) + p.b1 * eth + p.b2 * sig(eth, 1.0 - e) + p.b3 * sig(eth, 1.0 + e)
-    phi_x = (p.k1 + p.b1) * ex - p.k2 * np.arctan(ey) + p.b2 * sig(ex, 1.0 - e) + p.b3 * sig(ex, 1.0 + e)
+def theorem1(ex, ey, eth, z, vr, wr, k):
+    """Theorem 1 with block k (params.Theorem1Params): (v_c [m/s], omega_c [rad/s], zeta [m], dz/dt [m/s])
+    for integral state z [m]."""
+    e = k.eps
+    w_c = wr + k.k2 * np.arctan(ey) + k.b1 * eth + k.b2 * sig(eth, 1.0 - e) + k.b3 * sig(eth, 1.0 + e)
+    phi_x = (k.k1 + k.b1) * ex - k.k2 * np.arctan(ey) + k.b2 * sig(ex, 1.0 - e) + k.b3 * sig(ex, 1.0 + e)
     zeta = ex + z
-    reach = (p.b4 * zeta + p.b5 * sig(zeta, 1.0 - e) + p.b6 * sig(zeta, 1.0 + e)
-             + p.b7 * switch(zeta, p.zeta_layer))
-    if p.vc_exact > 0.5:
+    reach = (k.b4 * zeta + k.b5 * sig(zeta, 1.0 - e) + k.b6 * sig(zeta, 1.0 + e)
+             + k.b7 * switch(zeta, k.sign_layer))
+    if k.vc_form == VC_EXACT:
         v_ff = vr * np.cos(eth) + w_c * ey
     else:
         v_ff = vr + wr * ey
@@ -62,6 +64,6 @@ def theorem1(ex, ey, eth, z, vr, wr, p):
 
 
 @nb.njit(cache=True)
-def classical(ex, ey, eth, vr, wr, p):
-    """Groups 1 and 2: (v_c [m/s], omega_c [rad/s])."""
-    return vr * np.cos(eth) + p.kx * ex, wr + vr * p.ky * ey + vr * p.ktheta * np.sin(eth)
+def classical(ex, ey, eth, vr, wr, k):
+    """Groups 1 and 2 with block k (params.ClassicalKinematicParams): (v_c [m/s], omega_c [rad/s])."""
+    return vr * np.cos(eth) + k.kx * ex, wr + vr * k.ky * ey + vr * k.ktheta * np.sin(eth)

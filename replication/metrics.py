@@ -6,6 +6,10 @@
 x_e^2 + y_e^2 is the same in the world and the robot frame (R of (14) is a rotation), so e_x^2 + e_y^2 is
 used; theta_e is the wrapped heading error.  The integrals are accumulated by the simulation at every
 integration step (trapezoid rule); ``rms_of_signal`` recomputes them from recorded samples.
+
+Settling time (one definition for the theory checks, the claims and the studies): the first recorded time
+after which |y| <= tol holds to the end of the record; 0 if it always holds, ``inf`` ("never") if the last
+sample is still outside.
 """
 from __future__ import annotations
 
@@ -23,3 +27,11 @@ def rms_of_signal(t: np.ndarray, *components: np.ndarray) -> float:
     """RMS over [t0, t_end] of the Euclidean norm of the given error components (trapezoid rule)."""
     sq = sum(np.asarray(c, float) ** 2 for c in components)
     return rms(float(np.trapezoid(sq, t)), float(t[-1] - t[0]))
+
+
+def settle_time(t: np.ndarray, y: np.ndarray, tol: float) -> float:
+    """Time [s] after which |y| <= tol to the end of the record (0 if always, inf if never)."""
+    above = np.nonzero(np.abs(y) > tol)[0]
+    if above.size == 0:
+        return 0.0
+    return math.inf if above[-1] == y.size - 1 else float(t[above[-1] + 1])

@@ -6,7 +6,7 @@ Observer (24), per channel, with x1~ = x1 - x1^ (V and dV/dt measured):
     dx2^ = x3^ + kappa2 fal(x1~) + B_m u + g_m(x1, x2)
     dx3^ = kappa3 fal(x1~)
 fal as in (25) with the second case |e| <= sigma (D-FAL).  Bandwidth gains (Remark 3, ref. [41]):
-kappa1 = 3 w0, kappa2 = 3 w0^2, kappa3 = w0^3, w0 = 150 rad/s.
+kappa1 = 3 w0, kappa2 = 3 w0^2, kappa3 = w0^3, w0 = 150 rad/s (gains.py).
 
 Error system (26)-(27), with fal replaced by its linear part (exact for |x1~| <= sigma when
 sigma = 1, our default), state X~ = (x1~, x2~, x3~) in R^6:
@@ -24,11 +24,6 @@ from scipy.linalg import solve_continuous_lyapunov
 from .nonlinearities import fal
 
 
-def bandwidth_gains(omega0: float) -> tuple[float, float, float]:
-    """(kappa1, kappa2, kappa3) of Remark 3 for bandwidth omega0 [rad/s]."""
-    return 3.0 * omega0, 3.0 * omega0**2, omega0**3
-
-
 def error_matrix(k1: float, k2: float, k3: float) -> np.ndarray:
     """The 6x6 matrix A of eq. (27) (two decoupled channels)."""
     I2, Z = np.eye(2), np.zeros((2, 2))
@@ -42,7 +37,8 @@ def lyapunov_P(A: np.ndarray, Q: np.ndarray | None = None) -> np.ndarray:
 
 
 @nb.njit(cache=True)
-def neso_rhs(V, xh1, xh2, xh3, bu, g, p):
-    """One channel of (24): (dx1^, dx2^, dx3^) for measured V, B_m u (bu) and g_m (g)."""
-    f = fal(V - xh1, p.fal_alpha, p.fal_sigma)
-    return xh2 + p.kappa1 * f, xh3 + p.kappa2 * f + bu + g, p.kappa3 * f
+def neso_rhs(V, xh1, xh2, xh3, bu, g, k):
+    """One channel of (24) with block k (params.ObserverParams): (dx1^, dx2^, dx3^) for measured V,
+    B_m u (bu) and g_m (g)."""
+    f = fal(V - xh1, k.fal_alpha, k.fal_sigma)
+    return xh2 + k.kappa1 * f, xh3 + k.kappa2 * f + bu + g, k.kappa3 * f

@@ -1,107 +1,44 @@
-"""Frozen parameter dataclasses (field names = YAML keys) and the range checks run before any simulation.
+"""Frozen parameter dataclasses: the field names are the YAML keys, each field states its range once,
+each block owns its derived gains (properties), and ``RunParams.kernel()`` hands them to the compiled loop.
 
 Every choice the paper leaves open is a field here with a default in ``conf/`` and an entry in
-REPORT.md's deviations list; the ``D-...`` tags in the comments point to those entries.
-
-``RunParams.from_cfg`` turns a resolved Hydra/OmegaConf config into these dataclasses and raises
-``ConfigError`` naming the key and the allowed range for anything out of range, unknown or mistyped.
-``RunParams.kernel()`` flattens them into the numeric NamedTuple that the compiled loop reads.
+REPORT.md's deviations list; the ``D-...`` tags in the comments point to those entries.  How a field is
+declared and checked is in schema.py; the cross-field checks are the ``check`` methods below.
 """
 from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field, fields
-from typing import Any, Mapping, NamedTuple
+from collections import namedtuple
+from dataclasses import dataclass
+from typing import Any, Literal, Mapping
 
-from .nonlinearities import predefined_time_gains
+from .catalog import PATHS, STRATEGIES
+from .gains import bandwidth_gains, predefined_time_gains
+from .schema import ConfigError, block, build, code, kernel_block, kernel_type, param, require, to_dict
 
-try:  # config resolvers: ${pick:list,index} (a path's speed by level 0, 1, 2), ${plus:a,b}
-    from omegaconf import OmegaConf
-
-    if not OmegaConf.has_resolver("pick"):
-        OmegaConf.register_new_resolver("pick", lambda seq, i: seq[int(i)])
-    if not OmegaConf.has_resolver("plus"):
-        OmegaConf.register_new_resolver("plus", lambda a, b: float(a) + float(b))
-except ImportError:  # pragma: no cover - omegaconf is a dependency
-    pass
+__all__ = ["ConfigError", "RunParams"]
 
 
-class ConfigError(ValueError):
-    """A config value outside its allowed range; the message names the key."""
-
-
-def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
-    if not ok:
-        raise ConfigError(f"config key '{key}' = {value!r} is not allowed: {allowed}")
-
-
-def _positive(obj, prefix: str, *names: str) -> None:
-    for n in names:
-        v = getattr(obj, n)
-        _require(math.isfinite(v) and v > 0, f"{prefix}.{n}", v, "must be a finite number > 0")
-
-
-def _choice(obj, prefix: str, name: str, options: tuple[str, ...]) -> None:
-    v = getattr(obj, name)
-    _require(v in options, f"{prefix}.{name}", v, f"must be one of {', '.join(options)}")
-
-
-def _build(cls, data: Mapping[str, Any], prefix: str):
-    """Instantiate a (possibly nested) dataclass from a mapping, rejecting unknown keys and bad types."""
-    if not isinstance(data, Mapping):
-        raise ConfigError(f"config key '{prefix}' must be a mapping, got {data!r}")
-    known = {f.name: f for f in fields(cls)}
-    unknown = sorted(set(data) - set(known))
-    if unknown:
-        raise ConfigError(
-            f"unknown config key '{prefix}.{unknown[0]}'; allowed keys under '{prefix}': {', '.join(known)}"
-        )
-    kwargs = {}
-    for name, f in known.items():
-        if name not in data:
-            continue
-        v = data[name]
-        key = f"{prefix}.{name}"
-        default = f.default if f.default is not dataclasses.MISSING else f.default_factory()  # type: ignore[misc]
-        if dataclasses.is_dataclass(default):
-            v = _build(type(default), v, key)
-        elif isinstance(default, bool):
-            _require(isinstance(v, bool), key, v, "must be true or false")
-        elif isinstance(default, float):
-            _require(isinstance(v, (int, float)) and not isinstance(v, bool), key, v, "must be a number")
-            v = float(v)
-        elif isinstance(default, int):
-            _require(isinstance(v, int) and not isinstance(v, bool), key, v, "must be an integer")
-        elif isinstance(default, str):
-            _require(isinstance(v, str), key, v, "must be a string")
-        elif isinstance(default, tuple):
-            _require(isinstance(v, (list, tuple)) and len(v) == len(default), key, v,
-                     f"must be a list of {len(default)} numbers")
-            v = tuple(float(x) for x in v)
-        kwargs[name] = v
-    obj = cls(**kwargs)
-    obj.validate(prefix)
-    return obj
+def _gains(T: str, i: int, doc: str) -> property:
+    """Lemma-1 gain number i (0, 1, 2) for the block's eps and predefined time ``T`` (gains.py)."""
+    return property(lambda s: predefined_time_gains(s.eps, getattr(s, T))[i], doc=doc)
 
 
 # --------------------------------------------------------------------------------------------- plant
 @dataclass(frozen=True)
 class PlantParams:
-    """Table 1 (Qbot 2 with geared DC motors). SI units: m, ohm, H, kg m^2, kg, -, V s/rad, N m/A."""
+    """Table 1 (Qbot 2 with geared DC motors)."""
 
-    R: float = 0.115          # half of the wheel track [m] (the paper's 2R is the wheel distance)
-    r: float = 0.035          # wheel radius [m]; Table 1 prints "0.0.35" (D-R)
-    R_m: float = 5.39         # armature resistance [ohm]
-    L_m: float = 0.000362     # armature inductance [H]
-    I: float = 2.5            # yaw inertia [kg m^2], as printed (D-KE)
-    m: float = 3.82           # mass [kg]
-    N: float = 30.0           # gear ratio
-    k_e: float = 0.00114286   # back-EMF constant [V s/rad] as printed (D-KE)
-    k_tau: float = 0.1091348  # torque constant [N m/A]
-
-    def validate(self, prefix: str) -> None:
-        _positive(self, prefix, *[f.name for f in fields(self)])
+    R: float = param(0.115, gt=0, unit="m")          # half of the wheel track (the paper's 2R is the wheel distance)
+    r: float = param(0.035, gt=0, unit="m")          # wheel radius; Table 1 prints "0.0.35" (D-R)
+    R_m: float = param(5.39, gt=0, unit="ohm")       # armature resistance
+    L_m: float = param(0.000362, gt=0, unit="H")     # armature inductance
+    I: float = param(2.5, gt=0, unit="kg m^2")       # yaw inertia, as printed (D-KE)
+    m: float = param(3.82, gt=0, unit="kg")          # mass
+    N: float = param(30.0, gt=0, unit="-")           # gear ratio
+    k_e: float = param(0.00114286, gt=0, unit="V s/rad")  # back-EMF constant as printed (D-KE)
+    k_tau: float = param(0.1091348, gt=0, unit="N m/A")   # torque constant
 
 
 @dataclass(frozen=True)
@@ -112,13 +49,8 @@ class MismatchParams:
     values, so the difference enters the lumped disturbance F_m seen by the reduced model.
     """
 
-    m_factor: float = 1.0
-    I_factor: float = 1.0
-
-    def validate(self, prefix: str) -> None:
-        for n in ("m_factor", "I_factor"):
-            v = getattr(self, n)
-            _require(math.isfinite(v) and 0.1 <= v <= 10.0, f"{prefix}.{n}", v, "must satisfy 0.1 <= factor <= 10")
+    m_factor: float = param(1.0, ge=0.1, le=10.0, symbol="factor")
+    I_factor: float = param(1.0, ge=0.1, le=10.0, symbol="factor")
 
 
 # ---------------------------------------------------------------------------------------- trajectory
@@ -133,406 +65,30 @@ class TrajectoryParams:
             at each corner the heading steps by +90 deg and omega_ref = 0 (the Dirac is dropped, D-CORNER)
     """
 
-    name: str = "circle"
-    initial_pose: tuple = (0.0, 0.0, 0.0)  # robot's (x [m], y [m], theta [rad]) at t = 0
-    radius: float = 2.5
-    center_y: float = 3.5
-    amp_x: float = 2.0
-    amp_y: float = 1.0
-    side: float = 2.0
-    start: tuple = (2.0, 0.0)
-    speeds: tuple = (0.25, 0.5, 1.0)       # the paper's three speeds for this path [m/s] (speed_level 0, 1, 2)
-    eight_speed: str = "mean"              # what "speed" means on the eight: its lap mean or its peak (D-SPEED)
+    name: Literal[PATHS] = "circle"
+    initial_pose: tuple = param((0.0, 0.0, 0.0), unit="m, m, rad")  # robot's (x, y, theta) at t = 0
+    radius: float = param(2.5, gt=0, unit="m")
+    center_y: float = param(3.5, unit="m")
+    amp_x: float = param(2.0, gt=0, unit="m")
+    amp_y: float = param(1.0, gt=0, unit="m")
+    side: float = param(2.0, gt=0, unit="m")
+    start: tuple = param((2.0, 0.0), unit="m")
+    speeds: tuple = param((0.25, 0.5, 1.0), gt=0, unit="m/s")  # the paper's three speeds (speed_level 0, 1, 2)
+    eight_speed: Literal["mean", "peak"] = "mean"   # what "speed" means on the eight: lap mean or peak (D-SPEED)
 
-    def validate(self, prefix: str) -> None:
-        _choice(self, prefix, "name", ("circle", "eight", "square"))
-        _choice(self, prefix, "eight_speed", ("mean", "peak"))
-        for i, v in enumerate(self.speeds):
-            _require(math.isfinite(v) and v > 0, f"{prefix}.speeds[{i}]", v, "must be > 0")
-        _positive(self, prefix, "radius", "amp_x", "amp_y", "side")
-        for i, v in enumerate(self.initial_pose):
-            _require(math.isfinite(v), f"{prefix}.initial_pose[{i}]", v, "must be finite")
-        for i, v in enumerate(self.start):
-            _require(math.isfinite(v), f"{prefix}.start[{i}]", v, "must be finite")
-
-
-# -------------------------------------------------------------------------------------- controllers
-@dataclass(frozen=True)
-class Theorem1Params:
-    """Predefined-time kinematic law, eqs (16)-(17), Table 2."""
-
-    eps: float = 0.5
-    T1: float = 2.0
-    T2: float = 2.0
-    k1: float = 4.0
-    k2: float = 8.0
-    b7: float = 0.01
-    vc_form: str = "exact"      # exact: v_ref cos(e_theta) + omega_c e_y (needed by (18)); printed: v_ref + omega_ref e_y (D-VC)
-    sign_layer: float = 0.0     # boundary layer of sat() replacing sgn(zeta); 0 = sgn as printed in (16) (D-SAT)
-
-    def validate(self, prefix: str) -> None:
-        _require(0.0 < self.eps < 1.0, f"{prefix}.eps", self.eps, "must satisfy 0 < eps < 1 (Lemma 1)")
-        _positive(self, prefix, "T1", "T2", "k1", "k2")
-        _require(self.b7 >= 0.0, f"{prefix}.b7", self.b7, "must be >= 0")
-        _choice(self, prefix, "vc_form", ("exact", "printed"))
-        _require(self.sign_layer >= 0.0, f"{prefix}.sign_layer", self.sign_layer, "must be >= 0")
-
-
-@dataclass(frozen=True)
-class ClassicalKinematicParams:
-    """Kanayama-type law of Groups 1 and 2 (Section 4): v_c = v_r cos e_th + kx e_x,
-    omega_c = omega_r + v_r ky e_y + v_r k_theta sin e_th."""
-
-    kx: float = 10.0
-    ky: float = 10.0
-    ktheta: float = 7.0
-
-    def validate(self, prefix: str) -> None:
-        _positive(self, prefix, "kx", "ky", "ktheta")
-
-
-@dataclass(frozen=True)
-class PTNFTSMCParams:
-    """Theorem 2, eqs (35)-(40), Table 2."""
-
-    eps: float = 0.5
-    T3: float = 0.5
-    alpha: float = 30.0
-    beta: float = 10.0
-    p1: float = 5.0 / 3.0      # Table 2 (D-PQ)
-    q1: float = 7.0 / 5.0      # Table 2 (D-PQ)
-    c4: float = 0.01
-    sat_layer: float = 0.05    # Remark 5 boundary layer for sign(S); not given (D-SAT)
-    reaching: str = "proof"    # proof: reaching terms inside (beta/q1)|de|^(1-q1)(...) as (43) needs; nonsingular: outside (D-REACH)
-    edot_floor: float = 1e-3   # |de_V| floor in |de_V|^(1-q1) for reaching=proof [m/s^2 or rad/s^2] (D-REACH)
-
-    def validate(self, prefix: str) -> None:
-        _require(0.0 < self.eps < 1.0, f"{prefix}.eps", self.eps, "must satisfy 0 < eps < 1 (Lemma 1)")
-        _positive(self, prefix, "T3", "alpha", "beta", "edot_floor")
-        _require(self.p1 > 1.0 and math.isfinite(self.p1), f"{prefix}.p1", self.p1,
-                 "must satisfy p1 > 1 (fast term of the surface (35))")
-        _require(0.0 < self.q1 < 2.0, f"{prefix}.q1", self.q1,
-                 "must satisfy 0 < q1 < 2 (the equivalent control (39) needs |de_V|^(2-q1), nonsingular only for q1 < 2)")
-        _require(self.c4 >= 0.0, f"{prefix}.c4", self.c4, "must be >= 0")
-        _require(self.sat_layer >= 0.0, f"{prefix}.sat_layer", self.sat_layer, "must be >= 0 (0 = sign)")
-        _choice(self, prefix, "reaching", ("proof", "nonsingular"))
-
-
-@dataclass(frozen=True)
-class FTNFTSMCParams:
-    """Group 1 dynamic law (ref. [36] as printed in Section 4)."""
-
-    lambda1: float = 0.5
-    lambda2: float = 0.5
-    gamma1: float = 2.5
-    gamma2: float = 5.0 / 3.0
-    Kp: float = 20.0
-    Kd: float = 20.0
-    c1: float = 0.5
-    c2: float = 1.5
-
-    def validate(self, prefix: str) -> None:
-        _positive(self, prefix, "lambda1", "lambda2", "Kp", "Kd")
-        _require(1.0 < self.gamma2 < 2.0, f"{prefix}.gamma2", self.gamma2,
-                 "must satisfy 1 < gamma2 < 2 (nonsingular, finite time on S = 0)")
-        _require(self.gamma1 > self.gamma2, f"{prefix}.gamma1", self.gamma1, "must satisfy gamma1 > gamma2")
-        _require(0.0 < self.c1 < 1.0, f"{prefix}.c1", self.c1, "must satisfy 0 < c1 < 1 (fixed-time reaching)")
-        _require(self.c2 > 1.0, f"{prefix}.c2", self.c2, "must satisfy c2 > 1 (fixed-time reaching)")
-
-
-@dataclass(frozen=True)
-class AITSMCParams:
-    """Group 2 dynamic law (ref. [17] as printed in Section 4)."""
-
-    lambda1: float = 4.0
-    lambda2: float = 4.0
-    m_ratio: float = 5.0 / 7.0   # m1/m2
-    alpha: float = 0.55
-    beta: float = 4.0
-    k: float = 0.05              # k1 = k2
-    gamma0: float = 0.0          # initial adaptive gain (not given)
-    surface: str = "damped"      # printed: S = de + Int(l1 e + l2 sig(e)^m); damped: S = de + l1 e + l2 Int sig(e)^m (D-AITSMC)
-    adaptive_law: str = "leaky"  # leaky: k dg/dt = |S| - g ; integral: dg/dt = |S| / k (D-ADAPT)
-
-    def validate(self, prefix: str) -> None:
-        _positive(self, prefix, "lambda1", "lambda2", "beta", "k")
-        _require(0.0 < self.m_ratio < 1.0, f"{prefix}.m_ratio", self.m_ratio, "must satisfy 0 < m1/m2 < 1")
-        _require(0.0 < self.alpha < 1.0, f"{prefix}.alpha", self.alpha, "must satisfy 0 < alpha < 1")
-        _require(self.gamma0 >= 0.0, f"{prefix}.gamma0", self.gamma0, "must be >= 0")
-        _choice(self, prefix, "surface", ("printed", "damped"))
-        _choice(self, prefix, "adaptive_law", ("leaky", "integral"))
-
-
-KINEMATIC = {"proposed": Theorem1Params, "group1": ClassicalKinematicParams, "group2": ClassicalKinematicParams}
-DYNAMIC = {"proposed": PTNFTSMCParams, "group1": FTNFTSMCParams, "group2": AITSMCParams}
-STRATEGY_ID = {"proposed": 0, "group1": 1, "group2": 2}
-
-
-@dataclass(frozen=True)
-class ControllerParams:
-    name: str
-    kinematic: Any
-    dynamic: Any
-
-
-# ----------------------------------------------------------------------------------- observer etc.
-@dataclass(frozen=True)
-class ObserverParams:
-    """NESO (24)-(25) with bandwidth gains (Remark 3)."""
-
-    omega0: float = 150.0     # bandwidth [rad/s]
-    fal_alpha: float = 0.5    # exponent of fal (Remark 3: "typically 0.5")
-    fal_sigma: float = 1.0    # linear interval; not given. 1 makes (27) exact for |x1~| <= 1 (D-FAL)
-
-    def validate(self, prefix: str) -> None:
-        _positive(self, prefix, "omega0", "fal_sigma")
-        _require(0.0 < self.fal_alpha <= 1.0, f"{prefix}.fal_alpha", self.fal_alpha, "must satisfy 0 < fal_alpha <= 1")
-
-
-@dataclass(frozen=True)
-class DisturbanceParams:
-    """f_i ~ N(mean, variance) on [t1, t2] (fractions of the run), held for ``sample_time`` (D-DIST)."""
-
-    enabled: bool = True
-    entry: str = "lumped"      # force: F = f [N, N m]; wheel_torque: F = (f1 / r, R f2 / r) as F_m of (7); lumped: F_m = f
-    mean: float = 5.0
-    variance: float = 0.1
-    sample_time: float = 0.1   # zero-order hold [s] (Simulink Random Number block default)
-    t1: float = 0.4            # window start, fraction of the run duration
-    t2: float = 0.6            # window end, fraction of the run duration
-
-    def validate(self, prefix: str) -> None:
-        _choice(self, prefix, "entry", ("force", "wheel_torque", "lumped"))
-        _require(math.isfinite(self.mean), f"{prefix}.mean", self.mean, "must be finite")
-        _require(math.isfinite(self.variance) and self.variance >= 0, f"{prefix}.variance", self.variance, "must be >= 0")
-        _positive(self, prefix, "sample_time")
-        _require(0.0 <= self.t1 <= 1.0, f"{prefix}.t1", self.t1, "must satisfy 0 <= t1 <= 1 (fraction of the run)")
-        _require(self.t1 <= self.t2 <= 1.0, f"{prefix}.t2", self.t2, f"must satisfy t1 ({self.t1}) <= t2 <= 1")
-
-
-@dataclass(frozen=True)
-class CommandFilterParams:
-    """Second-order command filter that supplies V_c and its two derivatives (D-VCDOT)."""
-
-    omega: float = 200.0       # natural frequency [rad/s], critically damped
-
-    def validate(self, prefix: str) -> None:
-        _positive(self, prefix, "omega")
-
-
-@dataclass(frozen=True)
-class SimParams:
-    step: float = 1e-3          # fixed RK4 step [s]; chosen by the convergence study (D-STEP)
-    laps: float = 1.0           # run duration in laps of the reference (D-TSIM)
-    record_dt: float = 0.01     # output sample period of the recorded signals [s]
-    u_max: float = math.inf     # armature-voltage limit [V]; the paper has none
-    divergence_limit: float = 1e6  # |state| above this stops the run as diverged
-
-    def validate(self, prefix: str) -> None:
-        _positive(self, prefix, "step", "laps", "record_dt", "divergence_limit")
-        _require(self.step <= 0.01, f"{prefix}.step", self.step, "must satisfy 0 < step <= 0.01 s")
-        _require(self.u_max > 0, f"{prefix}.u_max", self.u_max, "must be > 0 (use .inf for no limit)")
-        ratio = self.record_dt / self.step
-        _require(abs(ratio - round(ratio)) < 1e-6 and ratio >= 1, f"{prefix}.record_dt", self.record_dt,
-                 f"must be a whole multiple (>= 1) of sim.step = {self.step}")
-
-
-# ------------------------------------------------------------------------------------------ the run
-class Kernel(NamedTuple):
-    """Flat numeric view of RunParams for the compiled loop (see simulation.py)."""
-
-    # plant model (controllers, NESO) and the true inertias of the simulated physics
-    R: float; r: float; R_m: float; L_m: float; I: float; m: float; N: float; k_e: float; k_tau: float
-    m_true: float; I_true: float
-    # strategy
-    strategy: int; neso_on: float
-    # trajectory
-    traj: int; rate: float; radius: float; center_y: float; amp_x: float; amp_y: float
-    side: float; speed: float; start_x: float; start_y: float
-    # Theorem 1
-    eps1: float; b1: float; b2: float; b3: float; b4: float; b5: float; b6: float; b7: float
-    k1: float; k2: float; vc_exact: float; zeta_layer: float
-    # classical kinematic law
-    kx: float; ky: float; ktheta: float
-    # PTNFTSMC
-    eps3: float; c1: float; c2: float; c3: float; c4: float; alpha: float; beta: float
-    p1: float; q1: float; s_layer: float; reach_proof: float; edot_floor: float
-    # FTNFTSMC
-    f_l1: float; f_l2: float; f_g1: float; f_g2: float; f_Kp: float; f_Kd: float; f_c1: float; f_c2: float
-    # AITSMC
-    a_l1: float; a_l2: float; a_m: float; a_alpha: float; a_beta: float; a_k: float
-    a_damped: float; a_leaky: float
-    # NESO
-    kappa1: float; kappa2: float; kappa3: float; fal_alpha: float; fal_sigma: float
-    # command filter, limits
-    wf: float; u_max: float; div_limit: float
-    # disturbance entry: 0 force, 1 wheel torque, 2 lumped
-    dist_entry: int; dist_Ts: float
-
-
-TRAJ_ID = {"circle": 0, "eight": 1, "square": 2}
-ENTRY_ID = {"force": 0, "wheel_torque": 1, "lumped": 2}
-
-
-@dataclass(frozen=True)
-class RunParams:
-    plant: PlantParams = field(default_factory=PlantParams)
-    mismatch: MismatchParams = field(default_factory=MismatchParams)
-    trajectory: TrajectoryParams = field(default_factory=TrajectoryParams)
-    controller: ControllerParams = field(
-        default_factory=lambda: ControllerParams("proposed", Theorem1Params(), PTNFTSMCParams()))
-    observer: ObserverParams = field(default_factory=ObserverParams)
-    disturbance: DisturbanceParams = field(default_factory=DisturbanceParams)
-    command_filter: CommandFilterParams = field(default_factory=CommandFilterParams)
-    sim: SimParams = field(default_factory=SimParams)
-    speed: float = 0.5
-    neso: bool = True
-    seed: int = 0
-
-    # ------------------------------------------------------------------ construction and checks
-    @classmethod
-    def from_cfg(cls, cfg: Mapping[str, Any]) -> "RunParams":
-        """Validated parameters from a resolved config mapping (OmegaConf containers are converted)."""
-        try:
-            from omegaconf import DictConfig, OmegaConf
-
-            if isinstance(cfg, DictConfig):
-                cfg = OmegaConf.to_container(cfg, resolve=True)
-        except ImportError:  # pragma: no cover - omegaconf is a dependency
-            pass
-        cfg = {k: v for k, v in cfg.items()
-               if k not in ("hydra", "out_dir", "run_name", "experiment_runs", "speed_level", "study")}
-        ctrl = cfg.get("controller", {})
-        if not isinstance(ctrl, Mapping):
-            raise ConfigError(f"config key 'controller' must be a mapping, got {ctrl!r}")
-        name = ctrl.get("name")
-        _require(name in STRATEGY_ID, "controller.name", name, f"must be one of {', '.join(STRATEGY_ID)}")
-        extra = sorted(set(ctrl) - {"name", "kinematic", "dynamic"})
-        if extra:
-            raise ConfigError(f"unknown config key 'controller.{extra[0]}'; allowed: name, kinematic, dynamic")
-        controller = ControllerParams(
-            name,
-            _build(KINEMATIC[name], ctrl.get("kinematic", {}), "controller.kinematic"),
-            _build(DYNAMIC[name], ctrl.get("dynamic", {}), "controller.dynamic"),
-        )
-        top = {k: v for k, v in cfg.items() if k != "controller"}
-        known = {f.name for f in fields(cls)} - {"controller"}
-        unknown = sorted(set(top) - known)
-        if unknown:
-            raise ConfigError(f"unknown config key '{unknown[0]}'; allowed top-level keys: {', '.join(sorted(known | {'controller'}))}")
-        sub = {}
-        for f in fields(cls):
-            if f.name in top and f.name not in ("speed", "neso", "seed"):
-                sub[f.name] = _build(type(f.default_factory()), top[f.name], f.name)  # type: ignore[misc]
-        speed = top.get("speed", 0.5)
-        _require(isinstance(speed, (int, float)) and not isinstance(speed, bool) and math.isfinite(speed)
-                 and 0 < speed <= 5.0, "speed", speed, "must satisfy 0 < speed <= 5 m/s")
-        neso = top.get("neso", True)
-        _require(isinstance(neso, bool), "neso", neso, "must be true or false")
-        seed = top.get("seed", 0)
-        _require(isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0, "seed", seed,
-                 "must be an integer >= 0")
-        out = cls(controller=controller, speed=float(speed), neso=neso, seed=seed, **sub)
-        out.validate()
-        return out
-
-    def validate(self) -> None:
-        """Cross-field checks (the per-block checks ran in _build)."""
-        ts, h = self.disturbance.sample_time, self.sim.step
-        _require(abs(ts / h - round(ts / h)) < 1e-6, "disturbance.sample_time", ts,
-                 f"must be a whole multiple of sim.step = {h} (the held noise must switch on step boundaries)")
-        # RK4 is stable for |lambda h| < 2.78; keep the fastest designed mode (command filter or NESO) well inside.
-        fastest = max(self.command_filter.omega, 3.0 * self.observer.omega0 / self.observer.fal_sigma ** (1 - self.observer.fal_alpha))
-        _require(fastest * h < 1.0, "sim.step", h,
-                 f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)")
-        # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped and the model's m, I
-        # are the robot's: a voltage limit exposes the whole pole, a mass error the fraction |1 - 1/factor|.
-        pole = self.plant.R_m / self.plant.L_m
-        exposed = max(abs(1 - 1 / self.mismatch.m_factor), abs(1 - 1 / self.mismatch.I_factor),
-                      1.0 if math.isfinite(self.sim.u_max) else 0.0)
-        if exposed > 0:
-            _require(exposed * pole * h < 2.0, "sim.step", h,
-                     f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max or mismatch set, the electrical pole "
-                     f"{exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2")
-
-    def as_dict(self) -> dict:
-        """Plain-dict form of the resolved parameters (YAML keys), plus the derived run quantities."""
-        d = dataclasses.asdict(self)
-        d["derived"] = {"duration": self.duration, "lap_time": self.lap_time, "rate": self.rate}
-        return d
-
-    # ------------------------------------------------------------------ derived quantities
-    @property
-    def eight_rate(self) -> float:
-        """a [1/s] of the figure-eight such that its lap-mean (or peak) speed equals ``speed``."""
-        t = self.trajectory
-        return self.speed / eight_speed_per_rate(t.amp_x, t.amp_y, t.eight_speed)
-
-    @property
-    def rate(self) -> float:
-        """Angular rate [1/s] of the reference parameter (circle w, eight a; square: 0)."""
-        t = self.trajectory
-        if t.name == "circle":
-            return self.speed / t.radius
-        if t.name == "eight":
-            return self.eight_rate
+    def rate(self, speed: float) -> float:
+        """Angular rate [1/s] of the reference parameter at ``speed`` [m/s] (circle w, eight a; square 0)."""
+        if self.name == "circle":
+            return speed / self.radius
+        if self.name == "eight":
+            return speed / eight_speed_per_rate(self.amp_x, self.amp_y, self.eight_speed)
         return 0.0
 
-    @property
-    def lap_time(self) -> float:
-        """Duration of one lap of the reference [s]."""
-        t = self.trajectory
-        if t.name == "square":
-            return 4.0 * t.side / self.speed
-        return 2.0 * math.pi / self.rate
-
-    @property
-    def duration(self) -> float:
-        """Simulated time T_sim [s], a whole number of steps."""
-        n = round(self.sim.laps * self.lap_time / self.sim.step)
-        return n * self.sim.step
-
-    def kernel(self) -> Kernel:
-        p, t, c = self.plant, self.trajectory, self.controller
-        kin, dyn = c.kinematic, c.dynamic
-        k = dict(
-            R=p.R, r=p.r, R_m=p.R_m, L_m=p.L_m, I=p.I, m=p.m, N=p.N, k_e=p.k_e, k_tau=p.k_tau,
-            m_true=p.m * self.mismatch.m_factor, I_true=p.I * self.mismatch.I_factor,
-            strategy=STRATEGY_ID[c.name], neso_on=1.0 if self.neso else 0.0,
-            traj=TRAJ_ID[t.name], rate=self.rate, radius=t.radius, center_y=t.center_y, amp_x=t.amp_x,
-            amp_y=t.amp_y, side=t.side, speed=self.speed, start_x=t.start[0], start_y=t.start[1],
-            eps1=0.5, b1=0, b2=0, b3=0, b4=0, b5=0, b6=0, b7=0, k1=0, k2=0, vc_exact=1.0, zeta_layer=0.0,
-            kx=0, ky=0, ktheta=0,
-            eps3=0.5, c1=0, c2=0, c3=0, c4=0, alpha=1, beta=1, p1=2, q1=1.5, s_layer=0, reach_proof=0,
-            edot_floor=1e-3,
-            f_l1=1, f_l2=1, f_g1=2, f_g2=1.5, f_Kp=0, f_Kd=0, f_c1=0.5, f_c2=1.5,
-            a_l1=0, a_l2=0, a_m=0.5, a_alpha=0.5, a_beta=0, a_k=1, a_damped=0, a_leaky=1,
-            fal_alpha=self.observer.fal_alpha, fal_sigma=self.observer.fal_sigma,
-            kappa1=3 * self.observer.omega0, kappa2=3 * self.observer.omega0 ** 2, kappa3=self.observer.omega0 ** 3,
-            wf=self.command_filter.omega, u_max=self.sim.u_max, div_limit=self.sim.divergence_limit,
-            dist_entry=ENTRY_ID[self.disturbance.entry], dist_Ts=self.disturbance.sample_time,
-        )
-        if isinstance(kin, Theorem1Params):
-            b1, b2, b3 = predefined_time_gains(kin.eps, kin.T1)
-            b4, b5, b6 = predefined_time_gains(kin.eps, kin.T2)
-            k.update(eps1=kin.eps, b1=b1, b2=b2, b3=b3, b4=b4, b5=b5, b6=b6, b7=kin.b7, k1=kin.k1, k2=kin.k2,
-                     vc_exact=1.0 if kin.vc_form == "exact" else 0.0, zeta_layer=kin.sign_layer)
-        else:
-            k.update(kx=kin.kx, ky=kin.ky, ktheta=kin.ktheta)
-        if isinstance(dyn, PTNFTSMCParams):
-            c1, c2, c3 = predefined_time_gains(dyn.eps, dyn.T3)
-            k.update(eps3=dyn.eps, c1=c1, c2=c2, c3=c3, c4=dyn.c4, alpha=dyn.alpha, beta=dyn.beta, p1=dyn.p1,
-                     q1=dyn.q1, s_layer=dyn.sat_layer, reach_proof=1.0 if dyn.reaching == "proof" else 0.0,
-                     edot_floor=dyn.edot_floor)
-        elif isinstance(dyn, FTNFTSMCParams):
-            k.update(f_l1=dyn.lambda1, f_l2=dyn.lambda2, f_g1=dyn.gamma1, f_g2=dyn.gamma2, f_Kp=dyn.Kp,
-                     f_Kd=dyn.Kd, f_c1=dyn.c1, f_c2=dyn.c2)
-        else:
-            k.update(a_l1=dyn.lambda1, a_l2=dyn.lambda2, a_m=dyn.m_ratio, a_alpha=dyn.alpha, a_beta=dyn.beta,
-                     a_k=dyn.k, a_damped=1.0 if dyn.surface == "damped" else 0.0,
-                     a_leaky=1.0 if dyn.adaptive_law == "leaky" else 0.0)
-        ints = {"strategy", "traj", "dist_entry"}
-        return Kernel(**{n: (int(v) if n in ints else float(v)) for n, v in k.items()})
+    def lap_time(self, speed: float) -> float:
+        """Duration [s] of one lap of the reference at ``speed`` [m/s]."""
+        if self.name == "square":
+            return 4.0 * self.side / speed
+        return 2.0 * math.pi / self.rate(speed)
 
 
 def eight_speed_per_rate(amp_x: float, amp_y: float, which: str = "mean") -> float:
@@ -548,3 +104,284 @@ def eight_speed_per_rate(amp_x: float, amp_y: float, which: str = "mean") -> flo
         return float(speed(np.linspace(0.0, 2 * np.pi, 20001)).max())
     val, _ = quad(speed, 0, 2 * np.pi, limit=200)
     return val / (2 * np.pi)
+
+
+# -------------------------------------------------------------------------------------- controllers
+LEMMA1 = "(Lemma 1)"
+
+
+@dataclass(frozen=True)
+class Theorem1Params:
+    """Predefined-time kinematic law, eqs (16)-(17), Table 2; b1..b6 from Lemma 1 (gains.py)."""
+
+    eps: float = param(0.5, gt=0, lt=1, why=LEMMA1)
+    T1: float = param(2.0, gt=0, unit="s")
+    T2: float = param(2.0, gt=0, unit="s")
+    k1: float = param(4.0, gt=0)
+    k2: float = param(8.0, gt=0)
+    b7: float = param(0.01, ge=0, unit="m/s")
+    # exact: v_ref cos(e_theta) + omega_c e_y (needed by (18)); printed: v_ref + omega_ref e_y (D-VC)
+    vc_form: Literal["exact", "printed"] = "exact"
+    sign_layer: float = param(0.0, ge=0, unit="m")  # sat() layer replacing sgn(zeta); 0 = sgn as printed in (16) (D-SAT)
+
+    b1, b2, b3 = (_gains("T1", i, "Lemma-1 gain for T1") for i in range(3))
+    b4, b5, b6 = (_gains("T2", i, "Lemma-1 gain for T2") for i in range(3))
+
+
+@dataclass(frozen=True)
+class ClassicalKinematicParams:
+    """Kanayama-type law of Groups 1 and 2 (Section 4): v_c = v_r cos e_th + kx e_x,
+    omega_c = omega_r + v_r ky e_y + v_r k_theta sin e_th."""
+
+    kx: float = param(10.0, gt=0)
+    ky: float = param(10.0, gt=0)
+    ktheta: float = param(7.0, gt=0)
+
+
+@dataclass(frozen=True)
+class PTNFTSMCParams:
+    """Theorem 2, eqs (35)-(40), Table 2; c1..c3 from Lemma 1 with T3 (gains.py)."""
+
+    eps: float = param(0.5, gt=0, lt=1, why=LEMMA1)
+    T3: float = param(0.5, gt=0, unit="s")
+    alpha: float = param(30.0, gt=0)
+    beta: float = param(10.0, gt=0)
+    p1: float = param(5.0 / 3.0, gt=1, why="(fast term of the surface (35))")   # Table 2 (D-PQ)
+    q1: float = param(7.0 / 5.0, gt=0, lt=2, why="(the equivalent control (39) needs |de_V|^(2-q1), "
+                                                  "nonsingular only for q1 < 2)")  # Table 2 (D-PQ)
+    c4: float = param(0.01, ge=0)
+    sat_layer: float = param(0.05, ge=0, why="(0 = sign)")  # Remark 5 boundary layer for sign(S); not given (D-SAT)
+    # proof: reaching terms inside (beta/q1)|de|^(1-q1)(...) as (43) needs; nonsingular: outside (D-REACH)
+    reaching: Literal["proof", "nonsingular"] = "proof"
+    edot_floor: float = param(1e-3, gt=0, unit="m/s^2")  # |de_V| floor in |de_V|^(1-q1) for reaching=proof (D-REACH)
+
+    c1, c2, c3 = (_gains("T3", i, "Lemma-1 gain for T3") for i in range(3))
+
+
+@dataclass(frozen=True)
+class FTNFTSMCParams:
+    """Group 1 dynamic law (ref. [36] as printed in Section 4)."""
+
+    lambda1: float = param(0.5, gt=0)
+    lambda2: float = param(0.5, gt=0)
+    gamma1: float = param(2.5, gt=0)
+    gamma2: float = param(5.0 / 3.0, gt=1, lt=2, why="(nonsingular, finite time on S = 0)")
+    Kp: float = param(20.0, gt=0)
+    Kd: float = param(20.0, gt=0)
+    c1: float = param(0.5, gt=0, lt=1, why="(fixed-time reaching)")
+    c2: float = param(1.5, gt=1, why="(fixed-time reaching)")
+
+    def check(self, prefix: str) -> None:
+        require(self.gamma1 > self.gamma2, f"{prefix}.gamma1", self.gamma1, "must satisfy gamma1 > gamma2")
+
+
+@dataclass(frozen=True)
+class AITSMCParams:
+    """Group 2 dynamic law (ref. [17] as printed in Section 4)."""
+
+    lambda1: float = param(4.0, gt=0)
+    lambda2: float = param(4.0, gt=0)
+    m_ratio: float = param(5.0 / 7.0, gt=0, lt=1, symbol="m1/m2")
+    alpha: float = param(0.55, gt=0, lt=1)
+    beta: float = param(4.0, gt=0)
+    k: float = param(0.05, gt=0)                 # k1 = k2
+    gamma0: float = param(0.0, ge=0)             # initial adaptive gain (not given)
+    # printed: S = de + Int(l1 e + l2 sig(e)^m); damped: S = de + l1 e + l2 Int sig(e)^m (D-AITSMC)
+    surface: Literal["printed", "damped"] = "damped"
+    # leaky: k dg/dt = |S| - g ; integral: dg/dt = |S| / k (D-ADAPT)
+    adaptive_law: Literal["leaky", "integral"] = "leaky"
+
+
+# Every law block by its name in the kernel (the laws read p.<name>.<key>), and each strategy's pair.
+LAWS = {"theorem1": Theorem1Params, "classical": ClassicalKinematicParams,
+        "ptnftsmc": PTNFTSMCParams, "ftnftsmc": FTNFTSMCParams, "aitsmc": AITSMCParams}
+STRATEGY_LAWS = {"proposed": ("theorem1", "ptnftsmc"), "group1": ("classical", "ftnftsmc"),
+                 "group2": ("classical", "aitsmc")}
+assert set(STRATEGY_LAWS) == set(STRATEGIES)
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """A strategy (the name) with its kinematic and its dynamic law block (conf/controller/<name>.yaml)."""
+
+    name: Literal[STRATEGIES] = "proposed"
+    kinematic: Any = dataclasses.field(default_factory=Theorem1Params)
+    dynamic: Any = dataclasses.field(default_factory=PTNFTSMCParams)
+
+    @classmethod
+    def from_cfg(cls, data: Mapping[str, Any], prefix: str = "controller") -> "ControllerParams":
+        if not isinstance(data, Mapping):
+            raise ConfigError(f"config key '{prefix}' must be a mapping, got {data!r}")
+        name = data.get("name")
+        require(name in STRATEGIES, f"{prefix}.name", name, f"must be one of {', '.join(STRATEGIES)}")
+        extra = sorted(set(data) - {"name", "kinematic", "dynamic"})
+        if extra:
+            raise ConfigError(f"unknown config key '{prefix}.{extra[0]}'; allowed: name, kinematic, dynamic")
+        kin, dyn = (LAWS[n] for n in STRATEGY_LAWS[name])
+        return cls(name, build(kin, data.get("kinematic", {}), f"{prefix}.kinematic"),
+                   build(dyn, data.get("dynamic", {}), f"{prefix}.dynamic"))
+
+    def law(self, name: str):
+        """The block of law ``name`` (LAWS): this strategy's own, or the default block if inactive."""
+        for b in (self.kinematic, self.dynamic):
+            if type(b) is LAWS[name]:
+                return b
+        return LAWS[name]()
+
+
+# ----------------------------------------------------------------------------------- observer etc.
+@dataclass(frozen=True)
+class ObserverParams:
+    """NESO (24)-(25) with bandwidth gains (Remark 3, gains.py)."""
+
+    omega0: float = param(150.0, gt=0, unit="rad/s")  # bandwidth
+    fal_alpha: float = param(0.5, gt=0, le=1)         # exponent of fal (Remark 3: "typically 0.5")
+    fal_sigma: float = param(1.0, gt=0)               # linear interval; not given. 1 makes (27) exact for |x1~| <= 1 (D-FAL)
+
+    kappa1, kappa2, kappa3 = (property(lambda s, i=i: bandwidth_gains(s.omega0)[i], doc="Remark 3")
+                              for i in range(3))
+
+
+@dataclass(frozen=True)
+class DisturbanceParams:
+    """f_i ~ N(mean, variance) on [t1, t2] (fractions of the run), held for ``sample_time`` (D-DIST)."""
+
+    enabled: bool = True
+    # force: F = f [N, N m]; wheel_torque: F = (f1 / r, R f2 / r) as F_m of (7); lumped: F_m = f
+    entry: Literal["force", "wheel_torque", "lumped"] = "lumped"
+    mean: float = param(5.0)
+    variance: float = param(0.1, ge=0)
+    sample_time: float = param(0.1, gt=0, unit="s")   # zero-order hold (Simulink Random Number block default)
+    t1: float = param(0.4, ge=0, le=1, why="(fraction of the run)")   # window start
+    t2: float = param(0.6, ge=0, le=1, why="(fraction of the run)")   # window end
+
+    def check(self, prefix: str) -> None:
+        require(self.t1 <= self.t2, f"{prefix}.t2", self.t2, f"must satisfy t1 ({self.t1}) <= t2 <= 1")
+
+
+@dataclass(frozen=True)
+class CommandFilterParams:
+    """Second-order command filter that supplies V_c and its two derivatives (D-VCDOT)."""
+
+    omega: float = param(200.0, gt=0, unit="rad/s")   # natural frequency, critically damped
+
+
+@dataclass(frozen=True)
+class SimParams:
+    step: float = param(1e-3, gt=0, le=0.01, unit="s")   # fixed RK4 step, chosen by the convergence study (D-STEP)
+    laps: float = param(1.0, gt=0)                        # run duration in laps of the reference (D-TSIM)
+    record_dt: float = param(0.01, gt=0, unit="s")        # output sample period of the recorded signals
+    u_max: float = param(math.inf, gt=0, finite=False, unit="V", why="(.inf for no limit)")  # none in the paper
+    divergence_limit: float = param(1e6, gt=0)            # |state| above this stops the run as diverged
+
+    def check(self, prefix: str) -> None:
+        ratio = self.record_dt / self.step
+        require(abs(ratio - round(ratio)) < 1e-6 and ratio >= 1, f"{prefix}.record_dt", self.record_dt,
+                f"must be a whole multiple (>= 1) of sim.step = {self.step}")
+
+
+# ------------------------------------------------------------------------------------------ the run
+@dataclass(frozen=True)
+class RunParams:
+    plant: PlantParams = block(PlantParams)
+    mismatch: MismatchParams = block(MismatchParams)
+    trajectory: TrajectoryParams = block(TrajectoryParams)
+    controller: ControllerParams = dataclasses.field(default_factory=ControllerParams)
+    observer: ObserverParams = block(ObserverParams)
+    disturbance: DisturbanceParams = block(DisturbanceParams)
+    command_filter: CommandFilterParams = block(CommandFilterParams)
+    sim: SimParams = block(SimParams)
+    speed: float = param(0.5, gt=0, le=5.0, unit="m/s")
+    neso: bool = True      # NESO feedforward (-x3^) on/off; the observer always runs
+    seed: int = param(0, ge=0)
+
+    # config keys that steer composition or output, not the simulation
+    NOT_PARAMS = ("hydra", "out_dir", "run_name", "experiment_runs", "speed_level", "study", "study_title",
+                  "derived", "overrides")
+
+    # ------------------------------------------------------------------ construction and checks
+    @classmethod
+    def from_cfg(cls, cfg: Mapping[str, Any]) -> "RunParams":
+        """Validated parameters from a resolved config mapping (OmegaConf containers are converted)."""
+        if not isinstance(cfg, dict):   # a DictConfig: resolve it (omegaconf is imported only if used)
+            from omegaconf import OmegaConf
+
+            cfg = OmegaConf.to_container(cfg, resolve=True)
+        cfg = {k: v for k, v in cfg.items() if k not in cls.NOT_PARAMS}
+        controller = ControllerParams.from_cfg(cfg.pop("controller", {}))
+        return dataclasses.replace(build(cls, cfg, ""), controller=controller)
+
+    def check(self, prefix: str = "") -> None:
+        """Cross-block checks (run by build after each block checked itself)."""
+        ts, h = self.disturbance.sample_time, self.sim.step
+        require(abs(ts / h - round(ts / h)) < 1e-6, "disturbance.sample_time", ts,
+                f"must be a whole multiple of sim.step = {h} (the held noise must switch on step boundaries)")
+        # RK4 is stable for |lambda h| < 2.78; keep the fastest designed mode (command filter or NESO) well inside.
+        o = self.observer
+        fastest = max(self.command_filter.omega, o.kappa1 / o.fal_sigma ** (1 - o.fal_alpha))
+        require(fastest * h < 1.0, "sim.step", h,
+                f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)")
+        # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped and the model's m, I
+        # are the robot's: a voltage limit exposes the whole pole, a mass error the fraction |1 - 1/factor|.
+        pole = self.plant.R_m / self.plant.L_m
+        exposed = max(abs(1 - 1 / self.mismatch.m_factor), abs(1 - 1 / self.mismatch.I_factor),
+                      1.0 if math.isfinite(self.sim.u_max) else 0.0)
+        if exposed > 0:
+            require(exposed * pole * h < 2.0, "sim.step", h,
+                    f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max or mismatch set, the electrical pole "
+                    f"{exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2")
+
+    def as_dict(self) -> dict:
+        """Plain-dict form of the resolved parameters (YAML keys), plus the derived run quantities."""
+        d = to_dict(self)
+        d["derived"] = {"duration": self.duration, "lap_time": self.lap_time, "rate": self.rate}
+        return d
+
+    # ------------------------------------------------------------------ derived quantities
+    @property
+    def rate(self) -> float:
+        """Angular rate [1/s] of the reference parameter (circle w, eight a; square: 0)."""
+        return self.trajectory.rate(self.speed)
+
+    @property
+    def lap_time(self) -> float:
+        """Duration of one lap of the reference [s]."""
+        return self.trajectory.lap_time(self.speed)
+
+    @property
+    def duration(self) -> float:
+        """Simulated time T_sim [s], a whole number of steps."""
+        n = round(self.sim.laps * self.lap_time / self.sim.step)
+        return n * self.sim.step
+
+    def kernel(self):
+        """The numeric view the compiled loop reads: one NamedTuple per block (inactive laws at their
+        defaults, so every strategy shares one kernel type and one compilation) and the run block."""
+        blocks = {n: kernel_block(getattr(self, n)) for n in BLOCKS}
+        blocks.update({n: kernel_block(self.controller.law(n)) for n in LAWS})
+        run = RunKernel(strategy=STRATEGIES.index(self.controller.name), neso=self.neso, speed=self.speed,
+                        rate=self.rate, m_true=self.plant.m * self.mismatch.m_factor,
+                        I_true=self.plant.I * self.mismatch.I_factor)
+        return Kernel(**blocks, run=run)
+
+
+# The kernel's types, generated from the dataclasses above (module attributes, so numba's cache can pickle them).
+BLOCKS = tuple(f.name for f in dataclasses.fields(RunParams) if f.metadata.get("block"))
+for _cls in [type(f.default_factory()) for f in dataclasses.fields(RunParams) if f.metadata.get("block")] \
+        + list(LAWS.values()):
+    kernel_type(_cls, globals())
+# run-level quantities: strategy code (catalog order), NESO feedforward, speed [m/s], reference rate [1/s],
+# the true mass [kg] and inertia [kg m^2] of the simulated robot (plant model x mismatch factor)
+RunKernel = namedtuple("RunKernel", "strategy neso speed rate m_true I_true")
+Kernel = namedtuple("Kernel", [*BLOCKS, *LAWS, "run"])
+del _cls
+
+# integer codes of the choices the laws branch on (compile-time constants in numba)
+PROPOSED, GROUP1, GROUP2 = (STRATEGIES.index(s) for s in ("proposed", "group1", "group2"))
+CIRCLE, EIGHT, SQUARE = (PATHS.index(p) for p in ("circle", "eight", "square"))
+VC_EXACT = code(Theorem1Params, "vc_form", "exact")
+REACH_PROOF = code(PTNFTSMCParams, "reaching", "proof")
+AITSMC_DAMPED = code(AITSMCParams, "surface", "damped")
+ADAPT_LEAKY = code(AITSMCParams, "adaptive_law", "leaky")
+ENTRY_FORCE, ENTRY_WHEEL_TORQUE, ENTRY_LUMPED = (code(DisturbanceParams, "entry", e)
+                                                 for e in ("force", "wheel_torque", "lumped"))

@@ -45,69 +45,75 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-N_PLANT = 7  # x, y, theta, v, omega, i_r, i_l
+from .state import X
 
 
 def reduced_matrices(p) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(A_m, B_m, C_m) of eq. (7) for plant parameters ``p`` (PlantParams or Kernel)."""
-    a = -p.R_m / p.L_m
-    bv = p.N * p.k_tau / (p.m * p.r * p.L_m)
-    bw = p.R * p.N * p.k_tau / (p.r * p.I * p.L_m)
+    """(A_m, B_m, C_m) of eq. (7) for the plant block ``p.plant`` of kernel ``p``."""
+    pl = p.plant
+    a = -pl.R_m / pl.L_m
+    bv = pl.N * pl.k_tau / (pl.m * pl.r * pl.L_m)
+    bw = pl.R * pl.N * pl.k_tau / (pl.r * pl.I * pl.L_m)
     A = np.diag([a, a])
     B = np.array([[bv, bv], [bw, -bw]])
-    C = np.diag([-2 * p.N**2 * p.k_e * p.k_tau / (p.m * p.r**2 * p.L_m),
-                 -2 * p.R**2 * p.N**2 * p.k_e * p.k_tau / (p.r**2 * p.I * p.L_m)])
+    C = np.diag([-2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.m * pl.r**2 * pl.L_m),
+                 -2 * pl.R**2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.r**2 * pl.I * pl.L_m)])
     return A, B, C
 
 
 @nb.njit(cache=True)
 def acceleration(x, F1, F2, p):
     """Measured body acceleration dV/dt = Mbar^-1 (Ebar N k_tau i - F) [m/s^2, rad/s^2] of the true
-    robot (mass m_true, inertia I_true; equal to the model's m, I unless mismatch is configured)."""
-    g = p.N * p.k_tau / p.r
-    vdot = (g * (x[5] + x[6]) - F1) / p.m_true
-    wdot = (p.R * g * (x[5] - x[6]) - F2) / p.I_true
+    robot (mass p.run.m_true, inertia p.run.I_true; the model's m, I unless mismatch is configured)."""
+    pl = p.plant
+    g = pl.N * pl.k_tau / pl.r
+    vdot = (g * (x[X.i_r] + x[X.i_l]) - F1) / p.run.m_true
+    wdot = (pl.R * g * (x[X.i_r] - x[X.i_l]) - F2) / p.run.I_true
     return vdot, wdot
 
 
 @nb.njit(cache=True)
 def plant_rhs(x, u_r, u_l, F1, F2, p, dx):
-    """d/dt of the full-order state (x, y, th, v, w, i_r, i_l) into dx[0:7].
+    """d/dt of the full-order state (x, y, th, v, w, i_r, i_l) into dx[:N_PLANT].
 
     u_r, u_l: armature voltages [V];  F1 [N], F2 [N m]: generalised disturbance F = S^T tau_d of (5).
     """
-    th, v, w = x[2], x[3], x[4]
-    dx[0] = v * np.cos(th)
-    dx[1] = v * np.sin(th)
-    dx[2] = w
-    dx[3], dx[4] = acceleration(x, F1, F2, p)
-    emf = p.k_e * p.N / p.r
-    dx[5] = (u_r - p.R_m * x[5] - emf * (v + p.R * w)) / p.L_m
-    dx[6] = (u_l - p.R_m * x[6] - emf * (v - p.R * w)) / p.L_m
+    pl = p.plant
+    th, v, w = x[X.theta], x[X.v], x[X.omega]
+    dx[X.x] = v * np.cos(th)
+    dx[X.y] = v * np.sin(th)
+    dx[X.theta] = w
+    dx[X.v], dx[X.omega] = acceleration(x, F1, F2, p)
+    emf = pl.k_e * pl.N / pl.r
+    dx[X.i_r] = (u_r - pl.R_m * x[X.i_r] - emf * (v + pl.R * w)) / pl.L_m
+    dx[X.i_l] = (u_l - pl.R_m * x[X.i_l] - emf * (v - pl.R * w)) / pl.L_m
 
 
 @nb.njit(cache=True)
 def g_m(v, w, vdot, wdot, p):
     """g_m(V, dV/dt) = A_m dV/dt + C_m V of eq. (7) [m/s^3, rad/s^3]."""
-    a = -p.R_m / p.L_m
-    cv = -2.0 * p.N**2 * p.k_e * p.k_tau / (p.m * p.r**2 * p.L_m)
-    cw = -2.0 * p.R**2 * p.N**2 * p.k_e * p.k_tau / (p.r**2 * p.I * p.L_m)
+    pl = p.plant
+    a = -pl.R_m / pl.L_m
+    cv = -2.0 * pl.N**2 * pl.k_e * pl.k_tau / (pl.m * pl.r**2 * pl.L_m)
+    cw = -2.0 * pl.R**2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.r**2 * pl.I * pl.L_m)
     return a * vdot + cv * v, a * wdot + cw * w
 
 
 @nb.njit(cache=True)
 def B_m_times(u_r, u_l, p):
     """B_m u of eq. (7)."""
-    bv = p.N * p.k_tau / (p.m * p.r * p.L_m)
-    bw = p.R * p.N * p.k_tau / (p.r * p.I * p.L_m)
+    pl = p.plant
+    bv = pl.N * pl.k_tau / (pl.m * pl.r * pl.L_m)
+    bw = pl.R * pl.N * pl.k_tau / (pl.r * pl.I * pl.L_m)
     return bv * (u_r + u_l), bw * (u_r - u_l)
 
 
 @nb.njit(cache=True)
 def B_m_solve(a1, a2, p):
     """u = B_m^-1 (a1, a2): the voltages [V] that produce d2V/dt2 contribution (a1, a2)."""
-    bv = p.N * p.k_tau / (p.m * p.r * p.L_m)
-    bw = p.R * p.N * p.k_tau / (p.r * p.I * p.L_m)
+    pl = p.plant
+    bv = pl.N * pl.k_tau / (pl.m * pl.r * pl.L_m)
+    bw = pl.R * pl.N * pl.k_tau / (pl.r * pl.I * pl.L_m)
     s, d = a1 / bv, a2 / bw      # u_r + u_l, u_r - u_l
     return 0.5 * (s + d), 0.5 * (s - d)
 
@@ -129,7 +135,8 @@ def reduced_rhs(x, u_r, u_l, Fm1, Fm2, p, dx):
 
 def currents_from_acceleration(vdot: float, wdot: float, F1: float, F2: float, p) -> tuple[float, float]:
     """Armature currents [A] that give body acceleration (vdot, wdot) under force F (inverse of acceleration)."""
-    g = p.N * p.k_tau / p.r
-    s = (p.m_true * vdot + F1) / g          # i_r + i_l
-    d = (p.I_true * wdot + F2) / (p.R * g)  # i_r - i_l
+    pl = p.plant
+    g = pl.N * pl.k_tau / pl.r
+    s = (p.run.m_true * vdot + F1) / g          # i_r + i_l
+    d = (p.run.I_true * wdot + F2) / (pl.R * g)  # i_r - i_l
     return 0.5 * (s + d), 0.5 * (s - d)

@@ -17,9 +17,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from .batch import TABLE
+from .catalog import FIGURES, PATH_LABEL, TABLES, figure_stem, studies, study_title
 from .claims import CLAIMS, EXPECTED
-from .figures import FIGURES, stem
 from .outputs import write_text
 
 CAPTION = {
@@ -29,7 +28,6 @@ CAPTION = {
     "velocity_errors": "Velocity error in tracking the {n} path: (a-c) without NESO, (d-f) with NESO",
     "control": "Dynamic controller output (proposed strategy) on the {n} path: (a-c) without NESO, (d-f) with NESO",
 }
-NAME = {"circle": "circular", "eight": "eight-shaped", "square": "right-angle"}
 THEORY_CLAIMS = [
     ("T2", "Theorem 1, step 1", "zeta converges to 0 before T2 from any initial error", "tests/test_kinematic_theory.py::test_zeta_settles_before_T2"),
     ("T1", "Theorem 1, step 2", "on zeta = 0, e_x and e_theta converge to 0 before T1",
@@ -47,15 +45,15 @@ def cell(text: str) -> str:
 
 
 def tables_block() -> str:
-    return "\n".join(Path(f"tables/table{n}.md").read_text() for n in sorted(TABLE.values()))
+    return "\n".join(Path(f"tables/table{n}.md").read_text() for n in sorted(TABLES.values()))
 
 
 def figures_block() -> str:
     out = []
     for n in sorted(FIGURES):
         traj, kind = FIGURES[n]
-        out.append(f"**Figure {n}.** {CAPTION[kind].format(n=NAME[traj])}. "
-                   f"([PDF](figures/{stem(n)}.pdf))\n\n![Figure {n}](figures/{stem(n)}.png)\n")
+        out.append(f"**Figure {n}.** {CAPTION[kind].format(n=PATH_LABEL[traj])}. "
+                   f"([PDF](figures/{figure_stem(n)}.pdf))\n\n![Figure {n}](figures/{figure_stem(n)}.png)\n")
     return "\n".join(out)
 
 
@@ -108,18 +106,10 @@ def convergence_block() -> str:
     return "\n".join(lines) + "\n"
 
 
-STUDY_TITLES = {
-    "predefined_times": "Predefined times T1, T2, T3 in the closed loop",
-    "eps": "epsilon of Lemma 1", "omega0": "NESO bandwidth omega0", "sat_layer": "sat() boundary layer",
-    "step": "Integration step", "disturbance": "Disturbance amplitude and window",
-    "montecarlo": "Monte Carlo over the disturbance seed (30 seeds x 54 cells)",
-    "saturation": "Input saturation (beyond the paper)", "mismatch": "Model mismatch: mass and inertia +-20 % (beyond the paper)",
-}
-
-
 def ablations_block() -> str:
     out = []
-    for study, title in STUDY_TITLES.items():
+    for study in studies():
+        title = study_title(study)
         md = Path(f"results/ablations/{study}.md")
         body = md.read_text() if md.exists() else "Not run in this build: `make ablations`.\n"
         out.append(f"### {title}\n\n`conf/study/{study}.yaml`; `python -m replication.simulate -m +study={study} "

@@ -13,7 +13,8 @@ import sys
 
 import pandas as pd
 
-from .batch import cell_key, compose_all, run_many, table_overrides
+from .batch import run_many
+from .compose import cell_key, compose_all, table_overrides
 from .claims import feature_table, ledger
 from .outputs import write_text
 from .result import SimResult

@@ -20,6 +20,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from .outputs import write_text
+from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
 from .params import ConfigError, RunParams
 from .result import SimResult
 from .simulation import SimulationDiverged, run_params

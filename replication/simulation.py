@@ -6,13 +6,9 @@ Closed loop, evaluated at every Runge-Kutta stage (a continuous-time controller,
     -> optional voltage limit -> full-order plant (plant.py) under the disturbance (disturbance.py).
 The NESO (observer.py) always runs; ``neso`` switches only its feedforward -x3^.
 
-State vector (all state lives here; laws are functions of (t, x, params)):
-    0-6   plant: x, y, theta, v, omega, i_r, i_l          [m, m, rad, m/s, rad/s, A, A]
-    7     z: integral of phi_x in zeta = e_x + z (17)     [m]
-    8-11  command filter: V_f (2), dV_f/dt (2)
-    12-17 NESO: x1^ (2), x2^ (2), x3^ (2)
-    18-19 AITSMC integral of its surface (2)
-    20-21 AITSMC adaptive gains g^ (2)
+All state lives in the state vector, laid out in state.py (``x[X.theta]``); the recorded signals are the
+``Y`` layout.  The system is ``closed_loop(t, x, u, p, dx, out)`` with input u = the disturbance sample
+(f1, f2) and p the kernel of params.py.
 
 Integrator (deviation D-STEP): classical RK4 with a fixed step h.  Adaptive solvers step over the
 switching of sat/sign and crawl near it; a fixed step keeps every run's cost known, matches Simulink's
@@ -32,18 +28,11 @@ from .disturbance import entry, noise_sequence
 from .kinematic import classical, pose_error, theorem1
 from .metrics import rms
 from .observer import neso_rhs
+from .params import GROUP1, PROPOSED
 from .plant import B_m_solve, B_m_times, acceleration, g_m, plant_rhs
 from .sliding_mode import aitsmc, ftnftsmc, ptnftsmc
+from .state import N_OUT, N_STATE, STATE_NAMES, OUT_NAMES, X, Y
 from .trajectory import reference
-
-STATE_NAMES = ("x", "y", "theta", "v", "omega", "i_r", "i_l", "z", "v_c", "omega_c", "dv_c", "domega_c",
-               "xh1_v", "xh1_w", "xh2_v", "xh2_w", "F_hat_v", "F_hat_w", "ai_v", "ai_w", "gamma_v", "gamma_w")
-N_STATE = len(STATE_NAMES)
-OUT_NAMES = ("x_ref", "y_ref", "theta_ref", "v_ref", "omega_ref", "e_x", "e_y", "e_theta",
-             "v_c_raw", "omega_c_raw", "e_v", "e_omega", "de_v", "de_omega", "u_r", "u_l", "zeta", "S_v", "S_w",
-             "F_m_v", "F_m_w", "dv", "domega")
-N_OUT = len(OUT_NAMES)
-_O = {n: i for i, n in enumerate(OUT_NAMES)}
 
 
 class SimulationDiverged(RuntimeError):
@@ -56,58 +45,88 @@ class SimulationDiverged(RuntimeError):
 
 
 @nb.njit(cache=True, nogil=True)
-def closed_loop(t, x, f1, f2, p, dx, out):
-    """d/dt of the closed-loop state into dx; recorded signals into out."""
+def closed_loop(t, x, u, p, dx, out):
+    """d/dt of the closed-loop state into dx; recorded signals into out; u = disturbance sample (f1, f2)."""
     xr, yr, thr, vr, wr = reference(t, p)
-    ex, ey, eth = pose_error(x[0], x[1], x[2], xr, yr, thr)
-    if p.strategy == 0:
-        vc, wc, zeta, dz = theorem1(ex, ey, eth, x[7], vr, wr, p)
+    ex, ey, eth = pose_error(x[X.x], x[X.y], x[X.theta], xr, yr, thr)
+    if p.run.strategy == PROPOSED:
+        vc, wc, zeta, dz = theorem1(ex, ey, eth, x[X.z], vr, wr, p.theorem1)
     else:
-        vc, wc = classical(ex, ey, eth, vr, wr, p)
+        vc, wc = classical(ex, ey, eth, vr, wr, p.classical)
         zeta, dz = 0.0, 0.0
-    dx[7] = dz
+    dx[X.z] = dz
     # command filter -> (V_c, dV_c, d2V_c) for the dynamic law
-    ddv_c = filter_accel(vc, x[8], x[10], p.wf)
-    ddw_c = filter_accel(wc, x[9], x[11], p.wf)
-    dx[8], dx[9], dx[10], dx[11] = x[10], x[11], ddv_c, ddw_c
+    wf = p.command_filter.omega
+    ddv_c = filter_accel(vc, x[X.v_c], x[X.dv_c], wf)
+    ddw_c = filter_accel(wc, x[X.omega_c], x[X.domega_c], wf)
+    dx[X.v_c], dx[X.omega_c], dx[X.dv_c], dx[X.domega_c] = x[X.dv_c], x[X.domega_c], ddv_c, ddw_c
 
-    F1, F2, du_r, du_l = entry(f1, f2, p)
+    F1, F2, du_r, du_l = entry(u[0], u[1], p)
     vdot, wdot = acceleration(x, F1, F2, p)
-    ev, ew = x[8] - x[3], x[9] - x[4]
-    dev, dew = x[10] - vdot, x[11] - wdot
-    gv, gw = g_m(x[3], x[4], vdot, wdot, p)
+    ev, ew = x[X.v_c] - x[X.v], x[X.omega_c] - x[X.omega]
+    dev, dew = x[X.dv_c] - vdot, x[X.domega_c] - wdot
+    gv, gw = g_m(x[X.v], x[X.omega], vdot, wdot, p)
 
-    dx[18], dx[19], dx[20], dx[21] = 0.0, 0.0, 0.0, 0.0
-    if p.strategy == 0:
-        wv, Sv = ptnftsmc(ev, dev, p)
-        ww, Sw = ptnftsmc(ew, dew, p)
-    elif p.strategy == 1:
-        wv, Sv = ftnftsmc(ev, dev, p)
-        ww, Sw = ftnftsmc(ew, dew, p)
+    dx[X.ai_v], dx[X.ai_w], dx[X.gamma_v], dx[X.gamma_w] = 0.0, 0.0, 0.0, 0.0
+    if p.run.strategy == PROPOSED:
+        wv, Sv = ptnftsmc(ev, dev, p.ptnftsmc)
+        ww, Sw = ptnftsmc(ew, dew, p.ptnftsmc)
+    elif p.run.strategy == GROUP1:
+        wv, Sv = ftnftsmc(ev, dev, p.ftnftsmc)
+        ww, Sw = ftnftsmc(ew, dew, p.ftnftsmc)
     else:
-        wv, Sv, dx[18], dx[20] = aitsmc(ev, dev, x[18], x[20], p)
-        ww, Sw, dx[19], dx[21] = aitsmc(ew, dew, x[19], x[21], p)
-    bv = ddv_c - gv + wv - p.neso_on * x[16]
-    bw = ddw_c - gw + ww - p.neso_on * x[17]
+        wv, Sv, dx[X.ai_v], dx[X.gamma_v] = aitsmc(ev, dev, x[X.ai_v], x[X.gamma_v], p.aitsmc)
+        ww, Sw, dx[X.ai_w], dx[X.gamma_w] = aitsmc(ew, dew, x[X.ai_w], x[X.gamma_w], p.aitsmc)
+    bv = ddv_c - gv + wv
+    bw = ddw_c - gw + ww
+    if p.run.neso:
+        bv -= x[X.F_hat_v]
+        bw -= x[X.F_hat_w]
     u_r, u_l = B_m_solve(bv, bw, p)
-    u_r = min(max(u_r, -p.u_max), p.u_max)
-    u_l = min(max(u_l, -p.u_max), p.u_max)
+    u_max = p.sim.u_max
+    u_r = min(max(u_r, -u_max), u_max)
+    u_l = min(max(u_l, -u_max), u_max)
     bu_v, bu_w = B_m_times(u_r, u_l, p)
 
     plant_rhs(x, u_r + du_r, u_l + du_l, F1, F2, p, dx)
-    dx[12], dx[14], dx[16] = neso_rhs(x[3], x[12], x[14], x[16], bu_v, gv, p)
-    dx[13], dx[15], dx[17] = neso_rhs(x[4], x[13], x[15], x[17], bu_w, gw, p)
+    dx[X.xh1_v], dx[X.xh2_v], dx[X.F_hat_v] = neso_rhs(x[X.v], x[X.xh1_v], x[X.xh2_v], x[X.F_hat_v], bu_v, gv,
+                                                       p.observer)
+    dx[X.xh1_w], dx[X.xh2_w], dx[X.F_hat_w] = neso_rhs(x[X.omega], x[X.xh1_w], x[X.xh2_w], x[X.F_hat_w], bu_w,
+                                                       gw, p.observer)
 
     # lumped disturbance seen by the reduced model (7): d2V - B_m u - g_m (dF/dt = 0 between noise jumps)
-    gain = p.N * p.k_tau / p.r
-    vddot = gain * (dx[5] + dx[6]) / p.m_true
-    wddot = p.R * gain * (dx[5] - dx[6]) / p.I_true
-    out[0], out[1], out[2], out[3], out[4] = xr, yr, thr, vr, wr
-    out[5], out[6], out[7] = ex, ey, eth
-    out[8], out[9], out[10], out[11], out[12], out[13] = vc, wc, ev, ew, dev, dew
-    out[14], out[15], out[16], out[17], out[18] = u_r, u_l, zeta, Sv, Sw
-    out[19], out[20] = vddot - bu_v - gv, wddot - bu_w - gw
-    out[21], out[22] = vdot, wdot
+    pl = p.plant
+    gain = pl.N * pl.k_tau / pl.r
+    vddot = gain * (dx[X.i_r] + dx[X.i_l]) / p.run.m_true
+    wddot = pl.R * gain * (dx[X.i_r] - dx[X.i_l]) / p.run.I_true
+    out[Y.x_ref], out[Y.y_ref], out[Y.theta_ref], out[Y.v_ref], out[Y.omega_ref] = xr, yr, thr, vr, wr
+    out[Y.e_x], out[Y.e_y], out[Y.e_theta] = ex, ey, eth
+    out[Y.v_c_raw], out[Y.omega_c_raw], out[Y.e_v], out[Y.e_omega] = vc, wc, ev, ew
+    out[Y.de_v], out[Y.de_omega] = dev, dew
+    out[Y.u_r], out[Y.u_l], out[Y.zeta], out[Y.S_v], out[Y.S_w] = u_r, u_l, zeta, Sv, Sw
+    out[Y.F_m_v], out[Y.F_m_w] = vddot - bu_v - gv, wddot - bu_w - gw
+    out[Y.dv], out[Y.domega] = vdot, wdot
+
+
+# Classical RK4 (one definition for the whole package; the theory loops of theory.py use it too):
+#   k1 = f(t, x), k_i = f(t + c_i h, x + c_i h k_(i-1)) for i = 2, 3, 4, x+ = x + h (k1 + 2 k2 + 2 k3 + k4) / 6.
+# The stage sequence is written out in each loop (numba cannot cache a step that takes the right-hand
+# side as an argument); the nodes and weights live here once.  tests/test_simulation.py measures order 4.
+RK4_C2, RK4_C3, RK4_C4 = 0.5, 0.5, 1.0
+
+
+@nb.njit(cache=True, nogil=True, inline="always")
+def rk4_stage(x, k, c, h, xs):
+    """xs = x + c h k: the state at which the next RK4 stage is evaluated."""
+    for q in range(x.shape[0]):
+        xs[q] = x[q] + c * h * k[q]
+
+
+@nb.njit(cache=True, nogil=True, inline="always")
+def rk4_update(x, k1, k2, k3, k4, h):
+    """x += h (k1 + 2 k2 + 2 k3 + k4) / 6, in place."""
+    for q in range(x.shape[0]):
+        x[q] += h / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
 
 
 @nb.njit(cache=True, nogil=True)
@@ -141,10 +160,10 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
     for i in range(n_steps + 1):
         t = i * h
         j = min(i // hold_steps, noise.shape[0] - 1)
-        f1, f2 = noise[j, 0], noise[j, 1]
-        closed_loop(t, x, f1, f2, p, k1, out)
-        cur_xy = out[5] * out[5] + out[6] * out[6]
-        cur_th = out[7] * out[7]
+        u = (noise[j, 0], noise[j, 1])
+        closed_loop(t, x, u, p, k1, out)
+        cur_xy = out[Y.e_x] * out[Y.e_x] + out[Y.e_y] * out[Y.e_y]
+        cur_th = out[Y.e_theta] * out[Y.e_theta]
         if i > 0:
             sq_xy += 0.5 * h * (prev_xy + cur_xy)
             sq_th += 0.5 * h * (prev_th + cur_th)
@@ -155,18 +174,14 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
             rec_out[r, :] = out
         if i == n_steps:
             break
-        for q in range(n):
-            xs[q] = x[q] + 0.5 * h * k1[q]
-        closed_loop(t + 0.5 * h, xs, f1, f2, p, k2, scratch)
-        for q in range(n):
-            xs[q] = x[q] + 0.5 * h * k2[q]
-        closed_loop(t + 0.5 * h, xs, f1, f2, p, k3, scratch)
-        for q in range(n):
-            xs[q] = x[q] + h * k3[q]
-        closed_loop(t + h, xs, f1, f2, p, k4, scratch)
-        for q in range(n):
-            x[q] += h / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
-        if _unsafe(x, p.div_limit):
+        rk4_stage(x, k1, RK4_C2, h, xs)
+        closed_loop(t + RK4_C2 * h, xs, u, p, k2, scratch)
+        rk4_stage(x, k2, RK4_C3, h, xs)
+        closed_loop(t + RK4_C3 * h, xs, u, p, k3, scratch)
+        rk4_stage(x, k3, RK4_C4, h, xs)
+        closed_loop(t + RK4_C4 * h, xs, u, p, k4, scratch)
+        rk4_update(x, k1, k2, k3, k4, h)
+        if _unsafe(x, p.sim.divergence_limit):
             return 1, i + 1, rec_state, rec_out, sq_xy, sq_th, x
     return 0, n_steps, rec_state, rec_out, sq_xy, sq_th, x
 
@@ -174,12 +189,11 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
 def initial_state(params, kernel) -> np.ndarray:
     """Robot at rest at the trajectory's initial pose; the command filter starts on V_c^raw(0)."""
     x0 = np.zeros(N_STATE)
-    x0[0:3] = params.trajectory.initial_pose
-    dyn = params.controller.dynamic
-    x0[20:22] = getattr(dyn, "gamma0", 0.0)
+    x0[X.x:X.theta + 1] = params.trajectory.initial_pose
+    x0[X.gamma_v] = x0[X.gamma_w] = kernel.aitsmc.gamma0
     dx, out = np.empty(N_STATE), np.empty(N_OUT)
-    closed_loop(0.0, x0, 0.0, 0.0, kernel, dx, out)
-    x0[8], x0[9] = out[_O["v_c_raw"]], out[_O["omega_c_raw"]]
+    closed_loop(0.0, x0, (0.0, 0.0), kernel, dx, out)
+    x0[X.v_c], x0[X.omega_c] = out[Y.v_c_raw], out[Y.omega_c_raw]
     return x0
 
 
@@ -205,77 +219,3 @@ def run_params(params, label: str = ""):
     signals.update({n: rec_out[:, i] for i, n in enumerate(OUT_NAMES)})
     metrics = {"RMS_xy": rms(sq_xy, T), "RMS_theta": rms(sq_th, T), "T_sim": T, "steps": n_steps}
     return SimResult(signals=signals, metrics=metrics, config=params.as_dict())
-
-
-# ----------------------------------------------------------------------------------------------
-# Reduced closed loops used to check the theory (tests/), each the object of one proof.
-
-@nb.njit(cache=True)
-def _kinematic_rhs(t, x, p, dx, out):
-    """Theorem 1 closed loop with ideal velocity tracking (V = V_c): state (x, y, theta, z)."""
-    xr, yr, thr, vr, wr = reference(t, p)
-    ex, ey, eth = pose_error(x[0], x[1], x[2], xr, yr, thr)
-    vc, wc, zeta, dz = theorem1(ex, ey, eth, x[3], vr, wr, p)
-    dx[0] = vc * np.cos(x[2])
-    dx[1] = vc * np.sin(x[2])
-    dx[2] = wc
-    dx[3] = dz
-    out[0], out[1], out[2], out[3] = ex, ey, eth, zeta
-
-
-@nb.njit(cache=True)
-def _rk4_record(rhs, x, p, h, n_steps):
-    """Fixed-step RK4 of rhs(t, x, p, dx, out) recording rows (t, out[0..3]) at every step."""
-    n = x.shape[0]
-    rec = np.empty((n_steps + 1, 5))
-    k1, k2, k3, k4, xs, out = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(4)
-    for i in range(n_steps + 1):
-        t = i * h
-        rhs(t, x, p, k1, out)
-        rec[i, 0] = t
-        rec[i, 1:] = out
-        if i == n_steps:
-            break
-        xs[:] = x + 0.5 * h * k1
-        rhs(t + 0.5 * h, xs, p, k2, out)
-        xs[:] = x + 0.5 * h * k2
-        rhs(t + 0.5 * h, xs, p, k3, out)
-        xs[:] = x + h * k3
-        rhs(t + h, xs, p, k4, out)
-        x += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-    return rec
-
-
-def kinematic_loop(pose0, p, h: float, n_steps: int) -> np.ndarray:
-    """Theorem-1 loop from robot pose (x, y, theta) [m, m, rad]; rows (t, e_x, e_y, e_theta, zeta)."""
-    x = np.zeros(4)
-    x[0:3] = pose0
-    return _rk4_record(_kinematic_rhs, x, p, h, n_steps)
-
-
-@nb.njit(cache=True)
-def _velocity_rhs(t, x, p, dx, out):
-    """Dynamic law on the ideal reduced model (7) (F_m = 0, no NESO) tracking
-    V_c(t) = (0.5 + 0.1 sin t, 0.2 cos t); state (v, omega, dv, domega)."""
-    vc, wc = 0.5 + 0.1 * np.sin(t), 0.2 * np.cos(t)
-    dvc, dwc = 0.1 * np.cos(t), -0.2 * np.sin(t)
-    ddvc, ddwc = -0.1 * np.sin(t), -0.2 * np.cos(t)
-    ev, ew, dev, dew = vc - x[0], wc - x[1], dvc - x[2], dwc - x[3]
-    if p.strategy == 0:
-        wv, Sv = ptnftsmc(ev, dev, p)
-        ww, Sw = ptnftsmc(ew, dew, p)
-    else:
-        wv, Sv = ftnftsmc(ev, dev, p)
-        ww, Sw = ftnftsmc(ew, dew, p)
-    gv, gw = g_m(x[0], x[1], x[2], x[3], p)
-    u_r, u_l = B_m_solve(ddvc - gv + wv, ddwc - gw + ww, p)
-    bv, bw = B_m_times(u_r, u_l, p)
-    dx[0], dx[1] = x[2], x[3]
-    dx[2], dx[3] = bv + gv, bw + gw
-    out[0], out[1], out[2], out[3] = Sv, Sw, ev, ew
-
-
-def velocity_loop(e0, de0, p, h: float, n_steps: int) -> np.ndarray:
-    """Dynamic loop from velocity errors e0, de0 (2 each); rows (t, S_v, S_w, e_v, e_w)."""
-    x = np.array([0.5 - e0[0], 0.2 - e0[1], 0.1 - de0[0], 0.0 - de0[1]])  # V_c(0) - e0, dV_c(0) - de0
-    return _rk4_record(_velocity_rhs, x, p, h, n_steps)

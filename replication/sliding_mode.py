@@ -38,44 +38,46 @@ from __future__ import annotations
 import numba as nb
 
 from .nonlinearities import sig, switch
+from .params import ADAPT_LEAKY, AITSMC_DAMPED, REACH_PROOF
 
 
 @nb.njit(cache=True)
-def ptnftsmc(e, de, p):
-    """Theorem 2, one channel: (w, S)."""
-    S = e + sig(e, p.p1) / p.alpha + sig(de, p.q1) / p.beta
-    gain = 1.0 + (p.p1 / p.alpha) * abs(e) ** (p.p1 - 1.0)
-    rch = (p.c1 * S + p.c2 * sig(S, 1.0 - p.eps3) + p.c3 * sig(S, 1.0 + p.eps3)
-           + p.c4 * switch(S, p.s_layer))
-    if p.reach_proof > 0.5:
-        k = (p.beta / p.q1) * max(abs(de), p.edot_floor) ** (1.0 - p.q1)
-        return k * (de * gain + rch), S
-    return (p.beta / p.q1) * sig(de, 2.0 - p.q1) * gain + rch, S
+def ptnftsmc(e, de, k):
+    """Theorem 2, one channel, block k (params.PTNFTSMCParams): (w, S)."""
+    S = e + sig(e, k.p1) / k.alpha + sig(de, k.q1) / k.beta
+    gain = 1.0 + (k.p1 / k.alpha) * abs(e) ** (k.p1 - 1.0)
+    rch = (k.c1 * S + k.c2 * sig(S, 1.0 - k.eps) + k.c3 * sig(S, 1.0 + k.eps)
+           + k.c4 * switch(S, k.sat_layer))
+    if k.reaching == REACH_PROOF:
+        g = (k.beta / k.q1) * max(abs(de), k.edot_floor) ** (1.0 - k.q1)
+        return g * (de * gain + rch), S
+    return (k.beta / k.q1) * sig(de, 2.0 - k.q1) * gain + rch, S
 
 
 @nb.njit(cache=True)
-def ftnftsmc(e, de, p):
-    """Group 1, one channel: (w, S)."""
-    S = e + p.f_l1 * sig(e, p.f_g1) + p.f_l2 * sig(de, p.f_g2)
-    eq = (1.0 + p.f_g1 * p.f_l1 * abs(e) ** (p.f_g1 - 1.0)) * sig(de, 2.0 - p.f_g2) / (p.f_l2 * p.f_g2)
-    return eq + p.f_Kp * sig(S, p.f_c1) + p.f_Kd * sig(S, p.f_c2), S
+def ftnftsmc(e, de, k):
+    """Group 1, one channel, block k (params.FTNFTSMCParams): (w, S)."""
+    S = e + k.lambda1 * sig(e, k.gamma1) + k.lambda2 * sig(de, k.gamma2)
+    eq = (1.0 + k.gamma1 * k.lambda1 * abs(e) ** (k.gamma1 - 1.0)) * sig(de, 2.0 - k.gamma2) / (k.lambda2 * k.gamma2)
+    return eq + k.Kp * sig(S, k.c1) + k.Kd * sig(S, k.c2), S
 
 
 @nb.njit(cache=True)
-def aitsmc(e, de, zi, gam, p):
-    """Group 2, one channel with integral state zi and adaptive gain gam: (w, S, dzi/dt, dgam/dt)."""
-    ts = p.a_l2 * sig(e, p.a_m)
-    if p.a_damped > 0.5:
-        S = de + p.a_l1 * e + zi
+def aitsmc(e, de, zi, gam, k):
+    """Group 2, one channel, block k (params.AITSMCParams), with integral state zi and adaptive gain gam:
+    (w, S, dzi/dt, dgam/dt)."""
+    ts = k.lambda2 * sig(e, k.m_ratio)
+    if k.surface == AITSMC_DAMPED:
+        S = de + k.lambda1 * e + zi
         dzi = ts
-        w0 = p.a_l1 * de + ts
+        w0 = k.lambda1 * de + ts
     else:
         S = de + zi
-        dzi = p.a_l1 * e + ts
+        dzi = k.lambda1 * e + ts
         w0 = dzi
-    sgm = gam * sig(S, p.a_alpha) + p.a_beta * S
-    if p.a_leaky > 0.5:
-        dgam = (abs(S) - gam) / p.a_k
+    sgm = gam * sig(S, k.alpha) + k.beta * S
+    if k.adaptive_law == ADAPT_LEAKY:
+        dgam = (abs(S) - gam) / k.k
     else:
-        dgam = abs(S) / p.a_k
+        dgam = abs(S) / k.k
     return w0 + sgm, S, dzi, dgam

@@ -13,19 +13,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from .batch import STRATEGIES, TABLE
+from .catalog import PATH_LABEL, ROOT, STRATEGIES, STRATEGY_LABEL, TABLES, run_file
 from .outputs import write_text
 from .result import SimResult
 
-ROOT = Path(__file__).resolve().parent.parent
 PAPER = ROOT / "data" / "paper_tables.csv"
-LABEL = {"group2": "Group 2 (AITSMC)", "group1": "Group 1 (FTNFTSMC)", "proposed": "This Paper (PTNFTSMC)"}
-TRAJ_NAME = {"circle": "circular", "eight": "eight-shaped", "square": "right-angle"}
 METRIC = {"RMS_xy": "RMS_xy [m]", "RMS_theta": "RMS_theta [rad]"}
-
-
-def run_dir(root: Path, traj: str, ctrl: str, speed: float, neso: bool) -> Path:
-    return Path(root) / f"{traj}_{ctrl}_v{speed}_neso{neso}"
 
 
 def ours(results: str | Path) -> pd.DataFrame:
@@ -33,7 +26,7 @@ def ours(results: str | Path) -> pd.DataFrame:
     paper = pd.read_csv(PAPER)
     rows = []
     for (traj, neso, ctrl, speed), _ in paper.groupby(["trajectory", "neso", "strategy", "speed"]):
-        res = SimResult.load(run_dir(Path(results), traj, ctrl, speed, bool(neso)) / "result.npz")
+        res = SimResult.load(run_file(results, traj, ctrl, speed, bool(neso)))
         rows.append({"trajectory": traj, "neso": bool(neso), "strategy": ctrl, "speed": speed,
                      "RMS_xy": res.metrics["RMS_xy"], "RMS_theta": res.metrics["RMS_theta"]})
     return pd.DataFrame(rows)
@@ -65,8 +58,8 @@ def _wide(df: pd.DataFrame) -> list[tuple[str, list[str]]]:
 def markdown(df: pd.DataFrame, number: int) -> str:
     traj, neso = df.trajectory.iloc[0], bool(df.neso.iloc[0])
     speeds = sorted(df.speed.unique())
-    head = ["RMS"] + [f"{LABEL[s].split(' (')[0]} {v}" for s in STRATEGIES for v in speeds]
-    lines = [f"**Table {number}.** RMS of {TRAJ_NAME[traj]} trajectory tracking {'with' if neso else 'without'} "
+    head = ["RMS"] + [f"{STRATEGY_LABEL[s].split(' (')[0]} {v}" for s in STRATEGIES for v in speeds]
+    lines = [f"**Table {number}.** RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} "
              f"NESO (speeds in m/s; ratio = ours / paper).", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join([label, *cells]) + " |" for label, cells in _wide(df)]
@@ -78,9 +71,9 @@ def latex(df: pd.DataFrame, number: int) -> str:
     speeds = sorted(df.speed.unique())
     cols = "l" + "r" * (3 * len(speeds))
     lines = [r"\begin{table}[ht]", r"\centering", r"\small",
-             rf"\caption{{RMS of {TRAJ_NAME[traj]} trajectory tracking {'with' if neso else 'without'} NESO: paper, ours, ratio.}}",
+             rf"\caption{{RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} NESO: paper, ours, ratio.}}",
              rf"\label{{tab:table{number}}}", rf"\begin{{tabular}}{{{cols}}}", r"\hline",
-             " & " + " & ".join(rf"\multicolumn{{{len(speeds)}}}{{c}}{{{LABEL[s]}}}" for s in STRATEGIES) + r" \\",
+             " & " + " & ".join(rf"\multicolumn{{{len(speeds)}}}{{c}}{{{STRATEGY_LABEL[s]}}}" for s in STRATEGIES) + r" \\",
              "Speed (m/s) & " + " & ".join(str(v) for _ in STRATEGIES for v in speeds) + r" \\", r"\hline"]
     for label, cells in _wide(df):
         lines.append(label.replace("_", r"\_") + " & " + " & ".join(cells) + r" \\")
@@ -92,7 +85,7 @@ def write_all(results: str | Path, out: str | Path) -> pd.DataFrame:
     df = side_by_side(results)
     out = Path(out)
     write_text(out / "all.csv", df.to_csv(index=False, float_format="%.6g"))
-    for (traj, neso), number in TABLE.items():
+    for (traj, neso), number in TABLES.items():
         d = df[df.table == number]
         write_text(out / f"table{number}.csv", d.to_csv(index=False, float_format="%.6g"))
         write_text(out / f"table{number}.md", markdown(d, number))

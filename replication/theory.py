@@ -3,7 +3,13 @@
     python -m replication.theory        # writes results/theory.{md,json} for REPORT.md
 
 The tests (tests/test_*_theory.py) assert on the same measurements; this module holds the pieces
-both use: the initial-condition grids, the error-to-pose map, and the settling-time definition.
+both use: the reduced closed loops that are the objects of the proofs, the initial-condition grids and
+the error-to-pose map (the settling-time definition is metrics.settle_time).
+
+Reduced closed loops, integrated with the package's one RK4 step (simulation.rk4_step):
+    kinematic loop  Theorem 1 with ideal velocity tracking (V = V_c), state (x, y, theta, z)
+    velocity loop   a dynamic law on the ideal reduced model (7) (F_m = 0, no NESO) tracking
+                    V_c(t) = (0.5 + 0.1 sin t, 0.2 cos t), state (v, omega, dv, domega)
 """
 from __future__ import annotations
 
@@ -12,12 +18,17 @@ import itertools
 import json
 import sys
 
+import numba as nb
 import numpy as np
 
-from .nonlinearities import lemma1_settling_time
+from .gains import lemma1_settling_time
+from .kinematic import pose_error, theorem1
+from .metrics import settle_time
 from .outputs import write_text
-from .params import ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
-from .simulation import kinematic_loop, velocity_loop
+from .params import PROPOSED, ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
+from .plant import B_m_solve, B_m_times, g_m
+from .simulation import RK4_C2, RK4_C3, RK4_C4, rk4_stage, rk4_update
+from .sliding_mode import ftnftsmc, ptnftsmc
 from .trajectory import reference
 
 KIN_STEP = 1e-3     # [s]
@@ -46,10 +57,88 @@ def pose_for_error(e, kernel, t: float = 0.0) -> np.ndarray:
     return np.array([xr - (c * e[0] - s * e[1]), yr - (s * e[0] + c * e[1]), th])
 
 
-def settle_time(t: np.ndarray, y: np.ndarray, tol: float) -> float:
-    """The time after which |y| <= tol until the end of the record (0 if always)."""
-    above = np.nonzero(np.abs(y) > tol)[0]
-    return 0.0 if above.size == 0 else float(t[min(above[-1] + 1, t.size - 1)])
+@nb.njit(cache=True)
+def _kinematic_rhs(t, x, u, p, dx, out):
+    """Theorem 1 closed loop with ideal velocity tracking (V = V_c): state (x, y, theta, z)."""
+    xr, yr, thr, vr, wr = reference(t, p)
+    ex, ey, eth = pose_error(x[0], x[1], x[2], xr, yr, thr)
+    vc, wc, zeta, dz = theorem1(ex, ey, eth, x[3], vr, wr, p.theorem1)
+    dx[0] = vc * np.cos(x[2])
+    dx[1] = vc * np.sin(x[2])
+    dx[2] = wc
+    dx[3] = dz
+    out[0], out[1], out[2], out[3] = ex, ey, eth, zeta
+
+
+@nb.njit(cache=True)
+def _velocity_rhs(t, x, u, p, dx, out):
+    """Dynamic law on the ideal reduced model (7) tracking V_c(t): state (v, omega, dv, domega)."""
+    vc, wc = 0.5 + 0.1 * np.sin(t), 0.2 * np.cos(t)
+    dvc, dwc = 0.1 * np.cos(t), -0.2 * np.sin(t)
+    ddvc, ddwc = -0.1 * np.sin(t), -0.2 * np.cos(t)
+    ev, ew, dev, dew = vc - x[0], wc - x[1], dvc - x[2], dwc - x[3]
+    if p.run.strategy == PROPOSED:
+        wv, Sv = ptnftsmc(ev, dev, p.ptnftsmc)
+        ww, Sw = ptnftsmc(ew, dew, p.ptnftsmc)
+    else:
+        wv, Sv = ftnftsmc(ev, dev, p.ftnftsmc)
+        ww, Sw = ftnftsmc(ew, dew, p.ftnftsmc)
+    gv, gw = g_m(x[0], x[1], x[2], x[3], p)
+    u_r, u_l = B_m_solve(ddvc - gv + wv, ddwc - gw + ww, p)
+    bv, bw = B_m_times(u_r, u_l, p)
+    dx[0], dx[1] = x[2], x[3]
+    dx[2], dx[3] = bv + gv, bw + gw
+    out[0], out[1], out[2], out[3] = Sv, Sw, ev, ew
+
+
+KINEMATIC, VELOCITY = 0, 1   # which reduced loop _rk4_record integrates
+
+
+@nb.njit(cache=True, inline="always")
+def _rhs(which, t, x, u, p, dx, out):
+    if which == KINEMATIC:
+        _kinematic_rhs(t, x, u, p, dx, out)
+    else:
+        _velocity_rhs(t, x, u, p, dx, out)
+
+
+@nb.njit(cache=True)
+def _rk4_record(which, x, p, h, n_steps):
+    """Fixed-step RK4 (simulation.py's nodes and weights) of reduced loop ``which`` (no input),
+    recording rows (t, out[0..3]) at every step."""
+    n = x.shape[0]
+    rec = np.empty((n_steps + 1, 5))
+    k1, k2, k3, k4, xs = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    out, scratch = np.empty(4), np.empty(4)
+    u = (0.0, 0.0)
+    for i in range(n_steps + 1):
+        t = i * h
+        _rhs(which, t, x, u, p, k1, out)
+        rec[i, 0] = t
+        rec[i, 1:] = out
+        if i == n_steps:
+            break
+        rk4_stage(x, k1, RK4_C2, h, xs)
+        _rhs(which, t + RK4_C2 * h, xs, u, p, k2, scratch)
+        rk4_stage(x, k2, RK4_C3, h, xs)
+        _rhs(which, t + RK4_C3 * h, xs, u, p, k3, scratch)
+        rk4_stage(x, k3, RK4_C4, h, xs)
+        _rhs(which, t + RK4_C4 * h, xs, u, p, k4, scratch)
+        rk4_update(x, k1, k2, k3, k4, h)
+    return rec
+
+
+def kinematic_loop(pose0, p, h: float, n_steps: int) -> np.ndarray:
+    """Theorem-1 loop from robot pose (x, y, theta) [m, m, rad]; rows (t, e_x, e_y, e_theta, zeta)."""
+    x = np.zeros(4)
+    x[0:3] = pose0
+    return _rk4_record(KINEMATIC, x, p, h, n_steps)
+
+
+def velocity_loop(e0, de0, p, h: float, n_steps: int) -> np.ndarray:
+    """Dynamic loop from velocity errors e0, de0 (2 each); rows (t, S_v, S_w, e_v, e_w)."""
+    x = np.array([0.5 - e0[0], 0.2 - e0[1], 0.1 - de0[0], 0.0 - de0[1]])  # V_c(0) - e0, dV_c(0) - de0
+    return _rk4_record(VELOCITY, x, p, h, n_steps)
 
 
 def kinematic_run(params: RunParams, e0, duration: float) -> np.ndarray:
@@ -100,7 +189,7 @@ def measure() -> tuple[list[dict], dict]:
     left = []
     for e in cases:
         r = kinematic_run(p, e, 2.0 + T1 + 1.0)
-        i = np.searchsorted(r[:, 0], settle_time(r[:, 0], r[:, 4], ZETA_TOL) + T1)
+        i = min(np.searchsorted(r[:, 0], settle_time(r[:, 0], r[:, 4], ZETA_TOL) + T1), len(r) - 1)
         left.append(max(abs(r[i, 1]), abs(r[i, 3])))
     bad = int(np.sum(np.array(left) > 1e-2))
     rows.append({"bound": "T1 (e_x, e_theta to 1e-2 after zeta = 0)", "value": T1, "worst": float("nan"),
@@ -119,9 +208,10 @@ def measure() -> tuple[list[dict], dict]:
                          "value": T3, "worst": worst, "lemma1": float("nan"), "cases": len(res)})
     verdict["T3"] = ("holds" if t3_ok else "fails", "reaching = proof: worst / T3 = " + ", ".join(
         f"{r['worst']:.3f}/{r['value']}" for r in rows if "proof" in r["bound"]) + "; reaching = nonsingular exceeds T3")
-    from .observer import bandwidth_gains, error_matrix, lyapunov_P
+    from .observer import error_matrix, lyapunov_P
 
-    A = error_matrix(*bandwidth_gains(RunParams().observer.omega0))
+    o = RunParams().observer
+    A = error_matrix(o.kappa1, o.kappa2, o.kappa3)
     hurwitz = bool(np.all(np.linalg.eigvals(A).real < 0))
     pd_ = bool(np.linalg.eigvalsh(lyapunov_P(A)).min() > 0)
     verdict["NESO"] = ("holds" if hurwitz and pd_ else "fails",
@@ -131,7 +221,7 @@ def measure() -> tuple[list[dict], dict]:
 
 def markdown(rows: list[dict]) -> str:
     lines = ["| bound | value [s] | measured worst [s] | Lemma 1 for the worst case [s] | cases |", "|---|---|---|---|---|"]
-    fmt = lambda x: "-" if x != x else f"{x:.3f}"  # noqa: E731
+    fmt = lambda x: "-" if x != x else ("never in the record" if x == float("inf") else f"{x:.3f}")  # noqa: E731
     lines += [f"| {r['bound']} | {r['value']} | {fmt(r['worst'])} | {fmt(r['lemma1'])} | {r['cases']} |" for r in rows]
     return "\n".join(lines) + "\n"
 

@@ -26,38 +26,39 @@ import math
 import numba as nb
 import numpy as np
 
+from .params import CIRCLE, EIGHT
+
 
 @nb.njit(cache=True)
 def reference(t, p):
-    """(x_ref [m], y_ref [m], theta_ref [rad], v_ref [m/s], omega_ref [rad/s]) at time t [s]."""
-    if p.traj == 0:
-        w = p.rate
-        return (p.radius * np.sin(w * t), p.center_y - p.radius * np.cos(w * t), w * t,
-                p.radius * w, w)
-    if p.traj == 1:
-        a = p.rate
-        dx = p.amp_x * a * np.cos(a * t)
-        dy = 2.0 * p.amp_y * a * np.cos(2.0 * a * t)
-        ddx = -p.amp_x * a * a * np.sin(a * t)
-        ddy = -4.0 * p.amp_y * a * a * np.sin(2.0 * a * t)
+    """(x_ref [m], y_ref [m], theta_ref [rad], v_ref [m/s], omega_ref [rad/s]) at time t [s] for the path
+    block p.trajectory at speed p.run.speed (reference rate p.run.rate)."""
+    tr = p.trajectory
+    if tr.name == CIRCLE:
+        w = p.run.rate
+        return (tr.radius * np.sin(w * t), tr.center_y - tr.radius * np.cos(w * t), w * t,
+                tr.radius * w, w)
+    if tr.name == EIGHT:
+        a = p.run.rate
+        dx = tr.amp_x * a * np.cos(a * t)
+        dy = 2.0 * tr.amp_y * a * np.cos(2.0 * a * t)
+        ddx = -tr.amp_x * a * a * np.sin(a * t)
+        ddy = -4.0 * tr.amp_y * a * a * np.sin(2.0 * a * t)
         v2 = dx * dx + dy * dy
-        return (p.amp_x * np.sin(a * t), p.amp_y * np.sin(2.0 * a * t), np.arctan2(dy, dx),
+        return (tr.amp_x * np.sin(a * t), tr.amp_y * np.sin(2.0 * a * t), np.arctan2(dy, dx),
                 np.sqrt(v2), (dx * ddy - dy * ddx) / v2)
-    s = p.speed * t
-    k = int(math.floor(s / p.side + 1e-12))
-    along = s - k * p.side
+    speed = p.run.speed
+    s = speed * t
+    k = int(math.floor(s / tr.side + 1e-12))
+    along = s - k * tr.side
     th = 0.5 * np.pi * (k + 1)
     # Corner j of the counter-clockwise square: start, then rotate the side vector by +90 deg each time.
-    cx, cy = p.start_x, p.start_y
-    dxs, dys = 0.0, p.side
+    cx, cy = tr.start[0], tr.start[1]
+    dxs, dys = 0.0, tr.side
     for _ in range(k % 4):
         cx += dxs
         cy += dys
         dxs, dys = -dys, dxs
-    ux, uy = dxs / p.side, dys / p.side
-    return cx + along * ux, cy + along * uy, th, p.speed, 0.0
+    ux, uy = dxs / tr.side, dys / tr.side
+    return cx + along * ux, cy + along * uy, th, speed, 0.0
 
-
-def reference_array(t: np.ndarray, p) -> np.ndarray:
-    """reference() on an array of times; columns x, y, theta, v, omega."""
-    return np.array([reference(float(ti), p) for ti in t])

@@ -5,7 +5,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
-from replication.batch import CONF_DIR
+from replication.catalog import CONF_DIR
 from replication.params import RunParams
 
 
@@ -15,7 +15,7 @@ def compose_cfg():
 
     def _compose(*overrides: str):
         GlobalHydra.instance().clear()
-        with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
             cfg = compose("config", overrides=list(overrides))
         GlobalHydra.instance().clear()
         return cfg

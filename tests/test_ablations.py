@@ -11,14 +11,15 @@ import pytest
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
-from replication.aggregate import STUDIES, collect
-from replication.batch import CONF_DIR, compose_all, experiment_overrides
+from replication.aggregate import HANDLERS, collect
+from replication.catalog import CONF_DIR, studies
+from replication.compose import compose_all, experiment_overrides
 from replication.params import RunParams
 
 ROOT = Path(__file__).resolve().parent.parent
 
 
-@pytest.mark.parametrize("study", sorted(STUDIES))
+@pytest.mark.parametrize("study", studies())
 def test_study_composes_and_validates(study):
     sets = experiment_overrides(study, group="study")
     assert len(sets) >= 4, study
@@ -27,6 +28,14 @@ def test_study_composes_and_validates(study):
         if study == "step" and float(c.sim.step) > 1e-3:
             continue   # deliberately unstable steps: they must fail at run time, not here
         RunParams.from_cfg(c)
+
+
+def test_every_study_has_an_aggregation_and_a_title():
+    """conf/study/*.yaml is the list of studies; each needs a handler in aggregate.py and a study_title."""
+    from replication.catalog import study_title
+
+    assert set(HANDLERS) == set(studies()), (sorted(HANDLERS), studies())
+    assert all(study_title(s) for s in studies())
 
 
 def test_montecarlo_is_30_seeds_of_the_54_cells():
@@ -49,7 +58,7 @@ def test_launcher_is_chosen_outside_experiment_and_study_files():
 @pytest.mark.parametrize("launcher,target", [("local", "JoblibLauncher"), ("slurm", "SlurmLauncher")])
 def test_launcher_configs_compose(launcher, target):
     GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=CONF_DIR, version_base="1.3"):
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose("config", overrides=["+study=montecarlo", f"hydra/launcher={launcher}"], return_hydra_config=True)
     GlobalHydra.instance().clear()
     assert cfg.hydra.launcher._target_.endswith(target), cfg.hydra.launcher._target_

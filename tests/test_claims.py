@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from replication.batch import cell_key, compose_all, run_many, table_overrides
+from replication.batch import run_many
+from replication.compose import cell_key, compose_all, table_overrides
 from replication.claims import CLAIMS, EXPECTED, feature_table
 
 

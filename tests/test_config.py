@@ -24,8 +24,8 @@ BAD = [
     ("controller.dynamic.p1=0.9", "controller.dynamic.p1", "p1 > 1"),
     ("controller.dynamic.reaching=inside", "controller.dynamic.reaching", "proof, nonsingular"),
     ("controller.kinematic.vc_form=linear", "controller.kinematic.vc_form", "exact, printed"),
-    ("sim.step=0", "sim.step", "> 0"),
-    ("sim.step=-1e-3", "sim.step", "> 0"),
+    ("sim.step=0", "sim.step", "0 < step <= 0.01"),
+    ("sim.step=-1e-3", "sim.step", "0 < step <= 0.01"),
     ("sim.step=0.003", "sim.record_dt", "whole multiple"),
     ("disturbance.sample_time=0.0105", "disturbance.sample_time", "whole multiple"),
     ("speed=-0.5", "speed", "0 < speed"),
@@ -41,7 +41,7 @@ BAD = [
     ("+plant.mass=3", "plant.mass", "allowed keys"),
     ("trajectory.name=spiral", "trajectory.name", "circle, eight, square"),
     ("+trajectory.eight_speed=median", "trajectory.eight_speed", "mean, peak"),
-    ("controller.name=pid", "controller.name", "proposed, group1, group2"),
+    ("controller.name=pid", "controller.name", "group2, group1, proposed"),
     ("seed=-1", "seed", ">= 0"),
     ("mismatch.m_factor=0", "mismatch.m_factor", "0.1 <= factor <= 10"),
     ("sim.u_max=12", "sim.step", "electrical pole"),
@@ -79,14 +79,15 @@ def test_bad_baseline_input(compose_cfg, group, override, key, allowed):
 @pytest.mark.parametrize("trajectory", ["circle", "eight", "square"])
 def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajectory):
     """The YAML files and the dataclass defaults describe the same paper; a drift between them is a bug."""
-    from replication.params import DYNAMIC, KINEMATIC
+    from replication.params import LAWS, STRATEGY_LAWS
 
+    kin, dyn = (LAWS[n] for n in STRATEGY_LAWS[controller])
     p = params_of(f"controller={controller}", f"trajectory={trajectory}")
     d = RunParams()
     for block in ("plant", "mismatch", "observer", "disturbance", "command_filter", "sim"):
         assert getattr(p, block) == getattr(d, block), block
-    assert p.controller.kinematic == KINEMATIC[controller](), controller
-    assert p.controller.dynamic == DYNAMIC[controller](), controller
+    assert p.controller.kinematic == kin(), controller
+    assert p.controller.dynamic == dyn(), controller
     defaults = {f.name: f.default for f in dataclasses.fields(p.trajectory)}
     yaml = dataclasses.asdict(p.trajectory)
     for k in ("radius", "center_y", "amp_x", "amp_y", "side"):
@@ -97,18 +98,18 @@ def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajector
                                ("trajectory=square", "controller=proposed", "speed_level=2", "neso=true")])
 def test_run_folder_naming_agrees_with_the_readers(compose_cfg, o):
     """tables/figures/claims find a run by run_dir(); it must be the folder that config.yaml's run_name names."""
-    from replication.batch import cell_key
-    from replication.tables import run_dir
+    from replication.catalog import run_file
+    from replication.compose import cell_key
 
     cfg = compose_cfg(*o)
-    assert run_dir(Path("x"), *cell_key(cfg)).name == cfg.run_name
+    assert run_file(Path("x"), *cell_key(cfg)).parent.name == cfg.run_name
 
 
 def test_speed_lists_are_the_papers():
     """conf/trajectory/*.yaml hold the paper's three speeds per path (Sections 4.1-4.3)."""
-    from replication.batch import SPEEDS
+    from replication.catalog import PATHS, speeds
 
-    assert SPEEDS == {"circle": (0.25, 0.5, 1.0), "eight": (0.25, 0.5, 1.0), "square": (0.15, 0.3, 0.6)}
+    assert {p: speeds(p) for p in PATHS} == {"circle": (0.25, 0.5, 1.0), "eight": (0.25, 0.5, 1.0), "square": (0.15, 0.3, 0.6)}
 
 
 def test_same_seed_bit_identical_other_seed_differs(compose_cfg):

@@ -16,8 +16,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from replication.nonlinearities import lemma1_settling_time, predefined_time_gains
-from replication.theory import ZETA_TOL, initial_errors, kinematic_run, settle_time
+from replication.gains import lemma1_settling_time, predefined_time_gains
+from replication.metrics import settle_time
+from replication.theory import ZETA_TOL, initial_errors, kinematic_run
 
 H = 1e-3
 CASES = initial_errors()

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from replication.observer import bandwidth_gains, error_matrix, lyapunov_P, neso_rhs
+from replication.gains import bandwidth_gains
+from replication.observer import error_matrix, lyapunov_P, neso_rhs
 from replication.plant import B_m_times, g_m, reduced_rhs
 
 OMEGA0 = [10.0, 50.0, 150.0, 300.0, 1000.0]
@@ -48,7 +49,7 @@ def test_constant_disturbance_estimated(params_of, w0, Fm):
         g = g_m(x[3], x[4], x[5], x[6], k)
         d = np.empty(6)
         for c in range(2):
-            d[c], d[2 + c], d[4 + c] = neso_rhs(x[3 + c], xh[c], xh[2 + c], xh[4 + c], bu[c], g[c], k)
+            d[c], d[2 + c], d[4 + c] = neso_rhs(x[3 + c], xh[c], xh[2 + c], xh[4 + c], bu[c], g[c], k.observer)
         return np.concatenate([out, d])
 
     T = 12.0 / w0

@@ -18,7 +18,8 @@ def voltages(t):
 def test_full_order_and_reduced_model_agree(params_of, F):
     k = params_of().kernel()
     F1, F2 = F
-    Fm = (-k.R_m * F1 / (k.m * k.L_m), -k.R_m * F2 / (k.I * k.L_m))   # (7) with dF/dt = 0
+    pl = k.plant
+    Fm = (-pl.R_m * F1 / (pl.m * pl.L_m), -pl.R_m * F2 / (pl.I * pl.L_m))   # (7) with dF/dt = 0
     dx = np.empty(7)
 
     def full(t, x):
@@ -49,9 +50,10 @@ def test_reduced_matrices_are_jacobians_of_the_physics(params_of):
     """d2V/dt2 of the physics, by finite differences in u, V and dV/dt, gives B_m, C_m and A_m."""
     k = params_of().kernel()
     A, B, C = reduced_matrices(k)
-    g = k.N * k.k_tau / k.r
-    M = np.diag([k.m, k.I])
-    Ebar = np.array([[1.0, 1.0], [k.R, -k.R]])
+    pl = k.plant
+    g = pl.N * pl.k_tau / pl.r
+    M = np.diag([pl.m, pl.I])
+    Ebar = np.array([[1.0, 1.0], [pl.R, -pl.R]])
 
     def vddot(u, V, Vdot):
         i_r, i_l = currents_from_acceleration(Vdot[0], Vdot[1], 0.0, 0.0, k)

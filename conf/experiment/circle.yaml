@@ -10,6 +10,6 @@ defaults:
 hydra:
   sweeper:
     params:
-      controller: group2,group1,proposed
+      controller: glob(*)
       speed_level: 0,1,2
       neso: false,true

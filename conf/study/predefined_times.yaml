@@ -2,17 +2,14 @@
 # Predefined times T1, T2, T3 in the closed loop (proposed strategy, circle at 0.5 m/s, NESO on):
 # measured settling of zeta, e_x/e_theta and S against each bound over four initial poses.
 #   python -m replication.simulate -m +study=predefined_times hydra/launcher=local
-study: predefined_times
+defaults:
+  - /study_defaults
+  - _self_
+
+study_title: "Predefined times T1, T2, T3 in the closed loop"
 sim:
   laps: 0.5
 hydra:
-  sweep:
-    dir: results/ablations/${study}
-    subdir: ${hydra:job.override_dirname}
-  job:
-    config:
-      override_dirname:
-        exclude_keys: [study]
   sweeper:
     params:
       controller.kinematic.T1: 1.0,2.0,4.0

@@ -1,0 +1,68 @@
+"""The compiled loop's cache is keyed on every source file of the package (replication/__init__.py).
+
+numba alone decides staleness from the timestamp of the file that defines a function, so an edited law
+(sliding_mode.py) would stay compiled into ``closed_loop`` (simulation.py).  Here a law is edited in a
+copy of the package and the result must change, with a fresh compilation in a new cache folder."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+# Group 2 on the circle at 1 m/s: with the sign of |S| flipped in the adaptive law the run diverges.
+SCRIPT = """
+from replication.params import RunParams
+from replication.simulation import SimulationDiverged, run_params
+p = RunParams.from_cfg({"controller": {"name": "group2"}, "speed": 1.0, "sim": {"laps": 0.05}})
+try:
+    print("RMS_xy", repr(run_params(p).metrics["RMS_xy"]))
+except SimulationDiverged as exc:
+    print("diverged at", exc.t)
+"""
+LAW = "        dgam = (abs(S) - gam) / k.k\n"
+MUTANT = "        dgam = (-abs(S) - gam) / k.k\n"
+
+
+def _copy(tmp: Path) -> Path:
+    shutil.copytree(ROOT / "replication", tmp / "replication", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(ROOT / "conf", tmp / "conf")
+    return tmp / "replication"
+
+
+def _run(tmp: Path) -> str:
+    env = dict(os.environ, PYTHONPATH=str(tmp), REPLICATION_CACHE_DIR=str(tmp / "cache"))
+    out = subprocess.run([sys.executable, "-c", SCRIPT], env=env, cwd=tmp, capture_output=True, text=True, check=True)
+    return out.stdout.strip().splitlines()[-1]
+
+
+def test_source_hash_covers_every_module(tmp_path):
+    pkg = _copy(tmp_path)
+    code = "import replication; print(replication.source_hash())"
+    env = dict(os.environ, PYTHONPATH=str(tmp_path))
+    h = lambda: subprocess.run([sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True,  # noqa: E731
+                               text=True, check=True).stdout.strip()
+    before = h()
+    for name in ("sliding_mode.py", "state.py", "params.py"):
+        f = pkg / name
+        f.write_text(f.read_text() + "\n# edited\n")
+        after = h()
+        assert after != before, f"editing {name} left the cache key at {before}"
+        before = after
+
+
+def test_edited_law_is_recompiled_not_loaded_from_cache(tmp_path):
+    pkg = _copy(tmp_path)
+    first = _run(tmp_path)
+    assert first.startswith("RMS_xy"), first
+    law = pkg / "sliding_mode.py"
+    text = law.read_text()
+    assert text.count(LAW) == 1, "the adaptive law's line moved; update LAW in this test"
+    law.write_text(text.replace(LAW, MUTANT))
+    second = _run(tmp_path)
+    assert second != first and second.startswith("diverged"), f"unmutated: {first}; mutated: {second}"
+    assert len(list((tmp_path / "cache").iterdir())) == 2, "the edited sources did not get their own cache folder"
+    law.write_text(text)   # back to the original sources: the first folder is reused, the old result returns
+    assert _run(tmp_path) == first
