@@ -33,7 +33,7 @@ command_filter:   # source of V_c, dV_c/dt, d2V_c/dt2 (D-VCDOT)
   omega: 200.0
 
 sim:
-  step: 1.0e-3    # fixed RK4 step [s] (D-STEP, see `make convergence`)
+  step: 1.0e-3    # fixed RK4 step [s] (D-STEP, see results/convergence.csv: python -m replication.convergence)
   laps: 1.0       # duration in laps of the reference (D-TSIM)
   record_dt: 0.01
   u_max: .inf     # armature-voltage limit [V]; none in the paper

@@ -3,7 +3,7 @@
 # with one sub-folder per job named by its overrides (no timestamps, so Make can depend on them).
 hydra:
   sweep:
-    dir: results/ablations/${hydra:runtime.choices.study}
+    dir: results/ablations/${hydra.runtime.choices.study}
     subdir: ${hydra:job.override_dirname}
   job:
     config:

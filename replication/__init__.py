@@ -29,6 +29,7 @@ a new folder and a fresh compilation, for make, the tests and direct ``python -m
 ``$REPLICATION_CACHE_DIR`` (default ``.numba_cache/`` beside the package, or ``~/.cache/replication`` if that
 is not writable); it overrides ``NUMBA_CACHE_DIR``.
 """
+
 from __future__ import annotations
 
 import hashlib
@@ -59,7 +60,7 @@ def cache_dir() -> Path:
 
 def _use_cache_dir() -> None:
     os.environ["NUMBA_CACHE_DIR"] = str(cache_dir())
-    if "numba" in sys.modules:   # numba read its config at import: make it read the folder again
+    if "numba" in sys.modules:  # numba read its config at import: make it read the folder again
         from numba.core import config
 
         config.reload_config()

@@ -7,6 +7,7 @@ overrides) or ``failed.json`` (a job that failed: its error and reason; it is li
 Writes ``results/ablations/STUDY.csv`` (one row per job), ``figures/ablations/STUDY.{pdf,png}`` and
 ``results/ablations/STUDY.md`` (the generated REPORT.md section with its verdict).  Reads files only.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -18,15 +19,14 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+from collections.abc import Callable  # noqa: E402
+from dataclasses import dataclass  # noqa: E402
+
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
-
 from matplotlib.ticker import NullFormatter  # noqa: E402
-
-from dataclasses import dataclass  # noqa: E402
-from typing import Callable  # noqa: E402
 
 from .catalog import STRATEGIES, studies  # noqa: E402
 from .claims import features  # noqa: E402
@@ -41,7 +41,7 @@ def _value(text: str):
     v = yaml.safe_load(text)
     if isinstance(v, str):
         try:
-            return float(v)        # "inf", "1e-3": YAML 1.1 reads these as strings
+            return float(v)  # "inf", "1e-3": YAML 1.1 reads these as strings
         except ValueError:
             return v
     return str(v) if isinstance(v, list) else v
@@ -67,17 +67,29 @@ def collect(folder: Path) -> pd.DataFrame:
     for job in sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith(".")):
         if (job / "result.npz").exists():
             res = SimResult.load(job / "result.npz")
-            row = {"job": job.name, "status": "ok", "reason": "", **parse_overrides(res.config.get("overrides", [])),
-                   "trajectory_name": res.config["trajectory"]["name"], "strategy": res.config["controller"]["name"],
-                   "speed": res.config["speed"], "neso_on": res.config["neso"], **features(res)}
+            row = {
+                "job": job.name,
+                "status": "ok",
+                "reason": "",
+                **parse_overrides(res.config.get("overrides", [])),
+                "trajectory_name": res.config["trajectory"]["name"],
+                "strategy": res.config["controller"]["name"],
+                "speed": res.config["speed"],
+                "neso_on": res.config["neso"],
+                **features(res),
+            }
             if "zeta" in res.signals and res.config["controller"]["name"] == "proposed":
                 row.update(pt_features(res))
             du = np.abs(np.diff(res.signals["u_r"])).sum()
             row["u_total_variation"] = float(du)
         elif (job / "failed.json").exists():
             f = json.loads((job / "failed.json").read_text())
-            row = {"job": job.name, "status": "failed", "reason": f"{f['error']}: {f['reason']}",
-                   **parse_overrides(f["overrides"])}
+            row = {
+                "job": job.name,
+                "status": "failed",
+                "reason": f"{f['error']}: {f['reason']}",
+                **parse_overrides(f["overrides"]),
+            }
         else:
             row = {"job": job.name, "status": "failed", "reason": "no result file (job did not finish)"}
         rows.append(row)
@@ -100,9 +112,11 @@ HANDLERS: dict[str, Callable[[pd.DataFrame], StudySummary]] = {}
 
 def handler(name: str):
     """Register the aggregation of study ``name`` (conf/study/<name>.yaml)."""
+
     def deco(fn):
         HANDLERS[name] = fn
         return fn
+
     return deco
 
 
@@ -128,9 +142,11 @@ def _panels(n, height=2.3):
 def study_predefined_times(df):
     ok = df[df.status == "ok"]
     fig, ax = _panels(3)
-    for a, col, bound, name in ((ax[0], "t_zeta", "controller.kinematic.T2", "zeta (T2)"),
-                                (ax[1], "t_ex_etheta_after_zeta", "controller.kinematic.T1", "e_x, e_theta after zeta (T1)"),
-                                (ax[2], "t_S", "controller.dynamic.T3", "S (T3)")):
+    for a, col, bound, name in (
+        (ax[0], "t_zeta", "controller.kinematic.T2", "zeta (T2)"),
+        (ax[1], "t_ex_etheta_after_zeta", "controller.kinematic.T1", "e_x, e_theta after zeta (T1)"),
+        (ax[2], "t_S", "controller.dynamic.T3", "S (T3)"),
+    ):
         a.scatter(ok[bound], ok[col], s=8, color=LINES["proposed"][1])
         lim = [0, ok[bound].max() * 1.1]
         a.plot(lim, lim, color="black", ls=":", label="bound = T")
@@ -139,26 +155,42 @@ def study_predefined_times(df):
         a.set_title(name)
     ax[0].legend(frameon=False)
     parts, met = [], {}
-    for key, name, col, bound in (("T2", "zeta before T2", "t_zeta", "controller.kinematic.T2"),
-                                  ("T3", "S in its 0.05 layer before T3", "t_S", "controller.dynamic.T3"),
-                                  ("T1", "e_x, e_theta within 1e-2 by T1 after zeta", "t_ex_etheta_after_zeta",
-                                   "controller.kinematic.T1")):
-        share = ok.groupby(bound).apply(lambda g: float((g[col] <= g.name).mean()), include_groups=False)
-        per = ok.groupby(bound).apply(lambda g: f"{int((g[col] <= g.name).sum())}/{len(g)} (worst {g[col].max():.2f} s)",
-                                      include_groups=False)
+    for key, name, col, bound in (
+        ("T2", "zeta before T2", "t_zeta", "controller.kinematic.T2"),
+        ("T3", "S in its 0.05 layer before T3", "t_S", "controller.dynamic.T3"),
+        ("T1", "e_x, e_theta within 1e-2 by T1 after zeta", "t_ex_etheta_after_zeta", "controller.kinematic.T1"),
+    ):
+        share = ok.groupby(bound).apply(lambda g, col=col: float((g[col] <= g.name).mean()), include_groups=False)
+        per = ok.groupby(bound).apply(
+            lambda g, col=col: f"{int((g[col] <= g.name).sum())}/{len(g)} (worst {_seconds(g[col].max())})",
+            include_groups=False,
+        )
         parts.append(f"{name}: " + ", ".join(f"T = {k:g}: {v}" for k, v in per.items()))
         met[key] = share
     t2 = met["T2"]
-    t2_text = ("The kinematic bound T2 is met only when T2 leaves room for the velocity loop (T3) and the command "
-               "filter" if (t2 == 1).any() and (t2 < 1).any() else
-               ("The kinematic bound T2 is met for every T2" if (t2 == 1).all() else "The kinematic bound T2 is never met"))
-    t3_text = ("T3 is met everywhere" if (met["T3"] == 1).all() else
-               f"T3 is missed in {int(((ok.t_S > ok['controller.dynamic.T3'])).sum())}/{len(ok)} runs")
-    t1_text = ("T1 is not a bound on e_x, e_theta (see section 6)" if (met["T1"] < 1).any() else
-               "e_x, e_theta meet T1 after zeta in every run")
+    t2_text = (
+        "The kinematic bound T2 is met only when T2 leaves room for the velocity loop (T3) and the command filter"
+        if (t2 == 1).any() and (t2 < 1).any()
+        else (
+            "The kinematic bound T2 is met for every T2" if (t2 == 1).all() else "The kinematic bound T2 is never met"
+        )
+    )
+    t3_text = (
+        "T3 is met everywhere"
+        if (met["T3"] == 1).all()
+        else f"T3 is missed in {int((ok.t_S > ok['controller.dynamic.T3']).sum())}/{len(ok)} runs"
+    )
+    t1_text = (
+        "T1 is not a bound on e_x, e_theta (see section 6)"
+        if (met["T1"] < 1).any()
+        else "e_x, e_theta meet T1 after zeta in every run"
+    )
     poses = ok["trajectory.initial_pose"].nunique()
-    text = (f"In the closed loop (filtered commands, real velocity dynamics, {poses} initial poses): " + "; ".join(parts)
-            + f". {t2_text}; {t3_text}; {t1_text}.")
+    text = (
+        f"In the closed loop (filtered commands, real velocity dynamics, {poses} initial poses): "
+        + "; ".join(parts)
+        + f". {t2_text}; {t3_text}; {t1_text}."
+    )
     return StudySummary(fig, text)
 
 
@@ -178,9 +210,14 @@ def _by_param(df, param, label, logx=False, metric="RMS_xy"):
 def study_eps(df):
     fig = _by_param(df, "controller.kinematic.eps", "epsilon")
     ok = df[df.status == "ok"]
-    best = ok.loc[ok.groupby("trajectory_name").RMS_xy.idxmin()][["trajectory_name", "controller.kinematic.eps", "RMS_xy"]]
-    text = "Lowest RMS_xy at epsilon = " + ", ".join(f"{r.trajectory_name}: {r._2}" for r in best.itertuples()) + \
-        " (Table 2: 0.5)."
+    best = ok.loc[ok.groupby("trajectory_name").RMS_xy.idxmin()][
+        ["trajectory_name", "controller.kinematic.eps", "RMS_xy"]
+    ]
+    text = (
+        "Lowest RMS_xy at epsilon = "
+        + ", ".join(f"{r.trajectory_name}: {r._2}" for r in best.itertuples())
+        + " (Table 2: 0.5)."
+    )
     return StudySummary(fig, text)
 
 
@@ -190,9 +227,12 @@ def study_omega0(df):
     ok = df[df.status == "ok"]
     g = ok.groupby(["strategy", "observer.omega0"]).RMS_xy.mean().unstack()
     failed = df[df.status == "failed"].groupby("observer.omega0").size()
-    text = ("Under the force reading, mean RMS_xy (circle, square) by omega0: " + "; ".join(
-        f"{c} " + ", ".join(f"{w:g}: {v:.3f}" for w, v in g.loc[c].items()) for c in g.index) + ". Failed (diverged) "
-        "jobs by omega0: " + (", ".join(f"{w:g}: {n}" for w, n in failed.items()) or "none") + ".")
+    text = (
+        "Under the force reading, mean RMS_xy (circle, square) by omega0: "
+        + "; ".join(f"{c} " + ", ".join(f"{w:g}: {v:.3f}" for w, v in g.loc[c].items()) for c in g.index)
+        + ". Failed (diverged) "
+        "jobs by omega0: " + (", ".join(f"{w:g}: {n}" for w, n in failed.items()) or "none") + "."
+    )
     return StudySummary(fig, text)
 
 
@@ -212,8 +252,13 @@ def study_sat_layer(df):
         a.set_ylabel(y)
     ax[0].legend(frameon=False)
     g = ok.groupby("controller.dynamic.sat_layer")[["RMS_xy", "u_total_variation"]].mean()
-    text = "Mean over the paths: " + "; ".join(f"layer {k:g}: RMS_xy {r.RMS_xy:.4f} m, TV(u_r) {r.u_total_variation:.0f} V"
-                                              for k, r in g.iterrows()) + "."
+    text = (
+        "Mean over the paths: "
+        + "; ".join(
+            f"layer {k:g}: RMS_xy {r.RMS_xy:.4f} m, TV(u_r) {r.u_total_variation:.0f} V" for k, r in g.iterrows()
+        )
+        + "."
+    )
     return StudySummary(fig, text)
 
 
@@ -221,9 +266,17 @@ def study_sat_layer(df):
 def study_step(df):
     fig = _by_param(df, "sim.step", "step [s]", logx=True)
     failed = df[df.status == "failed"]
-    text = (f"{len(failed)} of {len(df)} jobs failed (listed with their reason in the table); "
-            + ("; ".join(f"{r['controller'] if 'controller' in r else '?'} {r.get('trajectory', '')} at h = {r['sim.step']:g}"
-                         for _, r in failed.iterrows()) or "none") + ".")
+    text = (
+        f"{len(failed)} of {len(df)} jobs failed (listed with their reason in the table); "
+        + (
+            "; ".join(
+                f"{r['controller'] if 'controller' in r else '?'} {r.get('trajectory', '')} at h = {r['sim.step']:g}"
+                for _, r in failed.iterrows()
+            )
+            or "none"
+        )
+        + "."
+    )
     return StudySummary(fig, text)
 
 
@@ -234,10 +287,19 @@ def study_disturbance(df):
     for a, entry in zip(ax, ("lumped", "force")):
         for neso, ls in ((False, ":"), (True, "-")):
             for c in STRATEGIES:
-                d = ok[(ok["disturbance.entry"] == entry) & (ok.neso == neso) & (ok.strategy == c)].sort_values("disturbance.mean")
+                d = ok[(ok["disturbance.entry"] == entry) & (ok.neso == neso) & (ok.strategy == c)].sort_values(
+                    "disturbance.mean"
+                )
                 x = d["disturbance.mean"].replace(0.0, 0.5)
-                a.plot(x, d.RMS_xy, color=LINES[c][1], ls=ls, marker="o", ms=3,
-                       label=f"{LINES[c][0].split(' (')[0]}, NESO {'on' if neso else 'off'}")
+                a.plot(
+                    x,
+                    d.RMS_xy,
+                    color=LINES[c][1],
+                    ls=ls,
+                    marker="o",
+                    ms=3,
+                    label=f"{LINES[c][0].split(' (')[0]}, NESO {'on' if neso else 'off'}",
+                )
         a.set_xscale("log")
         a.set_yscale("log")
         a.set_xlabel("disturbance mean (0 plotted at 0.5)")
@@ -247,10 +309,18 @@ def study_disturbance(df):
     okall = df[df.status == "ok"]
     g = okall.groupby(["disturbance.entry", "disturbance.mean", "neso", "strategy"]).RMS_xy.mean().unstack()
     fails = df[df.status == "failed"].groupby(["disturbance.entry", "disturbance.mean"]).size()
-    text = ("Mean RMS_xy over the three windows: " + "; ".join(
-        f"{e} {m:g} NESO {'on' if n else 'off'}: " + "/".join(f"{g.loc[(e, m, n)].get(c, float('nan')):.3g}" for c in STRATEGIES)
-        for (e, m, n) in g.index if m in (5.0, 500.0)) + " (Group 2/Group 1/proposed). Failed (diverged) jobs: "
-        + (", ".join(f"{e} mean {m:g}: {k}" for (e, m), k in fails.items()) or "none") + ".")
+    text = (
+        "Mean RMS_xy over the three windows: "
+        + "; ".join(
+            f"{e} {m:g} NESO {'on' if n else 'off'}: "
+            + "/".join(f"{g.loc[(e, m, n)].get(c, float('nan')):.3g}" for c in STRATEGIES)
+            for (e, m, n) in g.index
+            if m in (5.0, 500.0)
+        )
+        + " (Group 2/Group 1/proposed). Failed (diverged) jobs: "
+        + (", ".join(f"{e} mean {m:g}: {k}" for (e, m), k in fails.items()) or "none")
+        + "."
+    )
     return StudySummary(fig, text)
 
 
@@ -263,17 +333,34 @@ def study_montecarlo(df):
             piv = g.pivot_table(index="seed", columns="strategy", values=m)
             winners = piv.idxmin(axis=1)
             stats = {c: (piv[c].mean(), 1.96 * piv[c].std(ddof=1) / math.sqrt(len(piv))) for c in STRATEGIES}
-            rows.append({"trajectory": traj, "speed": speed, "neso": neso, "metric": m, "seeds": len(piv),
-                         **{f"{c}_mean": stats[c][0] for c in STRATEGIES}, **{f"{c}_ci95": stats[c][1] for c in STRATEGIES},
-                         "proposed_wins_share": float((winners == "proposed").mean()),
-                         "best_by_mean": min(STRATEGIES, key=lambda c: stats[c][0])})
+            rows.append(
+                {
+                    "trajectory": traj,
+                    "speed": speed,
+                    "neso": neso,
+                    "metric": m,
+                    "seeds": len(piv),
+                    **{f"{c}_mean": stats[c][0] for c in STRATEGIES},
+                    **{f"{c}_ci95": stats[c][1] for c in STRATEGIES},
+                    "proposed_wins_share": float((winners == "proposed").mean()),
+                    "best_by_mean": min(STRATEGIES, key=lambda c: stats[c][0]),
+                }
+            )
     S = pd.DataFrame(rows)
     fig, ax = _panels(3, height=2.4)
     for a, traj in zip(ax, ("circle", "eight", "square")):
         d = S[(S.trajectory == traj) & (S.metric == "RMS_xy") & (S.neso == False)]  # noqa: E712
         for k, c in enumerate(STRATEGIES):
-            a.errorbar(np.arange(len(d)) + 0.2 * (k - 1), d[f"{c}_mean"], yerr=d[f"{c}_ci95"], fmt="o", ms=3,
-                       color=LINES[c][1], label=LINES[c][0], capsize=2)
+            a.errorbar(
+                np.arange(len(d)) + 0.2 * (k - 1),
+                d[f"{c}_mean"],
+                yerr=d[f"{c}_ci95"],
+                fmt="o",
+                ms=3,
+                color=LINES[c][1],
+                label=LINES[c][0],
+                capsize=2,
+            )
         a.set_xticks(range(len(d)), [f"{v:g}" for v in d.speed])
         a.set_xlabel("speed [m/s]")
         a.set_title(f"{traj}, NESO off")
@@ -283,10 +370,12 @@ def study_montecarlo(df):
     stable = int((S.proposed_wins_share.isin([0.0, 1.0])).sum())
     best = int((S.best_by_mean == "proposed").sum())
     ci = max(float(S[[f"{c}_ci95" for c in STRATEGIES]].max().max()), 0.0) if len(S) else float("nan")
-    text = (f"{seeds} seeds per cell, {len(ok)} runs ({int((df.status == 'failed').sum())} failed). The proposed "
-            f"strategy has the lowest mean in {best}/{len(S)} cell-metrics; in {stable}/{len(S)} the winner is the same "
-            f"for every seed; the largest 95 % half-interval is {ci:.2e} (m or rad). The ranking of Tables 3-8 "
-            f"{'survives' if stable == len(S) else 'does not fully survive'} the disturbance noise.")
+    text = (
+        f"{seeds} seeds per cell, {len(ok)} runs ({int((df.status == 'failed').sum())} failed). The proposed "
+        f"strategy has the lowest mean in {best}/{len(S)} cell-metrics; in {stable}/{len(S)} the winner is the same "
+        f"for every seed; the largest 95 % half-interval is {ci:.2e} (m or rad). The ranking of Tables 3-8 "
+        f"{'survives' if stable == len(S) else 'does not fully survive'} the disturbance noise."
+    )
     return StudySummary(fig, text, S)
 
 
@@ -297,11 +386,13 @@ def study_saturation(df):
     fig = _by_param(ok.assign(status="ok"), "limit", "u_max [V] (inf plotted at 100)", logx=True)
     peak = ok[ok["sim.u_max"] == math.inf].pivot_table(index="strategy", columns="trajectory_name", values="u_peak")
     rms = ok.pivot_table(index=["strategy", "trajectory_name"], columns="sim.u_max", values="RMS_xy")
-    text = ("Peak |u| without a limit [V]: " + "; ".join(f"{c} " + ", ".join(f"{t} {peak.loc[c, t]:.0f}" for t in peak.columns)
-                                                         for c in peak.index) +
-            ". RMS_xy with a 12 V limit relative to none: " + "; ".join(
-                f"{c} {t} {rms.loc[(c, t), 12.0] / rms.loc[(c, t), math.inf]:.2f}" for c, t in rms.index) +
-            f". {int((df.status == 'failed').sum())} jobs failed.")
+    text = (
+        "Peak |u| without a limit [V]: "
+        + "; ".join(f"{c} " + ", ".join(f"{t} {peak.loc[c, t]:.0f}" for t in peak.columns) for c in peak.index)
+        + ". RMS_xy with a 12 V limit relative to none: "
+        + "; ".join(f"{c} {t} {rms.loc[(c, t), 12.0] / rms.loc[(c, t), math.inf]:.2f}" for c, t in rms.index)
+        + f". {int((df.status == 'failed').sum())} jobs failed."
+    )
     return StudySummary(fig, text)
 
 
@@ -309,7 +400,9 @@ def study_saturation(df):
 def study_mismatch(df):
     ok = df[df.status == "ok"]
     fig, ax = _panels(2)
-    for a, (fac, other) in zip(ax, (("mismatch.m_factor", "mismatch.I_factor"), ("mismatch.I_factor", "mismatch.m_factor"))):
+    for a, (fac, other) in zip(
+        ax, (("mismatch.m_factor", "mismatch.I_factor"), ("mismatch.I_factor", "mismatch.m_factor"))
+    ):
         d = ok[(ok[other] == 1.0) & (ok.neso == True)].groupby(["strategy", fac]).RMS_xy.mean().reset_index()  # noqa: E712
         _lines(a, d, fac, "RMS_xy")
         a.set_title(f"{fac.split('.')[-1]} varied, NESO on (mean of circle, square)")
@@ -318,20 +411,28 @@ def study_mismatch(df):
     fails = df[df.status == "failed"].groupby(["mismatch.m_factor", "mismatch.I_factor"]).size()
     worst = ok.groupby(["strategy", "neso"]).apply(
         lambda g: g.RMS_xy.max() / nominal[(nominal.strategy == g.name[0]) & (nominal.neso == g.name[1])].RMS_xy.max(),
-        include_groups=False)
+        include_groups=False,
+    )
     factors = ["mismatch.m_factor", "mismatch.I_factor"]
     per_combo = df.groupby(factors).size()
     mismatched = df[(df[factors[0]] != 1.0) | (df[factors[1]] != 1.0)]
     n_combos = mismatched.groupby(factors).ngroups
     per_strategy = mismatched.groupby("controller").size()
-    text = (f"Failed (diverged) jobs by (m_factor, I_factor), {_of_each(per_combo)}: " +
-            (", ".join(f"({m:g}, {i:g}): {k}" for (m, i), k in fails.items()) or "none") +
-            f". Failed runs per strategy over the {n_combos} mismatched combinations ({_of_each(per_strategy, 'runs')}): " +
-            ", ".join(f"{c} {int(((df.status == 'failed') & (df.controller == c)).sum())}" for c in STRATEGIES) +
-            ". A factor < 1 (the robot lighter than the model) leaves part of the electrical pole uncancelled with "
-            "the wrong sign (plant.py). Among the runs that finish, the worst RMS_xy relative to the nominal model: " +
-            "; ".join(f"{c} NESO {'on' if n else 'off'} {v:.2f}x" for (c, n), v in worst.items()) + ".")
+    text = (
+        f"Failed (diverged) jobs by (m_factor, I_factor), {_of_each(per_combo)}: "
+        + (", ".join(f"({m:g}, {i:g}): {k}" for (m, i), k in fails.items()) or "none")
+        + f". Failed runs per strategy over the {n_combos} mismatched combinations ({_of_each(per_strategy, 'runs')}): "
+        + ", ".join(f"{c} {int(((df.status == 'failed') & (df.controller == c)).sum())}" for c in STRATEGIES)
+        + ". A factor < 1 (the robot lighter than the model) leaves part of the electrical pole uncancelled with "
+        "the wrong sign (plant.py). Among the runs that finish, the worst RMS_xy relative to the nominal model: "
+        + "; ".join(f"{c} NESO {'on' if n else 'off'} {v:.2f}x" for (c, n), v in worst.items())
+        + "."
+    )
     return StudySummary(fig, text)
+
+
+def _seconds(t: float) -> str:
+    return "never settled" if math.isinf(t) else f"{t:.2f} s"
 
 
 def _of_each(sizes: pd.Series, noun: str = "") -> str:
@@ -342,7 +443,9 @@ def _of_each(sizes: pd.Series, noun: str = "") -> str:
     return f"of {lo} each" if lo == hi else f"of {lo}-{hi} each"
 
 
-def aggregate(study: str, root: str | Path = "results/ablations", figdir: str | Path = "figures/ablations") -> pd.DataFrame:
+def aggregate(
+    study: str, root: str | Path = "results/ablations", figdir: str | Path = "figures/ablations"
+) -> pd.DataFrame:
     folder = Path(root) / study
     df = collect(folder)
     write_text(Path(root) / f"{study}.csv", df.to_csv(index=False, float_format="%.6g"))
@@ -356,11 +459,18 @@ def aggregate(study: str, root: str | Path = "results/ablations", figdir: str | 
         write_text(Path(root) / f"{study}_summary.csv", out.summary.to_csv(index=False, float_format="%.6g"))
         extra = f" Per-cell means and intervals: `results/ablations/{study}_summary.csv`."
     failed = df[df.status == "failed"]
-    lines = [f"Jobs: {len(df)} ({len(failed)} failed). Table: `results/ablations/{study}.csv`.{extra}", "",
-             f"**Finding.** {text}", "", f"![{study}](figures/ablations/{study}.png)", ""]
+    lines = [
+        f"Jobs: {len(df)} ({len(failed)} failed). Table: `results/ablations/{study}.csv`.{extra}",
+        "",
+        f"**Finding.** {text}",
+        "",
+        f"![{study}](figures/ablations/{study}.png)",
+        "",
+    ]
     if len(failed):
-        lines += ["| failed job | reason |", "|---|---|"] + \
-                 [f"| {r.job} | {str(r.reason)[:200].replace('|', '/')} |" for r in failed.head(10).itertuples()]
+        lines += ["| failed job | reason |", "|---|---|"] + [
+            f"| {r.job} | {str(r.reason)[:200].replace('|', '/')} |" for r in failed.head(10).itertuples()
+        ]
     write_text(Path(root) / f"{study}.md", "\n".join(lines) + "\n")
     return df
 

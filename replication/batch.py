@@ -9,6 +9,7 @@ which is what makes the full replication take seconds.  Every config is composed
 before the first simulation starts.  ``python -m replication.simulate -m ...`` (Hydra multirun) runs
 the same jobs one process per job and writes the same files.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -17,8 +18,8 @@ import sys
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from .compose import compose_all, experiment_overrides
 from .catalog import STRATEGIES
+from .compose import compose_all, experiment_overrides
 from .params import RunParams
 from .result import SimResult
 from .simulation import SimulationDiverged, run_params
@@ -57,8 +58,11 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1))
     ap.add_argument("--experiment", default="rms", help="conf/experiment/<name>.yaml (default: all 54 table runs)")
-    ap.add_argument("--warm", action="store_true",
-                    help="only compile (fill the numba cache) with one short run of every loop, then exit")
+    ap.add_argument(
+        "--warm",
+        action="store_true",
+        help="only compile (fill the numba cache) with one short run of every loop, then exit",
+    )
     ap.add_argument("overrides", nargs="*", help="Hydra overrides applied to every run")
     a = ap.parse_args(argv)
     if a.warm:

@@ -7,6 +7,7 @@
    at matched accuracy: rtol is tightened until its RMS error against a fine-step reference is no
    larger than ours; the ratio of wall times is printed.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -96,26 +97,39 @@ def main(argv: list[str] | None = None) -> int:
     print(f"54 table runs, {steps:,} RK4 steps (4 closed-loop evaluations each):")
     for w, s in walls.items():
         print(f"  {w} thread(s): {s:6.2f} s wall, {1e9 * s * w / steps:6.0f} ns per step per core")
-    print(f"  parallel speed-up 2 vs 1 thread: {walls[1] / walls[2]:.2f}x; target <= 10 s: "
-          f"{'met' if walls[2] <= 10 else 'NOT met'}")
+    print(
+        f"  parallel speed-up 2 vs 1 thread: {walls[1] / walls[2]:.2f}x; target <= 10 s: "
+        f"{'met' if walls[2] <= 10 else 'NOT met'}"
+    )
 
     if a.skip_solve_ivp:
         return 0
     wall_ours, m_ours = _ours([])
     _, m_ref = _ours(["sim.step=6.25e-5"])
-    err = lambda m: max(abs(m["RMS_xy"] - m_ref["RMS_xy"]) / m_ref["RMS_xy"],  # noqa: E731
-                        abs(m["RMS_theta"] - m_ref["RMS_theta"]) / m_ref["RMS_theta"])
+    err = lambda m: max(
+        abs(m["RMS_xy"] - m_ref["RMS_xy"]) / m_ref["RMS_xy"],  # noqa: E731
+        abs(m["RMS_theta"] - m_ref["RMS_theta"]) / m_ref["RMS_theta"],
+    )
     e_ours = err(m_ours)
-    print(f"reference run {' '.join(REF_RUN)}: ours {wall_ours * 1e3:.1f} ms at the default step, "
-          f"relative RMS error {100 * e_ours:.3f} % against h = 6.25e-5 s")
+    print(
+        f"reference run {' '.join(REF_RUN)}: ours {wall_ours * 1e3:.1f} ms at the default step, "
+        f"relative RMS error {100 * e_ours:.3f} % against h = 6.25e-5 s"
+    )
     env = dict(os.environ, NUMBA_DISABLE_JIT="1")
     for rtol in (1e-3, 1e-4, 1e-5, 1e-6):
-        out = subprocess.run([sys.executable, "-m", "replication.bench", "--solve-ivp-child", str(rtol)], env=env,
-                             capture_output=True, text=True, check=True)
+        out = subprocess.run(
+            [sys.executable, "-m", "replication.bench", "--solve-ivp-child", str(rtol)],
+            env=env,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         s = json.loads(out.stdout.strip().splitlines()[-1])
         e_ivp = err(s)
-        print(f"  solve_ivp RK45 rtol={rtol:g}: {s['wall']:8.2f} s, {s['nfev']:,} evaluations, "
-              f"relative RMS error {100 * e_ivp:.3f} %")
+        print(
+            f"  solve_ivp RK45 rtol={rtol:g}: {s['wall']:8.2f} s, {s['nfev']:,} evaluations, "
+            f"relative RMS error {100 * e_ivp:.3f} %"
+        )
         if e_ivp <= e_ours:
             print(f"  matched accuracy at rtol={rtol:g}: speed-up {s['wall'] / wall_ours:,.0f}x (target >= 100x)")
             break
@@ -126,9 +140,11 @@ def main(argv: list[str] | None = None) -> int:
         wall_h, m_h = _ours([f"sim.step={h}"])
         if err(m_h) <= e_ivp:
             break
-    print(f"  ours at h = {h:g} s: {wall_h * 1e3:.1f} ms, relative RMS error {100 * err(m_h):.3f} % "
-          f"(<= solve_ivp's {100 * e_ivp:.3f} %: {'yes' if err(m_h) <= e_ivp else 'no'}): "
-          f"speed-up {s['wall'] / wall_h:,.0f}x")
+    print(
+        f"  ours at h = {h:g} s: {wall_h * 1e3:.1f} ms, relative RMS error {100 * err(m_h):.3f} % "
+        f"(<= solve_ivp's {100 * e_ivp:.3f} %: {'yes' if err(m_h) <= e_ivp else 'no'}): "
+        f"speed-up {s['wall'] / wall_h:,.0f}x"
+    )
     return 0
 
 

@@ -9,6 +9,7 @@ configuration are read from ``conf/`` (the speeds from ``conf/trajectory/<path>.
 
     python -m replication.catalog make      # the Make variables derived from these (see Makefile)
 """
+
 from __future__ import annotations
 
 import sys
@@ -27,8 +28,15 @@ STRATEGY_LABEL = {"group2": "Group 2 (AITSMC)", "group1": "Group 1 (FTNFTSMC)", 
 PATHS = ("circle", "eight", "square")
 PATH_LABEL = {"circle": "circular", "eight": "eight-shaped", "square": "right-angle"}
 NESO = (False, True)
-# Figures 4-8 (circle), 9-13 (eight), 14-18 (square): these kinds in this order
-FIGURE_KINDS = ("paths_noneso", "paths_neso", "pose_errors", "velocity_errors", "control")
+# Figures 4-8 (circle), 9-13 (eight), 14-18 (square): these kinds in this order, with their captions
+# ({n}: the path's label); figures.DRAW says how each kind is drawn
+FIGURE_KINDS = {
+    "paths_noneso": "Tracking trajectories of the {n} path without NESO (zoom: middle of the disturbance window)",
+    "paths_neso": "Tracking trajectories of the {n} path with NESO",
+    "pose_errors": "Pose error in tracking the {n} path: (a-c) without NESO, (d-f) with NESO",
+    "velocity_errors": "Velocity error in tracking the {n} path: (a-c) without NESO, (d-f) with NESO",
+    "control": "Dynamic controller output (proposed strategy) on the {n} path: (a-c) without NESO, (d-f) with NESO",
+}
 FIRST_TABLE, FIRST_FIGURE = 3, 4
 
 
@@ -60,8 +68,11 @@ def run_file(root: str | Path, path: str, strategy: str, speed: float, neso: boo
     return Path(root) / run_name(path, strategy, speed, neso) / "result.npz"
 
 
-FIGURES = {FIRST_FIGURE + len(FIGURE_KINDS) * i + j: (p, kind)
-           for i, p in enumerate(PATHS) for j, kind in enumerate(FIGURE_KINDS)}
+FIGURES = {
+    FIRST_FIGURE + len(FIGURE_KINDS) * i + j: (p, kind)
+    for i, p in enumerate(PATHS)
+    for j, kind in enumerate(FIGURE_KINDS)
+}
 
 
 def figure_stem(number: int) -> str:
@@ -106,14 +117,32 @@ def make_variables() -> str:
     """Make variable definitions (the Makefile includes them, so it never types these lists)."""
     from . import cache_dir
 
-    lines = [f"STRATEGIES := {' '.join(STRATEGIES)}", f"PATHS := {' '.join(PATHS)}",
-             f"STUDIES := {' '.join(studies())}", f"CACHE_DIR := {cache_dir()}"]
-    for m in ("batch", "theory", "sensitivity", "convergence", "simulate", "figures", "tables", "claims",
-              "report", "aggregate"):
+    lines = [
+        f"STRATEGIES := {' '.join(STRATEGIES)}",
+        f"PATHS := {' '.join(PATHS)}",
+        f"STUDIES := {' '.join(studies())}",
+        f"CACHE_DIR := {cache_dir()}",
+    ]
+    for m in (
+        "batch",
+        "theory",
+        "sensitivity",
+        "convergence",
+        "simulate",
+        "figures",
+        "tables",
+        "claims",
+        "report",
+        "aggregate",
+    ):
         lines.append(f"SRC_{m} := {' '.join(sources(m))}")
     for p in PATHS:
-        lines.append(f"RUNS_{p} := " + " ".join(f"results/runs/{run_name(p, c, v, n)}/result.npz"
-                                                for c in STRATEGIES for v in speeds(p) for n in NESO))
+        lines.append(
+            f"RUNS_{p} := "
+            + " ".join(
+                f"results/runs/{run_name(p, c, v, n)}/result.npz" for c in STRATEGIES for v in speeds(p) for n in NESO
+            )
+        )
     lines.append("FIGURE_NUMBERS := " + " ".join(f"{n:02d}" for n in sorted(FIGURES)))
     for n, (p, _) in sorted(FIGURES.items()):
         lines.append(f"FIGURE_{n:02d} := {figure_stem(n)}")

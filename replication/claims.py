@@ -3,19 +3,20 @@
     python -m replication.claims [--results results/runs] [--out results/claims.csv]
 
 Each claim is a function of per-run features (RMS, settling times, heading overshoot, in-window error)
-returning True (holds), False (fails) or None (cannot be judged, "n/a") and the evidence (counts).  ``EXPECTED`` is the verdict the
-ledger in REPORT.md states for the default configuration; tests/test_claims.py recomputes every claim
-from fresh simulations and asserts it, so CI verifies the ledger.  sensitivity.py evaluates the same
-claims under the other readings of the paper.
+returning True (holds), False (fails) or None (cannot be judged, "n/a") and the evidence (counts).
+``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration;
+tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI verifies the
+ledger.  sensitivity.py evaluates the same claims under the other readings of the paper.
 """
+
 from __future__ import annotations
 
 import argparse
 import math
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import pandas as pd
@@ -25,9 +26,9 @@ from .metrics import settle_time
 from .outputs import write_text
 from .result import SimResult
 
-POS_TOL = 0.05     # [m]   position error that counts as "converged"
-VEL_TOL = 0.01     # [m/s] and [rad/s] for e_v, e_omega
-IMPACT = 1.2       # in-window / pre-window error above which the disturbance has a measurable impact
+POS_TOL = 0.05  # [m]   position error that counts as "converged"
+VEL_TOL = 0.01  # [m/s] and [rad/s] for e_v, e_omega
+IMPACT = 1.2  # in-window / pre-window error above which the disturbance has a measurable impact
 
 
 def features(res: SimResult) -> dict:
@@ -53,11 +54,13 @@ def features(res: SimResult) -> dict:
     before = (t >= 2 * t1 - t2) & (t < t1)
     rms = lambda m: float(np.sqrt(np.mean(pos[m] ** 2))) if m.any() else math.nan  # noqa: E731
     return {
-        "RMS_xy": res.metrics["RMS_xy"], "RMS_theta": res.metrics["RMS_theta"],
+        "RMS_xy": res.metrics["RMS_xy"],
+        "RMS_theta": res.metrics["RMS_theta"],
         "t_pos": settle_time(t[pre], pos[pre], POS_TOL),
         "t_vel": max(settle_time(t[pre], s["e_v"][pre], VEL_TOL), settle_time(t[pre], s["e_omega"][pre], VEL_TOL)),
         "overshoot": float(max(0.0, -s["e_theta"].min())),
-        "win_err": rms(win), "pre_err": rms(before),
+        "win_err": rms(win),
+        "pre_err": rms(before),
         "u_peak": float(max(np.abs(s["u_r"]).max(), np.abs(s["u_l"]).max())),
     }
 
@@ -67,7 +70,7 @@ def feature_table(results: dict) -> pd.DataFrame:
     rows = []
     # rows in the catalog's cell order whatever order the runs came in (ties are then broken the same way)
     order = lambda cell: (PATHS.index(cell[0]), STRATEGIES.index(cell[1]), cell[2], cell[3])  # noqa: E731
-    for (traj, ctrl, speed, neso) in sorted(results, key=order):
+    for traj, ctrl, speed, neso in sorted(results, key=order):
         res = results[(traj, ctrl, speed, neso)]
         f = features(res) if isinstance(res, SimResult) else {"RMS_xy": math.nan, "RMS_theta": math.nan}
         rows.append({"trajectory": traj, "strategy": ctrl, "speed": speed, "neso": neso, **f})
@@ -104,9 +107,11 @@ def c_lowest_with(F):
 def c_neso_reduces(F):
     parts, ok = [], True
     for c in STRATEGIES:
-        d = F[F.strategy == c].pivot_table(index=["trajectory", "speed"], columns="neso", values=["RMS_xy", "RMS_theta"])
+        d = F[F.strategy == c].pivot_table(
+            index=["trajectory", "speed"], columns="neso", values=["RMS_xy", "RMS_theta"]
+        )
         lower = int((d.xs(True, axis=1, level=1) < d.xs(False, axis=1, level=1)).to_numpy().sum())
-        ok &= lower > d.size / 4   # a majority of the 18 comparisons
+        ok &= lower > d.size / 4  # a majority of the 18 comparisons
         parts.append(f"{c} {lower}/{d.size // 2}")
     return ok, "RMS lower with NESO: " + ", ".join(parts)
 
@@ -114,20 +119,22 @@ def c_neso_reduces(F):
 def c_neso_window(F):
     """Where the disturbance measurably raises the error (without NESO, in-window > IMPACT x the
     window before), NESO must cut the in-window error by >= 20 % in most runs of every strategy."""
-    ok, parts = None, []   # None: the disturbance is visible in no run, so the claim cannot be judged
+    ok, parts = None, []  # None: the disturbance is visible in no run, so the claim cannot be judged
     for c in STRATEGIES:
         d = F[F.strategy == c].pivot_table(index=["trajectory", "speed"], columns="neso", values=["win_err", "pre_err"])
         hit = d[("win_err", False)] > IMPACT * d[("pre_err", False)]
         cut = d[("win_err", True)] < 0.8 * d[("win_err", False)]
         if hit.any():
             ok = (ok is not False) and int((cut & hit).sum()) > hit.sum() / 2
-        parts.append(f"{c}: disturbance visible in {int(hit.sum())}/9 runs, NESO cuts it >= 20 % in {int((cut & hit).sum())}")
+        parts.append(
+            f"{c}: disturbance visible in {int(hit.sum())}/9 runs, NESO cuts it >= 20 % in {int((cut & hit).sum())}"
+        )
     return ok, "; ".join(parts)
 
 
 def c_speed(F):
     n = k = 0
-    for (traj, c, neso), g in F.groupby(["trajectory", "strategy", "neso"]):
+    for _, g in F.groupby(["trajectory", "strategy", "neso"]):
         n += 1
         k += bool(np.all(np.diff(g.sort_values("speed")["RMS_xy"].to_numpy()) > 0))
     return k == n, f"RMS_xy increases with speed in {k}/{n} series"
@@ -140,7 +147,10 @@ def c_fastest(F):
         order = g.sort_values("t_pos")["strategy"].tolist()
         first += order[0] == "proposed"
         second += order[0] == "proposed" and order[1] == "group1"
-    return first == n and second == n, f"proposed fastest to {POS_TOL} m in {first}/{n} runs, then Group 1 in {second}/{n}"
+    return (
+        first == n and second == n,
+        f"proposed fastest to {POS_TOL} m in {first}/{n} runs, then Group 1 in {second}/{n}",
+    )
 
 
 def c_velocity_fastest(F):
@@ -159,15 +169,19 @@ def c_square_oscillation(F):
         more = bool(((g["group1"] > g["proposed"]) & (g["group2"] > g["proposed"])).all())
         grows = all(bool(np.all(np.diff(g[c].to_numpy()) > 0)) for c in ("group1", "group2"))
         ok &= more and grows
-        parts.append(f"NESO {'on' if neso else 'off'}: heading overshoot [rad] by speed " +
-                     "; ".join(f"{c} " + "/".join(f"{x:.3f}" for x in g[c]) for c in STRATEGIES))
+        parts.append(
+            f"NESO {'on' if neso else 'off'}: heading overshoot [rad] by speed "
+            + "; ".join(f"{c} " + "/".join(f"{x:.3f}" for x in g[c]) for c in STRATEGIES)
+        )
     return ok, " | ".join(parts)
 
 
 def c_group2_square(F):
     d = F[(F.trajectory == "square") & (F.speed == max(speeds("square")))]
     worst = [d[d.neso == n].set_index("strategy")["RMS_xy"].idxmax() for n in (False, True)]
-    return all(w == "group2" for w in worst), f"highest RMS_xy on the square at {max(speeds('square'))} m/s: {worst} (NESO off, on)"
+    return all(
+        w == "group2" for w in worst
+    ), f"highest RMS_xy on the square at {max(speeds('square'))} m/s: {worst} (NESO off, on)"
 
 
 def c_low_speed_advantage(F):
@@ -190,21 +204,46 @@ class Claim:
 
 
 CLAIMS = [
-    Claim("C1", "Abstract; 4.4", "Without NESO the proposed strategy has the lowest RMS at all speeds and on all paths", c_lowest_without),
+    Claim(
+        "C1",
+        "Abstract; 4.4",
+        "Without NESO the proposed strategy has the lowest RMS at all speeds and on all paths",
+        c_lowest_without,
+    ),
     Claim("C2", "4.4", "With NESO the proposed strategy still has the lowest RMS in all cases", c_lowest_with),
     Claim("C3", "4.4", "Adding NESO generally decreases the errors of all strategies", c_neso_reduces),
     Claim("C4", "4.1 (Fig. 6d-f)", "NESO significantly reduces the impact of the disturbance", c_neso_window),
     Claim("C5", "4.1-4.4", "Tracking accuracy of all strategies decreases as the speed increases", c_speed),
-    Claim("C6", "Abstract; 4.1-4.3", "The proposed strategy converges to the trajectory fastest, followed by Group 1", c_fastest),
+    Claim(
+        "C6",
+        "Abstract; 4.1-4.3",
+        "The proposed strategy converges to the trajectory fastest, followed by Group 1",
+        c_fastest,
+    ),
     Claim("C7", "4.1 (Fig. 7)", "The proposed dynamic controller tracks the target speed fastest", c_velocity_fastest),
-    Claim("C8", "4.3", "On the right-angle path both baselines oscillate, more so at higher speed; the proposed is more stable", c_square_oscillation),
+    Claim(
+        "C8",
+        "4.3",
+        "On the right-angle path both baselines oscillate, more so at higher speed; the proposed is more stable",
+        c_square_oscillation,
+    ),
     Claim("C9", "4.3-4.4", "Group 2 deteriorates most on the right-angle path at high speed", c_group2_square),
     Claim("C10", "4.4", "The proposed strategy's advantage is largest at low speed", c_low_speed_advantage),
 ]
 
 # Verdicts stated in REPORT.md's ledger for the default configuration (checked by tests/test_claims.py).
-EXPECTED = {"C1": "fails", "C2": "fails", "C3": "fails", "C4": "holds", "C5": "fails", "C6": "fails",
-            "C7": "holds", "C8": "fails", "C9": "fails", "C10": "holds"}
+EXPECTED = {
+    "C1": "fails",
+    "C2": "fails",
+    "C3": "fails",
+    "C4": "holds",
+    "C5": "fails",
+    "C6": "fails",
+    "C7": "holds",
+    "C8": "fails",
+    "C9": "fails",
+    "C10": "holds",
+}
 
 
 def ledger(F: pd.DataFrame) -> pd.DataFrame:
@@ -215,8 +254,16 @@ def ledger(F: pd.DataFrame) -> pd.DataFrame:
         else:
             ok, evidence = c.evaluate(F)
             verdict = "n/a" if ok is None else ("holds" if ok else "fails")
-        rows.append({"id": c.id, "source": c.source, "claim": c.text, "verdict": verdict, "evidence": evidence,
-                     "test": f"tests/test_claims.py::test_claim[{c.id}]"})
+        rows.append(
+            {
+                "id": c.id,
+                "source": c.source,
+                "claim": c.text,
+                "verdict": verdict,
+                "evidence": evidence,
+                "test": f"tests/test_claims.py::test_claim[{c.id}]",
+            }
+        )
     return pd.DataFrame(rows)
 
 

@@ -12,6 +12,7 @@ and hand (Vf, dVf/dt, d2Vf/dt2) to the dynamic law as (V_c, dV_c/dt, d2V_c/dt2):
 derivatives of the signal actually tracked, bounded even at the square's corners.  The price is a lag
 of about 2/wf seconds between V_c^raw and V_c; ``command_filter.omega`` sets wf.
 """
+
 from __future__ import annotations
 
 import numba as nb

@@ -7,6 +7,7 @@ simulation-core issue: the default step is the largest h for which every RMS_xy 
 runs changes by less than 1 % when h is halved.  Prints one line per step and writes
 ``results/convergence.csv`` (one row per run and step).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -30,8 +31,14 @@ def study(steps: list[float], extra: list[str], workers: int = 2) -> pd.DataFram
         cfgs = compose_all(table_overrides([f"sim.step={h!r}", *extra]))
         for cfg, res in zip(cfgs, run_many(cfgs, workers, keep_going=True)):
             diverged = isinstance(res, SimulationDiverged)
-            rows.append({"run": str(cfg.run_name), "step": h, "diverged": diverged,
-                         **{k: math.nan if diverged else res.metrics[k] for k in ("RMS_xy", "RMS_theta")}})
+            rows.append(
+                {
+                    "run": str(cfg.run_name),
+                    "step": h,
+                    "diverged": diverged,
+                    **{k: math.nan if diverged else res.metrics[k] for k in ("RMS_xy", "RMS_theta")},
+                }
+            )
     # rows in the tables' cell order (the sweep's job order is Hydra's, alphabetical for glob(*))
     order = {run_name(*c): i for i, c in enumerate(cells())}
     df = pd.DataFrame(rows)

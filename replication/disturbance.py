@@ -15,6 +15,7 @@ full-order plant (none needs df/dt, so the held noise is never differentiated):
 Lumped disturbance seen by the reduced model, between the jumps of the held noise (dF/dt = 0):
     F_m = (-R_m F1 / (m L_m), -R_m F2 / (I L_m))   for force / wheel_torque;   F_m = f   for lumped.
 """
+
 from __future__ import annotations
 
 import numba as nb

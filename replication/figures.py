@@ -9,6 +9,7 @@ Per trajectory (circle 4-8, eight 9-13, square 14-18), in the paper's order:
     (same layout).
 The style (style.py) is shared with the study figures.  PDF and PNG, written atomically.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -29,8 +30,11 @@ from .style import LINES, STYLE, WIDTH, plot, top_legend  # noqa: E402
 
 PANEL = "abcdef"
 # zoom inset: (fraction of the run whose reference point is zoomed, inset box in axes fractions)
-INSET = {"circle": (0.5, [0.3, 0.3, 0.4, 0.4]), "eight": (0.45, [0.3, 0.7, 0.4, 0.28]),
-         "square": (0.5, [0.3, 0.3, 0.4, 0.4])}
+INSET = {
+    "circle": (0.5, [0.3, 0.3, 0.4, 0.4]),
+    "eight": (0.45, [0.3, 0.7, 0.4, 0.28]),
+    "square": (0.5, [0.3, 0.3, 0.4, 0.4]),
+}
 
 
 class Runs:
@@ -49,6 +53,7 @@ class Runs:
 def paths(runs: Runs, neso: bool):
     vs = speeds(runs.traj)
     fig, axes = plt.subplots(1, 3, figsize=(WIDTH, 2.6), layout="constrained")
+
     def draw_paths(target, v):
         ref = runs("proposed", v, neso)
         plot(target, ref["x_ref"], ref["y_ref"], "reference", lw=1.2)
@@ -87,7 +92,7 @@ def _grid(runs: Runs, signals: list[tuple[str, str]], height_per_row=0.95):
     blocks = fig.subfigures(2, 1, hspace=0.03)
     axes = np.empty((2 * n, 3), dtype=object)
     for row, (neso, sub) in enumerate(zip((False, True), blocks)):
-        axes[row * n:(row + 1) * n] = sub.subplots(n, 3, sharex="col")
+        axes[row * n : (row + 1) * n] = sub.subplots(n, 3, sharex="col")
         for col, v in enumerate(vs):
             for k, (name, ylabel) in enumerate(signals):
                 ax = axes[row * n + k, col]
@@ -100,13 +105,14 @@ def _grid(runs: Runs, signals: list[tuple[str, str]], height_per_row=0.95):
                     ax.set_ylabel(ylabel)
         for ax in axes[(row + 1) * n - 1]:
             ax.set_xlabel("t [s]")
-        sub.align_ylabels(axes[row * n:(row + 1) * n, 0])
+        sub.align_ylabels(axes[row * n : (row + 1) * n, 0])
     return fig, axes
 
 
 def pose_errors(runs: Runs):
-    fig, axes = _grid(runs, [("e_x", "$e_x$ [m]"), ("e_y", "$e_y$ [m]"), ("e_theta", r"$e_\theta$ [rad]")],
-                      height_per_row=0.75)
+    fig, axes = _grid(
+        runs, [("e_x", "$e_x$ [m]"), ("e_y", "$e_y$ [m]"), ("e_theta", r"$e_\theta$ [rad]")], height_per_row=0.75
+    )
     top_legend(fig, axes[0, 0])
     return fig
 
@@ -116,7 +122,7 @@ def velocity_errors(runs: Runs):
     for ax in axes.flat:
         ax.set_yscale("symlog", linthresh=1e-2)
         ax.yaxis.set_major_locator(SymmetricalLogLocator(base=100, linthresh=1e-2))
-        lo, hi = ax.get_ylim()   # keep the decade ticks when the data stay inside the linear band
+        lo, hi = ax.get_ylim()  # keep the decade ticks when the data stay inside the linear band
         ax.set_ylim(min(lo, -0.1), max(hi, 0.1))
     top_legend(fig, axes[0, 0])
     return fig
@@ -143,8 +149,13 @@ def control(runs: Runs):
 
 
 # how each kind of figure of catalog.FIGURE_KINDS is drawn
-DRAW = {"paths_noneso": lambda runs: paths(runs, neso=False), "paths_neso": lambda runs: paths(runs, neso=True),
-        "pose_errors": pose_errors, "velocity_errors": velocity_errors, "control": control}
+DRAW = {
+    "paths_noneso": lambda runs: paths(runs, neso=False),
+    "paths_neso": lambda runs: paths(runs, neso=True),
+    "pose_errors": pose_errors,
+    "velocity_errors": velocity_errors,
+    "control": control,
+}
 
 
 def draw(number: int, results: str | Path, out: str | Path) -> list[Path]:

@@ -16,6 +16,7 @@ Lemma 1, re-derived (the extraction lost the fraction bars)
 NESO bandwidth gains (Remark 3, ref. [41]): kappa1 = 3 w0, kappa2 = 3 w0^2, kappa3 = w0^3, so that the
 observer's error polynomial is s^3 + kappa1 s^2 + kappa2 s + kappa3 = (s + w0)^3 (observer.py).
 """
+
 from __future__ import annotations
 
 

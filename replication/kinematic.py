@@ -28,6 +28,7 @@ Theorem 1 (eqs 16-17), minus signs and fraction bars restored (b1..b6 from Lemma
 Classical law of Groups 1 and 2 (Section 4, Kanayama):
     v_c = v_r cos e_th + kx e_x,   omega_c = omega_r + v_r ky e_y + v_r k_theta sin e_th.
 """
+
 from __future__ import annotations
 
 import numba as nb
@@ -54,8 +55,7 @@ def theorem1(ex, ey, eth, z, vr, wr, k):
     w_c = wr + k.k2 * np.arctan(ey) + k.b1 * eth + k.b2 * sig(eth, 1.0 - e) + k.b3 * sig(eth, 1.0 + e)
     phi_x = (k.k1 + k.b1) * ex - k.k2 * np.arctan(ey) + k.b2 * sig(ex, 1.0 - e) + k.b3 * sig(ex, 1.0 + e)
     zeta = ex + z
-    reach = (k.b4 * zeta + k.b5 * sig(zeta, 1.0 - e) + k.b6 * sig(zeta, 1.0 + e)
-             + k.b7 * switch(zeta, k.sign_layer))
+    reach = k.b4 * zeta + k.b5 * sig(zeta, 1.0 - e) + k.b6 * sig(zeta, 1.0 + e) + k.b7 * switch(zeta, k.sign_layer)
     if k.vc_form == VC_EXACT:
         v_ff = vr * np.cos(eth) + w_c * ey
     else:

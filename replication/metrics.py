@@ -11,6 +11,7 @@ Settling time (one definition for the theory checks, the claims and the studies)
 after which |y| <= tol holds to the end of the record; 0 if it always holds, ``inf`` ("never") if the last
 sample is still outside.
 """
+
 from __future__ import annotations
 
 import math

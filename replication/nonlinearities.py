@@ -13,6 +13,7 @@ fal (eq. 25, with the second case read as |e| <= sigma, deviation D-FAL)
 
 The predefined-time gains of Lemma 1 that multiply these terms are derived in gains.py.
 """
+
 from __future__ import annotations
 
 import numba as nb
@@ -43,4 +44,3 @@ def fal(e, a, sigma):
     if abs(e) > sigma:
         return sig(e, a)
     return e / sigma ** (1.0 - a)
-

@@ -15,6 +15,7 @@ det(sI - A) = (s^3 + kappa1 s^2 + kappa2 s + kappa3)^2 = (s + w0)^6 (eqs 28-29):
 A^T P + P A + Q = 0 has P > 0 for any Q > 0 (eq. 30).  (The proof cites Assumption 1 where
 Assumption 2, bounded dF_m, is meant; and writes V2-dot for V3-dot.)
 """
+
 from __future__ import annotations
 
 import numba as nb

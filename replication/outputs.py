@@ -1,6 +1,7 @@
 """Atomic output writing: every file is written under a temporary name and renamed into place, so an
 interrupted ``make`` never leaves a half-written figure, table or report that a later ``make`` would
 take as done.  Figures carry no timestamps, so a rebuild is byte-identical."""
+
 from __future__ import annotations
 
 import os

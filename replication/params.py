@@ -5,13 +5,15 @@ Every choice the paper leaves open is a field here with a default in ``conf/`` a
 REPORT.md's deviations list; the ``D-...`` tags in the comments point to those entries.  How a field is
 declared and checked is in schema.py; the cross-field checks are the ``check`` methods below.
 """
+
 from __future__ import annotations
 
 import dataclasses
 import math
 from collections import namedtuple
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal, Mapping
+from typing import Any, Literal
 
 from .catalog import PATHS, STRATEGIES
 from .gains import bandwidth_gains, predefined_time_gains
@@ -30,15 +32,15 @@ def _gains(T: str, i: int, doc: str) -> property:
 class PlantParams:
     """Table 1 (Qbot 2 with geared DC motors)."""
 
-    R: float = param(0.115, gt=0, unit="m")          # half of the wheel track (the paper's 2R is the wheel distance)
-    r: float = param(0.035, gt=0, unit="m")          # wheel radius; Table 1 prints "0.0.35" (D-R)
-    R_m: float = param(5.39, gt=0, unit="ohm")       # armature resistance
-    L_m: float = param(0.000362, gt=0, unit="H")     # armature inductance
-    I: float = param(2.5, gt=0, unit="kg m^2")       # yaw inertia, as printed (D-KE)
-    m: float = param(3.82, gt=0, unit="kg")          # mass
-    N: float = param(30.0, gt=0, unit="-")           # gear ratio
+    R: float = param(0.115, gt=0, unit="m")  # half of the wheel track (the paper's 2R is the wheel distance)
+    r: float = param(0.035, gt=0, unit="m")  # wheel radius; Table 1 prints "0.0.35" (D-R)
+    R_m: float = param(5.39, gt=0, unit="ohm")  # armature resistance
+    L_m: float = param(0.000362, gt=0, unit="H")  # armature inductance
+    I: float = param(2.5, gt=0, unit="kg m^2")  # yaw inertia, as printed (D-KE)
+    m: float = param(3.82, gt=0, unit="kg")  # mass
+    N: float = param(30.0, gt=0, unit="-")  # gear ratio
     k_e: float = param(0.00114286, gt=0, unit="V s/rad")  # back-EMF constant as printed (D-KE)
-    k_tau: float = param(0.1091348, gt=0, unit="N m/A")   # torque constant
+    k_tau: float = param(0.1091348, gt=0, unit="N m/A")  # torque constant
 
 
 @dataclass(frozen=True)
@@ -74,7 +76,7 @@ class TrajectoryParams:
     side: float = param(2.0, gt=0, unit="m")
     start: tuple = param((2.0, 0.0), unit="m")
     speeds: tuple = param((0.25, 0.5, 1.0), gt=0, unit="m/s")  # the paper's three speeds (speed_level 0, 1, 2)
-    eight_speed: Literal["mean", "peak"] = "mean"   # what "speed" means on the eight: lap mean or peak (D-SPEED)
+    eight_speed: Literal["mean", "peak"] = "mean"  # what "speed" means on the eight: lap mean or peak (D-SPEED)
 
     def rate(self, speed: float) -> float:
         """Angular rate [1/s] of the reference parameter at ``speed`` [m/s] (circle w, eight a; square 0)."""
@@ -122,7 +124,9 @@ class Theorem1Params:
     b7: float = param(0.01, ge=0, unit="m/s")
     # exact: v_ref cos(e_theta) + omega_c e_y (needed by (18)); printed: v_ref + omega_ref e_y (D-VC)
     vc_form: Literal["exact", "printed"] = "exact"
-    sign_layer: float = param(0.0, ge=0, unit="m")  # sat() layer replacing sgn(zeta); 0 = sgn as printed in (16) (D-SAT)
+    sign_layer: float = param(
+        0.0, ge=0, unit="m"
+    )  # sat() layer replacing sgn(zeta); 0 = sgn as printed in (16) (D-SAT)
 
     b1, b2, b3 = (_gains("T1", i, "Lemma-1 gain for T1") for i in range(3))
     b4, b5, b6 = (_gains("T2", i, "Lemma-1 gain for T2") for i in range(3))
@@ -146,9 +150,10 @@ class PTNFTSMCParams:
     T3: float = param(0.5, gt=0, unit="s")
     alpha: float = param(30.0, gt=0)
     beta: float = param(10.0, gt=0)
-    p1: float = param(5.0 / 3.0, gt=1, why="(fast term of the surface (35))")   # Table 2 (D-PQ)
-    q1: float = param(7.0 / 5.0, gt=0, lt=2, why="(the equivalent control (39) needs |de_V|^(2-q1), "
-                                                  "nonsingular only for q1 < 2)")  # Table 2 (D-PQ)
+    p1: float = param(5.0 / 3.0, gt=1, why="(fast term of the surface (35))")  # Table 2 (D-PQ)
+    q1: float = param(
+        7.0 / 5.0, gt=0, lt=2, why="(the equivalent control (39) needs |de_V|^(2-q1), nonsingular only for q1 < 2)"
+    )  # Table 2 (D-PQ)
     c4: float = param(0.01, ge=0)
     sat_layer: float = param(0.05, ge=0, why="(0 = sign)")  # Remark 5 boundary layer for sign(S); not given (D-SAT)
     # proof: reaching terms inside (beta/q1)|de|^(1-q1)(...) as (43) needs; nonsingular: outside (D-REACH)
@@ -184,8 +189,8 @@ class AITSMCParams:
     m_ratio: float = param(5.0 / 7.0, gt=0, lt=1, symbol="m1/m2")
     alpha: float = param(0.55, gt=0, lt=1)
     beta: float = param(4.0, gt=0)
-    k: float = param(0.05, gt=0)                 # k1 = k2
-    gamma0: float = param(0.0, ge=0)             # initial adaptive gain (not given)
+    k: float = param(0.05, gt=0)  # k1 = k2
+    gamma0: float = param(0.0, ge=0)  # initial adaptive gain (not given)
     # printed: S = de + Int(l1 e + l2 sig(e)^m); damped: S = de + l1 e + l2 Int sig(e)^m (D-AITSMC)
     surface: Literal["printed", "damped"] = "damped"
     # leaky: k dg/dt = |S| - g ; integral: dg/dt = |S| / k (D-ADAPT)
@@ -193,11 +198,21 @@ class AITSMCParams:
 
 
 # Every law block by its name in the kernel (the laws read p.<name>.<key>), and each strategy's pair.
-LAWS = {"theorem1": Theorem1Params, "classical": ClassicalKinematicParams,
-        "ptnftsmc": PTNFTSMCParams, "ftnftsmc": FTNFTSMCParams, "aitsmc": AITSMCParams}
-STRATEGY_LAWS = {"proposed": ("theorem1", "ptnftsmc"), "group1": ("classical", "ftnftsmc"),
-                 "group2": ("classical", "aitsmc")}
-assert set(STRATEGY_LAWS) == set(STRATEGIES)
+LAWS = {
+    "theorem1": Theorem1Params,
+    "classical": ClassicalKinematicParams,
+    "ptnftsmc": PTNFTSMCParams,
+    "ftnftsmc": FTNFTSMCParams,
+    "aitsmc": AITSMCParams,
+}
+STRATEGY_LAWS = {
+    "proposed": ("theorem1", "ptnftsmc"),
+    "group1": ("classical", "ftnftsmc"),
+    "group2": ("classical", "aitsmc"),
+}
+KINEMATIC_LAWS = ("theorem1", "classical")  # a law's position is its code in p.run.kinematic
+DYNAMIC_LAWS = ("ptnftsmc", "ftnftsmc", "aitsmc")  # ... and in p.run.dynamic
+assert set(STRATEGY_LAWS) == set(STRATEGIES) and set(KINEMATIC_LAWS + DYNAMIC_LAWS) == set(LAWS)
 
 
 @dataclass(frozen=True)
@@ -218,8 +233,11 @@ class ControllerParams:
         if extra:
             raise ConfigError(f"unknown config key '{prefix}.{extra[0]}'; allowed: name, kinematic, dynamic")
         kin, dyn = (LAWS[n] for n in STRATEGY_LAWS[name])
-        return cls(name, build(kin, data.get("kinematic", {}), f"{prefix}.kinematic"),
-                   build(dyn, data.get("dynamic", {}), f"{prefix}.dynamic"))
+        return cls(
+            name,
+            build(kin, data.get("kinematic", {}), f"{prefix}.kinematic"),
+            build(dyn, data.get("dynamic", {}), f"{prefix}.dynamic"),
+        )
 
     def law(self, name: str):
         """The block of law ``name`` (LAWS): this strategy's own, or the default block if inactive."""
@@ -235,11 +253,10 @@ class ObserverParams:
     """NESO (24)-(25) with bandwidth gains (Remark 3, gains.py)."""
 
     omega0: float = param(150.0, gt=0, unit="rad/s")  # bandwidth
-    fal_alpha: float = param(0.5, gt=0, le=1)         # exponent of fal (Remark 3: "typically 0.5")
-    fal_sigma: float = param(1.0, gt=0)               # linear interval; not given. 1 makes (27) exact for |x1~| <= 1 (D-FAL)
+    fal_alpha: float = param(0.5, gt=0, le=1)  # exponent of fal (Remark 3: "typically 0.5")
+    fal_sigma: float = param(1.0, gt=0)  # linear interval; not given. 1 makes (27) exact for |x1~| <= 1 (D-FAL)
 
-    kappa1, kappa2, kappa3 = (property(lambda s, i=i: bandwidth_gains(s.omega0)[i], doc="Remark 3")
-                              for i in range(3))
+    kappa1, kappa2, kappa3 = (property(lambda s, i=i: bandwidth_gains(s.omega0)[i], doc="Remark 3") for i in range(3))
 
 
 @dataclass(frozen=True)
@@ -251,9 +268,9 @@ class DisturbanceParams:
     entry: Literal["force", "wheel_torque", "lumped"] = "lumped"
     mean: float = param(5.0)
     variance: float = param(0.1, ge=0)
-    sample_time: float = param(0.1, gt=0, unit="s")   # zero-order hold (Simulink Random Number block default)
-    t1: float = param(0.4, ge=0, le=1, why="(fraction of the run)")   # window start
-    t2: float = param(0.6, ge=0, le=1, why="(fraction of the run)")   # window end
+    sample_time: float = param(0.1, gt=0, unit="s")  # zero-order hold (Simulink Random Number block default)
+    t1: float = param(0.4, ge=0, le=1, why="(fraction of the run)")  # window start
+    t2: float = param(0.6, ge=0, le=1, why="(fraction of the run)")  # window end
 
     def check(self, prefix: str) -> None:
         require(self.t1 <= self.t2, f"{prefix}.t2", self.t2, f"must satisfy t1 ({self.t1}) <= t2 <= 1")
@@ -263,21 +280,25 @@ class DisturbanceParams:
 class CommandFilterParams:
     """Second-order command filter that supplies V_c and its two derivatives (D-VCDOT)."""
 
-    omega: float = param(200.0, gt=0, unit="rad/s")   # natural frequency, critically damped
+    omega: float = param(200.0, gt=0, unit="rad/s")  # natural frequency, critically damped
 
 
 @dataclass(frozen=True)
 class SimParams:
-    step: float = param(1e-3, gt=0, le=0.01, unit="s")   # fixed RK4 step, chosen by the convergence study (D-STEP)
-    laps: float = param(1.0, gt=0)                        # run duration in laps of the reference (D-TSIM)
-    record_dt: float = param(0.01, gt=0, unit="s")        # output sample period of the recorded signals
+    step: float = param(1e-3, gt=0, le=0.01, unit="s")  # fixed RK4 step, chosen by the convergence study (D-STEP)
+    laps: float = param(1.0, gt=0)  # run duration in laps of the reference (D-TSIM)
+    record_dt: float = param(0.01, gt=0, unit="s")  # output sample period of the recorded signals
     u_max: float = param(math.inf, gt=0, finite=False, unit="V", why="(.inf for no limit)")  # none in the paper
-    divergence_limit: float = param(1e6, gt=0)            # |state| above this stops the run as diverged
+    divergence_limit: float = param(1e6, gt=0)  # |state| above this stops the run as diverged
 
     def check(self, prefix: str) -> None:
         ratio = self.record_dt / self.step
-        require(abs(ratio - round(ratio)) < 1e-6 and ratio >= 1, f"{prefix}.record_dt", self.record_dt,
-                f"must be a whole multiple (>= 1) of sim.step = {self.step}")
+        require(
+            abs(ratio - round(ratio)) < 1e-6 and ratio >= 1,
+            f"{prefix}.record_dt",
+            self.record_dt,
+            f"must be a whole multiple (>= 1) of sim.step = {self.step}",
+        )
 
 
 # ------------------------------------------------------------------------------------------ the run
@@ -292,18 +313,27 @@ class RunParams:
     command_filter: CommandFilterParams = block(CommandFilterParams)
     sim: SimParams = block(SimParams)
     speed: float = param(0.5, gt=0, le=5.0, unit="m/s")
-    neso: bool = True      # NESO feedforward (-x3^) on/off; the observer always runs
+    neso: bool = True  # NESO feedforward (-x3^) on/off; the observer always runs
     seed: int = param(0, ge=0)
 
     # config keys that steer composition or output, not the simulation
-    NOT_PARAMS = ("hydra", "out_dir", "run_name", "experiment_runs", "speed_level", "study", "study_title",
-                  "derived", "overrides")
+    NOT_PARAMS = (
+        "hydra",
+        "out_dir",
+        "run_name",
+        "experiment_runs",
+        "speed_level",
+        "study",
+        "study_title",
+        "derived",
+        "overrides",
+    )
 
     # ------------------------------------------------------------------ construction and checks
     @classmethod
     def from_cfg(cls, cfg: Mapping[str, Any]) -> "RunParams":
         """Validated parameters from a resolved config mapping (OmegaConf containers are converted)."""
-        if not isinstance(cfg, dict):   # a DictConfig: resolve it (omegaconf is imported only if used)
+        if not isinstance(cfg, dict):  # a DictConfig: resolve it (omegaconf is imported only if used)
             from omegaconf import OmegaConf
 
             cfg = OmegaConf.to_container(cfg, resolve=True)
@@ -314,22 +344,37 @@ class RunParams:
     def check(self, prefix: str = "") -> None:
         """Cross-block checks (run by build after each block checked itself)."""
         ts, h = self.disturbance.sample_time, self.sim.step
-        require(abs(ts / h - round(ts / h)) < 1e-6, "disturbance.sample_time", ts,
-                f"must be a whole multiple of sim.step = {h} (the held noise must switch on step boundaries)")
+        require(
+            abs(ts / h - round(ts / h)) < 1e-6,
+            "disturbance.sample_time",
+            ts,
+            f"must be a whole multiple of sim.step = {h} (the held noise must switch on step boundaries)",
+        )
         # RK4 is stable for |lambda h| < 2.78; keep the fastest designed mode (command filter or NESO) well inside.
         o = self.observer
         fastest = max(self.command_filter.omega, o.kappa1 / o.fal_sigma ** (1 - o.fal_alpha))
-        require(fastest * h < 1.0, "sim.step", h,
-                f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)")
+        require(
+            fastest * h < 1.0,
+            "sim.step",
+            h,
+            f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)",
+        )
         # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped and the model's m, I
         # are the robot's: a voltage limit exposes the whole pole, a mass error the fraction |1 - 1/factor|.
         pole = self.plant.R_m / self.plant.L_m
-        exposed = max(abs(1 - 1 / self.mismatch.m_factor), abs(1 - 1 / self.mismatch.I_factor),
-                      1.0 if math.isfinite(self.sim.u_max) else 0.0)
+        exposed = max(
+            abs(1 - 1 / self.mismatch.m_factor),
+            abs(1 - 1 / self.mismatch.I_factor),
+            1.0 if math.isfinite(self.sim.u_max) else 0.0,
+        )
         if exposed > 0:
-            require(exposed * pole * h < 2.0, "sim.step", h,
-                    f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max or mismatch set, the electrical pole "
-                    f"{exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2")
+            require(
+                exposed * pole * h < 2.0,
+                "sim.step",
+                h,
+                f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max or mismatch set, the electrical pole "
+                f"{exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2",
+            )
 
     def as_dict(self) -> dict:
         """Plain-dict form of the resolved parameters (YAML keys), plus the derived run quantities."""
@@ -359,29 +404,40 @@ class RunParams:
         defaults, so every strategy shares one kernel type and one compilation) and the run block."""
         blocks = {n: kernel_block(getattr(self, n)) for n in BLOCKS}
         blocks.update({n: kernel_block(self.controller.law(n)) for n in LAWS})
-        run = RunKernel(strategy=STRATEGIES.index(self.controller.name), neso=self.neso, speed=self.speed,
-                        rate=self.rate, m_true=self.plant.m * self.mismatch.m_factor,
-                        I_true=self.plant.I * self.mismatch.I_factor)
+        kin, dyn = STRATEGY_LAWS[self.controller.name]
+        run = RunKernel(
+            kinematic=KINEMATIC_LAWS.index(kin),
+            dynamic=DYNAMIC_LAWS.index(dyn),
+            neso=self.neso,
+            speed=self.speed,
+            rate=self.rate,
+            m_true=self.plant.m * self.mismatch.m_factor,
+            I_true=self.plant.I * self.mismatch.I_factor,
+        )
         return Kernel(**blocks, run=run)
 
 
 # The kernel's types, generated from the dataclasses above (module attributes, so numba's cache can pickle them).
 BLOCKS = tuple(f.name for f in dataclasses.fields(RunParams) if f.metadata.get("block"))
-for _cls in [type(f.default_factory()) for f in dataclasses.fields(RunParams) if f.metadata.get("block")] \
-        + list(LAWS.values()):
+for _cls in [type(f.default_factory()) for f in dataclasses.fields(RunParams) if f.metadata.get("block")] + list(
+    LAWS.values()
+):
     kernel_type(_cls, globals())
-# run-level quantities: strategy code (catalog order), NESO feedforward, speed [m/s], reference rate [1/s],
-# the true mass [kg] and inertia [kg m^2] of the simulated robot (plant model x mismatch factor)
-RunKernel = namedtuple("RunKernel", "strategy neso speed rate m_true I_true")
+# run-level quantities: the strategy's kinematic and dynamic law (codes in KINEMATIC_LAWS, DYNAMIC_LAWS), NESO
+# feedforward, speed [m/s], reference rate [1/s], the true mass [kg] and inertia [kg m^2] of the simulated robot
+# (plant model x mismatch factor)
+RunKernel = namedtuple("RunKernel", "kinematic dynamic neso speed rate m_true I_true")
 Kernel = namedtuple("Kernel", [*BLOCKS, *LAWS, "run"])
 del _cls
 
 # integer codes of the choices the laws branch on (compile-time constants in numba)
-PROPOSED, GROUP1, GROUP2 = (STRATEGIES.index(s) for s in ("proposed", "group1", "group2"))
+THEOREM1, CLASSICAL = (KINEMATIC_LAWS.index(n) for n in ("theorem1", "classical"))
+PTNFTSMC, FTNFTSMC, AITSMC = (DYNAMIC_LAWS.index(n) for n in ("ptnftsmc", "ftnftsmc", "aitsmc"))
 CIRCLE, EIGHT, SQUARE = (PATHS.index(p) for p in ("circle", "eight", "square"))
 VC_EXACT = code(Theorem1Params, "vc_form", "exact")
 REACH_PROOF = code(PTNFTSMCParams, "reaching", "proof")
 AITSMC_DAMPED = code(AITSMCParams, "surface", "damped")
 ADAPT_LEAKY = code(AITSMCParams, "adaptive_law", "leaky")
-ENTRY_FORCE, ENTRY_WHEEL_TORQUE, ENTRY_LUMPED = (code(DisturbanceParams, "entry", e)
-                                                 for e in ("force", "wheel_torque", "lumped"))
+ENTRY_FORCE, ENTRY_WHEEL_TORQUE, ENTRY_LUMPED = (
+    code(DisturbanceParams, "entry", e) for e in ("force", "wheel_torque", "lumped")
+)

@@ -40,6 +40,7 @@ The velocity derivative dV/dt is treated as measured (it is the x2 of the NESO (
 use g_m(V, dV/dt)); in the full-order plant it is the body acceleration computed from the currents and
 the disturbance force.
 """
+
 from __future__ import annotations
 
 import numba as nb
@@ -56,8 +57,12 @@ def reduced_matrices(p) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     bw = pl.R * pl.N * pl.k_tau / (pl.r * pl.I * pl.L_m)
     A = np.diag([a, a])
     B = np.array([[bv, bv], [bw, -bw]])
-    C = np.diag([-2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.m * pl.r**2 * pl.L_m),
-                 -2 * pl.R**2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.r**2 * pl.I * pl.L_m)])
+    C = np.diag(
+        [
+            -2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.m * pl.r**2 * pl.L_m),
+            -2 * pl.R**2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.r**2 * pl.I * pl.L_m),
+        ]
+    )
     return A, B, C
 
 
@@ -114,7 +119,7 @@ def B_m_solve(a1, a2, p):
     pl = p.plant
     bv = pl.N * pl.k_tau / (pl.m * pl.r * pl.L_m)
     bw = pl.R * pl.N * pl.k_tau / (pl.r * pl.I * pl.L_m)
-    s, d = a1 / bv, a2 / bw      # u_r + u_l, u_r - u_l
+    s, d = a1 / bv, a2 / bw  # u_r + u_l, u_r - u_l
     return 0.5 * (s + d), 0.5 * (s - d)
 
 
@@ -137,6 +142,6 @@ def currents_from_acceleration(vdot: float, wdot: float, F1: float, F2: float, p
     """Armature currents [A] that give body acceleration (vdot, wdot) under force F (inverse of acceleration)."""
     pl = p.plant
     g = pl.N * pl.k_tau / pl.r
-    s = (p.run.m_true * vdot + F1) / g          # i_r + i_l
+    s = (p.run.m_true * vdot + F1) / g  # i_r + i_l
     d = (p.run.I_true * wdot + F2) / (pl.R * g)  # i_r - i_l
     return 0.5 * (s + d), 0.5 * (s - d)

@@ -5,6 +5,7 @@ and renamed, so an interrupted run never leaves a file that looks complete.  In 
 python-control's ``TimeResponseData``: named signals with units (state.py), ``params`` (the validated
 RunParams of the run) and ``to_pandas()``.
 """
+
 from __future__ import annotations
 
 import json
@@ -20,9 +21,9 @@ from .state import UNITS
 
 @dataclass
 class SimResult:
-    signals: dict[str, np.ndarray]   # "t" [s] plus every state and output signal, sampled at record_dt
-    metrics: dict[str, float]        # RMS_xy [m], RMS_theta [rad], T_sim [s], steps
-    config: dict                     # the resolved parameters (RunParams.as_dict())
+    signals: dict[str, np.ndarray]  # "t" [s] plus every state and output signal, sampled at record_dt
+    metrics: dict[str, float]  # RMS_xy [m], RMS_theta [rad], T_sim [s], steps
+    config: dict  # the resolved parameters (RunParams.as_dict())
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.signals[name]
@@ -38,8 +39,9 @@ class SimResult:
         """The signals as a DataFrame indexed by t [s]; ``df.attrs["units"]`` maps each column to its unit."""
         import pandas as pd
 
-        df = pd.DataFrame({k: v for k, v in self.signals.items() if k != "t"},
-                          index=pd.Index(self.signals["t"], name="t"))
+        df = pd.DataFrame(
+            {k: v for k, v in self.signals.items() if k != "t"}, index=pd.Index(self.signals["t"], name="t")
+        )
         df.attrs["units"] = {k: UNITS.get(k, "") for k in self.signals}
         df.attrs["metrics"] = dict(self.metrics)
         return df
@@ -49,8 +51,12 @@ class SimResult:
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_name(path.name + ".tmp")
         with open(tmp, "wb") as fh:
-            np.savez(fh, __metrics__=json.dumps(self.metrics, sort_keys=True),
-                     __config__=json.dumps(self.config, sort_keys=True), **self.signals)
+            np.savez(
+                fh,
+                __metrics__=json.dumps(self.metrics, sort_keys=True),
+                __config__=json.dumps(self.config, sort_keys=True),
+                **self.signals,
+            )
         os.replace(tmp, path)
         return path
 

@@ -11,15 +11,17 @@ numeric fields (a choice becomes its position in the Literal, a list a tuple of 
 block's properties (its derived gains), so a gain is declared in one place and read by the laws under its
 YAML name (``p.ptnftsmc.q1``, ``p.theorem1.b4``).
 """
+
 from __future__ import annotations
 
 import dataclasses
 import math
 import typing
 from collections import namedtuple
+from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
 from functools import cache
-from typing import Any, Literal, Mapping
+from typing import Any, Literal
 
 
 class ConfigError(ValueError):
@@ -42,14 +44,18 @@ class Range:
     lt: float | None = None
     le: float | None = None
     finite: bool = True
-    symbol: str | None = None   # how the message names the quantity (default: the key's last part)
+    symbol: str | None = None  # how the message names the quantity (default: the key's last part)
     why: str = ""
 
     def ok(self, v: float) -> bool:
         if math.isnan(v) or (self.finite and not math.isfinite(v)):
             return False
-        return ((self.gt is None or v > self.gt) and (self.ge is None or v >= self.ge)
-                and (self.lt is None or v < self.lt) and (self.le is None or v <= self.le))
+        return (
+            (self.gt is None or v > self.gt)
+            and (self.ge is None or v >= self.ge)
+            and (self.lt is None or v < self.lt)
+            and (self.le is None or v <= self.le)
+        )
 
     def describe(self, name: str) -> str:
         s = self.symbol or name
@@ -57,8 +63,9 @@ class Range:
         hi = f" < {_num(self.lt)}" if self.lt is not None else (f" <= {_num(self.le)}" if self.le is not None else "")
         if lo and hi:
             text = f"must satisfy {lo}{s}{hi}"
-        elif lo:   # one lower bound reads better as "s > 0"
-            text = f"must satisfy {s} {'>' if self.gt is not None else '>='} {_num(self.gt if self.gt is not None else self.ge)}"
+        elif lo:  # one lower bound reads better as "s > 0"
+            op, bound = (">", self.gt) if self.gt is not None else (">=", self.ge)
+            text = f"must satisfy {s} {op} {_num(bound)}"
         elif hi:
             text = f"must satisfy {s}{hi}"
         else:
@@ -70,8 +77,18 @@ def _num(x: float) -> str:
     return f"{x:g}"
 
 
-def param(default, *, unit: str = "", gt=None, ge=None, lt=None, le=None, finite: bool = True,
-          symbol: str | None = None, why: str = ""):
+def param(
+    default,
+    *,
+    unit: str = "",
+    gt=None,
+    ge=None,
+    lt=None,
+    le=None,
+    finite: bool = True,
+    symbol: str | None = None,
+    why: str = "",
+):
     """A dataclass field with its unit and allowed range (for a list: the range of each element)."""
     return field(default=default, metadata={"unit": unit, "range": Range(gt, ge, lt, le, finite, symbol, why)})
 
@@ -122,8 +139,9 @@ def check_value(cls, f: dataclasses.Field, v, key: str):
         require(isinstance(v, str), key, v, "must be a string")
         return v
     if isinstance(default, tuple):
-        require(isinstance(v, (list, tuple)) and len(v) == len(default), key, v,
-                f"must be a list of {len(default)} numbers")
+        require(
+            isinstance(v, (list, tuple)) and len(v) == len(default), key, v, f"must be a list of {len(default)} numbers"
+        )
         for i, x in enumerate(v):
             require(_is_number(x), f"{key}[{i}]", x, "must be a number")
             require(rng.ok(float(x)), f"{key}[{i}]", x, rng.describe(f.name))
@@ -139,8 +157,10 @@ def build(cls, data: Mapping[str, Any], prefix: str):
     known = {f.name: f for f in fields(cls) if f.init}
     unknown = sorted(set(data) - set(known))
     if unknown:
-        raise ConfigError(f"unknown config key '{_join(prefix, unknown[0])}'; allowed keys under "
-                          f"'{prefix or 'the top level'}': {', '.join(known)}")
+        raise ConfigError(
+            f"unknown config key '{_join(prefix, unknown[0])}'; allowed keys under "
+            f"'{prefix or 'the top level'}': {', '.join(known)}"
+        )
     kwargs = {}
     for name, f in known.items():
         if name not in data:
@@ -176,7 +196,11 @@ def to_dict(obj) -> dict:
 
 # --------------------------------------------------------------------------------- kernel types
 def _kernel_fields(cls) -> list[str]:
-    numeric = [f.name for f in fields(cls) if not f.metadata.get("block") and _kernel_value(cls, f.name, _default(f)) is not None]
+    numeric = [
+        f.name
+        for f in fields(cls)
+        if not f.metadata.get("block") and _kernel_value(cls, f.name, _default(f)) is not None
+    ]
     derived = [n for n, v in vars(cls).items() if isinstance(v, property)]
     return numeric + derived
 
@@ -185,13 +209,13 @@ def _kernel_value(cls, name: str, v):
     opts = choices(cls, name)
     if opts:
         return opts.index(v)
-    if _hints(cls).get(name) is float:   # one numba type per field, whatever the value
+    if _hints(cls).get(name) is float:  # one numba type per field, whatever the value
         return float(v)
     if isinstance(v, (bool, int, float)):
         return v
     if isinstance(v, tuple):
         return tuple(float(x) for x in v)
-    return None   # free-form strings are not for the compiled loop
+    return None  # free-form strings are not for the compiled loop
 
 
 _TYPES: dict[type, type] = {}

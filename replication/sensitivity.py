@@ -6,6 +6,7 @@ For each alternative reading (one deviation of REPORT.md at a time, everything e
 54 table runs are simulated again and every claim of claims.py re-evaluated.  The result is the
 choice x claim -> verdict table of REPORT.md.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -14,8 +15,8 @@ import sys
 import pandas as pd
 
 from .batch import run_many
-from .compose import cell_key, compose_all, table_overrides
 from .claims import feature_table, ledger
+from .compose import cell_key, compose_all, table_overrides
 from .outputs import write_text
 from .result import SimResult
 
@@ -31,9 +32,20 @@ VARIANTS = [
     ("D-SAT", "sign instead of sat (layer 0)", ["controller.dynamic.sat_layer=0.0"], ("proposed",), None),
     ("D-SAT", "wide sat layer 0.2", ["controller.dynamic.sat_layer=0.2"], ("proposed",), None),
     ("D-VC", "v_c as printed in (16)", ["controller.kinematic.vc_form=printed"], ("proposed",), None),
-    ("D-PQ", "Remark 4 exponents p1 = 1.5, q1 = 0.5", ["controller.dynamic.p1=1.5", "controller.dynamic.q1=0.5"],
-     ("proposed",), None),
-    ("D-REACH", "reaching terms outside (nonsingular)", ["controller.dynamic.reaching=nonsingular"], ("proposed",), None),
+    (
+        "D-PQ",
+        "Remark 4 exponents p1 = 1.5, q1 = 0.5",
+        ["controller.dynamic.p1=1.5", "controller.dynamic.q1=0.5"],
+        ("proposed",),
+        None,
+    ),
+    (
+        "D-REACH",
+        "reaching terms outside (nonsingular)",
+        ["controller.dynamic.reaching=nonsingular"],
+        ("proposed",),
+        None,
+    ),
     ("D-VCDOT", "command filter 50 rad/s", ["command_filter.omega=50"], ALL, None),
     ("D-EIGHT0", "figure-eight start x0 = -0.5", ["trajectory.initial_pose=[-0.5,0.0,0.0]"], ALL, "eight"),
     ("D-SPEED", "figure-eight speed = its peak speed", ["trajectory.eight_speed=peak"], ALL, "eight"),
@@ -62,8 +74,16 @@ def main(argv: list[str] | None = None) -> int:
     for dev, desc, overrides, strategies, traj in VARIANTS:
         L = evaluate(overrides, strategies, traj)
         for r in L.itertuples():
-            rows.append({"deviation": dev, "choice": desc, "overrides": " ".join(overrides), "claim": r.id,
-                         "verdict": r.verdict, "evidence": r.evidence})
+            rows.append(
+                {
+                    "deviation": dev,
+                    "choice": desc,
+                    "overrides": " ".join(overrides),
+                    "claim": r.id,
+                    "verdict": r.verdict,
+                    "evidence": r.evidence,
+                }
+            )
         print(f"{dev:9s} {desc:40s} " + " ".join(f"{r.id}:{r.verdict}" for r in L.itertuples()), flush=True)
     write_text(a.out, pd.DataFrame(rows).to_csv(index=False))
     return 0

@@ -9,6 +9,7 @@ A run writes ``result.npz`` into Hydra's output folder: ``${out_dir}/${run_name}
 multirun a job that fails (bad config, diverged simulation) writes ``failed.json`` with the reason
 instead and the sweep goes on.  ``run(cfg)`` is pure: config in, SimResult out.
 """
+
 from __future__ import annotations
 
 import json
@@ -19,8 +20,8 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig
 
-from .outputs import write_text
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
+from .outputs import write_text
 from .params import ConfigError, RunParams
 from .result import SimResult
 from .simulation import SimulationDiverged, run_params
@@ -41,14 +42,21 @@ def main(cfg: DictConfig) -> None:
     except (ConfigError, SimulationDiverged) as exc:
         if hc.mode != RunMode.MULTIRUN:
             raise
-        reason = {"status": "failed", "error": type(exc).__name__, "reason": str(exc),
-                  "overrides": list(hc.overrides.task)}
+        reason = {
+            "status": "failed",
+            "error": type(exc).__name__,
+            "reason": str(exc),
+            "overrides": list(hc.overrides.task),
+        }
         write_text(out / "failed.json", json.dumps(reason, indent=1) + "\n")
         print(f"{cfg.get('run_name', '')}: FAILED ({type(exc).__name__}) {exc}")
         return
-    res.config["overrides"] = list(hc.overrides.task)   # what this job of a sweep changed
+    res.config["overrides"] = list(hc.overrides.task)  # what this job of a sweep changed
     path = res.save(out / "result.npz")
-    print(f"{cfg.run_name}: RMS_xy = {res.metrics['RMS_xy']:.5f} m, RMS_theta = {res.metrics['RMS_theta']:.5f} rad -> {path}")
+    print(
+        f"{cfg.run_name}: RMS_xy = {res.metrics['RMS_xy']:.5f} m, "
+        f"RMS_theta = {res.metrics['RMS_theta']:.5f} rad -> {path}"
+    )
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ RMS integrals are accumulated at every step (trapezoid rule); signals are record
 ``record_dt``.  A run whose state leaves [-divergence_limit, divergence_limit] or turns non-finite
 stops and raises ``SimulationDiverged`` with the time and state.
 """
+
 from __future__ import annotations
 
 import numba as nb
@@ -28,10 +29,10 @@ from .disturbance import entry, noise_sequence
 from .kinematic import classical, pose_error, theorem1
 from .metrics import rms
 from .observer import neso_rhs
-from .params import GROUP1, PROPOSED
+from .params import FTNFTSMC, PTNFTSMC, THEOREM1
 from .plant import B_m_solve, B_m_times, acceleration, g_m, plant_rhs
 from .sliding_mode import aitsmc, ftnftsmc, ptnftsmc
-from .state import N_OUT, N_STATE, STATE_NAMES, OUT_NAMES, X, Y
+from .state import N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
 from .trajectory import reference
 
 
@@ -49,7 +50,7 @@ def closed_loop(t, x, u, p, dx, out):
     """d/dt of the closed-loop state into dx; recorded signals into out; u = disturbance sample (f1, f2)."""
     xr, yr, thr, vr, wr = reference(t, p)
     ex, ey, eth = pose_error(x[X.x], x[X.y], x[X.theta], xr, yr, thr)
-    if p.run.strategy == PROPOSED:
+    if p.run.kinematic == THEOREM1:
         vc, wc, zeta, dz = theorem1(ex, ey, eth, x[X.z], vr, wr, p.theorem1)
     else:
         vc, wc = classical(ex, ey, eth, vr, wr, p.classical)
@@ -68,10 +69,10 @@ def closed_loop(t, x, u, p, dx, out):
     gv, gw = g_m(x[X.v], x[X.omega], vdot, wdot, p)
 
     dx[X.ai_v], dx[X.ai_w], dx[X.gamma_v], dx[X.gamma_w] = 0.0, 0.0, 0.0, 0.0
-    if p.run.strategy == PROPOSED:
+    if p.run.dynamic == PTNFTSMC:
         wv, Sv = ptnftsmc(ev, dev, p.ptnftsmc)
         ww, Sw = ptnftsmc(ew, dew, p.ptnftsmc)
-    elif p.run.strategy == GROUP1:
+    elif p.run.dynamic == FTNFTSMC:
         wv, Sv = ftnftsmc(ev, dev, p.ftnftsmc)
         ww, Sw = ftnftsmc(ew, dew, p.ftnftsmc)
     else:
@@ -89,10 +90,12 @@ def closed_loop(t, x, u, p, dx, out):
     bu_v, bu_w = B_m_times(u_r, u_l, p)
 
     plant_rhs(x, u_r + du_r, u_l + du_l, F1, F2, p, dx)
-    dx[X.xh1_v], dx[X.xh2_v], dx[X.F_hat_v] = neso_rhs(x[X.v], x[X.xh1_v], x[X.xh2_v], x[X.F_hat_v], bu_v, gv,
-                                                       p.observer)
-    dx[X.xh1_w], dx[X.xh2_w], dx[X.F_hat_w] = neso_rhs(x[X.omega], x[X.xh1_w], x[X.xh2_w], x[X.F_hat_w], bu_w,
-                                                       gw, p.observer)
+    dx[X.xh1_v], dx[X.xh2_v], dx[X.F_hat_v] = neso_rhs(
+        x[X.v], x[X.xh1_v], x[X.xh2_v], x[X.F_hat_v], bu_v, gv, p.observer
+    )
+    dx[X.xh1_w], dx[X.xh2_w], dx[X.F_hat_w] = neso_rhs(
+        x[X.omega], x[X.xh1_w], x[X.xh2_w], x[X.F_hat_w], bu_w, gw, p.observer
+    )
 
     # lumped disturbance seen by the reduced model (7): d2V - B_m u - g_m (dF/dt = 0 between noise jumps)
     pl = p.plant
@@ -189,7 +192,7 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
 def initial_state(params, kernel) -> np.ndarray:
     """Robot at rest at the trajectory's initial pose; the command filter starts on V_c^raw(0)."""
     x0 = np.zeros(N_STATE)
-    x0[X.x:X.theta + 1] = params.trajectory.initial_pose
+    x0[X.x : X.theta + 1] = params.trajectory.initial_pose
     x0[X.gamma_v] = x0[X.gamma_w] = kernel.aitsmc.gamma0
     dx, out = np.empty(N_STATE), np.empty(N_OUT)
     closed_loop(0.0, x0, (0.0, 0.0), kernel, dx, out)
@@ -208,8 +211,7 @@ def run_params(params, label: str = ""):
     rec_every = round(params.sim.record_dt / h)
     noise = noise_sequence(params, params.duration)
     x0 = initial_state(params, kernel)
-    status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = integrate(x0, kernel, noise, hold, h, n_steps,
-                                                                          rec_every)
+    status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = integrate(x0, kernel, noise, hold, h, n_steps, rec_every)
     if status != 0:
         raise SimulationDiverged(n_done * h, dict(zip(STATE_NAMES, x_end)), label)
     T = n_steps * h

@@ -33,6 +33,7 @@ AITSMC, Group 2 (ref. [17] as printed in Section 4; D-AITSMC, D-ADAPT):
     sgm = g^ sig(S)^alpha + beta S;  adaptive gain  k dg^/dt = |S| - g^ (leaky)  or  dg^/dt = |S| / k.
     Either way dS/dt = -sgm + (x3^ - F_m).
 """
+
 from __future__ import annotations
 
 import numba as nb
@@ -46,8 +47,7 @@ def ptnftsmc(e, de, k):
     """Theorem 2, one channel, block k (params.PTNFTSMCParams): (w, S)."""
     S = e + sig(e, k.p1) / k.alpha + sig(de, k.q1) / k.beta
     gain = 1.0 + (k.p1 / k.alpha) * abs(e) ** (k.p1 - 1.0)
-    rch = (k.c1 * S + k.c2 * sig(S, 1.0 - k.eps) + k.c3 * sig(S, 1.0 + k.eps)
-           + k.c4 * switch(S, k.sat_layer))
+    rch = k.c1 * S + k.c2 * sig(S, 1.0 - k.eps) + k.c3 * sig(S, 1.0 + k.eps) + k.c4 * switch(S, k.sat_layer)
     if k.reaching == REACH_PROOF:
         g = (k.beta / k.q1) * max(abs(de), k.edot_floor) ** (1.0 - k.q1)
         return g * (de * gain + rch), S

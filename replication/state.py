@@ -4,42 +4,66 @@ One table each; the index constants ``X.<name>`` and ``Y.<name>`` are global nam
 numba freezes as compile-time constants (``x[X.theta]`` costs what ``x[2]`` costs).  Units go into the
 result file (``SimResult.to_pandas()``).
 """
+
 from __future__ import annotations
 
 from collections import namedtuple
 
 # (name, unit, meaning): all state of the closed loop (laws are functions of (t, x, u, params))
 STATE_LAYOUT = (
-    ("x", "m", "robot position"), ("y", "m", "robot position"), ("theta", "rad", "robot heading"),
-    ("v", "m/s", "linear velocity"), ("omega", "rad/s", "angular velocity"),
-    ("i_r", "A", "right armature current"), ("i_l", "A", "left armature current"),
+    ("x", "m", "robot position"),
+    ("y", "m", "robot position"),
+    ("theta", "rad", "robot heading"),
+    ("v", "m/s", "linear velocity"),
+    ("omega", "rad/s", "angular velocity"),
+    ("i_r", "A", "right armature current"),
+    ("i_l", "A", "left armature current"),
     ("z", "m", "integral of phi_x in zeta = e_x + z (17)"),
-    ("v_c", "m/s", "command filter output V_c"), ("omega_c", "rad/s", "command filter output V_c"),
-    ("dv_c", "m/s^2", "dV_c/dt"), ("domega_c", "rad/s^2", "dV_c/dt"),
-    ("xh1_v", "m/s", "NESO x1^"), ("xh1_w", "rad/s", "NESO x1^"),
-    ("xh2_v", "m/s^2", "NESO x2^"), ("xh2_w", "rad/s^2", "NESO x2^"),
-    ("F_hat_v", "m/s^3", "NESO x3^ (estimate of F_m)"), ("F_hat_w", "rad/s^3", "NESO x3^ (estimate of F_m)"),
-    ("ai_v", "m/s^2", "AITSMC surface integral"), ("ai_w", "rad/s^2", "AITSMC surface integral"),
-    ("gamma_v", "-", "AITSMC adaptive gain"), ("gamma_w", "-", "AITSMC adaptive gain"),
+    ("v_c", "m/s", "command filter output V_c"),
+    ("omega_c", "rad/s", "command filter output V_c"),
+    ("dv_c", "m/s^2", "dV_c/dt"),
+    ("domega_c", "rad/s^2", "dV_c/dt"),
+    ("xh1_v", "m/s", "NESO x1^"),
+    ("xh1_w", "rad/s", "NESO x1^"),
+    ("xh2_v", "m/s^2", "NESO x2^"),
+    ("xh2_w", "rad/s^2", "NESO x2^"),
+    ("F_hat_v", "m/s^3", "NESO x3^ (estimate of F_m)"),
+    ("F_hat_w", "rad/s^3", "NESO x3^ (estimate of F_m)"),
+    ("ai_v", "m/s^2", "AITSMC surface integral"),
+    ("ai_w", "rad/s^2", "AITSMC surface integral"),
+    ("gamma_v", "-", "AITSMC adaptive gain"),
+    ("gamma_w", "-", "AITSMC adaptive gain"),
 )
 # recorded signals computed by the closed loop besides the state
 OUTPUT_LAYOUT = (
-    ("x_ref", "m", "reference"), ("y_ref", "m", "reference"), ("theta_ref", "rad", "reference"),
-    ("v_ref", "m/s", "reference"), ("omega_ref", "rad/s", "reference"),
-    ("e_x", "m", "pose error (14)"), ("e_y", "m", "pose error (14)"), ("e_theta", "rad", "pose error (14)"),
-    ("v_c_raw", "m/s", "kinematic law output"), ("omega_c_raw", "rad/s", "kinematic law output"),
-    ("e_v", "m/s", "velocity error"), ("e_omega", "rad/s", "velocity error"),
-    ("de_v", "m/s^2", "velocity error derivative"), ("de_omega", "rad/s^2", "velocity error derivative"),
-    ("u_r", "V", "armature voltage"), ("u_l", "V", "armature voltage"),
-    ("zeta", "m", "Theorem 1 intermediate variable"), ("S_v", "-", "sliding variable (units depend on the law)"),
+    ("x_ref", "m", "reference"),
+    ("y_ref", "m", "reference"),
+    ("theta_ref", "rad", "reference"),
+    ("v_ref", "m/s", "reference"),
+    ("omega_ref", "rad/s", "reference"),
+    ("e_x", "m", "pose error (14)"),
+    ("e_y", "m", "pose error (14)"),
+    ("e_theta", "rad", "pose error (14)"),
+    ("v_c_raw", "m/s", "kinematic law output"),
+    ("omega_c_raw", "rad/s", "kinematic law output"),
+    ("e_v", "m/s", "velocity error"),
+    ("e_omega", "rad/s", "velocity error"),
+    ("de_v", "m/s^2", "velocity error derivative"),
+    ("de_omega", "rad/s^2", "velocity error derivative"),
+    ("u_r", "V", "armature voltage"),
+    ("u_l", "V", "armature voltage"),
+    ("zeta", "m", "Theorem 1 intermediate variable"),
+    ("S_v", "-", "sliding variable (units depend on the law)"),
     ("S_w", "-", "sliding variable (units depend on the law)"),
-    ("F_m_v", "m/s^3", "lumped disturbance of (7)"), ("F_m_w", "rad/s^3", "lumped disturbance of (7)"),
-    ("dv", "m/s^2", "body acceleration"), ("domega", "rad/s^2", "body acceleration"),
+    ("F_m_v", "m/s^3", "lumped disturbance of (7)"),
+    ("F_m_w", "rad/s^3", "lumped disturbance of (7)"),
+    ("dv", "m/s^2", "body acceleration"),
+    ("domega", "rad/s^2", "body acceleration"),
 )
 STATE_NAMES = tuple(n for n, _, _ in STATE_LAYOUT)
 OUT_NAMES = tuple(n for n, _, _ in OUTPUT_LAYOUT)
 N_STATE, N_OUT = len(STATE_NAMES), len(OUT_NAMES)
 X = namedtuple("StateIndex", STATE_NAMES)(*range(N_STATE))
 Y = namedtuple("OutputIndex", OUT_NAMES)(*range(N_OUT))
-N_PLANT = X.i_l + 1   # the full-order plant's states come first
+N_PLANT = X.i_l + 1  # the full-order plant's states come first
 UNITS = {"t": "s", **{n: u for n, u, _ in STATE_LAYOUT}, **{n: u for n, u, _ in OUTPUT_LAYOUT}}

@@ -1,16 +1,28 @@
 """One figure style for Figures 4-18 and the study figures: 7.0 in wide (double column), 8 pt sans-serif,
 no LaTeX; strategies differ by line style as well as colour, so the figures read in greyscale.
 Imports matplotlib only (no numba, no Hydra)."""
+
 from __future__ import annotations
 
 from .catalog import STRATEGY_LABEL
 
 WIDTH = 7.0  # in
 STYLE = {
-    "font.family": "DejaVu Sans", "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8,
-    "legend.fontsize": 7, "xtick.labelsize": 7, "ytick.labelsize": 7, "lines.linewidth": 1.0,
-    "axes.grid": True, "grid.linewidth": 0.3, "grid.alpha": 0.5, "savefig.bbox": "tight",
-    "savefig.pad_inches": 0.02, "pdf.fonttype": 42, "svg.hashsalt": "replication",
+    "font.family": "DejaVu Sans",
+    "font.size": 8,
+    "axes.titlesize": 8,
+    "axes.labelsize": 8,
+    "legend.fontsize": 7,
+    "xtick.labelsize": 7,
+    "ytick.labelsize": 7,
+    "lines.linewidth": 1.0,
+    "axes.grid": True,
+    "grid.linewidth": 0.3,
+    "grid.alpha": 0.5,
+    "savefig.bbox": "tight",
+    "savefig.pad_inches": 0.02,
+    "pdf.fonttype": 42,
+    "svg.hashsalt": "replication",
 }
 # (label, colour, line style): distinct in colour and in greyscale
 LINES = {

@@ -5,6 +5,7 @@
 Reads the 54 result files and ``data/paper_tables.csv`` (the only place the paper's numbers live;
 they appear only in the "paper" column).  Writes tables/table{3..8}.{csv,md,tex} and tables/all.csv.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -27,8 +28,16 @@ def ours(results: str | Path) -> pd.DataFrame:
     rows = []
     for (traj, neso, ctrl, speed), _ in paper.groupby(["trajectory", "neso", "strategy", "speed"]):
         res = SimResult.load(run_file(results, traj, ctrl, speed, bool(neso)))
-        rows.append({"trajectory": traj, "neso": bool(neso), "strategy": ctrl, "speed": speed,
-                     "RMS_xy": res.metrics["RMS_xy"], "RMS_theta": res.metrics["RMS_theta"]})
+        rows.append(
+            {
+                "trajectory": traj,
+                "neso": bool(neso),
+                "strategy": ctrl,
+                "speed": speed,
+                "RMS_xy": res.metrics["RMS_xy"],
+                "RMS_theta": res.metrics["RMS_theta"],
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -39,7 +48,9 @@ def side_by_side(results: str | Path) -> pd.DataFrame:
     df = paper.merge(o, on=["trajectory", "neso", "strategy", "speed", "metric"], how="left", validate="1:1")
     df["ratio"] = df["ours"] / df["paper"]
     order = {s: i for i, s in enumerate(STRATEGIES)}
-    df = df.sort_values(["table", "metric", "strategy", "speed"], key=lambda c: c.map(order) if c.name == "strategy" else c)
+    df = df.sort_values(
+        ["table", "metric", "strategy", "speed"], key=lambda c: c.map(order) if c.name == "strategy" else c
+    )
     return df.reset_index(drop=True)
 
 
@@ -49,8 +60,11 @@ def _wide(df: pd.DataFrame) -> list[tuple[str, list[str]]]:
     for metric in ("RMS_xy", "RMS_theta"):
         d = df[df.metric == metric]
         for what, fmt in (("paper", "{:.5g}"), ("ours", "{:.5f}"), ("ratio", "{:.2f}")):
-            cells = [fmt.format(d[(d.strategy == s) & (d.speed == v)][what].iloc[0])
-                     for s in STRATEGIES for v in sorted(d[d.strategy == s].speed.unique())]
+            cells = [
+                fmt.format(d[(d.strategy == s) & (d.speed == v)][what].iloc[0])
+                for s in STRATEGIES
+                for v in sorted(d[d.strategy == s].speed.unique())
+            ]
             rows.append((f"{METRIC[metric]} {what}", cells))
     return rows
 
@@ -59,9 +73,13 @@ def markdown(df: pd.DataFrame, number: int) -> str:
     traj, neso = df.trajectory.iloc[0], bool(df.neso.iloc[0])
     speeds = sorted(df.speed.unique())
     head = ["RMS"] + [f"{STRATEGY_LABEL[s].split(' (')[0]} {v}" for s in STRATEGIES for v in speeds]
-    lines = [f"**Table {number}.** RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} "
-             f"NESO (speeds in m/s; ratio = ours / paper).", "",
-             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines = [
+        f"**Table {number}.** RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} "
+        f"NESO (speeds in m/s; ratio = ours / paper).",
+        "",
+        "| " + " | ".join(head) + " |",
+        "|" + "---|" * len(head),
+    ]
     lines += ["| " + " | ".join([label, *cells]) + " |" for label, cells in _wide(df)]
     return "\n".join(lines) + "\n"
 
@@ -70,11 +88,19 @@ def latex(df: pd.DataFrame, number: int) -> str:
     traj, neso = df.trajectory.iloc[0], bool(df.neso.iloc[0])
     speeds = sorted(df.speed.unique())
     cols = "l" + "r" * (3 * len(speeds))
-    lines = [r"\begin{table}[ht]", r"\centering", r"\small",
-             rf"\caption{{RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} NESO: paper, ours, ratio.}}",
-             rf"\label{{tab:table{number}}}", rf"\begin{{tabular}}{{{cols}}}", r"\hline",
-             " & " + " & ".join(rf"\multicolumn{{{len(speeds)}}}{{c}}{{{STRATEGY_LABEL[s]}}}" for s in STRATEGIES) + r" \\",
-             "Speed (m/s) & " + " & ".join(str(v) for _ in STRATEGIES for v in speeds) + r" \\", r"\hline"]
+    lines = [
+        r"\begin{table}[ht]",
+        r"\centering",
+        r"\small",
+        rf"\caption{{RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} NESO: "
+        r"paper, ours, ratio.}",
+        rf"\label{{tab:table{number}}}",
+        rf"\begin{{tabular}}{{{cols}}}",
+        r"\hline",
+        " & " + " & ".join(rf"\multicolumn{{{len(speeds)}}}{{c}}{{{STRATEGY_LABEL[s]}}}" for s in STRATEGIES) + r" \\",
+        "Speed (m/s) & " + " & ".join(str(v) for _ in STRATEGIES for v in speeds) + r" \\",
+        r"\hline",
+    ]
     for label, cells in _wide(df):
         lines.append(label.replace("_", r"\_") + " & " + " & ".join(cells) + r" \\")
     lines += [r"\hline", r"\end{tabular}", r"\end{table}"]
@@ -85,7 +111,7 @@ def write_all(results: str | Path, out: str | Path) -> pd.DataFrame:
     df = side_by_side(results)
     out = Path(out)
     write_text(out / "all.csv", df.to_csv(index=False, float_format="%.6g"))
-    for (traj, neso), number in TABLES.items():
+    for number in TABLES.values():
         d = df[df.table == number]
         write_text(out / f"table{number}.csv", d.to_csv(index=False, float_format="%.6g"))
         write_text(out / f"table{number}.md", markdown(d, number))

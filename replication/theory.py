@@ -11,6 +11,7 @@ Reduced closed loops, integrated with the package's one RK4 step (simulation.rk4
     velocity loop   a dynamic law on the ideal reduced model (7) (F_m = 0, no NESO) tracking
                     V_c(t) = (0.5 + 0.1 sin t, 0.2 cos t), state (v, omega, dv, domega)
 """
+
 from __future__ import annotations
 
 import argparse
@@ -25,15 +26,15 @@ from .gains import lemma1_settling_time
 from .kinematic import pose_error, theorem1
 from .metrics import settle_time
 from .outputs import write_text
-from .params import PROPOSED, ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
+from .params import PTNFTSMC, ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
 from .plant import B_m_solve, B_m_times, g_m
 from .simulation import RK4_C2, RK4_C3, RK4_C4, rk4_stage, rk4_update
 from .sliding_mode import ftnftsmc, ptnftsmc
 from .trajectory import reference
 
-KIN_STEP = 1e-3     # [s]
-VEL_STEP = 1e-4     # [s]
-ZETA_TOL = 1e-4     # [m]; the sgn(zeta) ripple is about b7 h = 1e-5
+KIN_STEP = 1e-3  # [s]
+VEL_STEP = 1e-4  # [s]
+ZETA_TOL = 1e-4  # [m]; the sgn(zeta) ripple is about b7 h = 1e-5
 VEL_E0 = (-10.0, -1.0, -1e-2, 1e-2, 1.0, 10.0)
 VEL_DE0 = (-10.0, -1.0, 0.0, 1e-2, 1.0, 10.0)
 
@@ -77,7 +78,7 @@ def _velocity_rhs(t, x, u, p, dx, out):
     dvc, dwc = 0.1 * np.cos(t), -0.2 * np.sin(t)
     ddvc, ddwc = -0.1 * np.sin(t), -0.2 * np.cos(t)
     ev, ew, dev, dew = vc - x[0], wc - x[1], dvc - x[2], dwc - x[3]
-    if p.run.strategy == PROPOSED:
+    if p.run.dynamic == PTNFTSMC:
         wv, Sv = ptnftsmc(ev, dev, p.ptnftsmc)
         ww, Sw = ptnftsmc(ew, dew, p.ptnftsmc)
     else:
@@ -91,7 +92,7 @@ def _velocity_rhs(t, x, u, p, dx, out):
     out[0], out[1], out[2], out[3] = Sv, Sw, ev, ew
 
 
-KINEMATIC, VELOCITY = 0, 1   # which reduced loop _rk4_record integrates
+KINEMATIC, VELOCITY = 0, 1  # which reduced loop _rk4_record integrates
 
 
 @nb.njit(cache=True, inline="always")
@@ -179,10 +180,19 @@ def measure() -> tuple[list[dict], dict]:
         ts = [(settle_time(r[:, 0], r[:, 4], ZETA_TOL), e) for e in cases for r in [kinematic_run(p, e, T2 + 3.0)]]
         worst, e = max(ts, key=lambda x: x[0])
         t2_ok &= worst <= T2
-        rows.append({"bound": f"T2 (zeta to {ZETA_TOL:g} m)", "value": T2, "worst": worst,
-                     "lemma1": lemma1_settling_time(abs(e[0]), 0.5, T2), "cases": len(cases)})
-    verdict["T2"] = ("holds" if t2_ok else "fails", "worst zeta settling / T2 = "
-                     + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows))
+        rows.append(
+            {
+                "bound": f"T2 (zeta to {ZETA_TOL:g} m)",
+                "value": T2,
+                "worst": worst,
+                "lemma1": lemma1_settling_time(abs(e[0]), 0.5, T2),
+                "cases": len(cases),
+            }
+        )
+    verdict["T2"] = (
+        "holds" if t2_ok else "fails",
+        "worst zeta settling / T2 = " + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows),
+    )
     # T1: |e_x|, |e_theta| at t_zeta + T1 over the grid (the proof's claim is that both are 0)
     p = with_kinematic()
     T1 = p.controller.kinematic.T1
@@ -192,10 +202,19 @@ def measure() -> tuple[list[dict], dict]:
         i = min(np.searchsorted(r[:, 0], settle_time(r[:, 0], r[:, 4], ZETA_TOL) + T1), len(r) - 1)
         left.append(max(abs(r[i, 1]), abs(r[i, 3])))
     bad = int(np.sum(np.array(left) > 1e-2))
-    rows.append({"bound": "T1 (e_x, e_theta to 1e-2 after zeta = 0)", "value": T1, "worst": float("nan"),
-                 "lemma1": float("nan"), "cases": len(cases)})
-    verdict["T1"] = ("fails" if bad else "holds",
-                     f"max(|e_x|, |e_theta|) > 1e-2 at t_zeta + T1 in {bad}/{len(cases)} cases (largest {max(left):.3g})")
+    rows.append(
+        {
+            "bound": "T1 (e_x, e_theta to 1e-2 after zeta = 0)",
+            "value": T1,
+            "worst": float("nan"),
+            "lemma1": float("nan"),
+            "cases": len(cases),
+        }
+    )
+    verdict["T1"] = (
+        "fails" if bad else "holds",
+        f"max(|e_x|, |e_theta|) > 1e-2 at t_zeta + T1 in {bad}/{len(cases)} cases (largest {max(left):.3g})",
+    )
     t3_ok = True
     for T3 in (0.25, 0.5, 1.0):
         for reach in ("proof", "nonsingular"):
@@ -204,23 +223,39 @@ def measure() -> tuple[list[dict], dict]:
             worst = max(r[0] for r in res)
             if reach == "proof":
                 t3_ok &= worst <= T3
-            rows.append({"bound": f"T3 (S to the {p.controller.dynamic.sat_layer} layer, reaching={reach})",
-                         "value": T3, "worst": worst, "lemma1": float("nan"), "cases": len(res)})
-    verdict["T3"] = ("holds" if t3_ok else "fails", "reaching = proof: worst / T3 = " + ", ".join(
-        f"{r['worst']:.3f}/{r['value']}" for r in rows if "proof" in r["bound"]) + "; reaching = nonsingular exceeds T3")
+            rows.append(
+                {
+                    "bound": f"T3 (S to the {p.controller.dynamic.sat_layer} layer, reaching={reach})",
+                    "value": T3,
+                    "worst": worst,
+                    "lemma1": float("nan"),
+                    "cases": len(res),
+                }
+            )
+    verdict["T3"] = (
+        "holds" if t3_ok else "fails",
+        "reaching = proof: worst / T3 = "
+        + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows if "proof" in r["bound"])
+        + "; reaching = nonsingular exceeds T3",
+    )
     from .observer import error_matrix, lyapunov_P
 
     o = RunParams().observer
     A = error_matrix(o.kappa1, o.kappa2, o.kappa3)
     hurwitz = bool(np.all(np.linalg.eigvals(A).real < 0))
     pd_ = bool(np.linalg.eigvalsh(lyapunov_P(A)).min() > 0)
-    verdict["NESO"] = ("holds" if hurwitz and pd_ else "fails",
-                       f"eigenvalues of (27) all at -w0 = -{RunParams().observer.omega0:g}; P > 0: {pd_}")
+    verdict["NESO"] = (
+        "holds" if hurwitz and pd_ else "fails",
+        f"eigenvalues of (27) all at -w0 = -{RunParams().observer.omega0:g}; P > 0: {pd_}",
+    )
     return rows, verdict
 
 
 def markdown(rows: list[dict]) -> str:
-    lines = ["| bound | value [s] | measured worst [s] | Lemma 1 for the worst case [s] | cases |", "|---|---|---|---|---|"]
+    lines = [
+        "| bound | value [s] | measured worst [s] | Lemma 1 for the worst case [s] | cases |",
+        "|---|---|---|---|---|",
+    ]
     fmt = lambda x: "-" if x != x else ("never in the record" if x == float("inf") else f"{x:.3f}")  # noqa: E731
     lines += [f"| {r['bound']} | {r['value']} | {fmt(r['worst'])} | {fmt(r['lemma1'])} | {r['cases']} |" for r in rows]
     return "\n".join(lines) + "\n"

@@ -19,6 +19,7 @@ describes).  Corners are sharp (D-CORNER): theta_ref steps by +pi/2, v_ref = s, 
 Dirac of the ideal corner is dropped); the command filter (command_filter.py) smooths the step that
 the kinematic laws then produce.  theta_ref is kept unwrapped (pi/2 + k pi/2 on side k).
 """
+
 from __future__ import annotations
 
 import math
@@ -36,8 +37,7 @@ def reference(t, p):
     tr = p.trajectory
     if tr.name == CIRCLE:
         w = p.run.rate
-        return (tr.radius * np.sin(w * t), tr.center_y - tr.radius * np.cos(w * t), w * t,
-                tr.radius * w, w)
+        return (tr.radius * np.sin(w * t), tr.center_y - tr.radius * np.cos(w * t), w * t, tr.radius * w, w)
     if tr.name == EIGHT:
         a = p.run.rate
         dx = tr.amp_x * a * np.cos(a * t)
@@ -45,8 +45,13 @@ def reference(t, p):
         ddx = -tr.amp_x * a * a * np.sin(a * t)
         ddy = -4.0 * tr.amp_y * a * a * np.sin(2.0 * a * t)
         v2 = dx * dx + dy * dy
-        return (tr.amp_x * np.sin(a * t), tr.amp_y * np.sin(2.0 * a * t), np.arctan2(dy, dx),
-                np.sqrt(v2), (dx * ddy - dy * ddx) / v2)
+        return (
+            tr.amp_x * np.sin(a * t),
+            tr.amp_y * np.sin(2.0 * a * t),
+            np.arctan2(dy, dx),
+            np.sqrt(v2),
+            (dx * ddy - dy * ddx) / v2,
+        )
     speed = p.run.speed
     s = speed * t
     k = int(math.floor(s / tr.side + 1e-12))
@@ -61,4 +66,3 @@ def reference(t, p):
         dxs, dys = -dys, dxs
     ux, uy = dxs / tr.side, dys / tr.side
     return cx + along * ux, cy + along * uy, th, speed, 0.0
-

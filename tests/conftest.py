@@ -1,26 +1,18 @@
-"""Shared fixtures: configs composed with Hydra's compose API (GlobalHydra cleared around each use)."""
+"""Shared fixtures: configs composed with Hydra's compose API (GlobalHydra cleared around each use, in
+replication.compose)."""
+
 from __future__ import annotations
 
 import pytest
-from hydra import compose, initialize_config_dir
-from hydra.core.global_hydra import GlobalHydra
 
-from replication.catalog import CONF_DIR
+from replication.compose import compose_all
 from replication.params import RunParams
 
 
 @pytest.fixture
 def compose_cfg():
     """compose_cfg(*overrides) -> DictConfig of conf/config.yaml with the overrides applied."""
-
-    def _compose(*overrides: str):
-        GlobalHydra.instance().clear()
-        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-            cfg = compose("config", overrides=list(overrides))
-        GlobalHydra.instance().clear()
-        return cfg
-
-    return _compose
+    return lambda *overrides: compose_all([list(overrides)])[0]
 
 
 @pytest.fixture

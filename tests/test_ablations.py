@@ -1,6 +1,7 @@
 """Ablation plumbing: every study composes, sweeps what its header says, keeps the launcher out of the
 experiment and study files, the SLURM launcher composes, and aggregation lists failed jobs with their
 reason instead of dropping them."""
+
 from __future__ import annotations
 
 import subprocess
@@ -26,7 +27,7 @@ def test_study_composes_and_validates(study):
     cfgs = compose_all(sets[:: max(1, len(sets) // 8)])
     for c in cfgs:
         if study == "step" and float(c.sim.step) > 1e-3:
-            continue   # deliberately unstable steps: they must fail at run time, not here
+            continue  # deliberately unstable steps: they must fail at run time, not here
         RunParams.from_cfg(c)
 
 
@@ -70,8 +71,18 @@ def test_launcher_configs_compose(launcher, target):
 
 def test_failed_job_is_listed_with_its_reason(tmp_path):
     """A sweep with one diverging job: the others finish, the table lists it as failed with the reason."""
-    cmd = [sys.executable, "-m", "replication.simulate", "-m", "+study=step", "sim.step=2e-3,1e-3",
-           "controller=group1", "trajectory=circle", "sim.laps=0.02", f"hydra.sweep.dir={tmp_path}"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.simulate",
+        "-m",
+        "+study=step",
+        "sim.step=2e-3,1e-3",
+        "controller=group1",
+        "trajectory=circle",
+        "sim.laps=0.02",
+        f"hydra.sweep.dir={tmp_path}",
+    ]
     subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=ROOT)
     df = collect(tmp_path)
     assert len(df) == 2, df
@@ -79,3 +90,20 @@ def test_failed_job_is_listed_with_its_reason(tmp_path):
     assert len(bad) == 1 and "SimulationDiverged" in bad.reason.iloc[0] and "diverged at t =" in bad.reason.iloc[0]
     good = df[df.status == "ok"]
     assert len(good) == 1 and good["sim.step"].iloc[0] == 1e-3 and good.RMS_xy.iloc[0] > 0
+
+
+def test_study_sweep_lands_in_its_own_folder(tmp_path):
+    """Without any folder override a study writes to results/ablations/<study>/<overrides>/ (no timestamps)."""
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.simulate",
+        "-m",
+        "+study=eps",
+        "controller.kinematic.eps=0.5",
+        "trajectory=circle",
+        "sim.laps=0.01",
+    ]
+    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=tmp_path)
+    job = tmp_path / "results" / "ablations" / "eps" / "controller.kinematic.eps=0.5,sim.laps=0.01,trajectory=circle"
+    assert (job / "result.npz").exists(), sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*"))[:20]

@@ -3,6 +3,7 @@
 numba alone decides staleness from the timestamp of the file that defines a function, so an edited law
 (sliding_mode.py) would stay compiled into ``closed_loop`` (simulation.py).  Here a law is edited in a
 copy of the package and the result must change, with a fresh compilation in a new cache folder."""
+
 from __future__ import annotations
 
 import os
@@ -42,8 +43,14 @@ def test_source_hash_covers_every_module(tmp_path):
     pkg = _copy(tmp_path)
     code = "import replication; print(replication.source_hash())"
     env = dict(os.environ, PYTHONPATH=str(tmp_path))
-    h = lambda: subprocess.run([sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True,  # noqa: E731
-                               text=True, check=True).stdout.strip()
+    h = lambda: subprocess.run(
+        [sys.executable, "-c", code],
+        env=env,
+        cwd=tmp_path,
+        capture_output=True,  # noqa: E731
+        text=True,
+        check=True,
+    ).stdout.strip()
     before = h()
     for name in ("sliding_mode.py", "state.py", "params.py"):
         f = pkg / name
@@ -64,5 +71,5 @@ def test_edited_law_is_recompiled_not_loaded_from_cache(tmp_path):
     second = _run(tmp_path)
     assert second != first and second.startswith("diverged"), f"unmutated: {first}; mutated: {second}"
     assert len(list((tmp_path / "cache").iterdir())) == 2, "the edited sources did not get their own cache folder"
-    law.write_text(text)   # back to the original sources: the first folder is reused, the old result returns
+    law.write_text(text)  # back to the original sources: the first folder is reused, the old result returns
     assert _run(tmp_path) == first

@@ -1,13 +1,14 @@
 """The claims ledger of REPORT.md, verified: every claim is recomputed from fresh simulations of the 54
 table runs (default configuration) and must give the verdict the ledger states (claims.EXPECTED).
 A claim of the paper that fails is asserted to fail, with our numbers in the message."""
+
 from __future__ import annotations
 
 import pytest
 
 from replication.batch import run_many
-from replication.compose import cell_key, compose_all, table_overrides
 from replication.claims import CLAIMS, EXPECTED, feature_table
+from replication.compose import cell_key, compose_all, table_overrides
 
 
 @pytest.fixture(scope="module")

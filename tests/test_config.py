@@ -1,5 +1,6 @@
 """Bad input is rejected before any simulation, with the key and the allowed range in the message;
 the YAML defaults and the dataclass defaults agree; same config and seed give bit-identical results."""
+
 from __future__ import annotations
 
 import dataclasses
@@ -94,8 +95,13 @@ def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajector
         assert yaml[k] == defaults[k], k
 
 
-@pytest.mark.parametrize("o", [("trajectory=circle", "controller=group2", "speed_level=0", "neso=false"),
-                               ("trajectory=square", "controller=proposed", "speed_level=2", "neso=true")])
+@pytest.mark.parametrize(
+    "o",
+    [
+        ("trajectory=circle", "controller=group2", "speed_level=0", "neso=false"),
+        ("trajectory=square", "controller=proposed", "speed_level=2", "neso=true"),
+    ],
+)
 def test_run_folder_naming_agrees_with_the_readers(compose_cfg, o):
     """tables/figures/claims find a run by run_dir(); it must be the folder that config.yaml's run_name names."""
     from replication.catalog import run_file
@@ -109,7 +115,11 @@ def test_speed_lists_are_the_papers():
     """conf/trajectory/*.yaml hold the paper's three speeds per path (Sections 4.1-4.3)."""
     from replication.catalog import PATHS, speeds
 
-    assert {p: speeds(p) for p in PATHS} == {"circle": (0.25, 0.5, 1.0), "eight": (0.25, 0.5, 1.0), "square": (0.15, 0.3, 0.6)}
+    assert {p: speeds(p) for p in PATHS} == {
+        "circle": (0.25, 0.5, 1.0),
+        "eight": (0.25, 0.5, 1.0),
+        "square": (0.15, 0.3, 0.6),
+    }
 
 
 def test_same_seed_bit_identical_other_seed_differs(compose_cfg):

@@ -10,6 +10,7 @@ What we assert (derivation in replication/kinematic.py):
   3. The paper's stronger claim (e_x, e_theta = 0 within T1 after zeta = 0) fails when e_y(0) is large:
      a strict expected failure, and e_y itself converges only asymptotically (measured behaviour).
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -73,17 +74,21 @@ def test_ex_etheta_input_to_state_bound_after_zeta(params_of, T1):
         tz = settle_time(t, zeta, ZETA_TOL)
         after = t >= tz
         D_th = kin.k2 * np.abs(np.arctan(ey[after])).max()
-        D_x = D_th + kin.b7 + b4 * ZETA_TOL + 1e-3   # + the sgn(zeta) ripple entering de_x = -phi_x + dzeta
+        D_x = D_th + kin.b7 + b4 * ZETA_TOL + 1e-3  # + the sgn(zeta) ripple entering de_x = -phi_x + dzeta
         late = t >= tz + 2 * T1
         bx = _rho(kin.k1 + b1, b2, b3, kin.eps, 2 * D_x)
         bth = _rho(b1, b2, b3, kin.eps, 2 * D_th)
         assert np.abs(ex[late]).max() <= bx, f"T1={T1} e0={e0}: max|e_x|={np.abs(ex[late]).max():.4g} > {bx:.4g}"
-        assert np.abs(eth[late]).max() <= bth + 1e-9, \
+        assert np.abs(eth[late]).max() <= bth + 1e-9, (
             f"T1={T1} e0={e0}: max|e_th|={np.abs(eth[late]).max():.4g} > {bth:.4g}"
+        )
 
 
-@pytest.mark.xfail(strict=True, reason="Theorem 1's proof drops the k2 atan(e_y) cross terms (D-PROOF1): "
-                                       "with a large e_y(0), e_x and e_theta are not 0 at t_zeta + T1")
+@pytest.mark.xfail(
+    strict=True,
+    reason="Theorem 1's proof drops the k2 atan(e_y) cross terms (D-PROOF1): "
+    "with a large e_y(0), e_x and e_theta are not 0 at t_zeta + T1",
+)
 def test_paper_claim_ex_etheta_zero_within_T1_after_zeta(params_of):
     for e0 in [(0.0, 10.0, 0.0), (1.0, 100.0, 0.5)]:
         rec, p = run_case(params_of, np.array(e0))

@@ -1,5 +1,6 @@
 """NESO (24)-(30): Hurwitz bandwidth gains, a positive definite Lyapunov P, and estimation of a
 constant lumped disturbance in closed form time 12/omega0 (to 1 %), integrated by scipy independently."""
+
 from __future__ import annotations
 
 import numpy as np
@@ -18,7 +19,7 @@ def test_characteristic_polynomial_is_hurwitz(w0):
     k1, k2, k3 = bandwidth_gains(w0)
     roots = np.roots([1.0, k1, k2, k3])
     assert np.all(roots.real < 0), (w0, roots)
-    np.testing.assert_allclose(roots, -w0, rtol=1e-4)            # (s + w0)^3
+    np.testing.assert_allclose(roots, -w0, rtol=1e-4)  # (s + w0)^3
     eig = np.linalg.eigvals(error_matrix(k1, k2, k3))
     assert np.all(eig.real < 0) and eig.size == 6, (w0, eig)
 
@@ -38,7 +39,7 @@ def test_lyapunov_equation_has_positive_definite_solution(w0):
 def test_constant_disturbance_estimated(params_of, w0, Fm):
     p = params_of(f"observer.omega0={w0}")
     k = p.kernel()
-    u = (2.0, 1.0)                      # constant armature voltages [V], open loop
+    u = (2.0, 1.0)  # constant armature voltages [V], open loop
     dx = np.empty(7)
 
     def f(t, s):
@@ -56,5 +57,6 @@ def test_constant_disturbance_estimated(params_of, w0, Fm):
     sol = solve_ivp(f, (0, T), np.zeros(13), method="LSODA", rtol=1e-9, atol=1e-10)
     est = sol.y[11:13, -1]
     for c in range(2):
-        assert abs(est[c] - Fm[c]) <= 0.01 * max(abs(Fm[c]), 1.0), \
+        assert abs(est[c] - Fm[c]) <= 0.01 * max(abs(Fm[c]), 1.0), (
             f"w0={w0} F_m={Fm}: x3^ = {est} at t = 12/w0 = {T:.3f} s"
+        )

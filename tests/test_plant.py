@@ -1,13 +1,13 @@
 """The full-order physics (pose, body velocities, armature currents) and the reduced design model (7)
 agree, integrated independently by scipy; (7)'s matrices equal the Jacobians of the physics."""
+
 from __future__ import annotations
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from replication.plant import (acceleration, currents_from_acceleration, plant_rhs, reduced_matrices,
-                               reduced_rhs)
+from replication.plant import acceleration, currents_from_acceleration, plant_rhs, reduced_matrices, reduced_rhs
 
 
 def voltages(t):
@@ -19,7 +19,7 @@ def test_full_order_and_reduced_model_agree(params_of, F):
     k = params_of().kernel()
     F1, F2 = F
     pl = k.plant
-    Fm = (-pl.R_m * F1 / (pl.m * pl.L_m), -pl.R_m * F2 / (pl.I * pl.L_m))   # (7) with dF/dt = 0
+    Fm = (-pl.R_m * F1 / (pl.m * pl.L_m), -pl.R_m * F2 / (pl.I * pl.L_m))  # (7) with dF/dt = 0
     dx = np.empty(7)
 
     def full(t, x):
@@ -39,7 +39,7 @@ def test_full_order_and_reduced_model_agree(params_of, F):
     t = np.linspace(0, T, 401)
     xa, xb = a.sol(t), b.sol(t)
     scale = np.abs(xa[:5]).max(axis=1) + 1e-3
-    err = (np.abs(xa[:5] - xb[:5]).max(axis=1) / scale)
+    err = np.abs(xa[:5] - xb[:5]).max(axis=1) / scale
     assert err.max() < 1e-6, f"F={F}: relative pose/velocity mismatch {err}"
     # and the reduced model's dV/dt is the physics' acceleration
     acc = np.array([acceleration(xi, F1, F2, k) for xi in xa.T]).T
@@ -64,8 +64,10 @@ def test_reduced_matrices_are_jacobians_of_the_physics(params_of):
 
     u0, V0, D0 = np.array([1.0, 0.5]), np.array([0.3, 0.2]), np.array([0.1, -0.2])
     J = lambda fn: np.column_stack([(fn(d) - fn(-d)) / 2e-3 for d in np.eye(2) * 1e-3])  # noqa: E731
-    for name, jac, want in (("B_m", J(lambda d: vddot(u0 + d, V0, D0)), B),
-                            ("C_m", J(lambda d: vddot(u0, V0 + d, D0)), C),
-                            ("A_m", J(lambda d: vddot(u0, V0, D0 + d)), A)):
+    for name, jac, want in (
+        ("B_m", J(lambda d: vddot(u0 + d, V0, D0)), B),
+        ("C_m", J(lambda d: vddot(u0, V0 + d, D0)), C),
+        ("A_m", J(lambda d: vddot(u0, V0, D0 + d)), A),
+    ):
         np.testing.assert_allclose(jac, want, rtol=1e-7, atol=1e-9 * np.abs(want).max(), err_msg=name)
     assert A[0, 0] < 0 and C[0, 0] < 0 and C[1, 1] < 0 and B[1, 1] < 0 < B[1, 0]

@@ -1,5 +1,6 @@
 """Closed-loop numerics and plumbing: step convergence, sat vs sign, divergence reporting, the RMS
 definition, the result file, and fixed Hydra multirun folders."""
+
 from __future__ import annotations
 
 import subprocess
@@ -48,7 +49,7 @@ def test_sat_removes_chattering_of_S(params_of, c4):
     for layer in (0.0, 0.2):
         k = params_of(f"controller.dynamic.c4={c4}", f"controller.dynamic.sat_layer={layer}").kernel()
         rec = velocity_loop(np.array([1.0, -1.0]), np.array([0.0, 0.0]), k, h, n)
-        late = rec[:, 0] > 1.0                      # well after reaching (T3 = 0.5 s)
+        late = rec[:, 0] > 1.0  # well after reaching (T3 = 0.5 s)
         tv[layer] = np.abs(np.diff(rec[late, 1])).sum()
     assert tv[0.2] < 0.01 * tv[0.0], f"c4={c4}: total variation of S after reaching: {tv}"
 
@@ -64,7 +65,7 @@ def test_divergence_stops_with_time_and_state(compose_cfg):
 
 def test_divergence_limit_is_honoured(compose_cfg):
     with pytest.raises(SimulationDiverged) as info:
-        run(compose_cfg("sim.divergence_limit=2.0"))       # the robot passes y = 2 m on the circle
+        run(compose_cfg("sim.divergence_limit=2.0"))  # the robot passes y = 2 m on the circle
     assert max(abs(v) for v in info.value.state.values()) > 2.0
 
 
@@ -92,8 +93,17 @@ def test_result_file_round_trip(compose_cfg, tmp_path):
 
 
 def test_multirun_writes_fixed_folders(tmp_path):
-    cmd = [sys.executable, "-m", "replication.simulate", "-m", "controller=proposed,group1", "trajectory=circle",
-           "speed=1.0", "sim.laps=0.05", f"out_dir={tmp_path}"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.simulate",
+        "-m",
+        "controller=proposed,group1",
+        "trajectory=circle",
+        "speed=1.0",
+        "sim.laps=0.05",
+        f"out_dir={tmp_path}",
+    ]
     subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=Path(__file__).parent.parent)
     for c in ("proposed", "group1"):
         f = tmp_path / f"circle_{c}_v1.0_nesoTrue" / "result.npz"

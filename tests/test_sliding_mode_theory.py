@@ -2,6 +2,7 @@
 sat() boundary layer before T3, over a grid of initial velocity errors and derivatives (de_V(0) = 0
 included, the singular point of the 'proof' placement), for several T3; the 'nonsingular' placement
 keeps u bounded but loses the T3 bound (measured).  The Group 1 surface reaches too (fixed time)."""
+
 from __future__ import annotations
 
 import pytest

@@ -3,7 +3,7 @@
 # Circle of radius 2.5 about (0, 3.5) from the robot pose (0, 0, 0) at 0.25, 0.5 and 1.0 m/s,
 # the three strategies, NESO off and on: 18 runs.
 #   python -m replication.simulate -m +experiment=circle      (one process per run)
-#   python -m replication.batch +experiment=circle            (one process, what `make` uses)
+#   python -m replication.batch --experiment circle           (one process, what `make` uses)
 defaults:
   - override /trajectory: circle
 

@@ -16,4 +16,4 @@ partition: null
 account: null
 array_parallelism: 256
 setup:
-  - export NUMBA_CACHE_DIR=${oc.env:PWD}/.numba_cache OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+  - export REPLICATION_CACHE_DIR=${oc.env:PWD}/.numba_cache OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1

@@ -1,0 +1,58 @@
+"""The fast composer equals Hydra's compose: for a sample of every experiment's and study's jobs, and for
+override forms beyond plain key=value (+, ++, ~, lists, .inf, null, interpolation-dependent keys), the
+resolved configs are identical, and what Hydra rejects is rejected with Hydra's error."""
+
+from __future__ import annotations
+
+import pytest
+from hydra.errors import ConfigCompositionException
+from omegaconf import OmegaConf
+
+from replication.catalog import studies
+from replication.compose import Composer, experiment_overrides, hydra_compose, table_overrides
+
+
+def _jobs():
+    sets = table_overrides()[::5]
+    for s in studies():
+        jobs = experiment_overrides(s, group="study")
+        sets += jobs[:: max(1, len(jobs) // 4)]
+    return sets
+
+
+EXTRA = [
+    ["controller=group2", "controller.dynamic.surface=printed", "++controller.dynamic.gamma0=0.5"],
+    ["trajectory=square", "trajectory.initial_pose=[1.0,2.0,0.5]", "sim.u_max=.inf", "speed_level=0"],
+    ["+study=disturbance", "disturbance.t1=0.1", "controller=proposed"],
+    ["controller.kinematic.eps=0.3", "speed=0.75", "seed=7", "neso=false"],
+    ["~mismatch", "sim.laps=0.5"],
+    ["+extra_key=3", "trajectory=eight", "trajectory.eight_speed=peak"],
+    ["hydra.sweep.dir=/tmp/x", "hydra/launcher=local", "controller=group1"],
+]
+
+
+@pytest.mark.parametrize("overrides", _jobs() + EXTRA, ids=lambda o: " ".join(o)[:80])
+def test_fast_compose_equals_hydra(overrides):
+    fast = Composer()
+    for hydra_cfg in (False, True):
+        want = hydra_compose(overrides, return_hydra_config=hydra_cfg)
+        got = fast(overrides, return_hydra_config=hydra_cfg)
+        if hydra_cfg:  # runtime bookkeeping (cwd, config sources) is not part of the composition
+            for c in (want, got):
+                c.hydra.runtime.config_sources = []
+        assert OmegaConf.to_container(got, resolve=not hydra_cfg) == OmegaConf.to_container(want, resolve=not hydra_cfg)
+        assert OmegaConf.is_struct(got) == OmegaConf.is_struct(want)
+    # the second compose of the same groups comes from the cache and is an independent copy
+    a, b = fast(overrides), fast(overrides)
+    assert a is not b and OmegaConf.to_container(a) == OmegaConf.to_container(b)
+
+
+@pytest.mark.parametrize(
+    "bad", [["controler.dynamic.q1=0.5"], ["+seed=3"], ["~not_there"], ["seed=1,2"], ["controller=pid"]]
+)
+def test_fast_compose_rejects_what_hydra_rejects(bad):
+    with pytest.raises(Exception) as want:
+        hydra_compose(bad)
+    with pytest.raises(type(want.value)):
+        Composer()(bad)
+    assert isinstance(want.value, (ConfigCompositionException, Exception))
