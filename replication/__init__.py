@@ -67,3 +67,7 @@ def _use_cache_dir() -> None:
 
 
 _use_cache_dir()
+# Parallelism comes from jobs (threads of the batch runner, launcher workers); idle BLAS threads would
+# only spin against them.  Effective when the package is imported before numpy (every entry point).
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")

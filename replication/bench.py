@@ -32,7 +32,7 @@ def _solve_ivp_run(rtol: float) -> dict:
     from .disturbance import noise_sequence
     from .metrics import rms_of_signal
     from .params import RunParams
-    from .simulation import closed_loop, initial_state
+    from .simulation import closed_loop, initial_state, inputs
     from .state import N_OUT, N_STATE, Y
 
     params = RunParams.from_cfg(compose_all([REF_RUN])[0])
@@ -44,7 +44,7 @@ def _solve_ivp_run(rtol: float) -> dict:
 
     def f(t, x):
         j = min(int(t / Ts + 1e-9), noise.shape[0] - 1)
-        closed_loop(t, x, (noise[j, 0], noise[j, 1]), k, dx, out)
+        closed_loop(t, x, inputs(t, noise[j, 0], noise[j, 1], k), k, dx, out)
         return dx.copy()
 
     x0 = initial_state(params, k)
@@ -55,7 +55,7 @@ def _solve_ivp_run(rtol: float) -> dict:
     e = np.empty((tt.size, 3))
     for i, (ti, xi) in enumerate(zip(tt, sol.sol(tt).T)):
         j = min(int(ti / Ts + 1e-9), noise.shape[0] - 1)
-        closed_loop(ti, xi, (noise[j, 0], noise[j, 1]), k, dx, out)
+        closed_loop(ti, xi, inputs(ti, noise[j, 0], noise[j, 1], k), k, dx, out)
         e[i] = out[Y.e_x], out[Y.e_y], out[Y.e_theta]
     rms_xy, rms_th = rms_of_signal(tt, e[:, 0], e[:, 1]), rms_of_signal(tt, e[:, 2])
     return {"wall": wall, "nfev": int(sol.nfev), "RMS_xy": rms_xy, "RMS_theta": rms_th, "status": int(sol.status)}

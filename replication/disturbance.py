@@ -40,7 +40,7 @@ def noise_sequence(params, duration: float) -> np.ndarray:
     return f
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def entry(f1, f2, p):
     """(F1 [N], F2 [N m], du_r [V], du_l [V]) for disturbance sample (f1, f2) at entry level p.disturbance.entry."""
     if p.disturbance.entry == ENTRY_FORCE:

@@ -34,28 +34,33 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .nonlinearities import sig, switch
+from .nonlinearities import sig_pair, switch
 from .params import VC_EXACT
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def pose_error(x, y, th, xr, yr, thr):
     """(e_x, e_y, e_th) of eq. (14) in the robot frame [m, m, rad]; e_th wrapped to (-pi, pi]."""
     dx, dy = xr - x, yr - y
     c, s = np.cos(th), np.sin(th)
     d = thr - th
-    return c * dx + s * dy, -s * dx + c * dy, np.arctan2(np.sin(d), np.cos(d))
+    if d > np.pi or d <= -np.pi:  # wrap to (-pi, pi] (the heading error is rarely outside)
+        d = np.arctan2(np.sin(d), np.cos(d))
+    return c * dx + s * dy, -s * dx + c * dy, d
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def theorem1(ex, ey, eth, z, vr, wr, k):
     """Theorem 1 with block k (params.Theorem1Params): (v_c [m/s], omega_c [rad/s], zeta [m], dz/dt [m/s])
     for integral state z [m]."""
-    e = k.eps
-    w_c = wr + k.k2 * np.arctan(ey) + k.b1 * eth + k.b2 * sig(eth, 1.0 - e) + k.b3 * sig(eth, 1.0 + e)
-    phi_x = (k.k1 + k.b1) * ex - k.k2 * np.arctan(ey) + k.b2 * sig(ex, 1.0 - e) + k.b3 * sig(ex, 1.0 + e)
+    ay = k.k2 * np.arctan(ey)
+    th_lo, th_hi = sig_pair(eth, k.eps)  # sig(e_th)^(1-eps), sig(e_th)^(1+eps)
+    x_lo, x_hi = sig_pair(ex, k.eps)
+    w_c = wr + ay + k.b1 * eth + k.b2 * th_lo + k.b3 * th_hi
+    phi_x = (k.k1 + k.b1) * ex - ay + k.b2 * x_lo + k.b3 * x_hi
     zeta = ex + z
-    reach = k.b4 * zeta + k.b5 * sig(zeta, 1.0 - e) + k.b6 * sig(zeta, 1.0 + e) + k.b7 * switch(zeta, k.sign_layer)
+    z_lo, z_hi = sig_pair(zeta, k.eps)
+    reach = k.b4 * zeta + k.b5 * z_lo + k.b6 * z_hi + k.b7 * switch(zeta, k.sign_layer)
     if k.vc_form == VC_EXACT:
         v_ff = vr * np.cos(eth) + w_c * ey
     else:
@@ -63,7 +68,7 @@ def theorem1(ex, ey, eth, z, vr, wr, k):
     return v_ff + phi_x + reach, w_c, zeta, phi_x
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def classical(ex, ey, eth, vr, wr, k):
     """Groups 1 and 2 with block k (params.ClassicalKinematicParams): (v_c [m/s], omega_c [rad/s])."""
     return vr * np.cos(eth) + k.kx * ex, wr + vr * k.ky * ey + vr * k.ktheta * np.sin(eth)

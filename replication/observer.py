@@ -37,9 +37,9 @@ def lyapunov_P(A: np.ndarray, Q: np.ndarray | None = None) -> np.ndarray:
     return solve_continuous_lyapunov(A.T, -Q)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def neso_rhs(V, xh1, xh2, xh3, bu, g, k):
     """One channel of (24) with block k (params.ObserverParams): (dx1^, dx2^, dx3^) for measured V,
     B_m u (bu) and g_m (g)."""
-    f = fal(V - xh1, k.fal_alpha, k.fal_sigma)
+    f = fal(V - xh1, k.fal_alpha, k.fal_sigma, k.fal_scale)
     return xh2 + k.kappa1 * f, xh3 + k.kappa2 * f + bu + g, k.kappa3 * f

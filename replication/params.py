@@ -42,6 +42,15 @@ class PlantParams:
     k_e: float = param(0.00114286, gt=0, unit="V s/rad")  # back-EMF constant as printed (D-KE)
     k_tau: float = param(0.1091348, gt=0, unit="N m/A")  # torque constant
 
+    # the reduced model (7) and the motor equations in these parameters (derivation in plant.py)
+    A_m = property(lambda s: -s.R_m / s.L_m, doc="diagonal of A_m [1/s]")
+    B_v = property(lambda s: s.N * s.k_tau / (s.m * s.r * s.L_m), doc="B_m row 1 [m/s^3/V]")
+    B_w = property(lambda s: s.R * s.N * s.k_tau / (s.r * s.I * s.L_m), doc="B_m row 2 [rad/s^3/V]")
+    C_v = property(lambda s: -2.0 * s.N**2 * s.k_e * s.k_tau / (s.m * s.r**2 * s.L_m), doc="C_m[0, 0] [1/s^2]")
+    C_w = property(lambda s: -2.0 * s.R**2 * s.N**2 * s.k_e * s.k_tau / (s.r**2 * s.I * s.L_m), doc="C_m[1, 1] [1/s^2]")
+    torque_gain = property(lambda s: s.N * s.k_tau / s.r, doc="wheel force per armature current N k_tau / r [N/A]")
+    emf_gain = property(lambda s: s.k_e * s.N / s.r, doc="back-EMF per body speed k_e N / r [V s/m]")
+
 
 @dataclass(frozen=True)
 class MismatchParams:
@@ -161,6 +170,7 @@ class PTNFTSMCParams:
     edot_floor: float = param(1e-3, gt=0, unit="m/s^2")  # |de_V| floor in |de_V|^(1-q1) for reaching=proof (D-REACH)
 
     c1, c2, c3 = (_gains("T3", i, "Lemma-1 gain for T3") for i in range(3))
+    edot_floor_power = property(lambda s: s.edot_floor ** (1.0 - s.q1), doc="floor^(1-q1), the gain below the floor")
 
 
 @dataclass(frozen=True)
@@ -256,6 +266,7 @@ class ObserverParams:
     fal_alpha: float = param(0.5, gt=0, le=1)  # exponent of fal (Remark 3: "typically 0.5")
     fal_sigma: float = param(1.0, gt=0)  # linear interval; not given. 1 makes (27) exact for |x1~| <= 1 (D-FAL)
 
+    fal_scale = property(lambda s: s.fal_sigma ** (1.0 - s.fal_alpha), doc="sigma^(1-alpha) of fal's linear part")
     kappa1, kappa2, kappa3 = (property(lambda s, i=i: bandwidth_gains(s.omega0)[i], doc="Remark 3") for i in range(3))
 
 

@@ -50,34 +50,26 @@ from .state import X
 
 
 def reduced_matrices(p) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(A_m, B_m, C_m) of eq. (7) for the plant block ``p.plant`` of kernel ``p``."""
+    """(A_m, B_m, C_m) of eq. (7) for the plant block ``p.plant`` of kernel ``p`` (its derived entries are
+    PlantParams' properties A_m, B_v, B_w, C_v, C_w)."""
     pl = p.plant
-    a = -pl.R_m / pl.L_m
-    bv = pl.N * pl.k_tau / (pl.m * pl.r * pl.L_m)
-    bw = pl.R * pl.N * pl.k_tau / (pl.r * pl.I * pl.L_m)
-    A = np.diag([a, a])
-    B = np.array([[bv, bv], [bw, -bw]])
-    C = np.diag(
-        [
-            -2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.m * pl.r**2 * pl.L_m),
-            -2 * pl.R**2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.r**2 * pl.I * pl.L_m),
-        ]
-    )
+    A = np.diag([pl.A_m, pl.A_m])
+    B = np.array([[pl.B_v, pl.B_v], [pl.B_w, -pl.B_w]])
+    C = np.diag([pl.C_v, pl.C_w])
     return A, B, C
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def acceleration(x, F1, F2, p):
     """Measured body acceleration dV/dt = Mbar^-1 (Ebar N k_tau i - F) [m/s^2, rad/s^2] of the true
     robot (mass p.run.m_true, inertia p.run.I_true; the model's m, I unless mismatch is configured)."""
-    pl = p.plant
-    g = pl.N * pl.k_tau / pl.r
+    g = p.plant.torque_gain
     vdot = (g * (x[X.i_r] + x[X.i_l]) - F1) / p.run.m_true
-    wdot = (pl.R * g * (x[X.i_r] - x[X.i_l]) - F2) / p.run.I_true
+    wdot = (p.plant.R * g * (x[X.i_r] - x[X.i_l]) - F2) / p.run.I_true
     return vdot, wdot
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def plant_rhs(x, u_r, u_l, F1, F2, p, dx):
     """d/dt of the full-order state (x, y, th, v, w, i_r, i_l) into dx[:N_PLANT].
 
@@ -89,41 +81,32 @@ def plant_rhs(x, u_r, u_l, F1, F2, p, dx):
     dx[X.y] = v * np.sin(th)
     dx[X.theta] = w
     dx[X.v], dx[X.omega] = acceleration(x, F1, F2, p)
-    emf = pl.k_e * pl.N / pl.r
+    emf = pl.emf_gain
     dx[X.i_r] = (u_r - pl.R_m * x[X.i_r] - emf * (v + pl.R * w)) / pl.L_m
     dx[X.i_l] = (u_l - pl.R_m * x[X.i_l] - emf * (v - pl.R * w)) / pl.L_m
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def g_m(v, w, vdot, wdot, p):
     """g_m(V, dV/dt) = A_m dV/dt + C_m V of eq. (7) [m/s^3, rad/s^3]."""
     pl = p.plant
-    a = -pl.R_m / pl.L_m
-    cv = -2.0 * pl.N**2 * pl.k_e * pl.k_tau / (pl.m * pl.r**2 * pl.L_m)
-    cw = -2.0 * pl.R**2 * pl.N**2 * pl.k_e * pl.k_tau / (pl.r**2 * pl.I * pl.L_m)
-    return a * vdot + cv * v, a * wdot + cw * w
+    return pl.A_m * vdot + pl.C_v * v, pl.A_m * wdot + pl.C_w * w
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def B_m_times(u_r, u_l, p):
     """B_m u of eq. (7)."""
-    pl = p.plant
-    bv = pl.N * pl.k_tau / (pl.m * pl.r * pl.L_m)
-    bw = pl.R * pl.N * pl.k_tau / (pl.r * pl.I * pl.L_m)
-    return bv * (u_r + u_l), bw * (u_r - u_l)
+    return p.plant.B_v * (u_r + u_l), p.plant.B_w * (u_r - u_l)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def B_m_solve(a1, a2, p):
     """u = B_m^-1 (a1, a2): the voltages [V] that produce d2V/dt2 contribution (a1, a2)."""
-    pl = p.plant
-    bv = pl.N * pl.k_tau / (pl.m * pl.r * pl.L_m)
-    bw = pl.R * pl.N * pl.k_tau / (pl.r * pl.I * pl.L_m)
-    s, d = a1 / bv, a2 / bw  # u_r + u_l, u_r - u_l
+    s, d = a1 / p.plant.B_v, a2 / p.plant.B_w  # u_r + u_l, u_r - u_l
     return 0.5 * (s + d), 0.5 * (s - d)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def reduced_rhs(x, u_r, u_l, Fm1, Fm2, p, dx):
     """d/dt of the reduced state (x, y, th, v, w, dv/dt, dw/dt) under eq. (7) into dx[0:7]."""
     th, v, w = x[2], x[3], x[4]
@@ -141,7 +124,7 @@ def reduced_rhs(x, u_r, u_l, Fm1, Fm2, p, dx):
 def currents_from_acceleration(vdot: float, wdot: float, F1: float, F2: float, p) -> tuple[float, float]:
     """Armature currents [A] that give body acceleration (vdot, wdot) under force F (inverse of acceleration)."""
     pl = p.plant
-    g = pl.N * pl.k_tau / pl.r
+    g = pl.torque_gain
     s = (p.run.m_true * vdot + F1) / g  # i_r + i_l
     d = (p.run.I_true * wdot + F2) / (pl.R * g)  # i_r - i_l
     return 0.5 * (s + d), 0.5 * (s - d)

@@ -7,8 +7,10 @@ Closed loop, evaluated at every Runge-Kutta stage (a continuous-time controller,
 The NESO (observer.py) always runs; ``neso`` switches only its feedforward -x3^.
 
 All state lives in the state vector, laid out in state.py (``x[X.theta]``); the recorded signals are the
-``Y`` layout.  The system is ``closed_loop(t, x, u, p, dx, out)`` with input u = the disturbance sample
-(f1, f2) and p the kernel of params.py.
+``Y`` layout.  The system is ``closed_loop(t, x, u, p, dx, out)`` with p the kernel of params.py and
+u its exogenous input ``inputs(t, f, p)``: the held disturbance sample (f1, f2) and the reference
+(x_ref, y_ref, theta_ref, v_ref, omega_ref) at t.  An RK4 step needs the reference at t, t + h/2 and
+t + h only, and t + h is the next step's t, so the loop evaluates it twice per step, not four times.
 
 Integrator (deviation D-STEP): classical RK4 with a fixed step h.  Adaptive solvers step over the
 switching of sat/sign and crawl near it; a fixed step keeps every run's cost known, matches Simulink's
@@ -45,10 +47,17 @@ class SimulationDiverged(RuntimeError):
         super().__init__(f"simulation {label} diverged at t = {t:.6g} s; state: {shown}")
 
 
+@nb.njit(cache=True, nogil=True, inline="always")
+def inputs(t, f1, f2, p):
+    """The closed loop's exogenous input at t [s]: disturbance sample (f1, f2) and reference(t)."""
+    xr, yr, thr, vr, wr = reference(t, p)
+    return (f1, f2, xr, yr, thr, vr, wr)
+
+
 @nb.njit(cache=True, nogil=True)
 def closed_loop(t, x, u, p, dx, out):
-    """d/dt of the closed-loop state into dx; recorded signals into out; u = disturbance sample (f1, f2)."""
-    xr, yr, thr, vr, wr = reference(t, p)
+    """d/dt of the closed-loop state into dx; recorded signals into out; u = inputs(t, f1, f2, p)."""
+    xr, yr, thr, vr, wr = u[2], u[3], u[4], u[5], u[6]
     ex, ey, eth = pose_error(x[X.x], x[X.y], x[X.theta], xr, yr, thr)
     if p.run.kinematic == THEOREM1:
         vc, wc, zeta, dz = theorem1(ex, ey, eth, x[X.z], vr, wr, p.theorem1)
@@ -98,10 +107,9 @@ def closed_loop(t, x, u, p, dx, out):
     )
 
     # lumped disturbance seen by the reduced model (7): d2V - B_m u - g_m (dF/dt = 0 between noise jumps)
-    pl = p.plant
-    gain = pl.N * pl.k_tau / pl.r
+    gain = p.plant.torque_gain
     vddot = gain * (dx[X.i_r] + dx[X.i_l]) / p.run.m_true
-    wddot = pl.R * gain * (dx[X.i_r] - dx[X.i_l]) / p.run.I_true
+    wddot = p.plant.R * gain * (dx[X.i_r] - dx[X.i_l]) / p.run.I_true
     out[Y.x_ref], out[Y.y_ref], out[Y.theta_ref], out[Y.v_ref], out[Y.omega_ref] = xr, yr, thr, vr, wr
     out[Y.e_x], out[Y.e_y], out[Y.e_theta] = ex, ey, eth
     out[Y.v_c_raw], out[Y.omega_c_raw], out[Y.e_v], out[Y.e_omega] = vc, wc, ev, ew
@@ -115,7 +123,7 @@ def closed_loop(t, x, u, p, dx, out):
 #   k1 = f(t, x), k_i = f(t + c_i h, x + c_i h k_(i-1)) for i = 2, 3, 4, x+ = x + h (k1 + 2 k2 + 2 k3 + k4) / 6.
 # The stage sequence is written out in each loop (numba cannot cache a step that takes the right-hand
 # side as an argument); the nodes and weights live here once.  tests/test_simulation.py measures order 4.
-RK4_C2, RK4_C3, RK4_C4 = 0.5, 0.5, 1.0
+RK4_C2, RK4_C3, RK4_C4 = 0.5, 0.5, 1.0  # integrate() relies on c3 = c2 and c4 = 1 (shared inputs)
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
@@ -160,10 +168,12 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
     sq_th = 0.0
     prev_xy = 0.0
     prev_th = 0.0
+    ref = reference(0.0, p)
     for i in range(n_steps + 1):
         t = i * h
         j = min(i // hold_steps, noise.shape[0] - 1)
-        u = (noise[j, 0], noise[j, 1])
+        f1, f2 = noise[j, 0], noise[j, 1]
+        u = (f1, f2, ref[0], ref[1], ref[2], ref[3], ref[4])
         closed_loop(t, x, u, p, k1, out)
         cur_xy = out[Y.e_x] * out[Y.e_x] + out[Y.e_y] * out[Y.e_y]
         cur_th = out[Y.e_theta] * out[Y.e_theta]
@@ -177,13 +187,17 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
             rec_out[r, :] = out
         if i == n_steps:
             break
+        um = inputs(t + RK4_C2 * h, f1, f2, p)  # RK4_C3 == RK4_C2: one reference for both
         rk4_stage(x, k1, RK4_C2, h, xs)
-        closed_loop(t + RK4_C2 * h, xs, u, p, k2, scratch)
+        closed_loop(t + RK4_C2 * h, xs, um, p, k2, scratch)
         rk4_stage(x, k2, RK4_C3, h, xs)
-        closed_loop(t + RK4_C3 * h, xs, u, p, k3, scratch)
+        closed_loop(t + RK4_C3 * h, xs, um, p, k3, scratch)
+        t1 = (i + 1) * h  # RK4_C4 == 1: the end of the step is the next step's start
+        u1 = inputs(t1, f1, f2, p)
         rk4_stage(x, k3, RK4_C4, h, xs)
-        closed_loop(t + RK4_C4 * h, xs, u, p, k4, scratch)
+        closed_loop(t1, xs, u1, p, k4, scratch)
         rk4_update(x, k1, k2, k3, k4, h)
+        ref = (u1[2], u1[3], u1[4], u1[5], u1[6])
         if _unsafe(x, p.sim.divergence_limit):
             return 1, i + 1, rec_state, rec_out, sq_xy, sq_th, x
     return 0, n_steps, rec_state, rec_out, sq_xy, sq_th, x
@@ -195,7 +209,7 @@ def initial_state(params, kernel) -> np.ndarray:
     x0[X.x : X.theta + 1] = params.trajectory.initial_pose
     x0[X.gamma_v] = x0[X.gamma_w] = kernel.aitsmc.gamma0
     dx, out = np.empty(N_STATE), np.empty(N_OUT)
-    closed_loop(0.0, x0, (0.0, 0.0), kernel, dx, out)
+    closed_loop(0.0, x0, inputs(0.0, 0.0, 0.0, kernel), kernel, dx, out)
     x0[X.v_c], x0[X.omega_c] = out[Y.v_c_raw], out[Y.omega_c_raw]
     return x0
 

@@ -38,31 +38,43 @@ from __future__ import annotations
 
 import numba as nb
 
-from .nonlinearities import sig, switch
+from .nonlinearities import power, sig, sig_pair, switch
 from .params import ADAPT_LEAKY, AITSMC_DAMPED, REACH_PROOF
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def ptnftsmc(e, de, k):
-    """Theorem 2, one channel, block k (params.PTNFTSMCParams): (w, S)."""
-    S = e + sig(e, k.p1) / k.alpha + sig(de, k.q1) / k.beta
-    gain = 1.0 + (k.p1 / k.alpha) * abs(e) ** (k.p1 - 1.0)
-    rch = k.c1 * S + k.c2 * sig(S, 1.0 - k.eps) + k.c3 * sig(S, 1.0 + k.eps) + k.c4 * switch(S, k.sat_layer)
-    if k.reaching == REACH_PROOF:
-        g = (k.beta / k.q1) * max(abs(de), k.edot_floor) ** (1.0 - k.q1)
+    """Theorem 2, one channel, block k (params.PTNFTSMCParams): (w, S).
+
+    Two powers per call: pe = |e|^(p1-1) gives sig(e)^p1 = e pe, and pd = |de|^q1 gives sig(de)^q1,
+    |de|^(1-q1) = |de| / pd and sig(de)^(2-q1) = de |de| / pd."""
+    ade = abs(de)
+    pe = power(abs(e), k.p1 - 1.0)
+    pd = power(ade, k.q1)
+    S = e + e * pe / k.alpha + (pd if de > 0.0 else -pd) / k.beta
+    gain = 1.0 + (k.p1 / k.alpha) * pe
+    s_lo, s_hi = sig_pair(S, k.eps)
+    rch = k.c1 * S + k.c2 * s_lo + k.c3 * s_hi + k.c4 * switch(S, k.sat_layer)
+    if k.reaching == REACH_PROOF:  # (beta/q1) max(|de|, floor)^(1-q1) (...)
+        g = (k.beta / k.q1) * (ade / pd if ade >= k.edot_floor else k.edot_floor_power)
         return g * (de * gain + rch), S
-    return (k.beta / k.q1) * sig(de, 2.0 - k.q1) * gain + rch, S
+    return (k.beta / k.q1) * (de * ade / pd if ade > 0.0 else 0.0) * gain + rch, S
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def ftnftsmc(e, de, k):
-    """Group 1, one channel, block k (params.FTNFTSMCParams): (w, S)."""
-    S = e + k.lambda1 * sig(e, k.gamma1) + k.lambda2 * sig(de, k.gamma2)
-    eq = (1.0 + k.gamma1 * k.lambda1 * abs(e) ** (k.gamma1 - 1.0)) * sig(de, 2.0 - k.gamma2) / (k.lambda2 * k.gamma2)
+    """Group 1, one channel, block k (params.FTNFTSMCParams): (w, S).
+
+    pe = |e|^(gamma1-1) gives sig(e)^gamma1 = e pe; pd = |de|^(gamma2-1) gives sig(de)^gamma2 = de pd and
+    sig(de)^(2-gamma2) = de / pd."""
+    pe = power(abs(e), k.gamma1 - 1.0)
+    pd = power(abs(de), k.gamma2 - 1.0)
+    S = e + k.lambda1 * e * pe + k.lambda2 * de * pd
+    eq = (1.0 + k.gamma1 * k.lambda1 * pe) * (de / pd if de != 0.0 else 0.0) / (k.lambda2 * k.gamma2)
     return eq + k.Kp * sig(S, k.c1) + k.Kd * sig(S, k.c2), S
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def aitsmc(e, de, zi, gam, k):
     """Group 2, one channel, block k (params.AITSMCParams), with integral state zi and adaptive gain gam:
     (w, S, dzi/dt, dgam/dt)."""

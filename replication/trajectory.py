@@ -30,7 +30,7 @@ import numpy as np
 from .params import CIRCLE, EIGHT
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, inline="always")
 def reference(t, p):
     """(x_ref [m], y_ref [m], theta_ref [rad], v_ref [m/s], omega_ref [rad/s]) at time t [s] for the path
     block p.trajectory at speed p.run.speed (reference rate p.run.rate)."""
@@ -40,14 +40,16 @@ def reference(t, p):
         return (tr.radius * np.sin(w * t), tr.center_y - tr.radius * np.cos(w * t), w * t, tr.radius * w, w)
     if tr.name == EIGHT:
         a = p.run.rate
-        dx = tr.amp_x * a * np.cos(a * t)
-        dy = 2.0 * tr.amp_y * a * np.cos(2.0 * a * t)
-        ddx = -tr.amp_x * a * a * np.sin(a * t)
-        ddy = -4.0 * tr.amp_y * a * a * np.sin(2.0 * a * t)
+        c1, s1 = np.cos(a * t), np.sin(a * t)
+        c2, s2 = np.cos(2.0 * a * t), np.sin(2.0 * a * t)
+        dx = tr.amp_x * a * c1
+        dy = 2.0 * tr.amp_y * a * c2
+        ddx = -tr.amp_x * a * a * s1
+        ddy = -4.0 * tr.amp_y * a * a * s2
         v2 = dx * dx + dy * dy
         return (
-            tr.amp_x * np.sin(a * t),
-            tr.amp_y * np.sin(2.0 * a * t),
+            tr.amp_x * s1,
+            tr.amp_y * s2,
             np.arctan2(dy, dx),
             np.sqrt(v2),
             (dx * ddy - dy * ddx) / v2,
