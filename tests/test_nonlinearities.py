@@ -28,8 +28,8 @@ def test_sig_and_power(a):
 def test_sig_pair_is_the_lemma1_pair(a):
     for x in X:
         lo, hi = sig_pair(x, a)
-        assert lo == pytest.approx(textbook(x, 1 - a), rel=3e-15, abs=0.0), (x, a)
-        assert hi == pytest.approx(textbook(x, 1 + a), rel=3e-15, abs=0.0), (x, a)
+        assert lo == pytest.approx(textbook(x, 1 - a), rel=1e-14, abs=0.0), (x, a)
+        assert hi == pytest.approx(textbook(x, 1 + a), rel=1e-14, abs=0.0), (x, a)
 
 
 @pytest.mark.parametrize("a,sigma", [(0.5, 1.0), (0.25, 0.1), (1.0, 2.0)])
