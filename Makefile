@@ -36,22 +36,24 @@ FIGURES := $(foreach n,$(FIGURE_NUMBERS),$(call fig,$(n)))
 TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/table$(n).$(e))) tables/all.csv
 ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv results/convergence.csv
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
-LAUNCHER ?= local
+LAUNCHER ?= batch
 
-.PHONY: all help test bench results figures tables report ablations clean venv lint
+.PHONY: all help test bench results figures tables report studies ablations clean venv lint
 
-all: results figures tables report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, sensitivity, REPORT.md
+all: results figures tables studies report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, REPORT.md
 
 help: ## List the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | column -t -s $$'\t'
 
 venv: $(VENV)/.installed ## Create the virtual environment from requirements.lock
 
+# compat editable mode puts the project folder on sys.path: Hydra finds the project's launchers
+# (hydra_plugins/replication_launcher) by listing the hydra_plugins namespace, which the default mode hides
 $(VENV)/.installed: requirements.lock pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -r requirements.lock
-	$(PY) -m pip install --quiet --no-deps -e .
+	$(PY) -m pip install --quiet --no-deps -e . --config-settings editable_mode=compat
 	touch $@
 
 $(WARM): | $(VENV)/.installed
@@ -89,15 +91,16 @@ results/convergence.csv: $(SRC_convergence) $(ALL_CONF) | $(WARM)
 	$(PY) -m replication.convergence
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md $(SRC_report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(wildcard results/ablations/*.md)
+REPORT.md: report/REPORT.src.md $(SRC_report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD)
 	$(PY) -m replication.report
 
-ablations: $(ABL_MD) ## Hydra multirun studies (conf/study/*.yaml) -> tables, figures/ablations/, REPORT.md sections
-	$(MAKE) REPORT.md
+studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)
+ablations: studies report ## The studies and the REPORT.md sections they fill (LAUNCHER=batch|local|batch_slurm|slurm)
 
-# One multirun per study (LAUNCHER=local: joblib on both cores; LAUNCHER=slurm on a cluster).
+# One multirun per study (LAUNCHER=batch: in this process on both cores; local: joblib; batch_slurm or
+# slurm on a cluster).
 define study_rule
-results/ablations/$(1)/.done: conf/study/$(1).yaml conf/study_defaults.yaml conf/hydra/launcher/$(LAUNCHER).yaml $(ALL_CONF) $(SRC_simulate) | $(WARM)
+results/ablations/$(1)/.done: conf/study/$(1).yaml conf/study_defaults.yaml $(wildcard conf/hydra/launcher/$(LAUNCHER).yaml) $(ALL_CONF) $(SRC_simulate) | $(WARM)
 	rm -rf results/ablations/$(1)
 	time $(PY) -m replication.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER)
 	touch $$@

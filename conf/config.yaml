@@ -4,6 +4,8 @@ defaults:
   - plant: qbot2
   - trajectory: circle
   - controller: proposed
+  - override hydra/launcher: batch   # sweeps in this process (hydra_plugins/replication_launcher); also local, slurm
+  - override hydra/sweeper: batch    # the basic sweeper without its 0.1 s-per-job up-front composition
   - _self_
 
 speed_level: 1    # which of the path's three paper speeds (trajectory.speeds) to run: 0, 1 or 2

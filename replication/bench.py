@@ -1,8 +1,12 @@
 """Benchmark (``make bench``): prints its figures; never a timed unit test.
 
 1. compilation (or cache load) of the compiled loop, reported on its own;
-2. the 54 runs of Tables 3-8 at the default step on 1 and on 2 threads: wall time, time per RK4 step;
-3. one of the same closed-loop runs with a straightforward ``scipy.integrate.solve_ivp`` (RK45) on the
+2. the compiled loop alone: ns per RK4 step and per closed-loop evaluation (4 per step), per strategy;
+3. the 54 runs of Tables 3-8 at the default step on 1 and on 2 threads: wall time, time per RK4 step;
+4. composition: a full Hydra compose against the fast composer (compose.py), per config, and the
+   validation into RunParams; the per-job overhead of the batch and joblib launchers (a sweep of tiny
+   jobs, wall time over job count); the Monte Carlo study's wall time with the batch launcher;
+5. one of the same closed-loop runs with a straightforward ``scipy.integrate.solve_ivp`` (RK45) on the
    same equations as plain Python (a subprocess with NUMBA_DISABLE_JIT=1, so no code is duplicated),
    at matched accuracy: rtol is tightened until its RMS error against a fine-step reference is no
    larger than ours; the ratio of wall times is printed.
@@ -15,7 +19,9 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -68,6 +74,102 @@ def _ours(extra: list[str]) -> tuple[float, dict]:
     return time.perf_counter() - t0, res.metrics
 
 
+def _kernel_only(cfgs) -> None:
+    """ns per RK4 step of integrate() alone (no Python around it), best of 3, per strategy."""
+    from .disturbance import noise_sequence
+    from .params import RunParams
+    from .simulation import initial_state, integrate
+
+    best: dict[str, float] = {}
+    jobs = []
+    for c in cfgs:
+        p = RunParams.from_cfg(c)
+        k, h = p.kernel(), p.sim.step
+        n = round(p.duration / h)
+        args = (
+            initial_state(p, k),
+            k,
+            noise_sequence(p, p.duration),
+            round(p.disturbance.sample_time / h),
+            h,
+            n,
+            round(p.sim.record_dt / h),
+        )
+        jobs.append((p.controller.name, n, args))
+    for _ in range(3):
+        for name in sorted({j[0] for j in jobs}):
+            t = steps = 0
+            for who, n, args in jobs:
+                if who == name:
+                    t0 = time.perf_counter()
+                    integrate(*args)
+                    t += time.perf_counter() - t0
+                    steps += n
+            best[name] = min(best.get(name, float("inf")), 1e9 * t / steps)
+    mean = sum(best.values()) / len(best)
+    print(
+        "compiled loop alone (best of 3): "
+        + ", ".join(f"{k} {v:.0f} ns/step" for k, v in best.items())
+        + f"; mean {mean:.0f} ns per step, {mean / 4:.0f} ns per closed-loop evaluation"
+    )
+
+
+def _composition() -> None:
+    from .catalog import studies  # noqa: F401  (the study files are what is composed)
+    from .compose import Composer, experiment_overrides, hydra_compose
+    from .params import RunParams
+
+    jobs = experiment_overrides("montecarlo", group="study")[:1000]
+    t0 = time.perf_counter()
+    for o in jobs[:20]:
+        hydra_compose(o)
+    full = (time.perf_counter() - t0) / 20
+    fast = Composer()
+    t0 = time.perf_counter()
+    cfgs = [fast(o) for o in jobs]
+    t_fast = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for c in cfgs:
+        RunParams.from_cfg(c)
+    t_val = time.perf_counter() - t0
+    print(
+        f"composition: Hydra compose {1e3 * full:.0f} ms per config; fast composer {len(jobs)} configs in "
+        f"{t_fast:.2f} s ({1e3 * t_fast / len(jobs):.2f} ms each, {full / (t_fast / len(jobs)):.0f}x); "
+        f"validation {1e3 * t_val / len(jobs):.2f} ms each; compose + validate 1,000 configs: {t_fast + t_val:.2f} s"
+    )
+
+
+def _sweep(launcher: str, n: int, out: Path, study: str | None = None) -> float:
+    """Wall time of a sweep: the study, or n tiny jobs (the Monte Carlo study's seeds of one cell)."""
+    one_cell = ["trajectory=circle", "controller=proposed", "speed_level=0", "neso=false", "sim.laps=0.0005"]
+    args = [f"+study={study}"] if study else ["+study=montecarlo", f"seed=range(0,{n})", *one_cell]
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.simulate",
+        "-m",
+        *args,
+        f"hydra/launcher={launcher}",
+        f"hydra.sweep.dir={out}",
+    ]
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    return time.perf_counter() - t0
+
+
+def _launchers() -> None:
+    """Per-job overhead: (wall of 80 tiny jobs - wall of 8) / 72, per launcher; Monte Carlo wall time."""
+    with tempfile.TemporaryDirectory() as tmp:
+        for launcher in ("batch", "local"):
+            small, big = (_sweep(launcher, n, Path(tmp) / f"{launcher}{n}") for n in (8, 80))
+            print(
+                f"launcher {launcher:5s}: {1e3 * (big - small) / 72:6.1f} ms per job "
+                f"(80 tiny jobs {big:.1f} s, 8 jobs {small:.1f} s, start-up included)"
+            )
+        mc = _sweep("batch", 0, Path(tmp) / "mc", study="montecarlo")
+        print(f"Monte Carlo study (1,620 runs) with hydra/launcher=batch: {mc:.1f} s wall")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--solve-ivp-child", type=float, help=argparse.SUPPRESS)
@@ -86,6 +188,10 @@ def main(argv: list[str] | None = None) -> int:
     run_many(tiny, 1)
     t_compile = time.perf_counter() - t0
     print(f"compose 54 configs: {t_compose:.2f} s; first call (compile or cache load): {t_compile:.2f} s")
+
+    _kernel_only(cfgs)
+    _composition()
+    _launchers()
 
     steps = None
     walls = {}

@@ -12,7 +12,6 @@ instead and the sweep goes on.  ``run(cfg)`` is pure: config in, SimResult out.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import hydra
@@ -21,10 +20,10 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
-from .outputs import write_text
 from .params import ConfigError, RunParams
 from .result import SimResult
 from .simulation import SimulationDiverged, run_params
+from .sweep import write_failure, write_result
 
 
 def run(cfg) -> SimResult:
@@ -35,24 +34,20 @@ def run(cfg) -> SimResult:
 
 @hydra.main(version_base="1.3", config_path="../conf", config_name="config")
 def main(cfg: DictConfig) -> None:
+    """One job (a single run, or a job of the joblib/submitit launchers); hydra/launcher=batch runs the
+    same jobs through replication.sweep, which writes the same files."""
     hc = HydraConfig.get()
     out = Path(hc.runtime.output_dir)
+    overrides = list(hc.overrides.task)  # what this job of a sweep changed
     try:
         res = run(cfg)
     except (ConfigError, SimulationDiverged) as exc:
         if hc.mode != RunMode.MULTIRUN:
             raise
-        reason = {
-            "status": "failed",
-            "error": type(exc).__name__,
-            "reason": str(exc),
-            "overrides": list(hc.overrides.task),
-        }
-        write_text(out / "failed.json", json.dumps(reason, indent=1) + "\n")
+        write_failure(out, exc, overrides)
         print(f"{cfg.get('run_name', '')}: FAILED ({type(exc).__name__}) {exc}")
         return
-    res.config["overrides"] = list(hc.overrides.task)  # what this job of a sweep changed
-    path = res.save(out / "result.npz")
+    path = write_result(out, res, overrides)
     print(
         f"{cfg.run_name}: RMS_xy = {res.metrics['RMS_xy']:.5f} m, "
         f"RMS_theta = {res.metrics['RMS_theta']:.5f} rad -> {path}"

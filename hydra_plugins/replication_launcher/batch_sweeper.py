@@ -1,0 +1,33 @@
+"""``hydra/sweeper=batch`` (the default, conf/config.yaml): Hydra's basic sweeper, except for its up-front
+check of every job.  The basic sweeper composes each job once before launching it (about 0.1 s each,
+two minutes for the Monte Carlo study's 1,620 jobs) and aborts the whole sweep at the first job that does
+not compose.  Here the check uses the fast composer of replication/compose.py, and with the project's
+launchers (hydra/launcher=batch, batch_slurm) it is left to them: each job is composed there, and a job
+that does not compose becomes that job's failed.json while the others run."""
+
+from dataclasses import dataclass
+from typing import Optional
+
+from hydra._internal.core_plugins.basic_sweeper import BasicSweeper
+from hydra.core.config_store import ConfigStore
+
+
+@dataclass
+class BatchSweeperConf:
+    _target_: str = "hydra_plugins.replication_launcher.batch_sweeper.BatchSweeper"
+    max_batch_size: Optional[int] = None  # noqa: UP045  (Hydra's plugin scan needs runtime annotations)
+    params: Optional[dict] = None  # noqa: UP045
+
+
+ConfigStore.instance().store(group="hydra/sweeper", name="batch", node=BatchSweeperConf, provider="replication")
+
+
+class BatchSweeper(BasicSweeper):
+    def validate_batch_is_legal(self, batch) -> None:
+        from hydra_plugins.replication_launcher.batch_launcher import ReplicationLauncher
+        from replication.compose import compose_all
+
+        if isinstance(self.launcher, ReplicationLauncher):
+            return
+        for overrides in batch:  # raises the composition error, as the basic sweeper would
+            compose_all([list(overrides)])

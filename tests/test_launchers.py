@@ -1,0 +1,74 @@
+"""The project's Hydra launchers and sweeper: hydra/launcher=batch (in-process threads, the default) and
+batch_slurm (chunks of jobs per array task, here on submitit's local cluster) write per job exactly what
+the joblib launcher's jobs write, bit for bit; a job that does not compose or validate becomes its own
+failed.json while the rest of the sweep runs."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from replication.aggregate import collect
+
+ROOT = Path(__file__).resolve().parent.parent
+SWEEP = ["+study=eps", "controller.kinematic.eps=0.3,0.5", "trajectory=circle,square", "sim.laps=0.02"]
+
+
+def _multirun(tmp: Path, name: str, *extra: str) -> Path:
+    out = tmp / name
+    cmd = [sys.executable, "-m", "replication.simulate", "-m", *SWEEP, f"hydra.sweep.dir={out}", *extra]
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return out
+
+
+def _files(root: Path) -> dict[str, dict]:
+    out = {}
+    for f in sorted(root.rglob("result.npz")):
+        with np.load(f) as z:
+            out[str(f.parent.relative_to(root))] = {k: z[k].tobytes() for k in z.files}
+    return out
+
+
+@pytest.fixture(scope="module")
+def joblib_run(tmp_path_factory):
+    return _files(_multirun(tmp_path_factory.mktemp("sweeps"), "joblib", "hydra/launcher=local"))
+
+
+@pytest.mark.parametrize("launcher", ["batch", "batch_slurm"])
+def test_launcher_writes_what_joblib_writes(tmp_path, joblib_run, launcher):
+    extra = [f"hydra/launcher={launcher}"]
+    if launcher == "batch_slurm":
+        extra += ["hydra.launcher.cluster=local", "hydra.launcher.chunk_size=3", "hydra.launcher.workers=1"]
+    got = _files(_multirun(tmp_path, launcher, *extra))
+    assert sorted(got) == sorted(joblib_run) and len(got) == 4, (sorted(got), sorted(joblib_run))
+    for job in got:
+        assert got[job] == joblib_run[job], f"{launcher}: {job} differs from the joblib launcher's file"
+    if launcher == "batch_slurm":  # 4 jobs in chunks of 3: two array tasks
+        logs = list((tmp_path / launcher / ".submitit").rglob("*_result.pkl"))
+        assert len(logs) == 2, logs
+
+
+def test_a_job_that_does_not_compose_fails_alone(tmp_path):
+    """speed_level=5 does not resolve (three speeds per path): those jobs get failed.json, the rest run."""
+    out = tmp_path / "bad"
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.simulate",
+        "-m",
+        "speed_level=1,5",
+        "controller=proposed,group1",
+        "sim.laps=0.02",
+        f"hydra.sweep.dir={out}",
+    ]
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr[-2000:]
+    df = collect(out)
+    assert len(df) == 4 and (df.status == "ok").sum() == 2, df[["job", "status"]]
+    assert df[df.status == "failed"].job.str.contains("speed_level=5").all()
+    assert "2 ok, 2 failed" in done.stdout, done.stdout[-500:]
