@@ -113,8 +113,8 @@ test: $(VENV)/.installed ## The test suite: theory, model, numerics, config chec
 	$(PY) -m pytest -q
 
 lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject.toml)
-	$(PY) -m ruff check replication tests
-	$(PY) -m ruff format --check replication tests
+	$(PY) -m ruff check replication tests hydra_plugins
+	$(PY) -m ruff format --check replication tests hydra_plugins
 
 bench: $(VENV)/.installed ## Benchmark: 54 runs wall time, time per step, ratio against solve_ivp
 	$(PY) -m replication.bench

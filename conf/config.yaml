@@ -24,7 +24,7 @@ observer:         # NESO, eqs (24)-(25), Remark 3
 
 disturbance:      # Section 4.1 (D-DIST)
   enabled: true
-  entry: lumped   # lumped | force | wheel_torque
+  entry: lumped   # where the disturbance enters (D-DIST; the options: params.DisturbanceParams)
   mean: 5.0
   variance: 0.1
   sample_time: 0.1

@@ -20,7 +20,7 @@ from pathlib import Path
 
 from .catalog import STRATEGIES
 from .compose import compose_all, experiment_overrides
-from .params import RunParams
+from .params import ConfigError, RunParams
 from .result import SimResult
 from .simulation import SimulationDiverged, run_params
 
@@ -69,7 +69,11 @@ def main(argv: list[str] | None = None) -> int:
         warm()
         return 0
     cfgs = compose_all(experiment_overrides(a.experiment, a.overrides))
-    results = run_many(cfgs, a.workers)
+    try:
+        results = run_many(cfgs, a.workers)
+    except (ConfigError, SimulationDiverged) as exc:   # every config is validated before the first run
+        print(f"error: {exc}", file=sys.stderr)
+        return 2 if isinstance(exc, ConfigError) else 1
     for cfg, res in zip(cfgs, results):
         res.save(Path(cfg.out_dir) / cfg.run_name / "result.npz")
         print(f"{cfg.run_name:40s} RMS_xy = {res.metrics['RMS_xy']:.5f}  RMS_theta = {res.metrics['RMS_theta']:.5f}")

@@ -18,6 +18,7 @@ from typing import Any, Literal
 from .catalog import PATHS, STRATEGIES
 from .gains import bandwidth_gains, predefined_time_gains
 from .schema import ConfigError, block, build, code, kernel_block, kernel_type, param, require, to_dict
+from .state import OUT_NAMES, STATE_NAMES
 
 __all__ = ["ConfigError", "RunParams"]
 
@@ -100,6 +101,26 @@ class TrajectoryParams:
         if self.name == "square":
             return 4.0 * self.side / speed
         return 2.0 * math.pi / self.rate(speed)
+
+
+RECORD_LIMIT = 2e9   # [bytes] of recorded signals one run may allocate
+
+
+def _resolve(cfg) -> dict:
+    """A DictConfig resolved to plain containers; an interpolation that fails names its key.  speed_level
+    (an index into trajectory.speeds) is checked first, so its message says what it must be."""
+    from omegaconf import OmegaConf
+    from omegaconf.errors import OmegaConfBaseException
+
+    if "speed_level" in cfg and "trajectory" in cfg and "speeds" in cfg.trajectory:
+        lvl, n = cfg._get_node("speed_level")._value(), len(cfg.trajectory.speeds)
+        require(isinstance(lvl, int) and not isinstance(lvl, bool) and 0 <= lvl < n, "speed_level", lvl,
+                f"must be an integer 0..{n - 1} (an index into trajectory.speeds = {list(cfg.trajectory.speeds)})")
+    try:
+        return OmegaConf.to_container(cfg, resolve=True)
+    except OmegaConfBaseException as exc:
+        key = getattr(exc, "full_key", None) or "?"
+        raise ConfigError(f"config key '{key}' could not be resolved: {str(exc).splitlines()[0]}") from None
 
 
 def eight_speed_per_rate(amp_x: float, amp_y: float, which: str = "mean") -> float:
@@ -285,6 +306,8 @@ class DisturbanceParams:
 
     def check(self, prefix: str) -> None:
         require(self.t1 <= self.t2, f"{prefix}.t2", self.t2, f"must satisfy t1 ({self.t1}) <= t2 <= 1")
+        require(self.t1 < self.t2 or not self.enabled, f"{prefix}.t2", self.t2,
+                f"must be > t1 ({self.t1}): the window is empty (set disturbance.enabled=false for no disturbance)")
 
 
 @dataclass(frozen=True)
@@ -345,15 +368,22 @@ class RunParams:
     def from_cfg(cls, cfg: Mapping[str, Any]) -> "RunParams":
         """Validated parameters from a resolved config mapping (OmegaConf containers are converted)."""
         if not isinstance(cfg, dict):  # a DictConfig: resolve it (omegaconf is imported only if used)
-            from omegaconf import OmegaConf
-
-            cfg = OmegaConf.to_container(cfg, resolve=True)
+            cfg = _resolve(cfg)
         cfg = {k: v for k, v in cfg.items() if k not in cls.NOT_PARAMS}
         controller = ControllerParams.from_cfg(cfg.pop("controller", {}))
         return dataclasses.replace(build(cls, cfg, ""), controller=controller)
 
     def check(self, prefix: str = "") -> None:
         """Cross-block checks (run by build after each block checked itself)."""
+        h = self.sim.step
+        n_steps = round(self.sim.laps * self.lap_time / h)
+        require(n_steps >= round(self.sim.record_dt / h), "sim.laps", self.sim.laps,
+                f"must give at least one record_dt of simulated time (one lap is {self.lap_time:.4g} s)")
+        n_rec = n_steps // round(self.sim.record_dt / h) + 1
+        size = n_rec * (len(STATE_NAMES) + len(OUT_NAMES)) * 8
+        require(size <= RECORD_LIMIT, "sim.laps", self.sim.laps,
+                f"records {size / 1e9:.3g} GB of signals (limit {RECORD_LIMIT / 1e9:g} GB): fewer laps or a larger "
+                f"sim.record_dt (now {self.sim.record_dt:g} s)")
         ts, h = self.disturbance.sample_time, self.sim.step
         require(
             abs(ts / h - round(ts / h)) < 1e-6,

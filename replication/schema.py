@@ -133,6 +133,7 @@ def check_value(cls, f: dataclasses.Field, v, key: str):
         return v
     if isinstance(default, float):
         require(_is_number(v), key, v, "must be a number")
+        require(not rng.finite or math.isfinite(v), key, v, "must be a finite number; " + rng.describe(f.name))
         require(rng.ok(float(v)), key, v, rng.describe(f.name))
         return float(v)
     if isinstance(default, str):
@@ -144,6 +145,7 @@ def check_value(cls, f: dataclasses.Field, v, key: str):
         )
         for i, x in enumerate(v):
             require(_is_number(x), f"{key}[{i}]", x, "must be a number")
+            require(not rng.finite or math.isfinite(x), f"{key}[{i}]", x, "must be a finite number")
             require(rng.ok(float(x)), f"{key}[{i}]", x, rng.describe(f.name))
         return tuple(float(x) for x in v)
     raise TypeError(f"{cls.__name__}.{f.name}: no check for {type(default).__name__}")  # pragma: no cover

@@ -12,6 +12,7 @@ instead and the sweep goes on.  ``run(cfg)`` is pure: config in, SimResult out.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import hydra
@@ -42,8 +43,9 @@ def main(cfg: DictConfig) -> None:
     try:
         res = run(cfg)
     except (ConfigError, SimulationDiverged) as exc:
-        if hc.mode != RunMode.MULTIRUN:
-            raise
+        if hc.mode != RunMode.MULTIRUN:   # one clean message, no traceback; exit 2: bad input, 1: diverged
+            print(f"error: {exc}", file=sys.stderr)
+            sys.exit(2 if isinstance(exc, ConfigError) else 1)
         write_failure(out, exc, overrides)
         print(f"{cfg.get('run_name', '')}: FAILED ({type(exc).__name__}) {exc}")
         return
@@ -54,5 +56,28 @@ def main(cfg: DictConfig) -> None:
     )
 
 
+def precheck(argv: list[str]) -> None:
+    """A single run's config checked before Hydra starts: a bad value (say ``speed_level=5``, which the run
+    folder's name interpolates) gets one message naming key and range and exit status 2, no traceback.
+    Multiruns are left to their launcher (each bad job becomes its failed.json)."""
+    if any(a in ("-m", "--multirun") for a in argv):
+        return
+    overrides = [a for a in argv if not a.startswith("-")]
+    if len(overrides) != len(argv):   # --help, --cfg, -c ...: Hydra's own options, Hydra's own handling
+        return
+    from .compose import compose_all
+
+    try:
+        cfg = compose_all([overrides])[0]
+    except Exception:  # a composition error: Hydra reports it in its own words
+        return
+    try:
+        RunParams.from_cfg(cfg)
+    except ConfigError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        sys.exit(2)
+
+
 if __name__ == "__main__":
+    precheck(sys.argv[1:])
     main()

@@ -49,7 +49,48 @@ BAD = [
     ("mismatch.m_factor=0.8", "sim.step", "electrical pole"),
     ("neso=maybe", "neso", "true or false"),
     ("sim.step=1e-2", "sim.step", "bandwidth"),
+    # values that used to be accepted silently or gave a traceback without the key
+    ("speed_level=5", "speed_level", "integer 0..2"),
+    ("speed_level=abc", "speed_level", "integer 0..2"),
+    ("speed_level=-1", "speed_level", "integer 0..2"),
+    ("speed_level=1.7", "speed_level", "integer 0..2"),
+    ("speed_level=true", "speed_level", "integer 0..2"),
+    ("disturbance.t1=0.6", "disturbance.t2", "window is empty"),
+    ("sim.laps=1e-6", "sim.laps", "at least one record_dt"),
+    ("sim.laps=1e5", "sim.laps", "GB"),
+    ("trajectory.initial_pose=[0,true,0]", "trajectory.initial_pose[1]", "must be a number"),
+    ("trajectory.initial_pose=[0,abc,0]", "trajectory.initial_pose[1]", "must be a number"),
+    ("trajectory.initial_pose=[0,[1,2],0]", "trajectory.initial_pose[1]", "must be a number"),
+    ("trajectory.speeds=[0.25,abc,1.0]", "trajectory.speeds[1]", "must be a number"),
+    ("controller.dynamic.sat_layer=inf", "controller.dynamic.sat_layer", "finite"),
+    ("controller.kinematic.b7=inf", "controller.kinematic.b7", "finite"),
+    ("controller.dynamic.c4=inf", "controller.dynamic.c4", "finite"),
 ]
+
+
+@pytest.mark.parametrize(
+    "override,key",
+    [
+        ("speed_level=5", "speed_level"),
+        ("controller.dynamic.q1=3", "q1"),
+        ("trajectory.initial_pose=[0,abc,0]", "initial_pose[1]"),
+    ],
+)
+def test_command_line_error_is_one_message_without_traceback(override, key):
+    """A single run with a bad value: exit status 2, one line naming the key, no traceback (Hydra not started)."""
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-m", "replication.simulate", override],
+        capture_output=True,
+        text=True,
+        cwd=Path(__file__).resolve().parent.parent,
+    )
+    assert done.returncode == 2, (done.returncode, done.stderr[-1000:])
+    assert "Traceback" not in done.stderr and key in done.stderr and len(done.stderr.strip().splitlines()) == 1, (
+        done.stderr
+    )
 
 
 @pytest.mark.parametrize("override,key,allowed", BAD, ids=[b[0] for b in BAD])

@@ -7,7 +7,7 @@ kinematic:
   k1: 4.0
   k2: 8.0
   b7: 0.01
-  vc_form: exact       # exact | printed (D-VC)
+  vc_form: exact       # D-VC
   sign_layer: 0.0      # sat() layer for sgn(zeta); 0 = sgn (D-SAT)
 dynamic:
   eps: ${controller.kinematic.eps}   # Table 2 has one epsilon (0.5) for both theorems
@@ -18,5 +18,5 @@ dynamic:
   q1: 1.4                  # 7/5, Table 2 (D-PQ)
   c4: 0.01
   sat_layer: 0.05          # Remark 5 boundary layer (D-SAT)
-  reaching: proof          # proof | nonsingular (D-REACH)
+  reaching: proof          # D-REACH
   edot_floor: 1.0e-3
