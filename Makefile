@@ -102,7 +102,7 @@ ablations: studies report ## The studies and the REPORT.md sections they fill (L
 define study_rule
 results/ablations/$(1)/.done: conf/study/$(1).yaml conf/study_defaults.yaml $(wildcard conf/hydra/launcher/$(LAUNCHER).yaml) $(ALL_CONF) $(SRC_simulate) | $(WARM)
 	rm -rf results/ablations/$(1)
-	time $(PY) -m replication.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER)
+	time $(PY) -m replication.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER) || [ $$$$? -eq 3 ]  # 3: some jobs failed, by design
 	touch $$@
 results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf figures/ablations/$(1).png &: results/ablations/$(1)/.done $(SRC_aggregate)
 	$(PY) -m replication.aggregate $(1)

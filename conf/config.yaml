@@ -6,6 +6,7 @@ defaults:
   - controller: proposed
   - override hydra/launcher: batch   # sweeps in this process (hydra_plugins/replication_launcher); also local, slurm
   - override hydra/sweeper: batch    # the basic sweeper without its 0.1 s-per-job up-front composition
+  - override hydra/job_logging: stdout   # no log files in the output folders
   - _self_
 
 speed_level: 1    # which of the path's three paper speeds (trajectory.speeds) to run: 0, 1 or 2
@@ -41,18 +42,21 @@ sim:
   u_max: .inf     # armature-voltage limit [V]; none in the paper
   divergence_limit: 1.0e6
 
+# The table cell a run belongs to. Only the table runner (replication.batch, what make uses) writes
+# ${out_dir}/${run_name}/; a single run writes ${out_dir}/${run_name}_<hash of its resolved config>/ and a
+# sweep job ${out_dir}/${run_name}_<its overrides>/, so neither can replace a table cell's file.
 run_name: ${trajectory.name}_${controller.name}_v${speed}_neso${neso}
 out_dir: results/runs
 
 hydra:
   run:
-    dir: ${out_dir}/${run_name}
+    dir: ${out_dir}
   sweep:
     dir: ${out_dir}
-    subdir: ${run_name}
+    subdir: ${run_name}_${hydra:job.override_dirname}
   output_subdir: null
   job:
     chdir: false
-  job_logging:
-    root:
-      handlers: [console]
+    config:
+      override_dirname:
+        exclude_keys: [experiment, out_dir]

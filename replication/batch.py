@@ -25,24 +25,31 @@ from .result import SimResult
 from .simulation import SimulationDiverged, run_params
 
 
-def run_many(cfgs: list, workers: int = 2, keep_going: bool = False) -> list[SimResult | SimulationDiverged]:
+def run_many(
+    cfgs: list, workers: int = 2, keep_going: bool = False, on_result=None
+) -> list[SimResult | SimulationDiverged]:
     """Validate every config first (ConfigError before any run), then simulate on ``workers`` threads.
 
     With ``keep_going`` a diverged run is returned as its SimulationDiverged instead of raising.
+    ``on_result(i, result)`` is called as each run finishes (batch.main saves it there, so an interrupted
+    batch keeps what it finished).
     """
     params = [RunParams.from_cfg(c) for c in cfgs]
     labels = [str(c.run_name) for c in cfgs]
 
-    def one(pl):
+    def one(i):
         try:
-            return run_params(*pl)
+            res = run_params(params[i], labels[i])
         except SimulationDiverged as exc:
-            if keep_going:
-                return exc
-            raise
+            if not keep_going:
+                raise
+            res = exc
+        if on_result is not None:
+            on_result(i, res)
+        return res
 
     with ThreadPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(one, zip(params, labels)))
+        return list(pool.map(one, range(len(params))))
 
 
 def warm() -> None:
@@ -69,15 +76,31 @@ def main(argv: list[str] | None = None) -> int:
         warm()
         return 0
     cfgs = compose_all(experiment_overrides(a.experiment, a.overrides))
-    try:
-        results = run_many(cfgs, a.workers)
-    except (ConfigError, SimulationDiverged) as exc:   # every config is validated before the first run
-        print(f"error: {exc}", file=sys.stderr)
-        return 2 if isinstance(exc, ConfigError) else 1
-    for cfg, res in zip(cfgs, results):
+    for out in {Path(str(c.out_dir)) for c in cfgs}:  # before any simulation: can the results be written?
+        if not _writable(out):
+            print(f"error: config key 'out_dir' = '{out}' is not a writable folder", file=sys.stderr)
+            return 2
+
+    def save(i, res):
+        cfg = cfgs[i]
         res.save(Path(cfg.out_dir) / cfg.run_name / "result.npz")
         print(f"{cfg.run_name:40s} RMS_xy = {res.metrics['RMS_xy']:.5f}  RMS_theta = {res.metrics['RMS_theta']:.5f}")
+
+    try:
+        run_many(cfgs, a.workers, on_result=save)
+    except (ConfigError, SimulationDiverged) as exc:  # every config is validated before the first run
+        print(f"error: {exc}", file=sys.stderr)
+        return 2 if isinstance(exc, ConfigError) else 1
     return 0
+
+
+def _writable(folder: Path) -> bool:
+    """folder is (or can be made) a writable directory; it is created if missing."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return False
+    return folder.is_dir() and os.access(folder, os.W_OK)
 
 
 if __name__ == "__main__":

@@ -68,6 +68,26 @@ def run_file(root: str | Path, path: str, strategy: str, speed: float, neso: boo
     return Path(root) / run_name(path, strategy, speed, neso) / "result.npz"
 
 
+def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bool):
+    """The table runner's result of one cell, checked: written by replication.batch (no sweep overrides)
+    for this very cell; anything else stops with a message naming the file."""
+    from .result import SimResult
+
+    f = run_file(root, path, strategy, speed, neso)
+    if not f.exists():
+        raise SystemExit(f"error: {f} is missing: run `make results` (or python -m replication.batch)")
+    res = SimResult.load(f)
+    c = res.config
+    got = (c["trajectory"]["name"], c["controller"]["name"], float(c["speed"]), bool(c["neso"]))
+    if got != (path, strategy, float(speed), bool(neso)) or "overrides" in c:
+        raise SystemExit(
+            f"error: {f} is not the table runner's result for cell {(path, strategy, speed, neso)} "
+            f"(it holds {got}{', written by a sweep' if 'overrides' in c else ''}): "
+            "rerun `make results` after removing it"
+        )
+    return res
+
+
 FIGURES = {
     FIRST_FIGURE + len(FIGURE_KINDS) * i + j: (p, kind)
     for i, p in enumerate(PATHS)

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .catalog import PATHS, STRATEGIES, cells, run_file, speeds
+from .catalog import PATHS, STRATEGIES, cells, load_cell, speeds
 from .metrics import settle_time
 from .outputs import write_text
 from .result import SimResult
@@ -78,7 +78,7 @@ def feature_table(results: dict) -> pd.DataFrame:
 
 
 def load_results(root: str | Path) -> dict:
-    return {cell: SimResult.load(run_file(root, *cell)) for cell in cells()}
+    return {cell: load_cell(root, *cell) for cell in cells()}
 
 
 # ------------------------------------------------------------------------------------------ claims

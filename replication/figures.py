@@ -23,7 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.ticker import SymmetricalLogLocator  # noqa: E402
 
-from .catalog import FIGURES, STRATEGIES, figure_stem, run_file, speeds  # noqa: E402
+from .catalog import FIGURES, STRATEGIES, figure_stem, load_cell, speeds  # noqa: E402
 from .outputs import save_figure  # noqa: E402
 from .result import SimResult  # noqa: E402
 from .style import LINES, STYLE, WIDTH, plot, top_legend  # noqa: E402
@@ -46,7 +46,7 @@ class Runs:
     def __call__(self, ctrl: str, speed: float, neso: bool) -> SimResult:
         key = (ctrl, speed, neso)
         if key not in self._cache:
-            self._cache[key] = SimResult.load(run_file(self.root, self.traj, ctrl, speed, neso))
+            self._cache[key] = load_cell(self.root, self.traj, ctrl, speed, neso)
         return self._cache[key]
 
 

@@ -103,7 +103,7 @@ class TrajectoryParams:
         return 2.0 * math.pi / self.rate(speed)
 
 
-RECORD_LIMIT = 2e9   # [bytes] of recorded signals one run may allocate
+RECORD_LIMIT = 2e9  # [bytes] of recorded signals one run may allocate
 
 
 def _resolve(cfg) -> dict:
@@ -114,8 +114,12 @@ def _resolve(cfg) -> dict:
 
     if "speed_level" in cfg and "trajectory" in cfg and "speeds" in cfg.trajectory:
         lvl, n = cfg._get_node("speed_level")._value(), len(cfg.trajectory.speeds)
-        require(isinstance(lvl, int) and not isinstance(lvl, bool) and 0 <= lvl < n, "speed_level", lvl,
-                f"must be an integer 0..{n - 1} (an index into trajectory.speeds = {list(cfg.trajectory.speeds)})")
+        require(
+            isinstance(lvl, int) and not isinstance(lvl, bool) and 0 <= lvl < n,
+            "speed_level",
+            lvl,
+            f"must be an integer 0..{n - 1} (an index into trajectory.speeds = {list(cfg.trajectory.speeds)})",
+        )
     try:
         return OmegaConf.to_container(cfg, resolve=True)
     except OmegaConfBaseException as exc:
@@ -306,8 +310,12 @@ class DisturbanceParams:
 
     def check(self, prefix: str) -> None:
         require(self.t1 <= self.t2, f"{prefix}.t2", self.t2, f"must satisfy t1 ({self.t1}) <= t2 <= 1")
-        require(self.t1 < self.t2 or not self.enabled, f"{prefix}.t2", self.t2,
-                f"must be > t1 ({self.t1}): the window is empty (set disturbance.enabled=false for no disturbance)")
+        require(
+            self.t1 < self.t2 or not self.enabled,
+            f"{prefix}.t2",
+            self.t2,
+            f"must be > t1 ({self.t1}): the window is empty (set disturbance.enabled=false for no disturbance)",
+        )
 
 
 @dataclass(frozen=True)
@@ -377,13 +385,21 @@ class RunParams:
         """Cross-block checks (run by build after each block checked itself)."""
         h = self.sim.step
         n_steps = round(self.sim.laps * self.lap_time / h)
-        require(n_steps >= round(self.sim.record_dt / h), "sim.laps", self.sim.laps,
-                f"must give at least one record_dt of simulated time (one lap is {self.lap_time:.4g} s)")
+        require(
+            n_steps >= round(self.sim.record_dt / h),
+            "sim.laps",
+            self.sim.laps,
+            f"must give at least one record_dt of simulated time (one lap is {self.lap_time:.4g} s)",
+        )
         n_rec = n_steps // round(self.sim.record_dt / h) + 1
         size = n_rec * (len(STATE_NAMES) + len(OUT_NAMES)) * 8
-        require(size <= RECORD_LIMIT, "sim.laps", self.sim.laps,
-                f"records {size / 1e9:.3g} GB of signals (limit {RECORD_LIMIT / 1e9:g} GB): fewer laps or a larger "
-                f"sim.record_dt (now {self.sim.record_dt:g} s)")
+        require(
+            size <= RECORD_LIMIT,
+            "sim.laps",
+            self.sim.laps,
+            f"records {size / 1e9:.3g} GB of signals (limit {RECORD_LIMIT / 1e9:g} GB): fewer laps or a larger "
+            f"sim.record_dt (now {self.sim.record_dt:g} s)",
+        )
         ts, h = self.disturbance.sample_time, self.sim.step
         require(
             abs(ts / h - round(ts / h)) < 1e-6,
@@ -416,6 +432,13 @@ class RunParams:
                 f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max or mismatch set, the electrical pole "
                 f"{exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2",
             )
+
+    def config_hash(self) -> str:
+        """10 hex digits of sha256 over the resolved parameters (YAML keys): names a run's folder."""
+        import hashlib
+        import json
+
+        return hashlib.sha256(json.dumps(to_dict(self), sort_keys=True).encode()).hexdigest()[:10]
 
     def as_dict(self) -> dict:
         """Plain-dict form of the resolved parameters (YAML keys), plus the derived run quantities."""

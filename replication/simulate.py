@@ -4,8 +4,9 @@
     python -m replication.simulate -m +experiment=circle                # Section 4.1's 18 runs
     python -m replication.simulate -m +study=montecarlo hydra/launcher=joblib
 
-A run writes ``result.npz`` into Hydra's output folder: ``${out_dir}/${run_name}`` for a single run,
-``<sweep dir>/<sweep subdir>`` in a multirun (no timestamps, so Make can depend on them).  In a
+A single run writes ``${out_dir}/${run_name}_<config hash>/result.npz`` (the cell name and a hash of the
+resolved config: a one-off run never replaces the table cell's ``${out_dir}/${run_name}/`` that make
+uses); a multirun job writes into ``<sweep dir>/<sweep subdir>`` (no timestamps, so Make can depend on them).  In a
 multirun a job that fails (bad config, diverged simulation) writes ``failed.json`` with the reason
 instead and the sweep goes on.  ``run(cfg)`` is pure: config in, SimResult out.
 """
@@ -41,9 +42,12 @@ def main(cfg: DictConfig) -> None:
     out = Path(hc.runtime.output_dir)
     overrides = list(hc.overrides.task)  # what this job of a sweep changed
     try:
-        res = run(cfg)
+        params = RunParams.from_cfg(cfg)
+        if hc.mode != RunMode.MULTIRUN:
+            out = out / f"{cfg.run_name}_{params.config_hash()}"
+        res = run_params(params, label=str(cfg.run_name))
     except (ConfigError, SimulationDiverged) as exc:
-        if hc.mode != RunMode.MULTIRUN:   # one clean message, no traceback; exit 2: bad input, 1: diverged
+        if hc.mode != RunMode.MULTIRUN:  # one clean message, no traceback; exit 2: bad input, 1: diverged
             print(f"error: {exc}", file=sys.stderr)
             sys.exit(2 if isinstance(exc, ConfigError) else 1)
         write_failure(out, exc, overrides)
@@ -63,7 +67,7 @@ def precheck(argv: list[str]) -> None:
     if any(a in ("-m", "--multirun") for a in argv):
         return
     overrides = [a for a in argv if not a.startswith("-")]
-    if len(overrides) != len(argv):   # --help, --cfg, -c ...: Hydra's own options, Hydra's own handling
+    if len(overrides) != len(argv):  # --help, --cfg, -c ...: Hydra's own options, Hydra's own handling
         return
     from .compose import compose_all
 
@@ -75,6 +79,11 @@ def precheck(argv: list[str]) -> None:
         RunParams.from_cfg(cfg)
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    from .batch import _writable
+
+    if not _writable(Path(str(cfg.out_dir))):
+        print(f"error: config key 'out_dir' = '{cfg.out_dir}' is not a writable folder", file=sys.stderr)
         sys.exit(2)
 
 

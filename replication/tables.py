@@ -14,9 +14,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from .catalog import PATH_LABEL, ROOT, STRATEGIES, STRATEGY_LABEL, TABLES, run_file
+from .catalog import PATH_LABEL, ROOT, STRATEGIES, STRATEGY_LABEL, TABLES, load_cell
 from .outputs import write_text
-from .result import SimResult
 
 PAPER = ROOT / "data" / "paper_tables.csv"
 METRIC = {"RMS_xy": "RMS_xy [m]", "RMS_theta": "RMS_theta [rad]"}
@@ -27,7 +26,7 @@ def ours(results: str | Path) -> pd.DataFrame:
     paper = pd.read_csv(PAPER)
     rows = []
     for (traj, neso, ctrl, speed), _ in paper.groupby(["trajectory", "neso", "strategy", "speed"]):
-        res = SimResult.load(run_file(results, traj, ctrl, speed, bool(neso)))
+        res = load_cell(results, traj, ctrl, speed, bool(neso))
         rows.append(
             {
                 "trajectory": traj,

@@ -83,7 +83,8 @@ def test_failed_job_is_listed_with_its_reason(tmp_path):
         "sim.laps=0.02",
         f"hydra.sweep.dir={tmp_path}",
     ]
-    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=ROOT)
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 3, done.stderr[-1000:]  # the sweep says that a job failed
     df = collect(tmp_path)
     assert len(df) == 2, df
     bad = df[df.status == "failed"]

@@ -67,7 +67,7 @@ def test_a_job_that_does_not_compose_fails_alone(tmp_path):
         f"hydra.sweep.dir={out}",
     ]
     done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
-    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.returncode == 3, (done.returncode, done.stderr[-2000:])  # 3: some jobs failed
     df = collect(out)
     assert len(df) == 4 and (df.status == "ok").sum() == 2, df[["job", "status"]]
     assert df[df.status == "failed"].job.str.contains("speed_level=5").all()

@@ -106,6 +106,49 @@ def test_multirun_writes_fixed_folders(tmp_path):
     ]
     subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=Path(__file__).parent.parent)
     for c in ("proposed", "group1"):
-        f = tmp_path / f"circle_{c}_v1.0_nesoTrue" / "result.npz"
+        f = (
+            tmp_path
+            / f"circle_{c}_v1.0_nesoTrue_controller={c},sim.laps=0.05,speed=1.0,trajectory=circle"
+            / "result.npz"
+        )
         assert f.exists(), sorted(p.name for p in tmp_path.iterdir())
         assert SimResult.load(f).config["controller"]["name"] == c
+
+
+def test_sweep_jobs_never_share_a_folder(tmp_path):
+    """Three seeds of one cell: three folders, three different results (none overwrites another)."""
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.simulate",
+        "-m",
+        "seed=0,1,2",
+        "sim.laps=0.3",
+        "disturbance.t1=0.0",
+        f"out_dir={tmp_path}",
+    ]
+    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=Path(__file__).parent.parent)
+    files = sorted(tmp_path.glob("*/result.npz"))
+    assert len(files) == 3, files
+    rms = {SimResult.load(f).metrics["RMS_xy"] for f in files}
+    assert len(rms) == 3, rms
+
+
+def test_single_run_cannot_replace_a_table_cell(tmp_path):
+    """A one-off run writes <cell>_<config hash>/, never the table runner's <cell>/ that make uses; a reader
+    of table cells refuses a file that is not the table runner's."""
+    from replication.catalog import load_cell
+
+    cmd = [sys.executable, "-m", "replication.simulate", "sim.laps=0.02", "seed=3", f"out_dir={tmp_path}"]
+    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=Path(__file__).parent.parent)
+    cell = "circle_proposed_v0.5_nesoTrue"
+    assert not (tmp_path / cell).exists()
+    (one,) = tmp_path.glob(f"{cell}_*/result.npz")
+    # a sweep's file moved into a cell folder is refused with a message naming it
+    cmd = [sys.executable, "-m", "replication.simulate", "-m", "seed=5", "sim.laps=0.02", f"out_dir={tmp_path / 's'}"]
+    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=Path(__file__).parent.parent)
+    (swept,) = (tmp_path / "s").glob("*/result.npz")
+    (tmp_path / "t" / cell).mkdir(parents=True)
+    swept.rename(tmp_path / "t" / cell / "result.npz")
+    with pytest.raises(SystemExit, match="not the table runner's result"):
+        load_cell(tmp_path / "t", "circle", "proposed", 0.5, True)

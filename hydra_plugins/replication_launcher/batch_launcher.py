@@ -2,7 +2,8 @@
 
 ``hydra/launcher=batch`` (the default, conf/config.yaml): all jobs of a sweep in this process on the
 compiled batch runner's threads (replication/sweep.py), writing per job what the joblib launcher's jobs
-write; a progress line and an end summary.  About 1 ms of overhead per job instead of about 0.2 s.
+write; a progress line and an end summary.  Milliseconds of overhead per job instead of about 70 ms.
+Exit status: 0 if every job succeeded, 3 if some failed (each has its failed.json; the others ran).
 
 ``hydra/launcher=batch_slurm``: the same jobs in chunks of ``chunk_size``, one SLURM array task per chunk
 (submitit), so that the per-task start-up (Python, imports, loading the compiled loop: a few seconds) stays
@@ -123,22 +124,34 @@ class ReplicationLauncher(Launcher):
         ]
 
 
+FAILED_JOBS_EXIT = 3  # exit status of a sweep in which some jobs failed (each has its failed.json)
+
+
+def _finish(outcomes, sweep_dir, returns):
+    """Print the sweep's summary; exit with status 3 if any job failed (0 otherwise)."""
+    from replication.sweep import summary
+
+    print(summary(outcomes, sweep_dir), flush=True)
+    if any(not o.ok for o in outcomes):
+        raise SystemExit(FAILED_JOBS_EXIT)
+    return returns
+
+
 class BatchLauncher(ReplicationLauncher):
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int) -> Sequence[JobReturn]:
-        from replication.sweep import run_jobs, summary
+        from replication.sweep import run_jobs
 
         sweep_dir, jobs = self._jobs(job_overrides, initial_job_idx)
         log.info(f"batch launcher: {len(jobs)} jobs in this process on {self.params['workers']} threads -> {sweep_dir}")
         outcomes = run_jobs(jobs, int(self.params["workers"]), bool(self.params["progress"]))
-        print(summary(outcomes, sweep_dir), flush=True)
-        return self._returns(jobs)
+        return _finish(outcomes, sweep_dir, self._returns(jobs))
 
 
 class BatchSlurmLauncher(ReplicationLauncher):
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int) -> Sequence[JobReturn]:
         import submitit
 
-        from replication.sweep import Outcome, run_chunk, summary
+        from replication.sweep import Outcome, run_chunk
 
         sweep_dir, jobs = self._jobs(job_overrides, initial_job_idx)
         p = self.params
@@ -162,5 +175,4 @@ class BatchSlurmLauncher(ReplicationLauncher):
         outcomes = []
         for task, chunk in zip(tasks, chunks):
             outcomes += [Outcome(Path(f), ok, err) for (f, _), (ok, err) in zip(chunk, task.result())]
-        print(summary(outcomes, sweep_dir), flush=True)
-        return self._returns(jobs)
+        return _finish(outcomes, sweep_dir, self._returns(jobs))
