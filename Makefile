@@ -4,9 +4,17 @@
 # here: `python -m replication.catalog make` writes them to .build/targets.mk from the package and conf/.
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
-PYTHON ?= python3.11
+# A supported interpreter (3.11-3.13: Hydra 1.3.8 and the pinned numba); PYTHON=... chooses another.
+PYTHON ?= $(firstword $(foreach v,3.11 3.12 3.13,$(shell command -v python$(v) 2>/dev/null)))
 VENV := .venv
 PY := $(VENV)/bin/python
+SUPPORTED := import sys; sys.exit(not (3, 11) <= sys.version_info[:2] <= (3, 13))
+# a .venv of an unsupported interpreter, or one whose install did not finish, is rebuilt from scratch
+ifneq ($(wildcard $(VENV)),)
+ifneq ($(shell [ -f $(VENV)/.installed ] && $(PY) -c '$(SUPPORTED)' 2>/dev/null && echo ok),ok)
+$(shell rm -rf $(VENV))
+endif
+endif
 export SOURCE_DATE_EPOCH := 0
 export MPLBACKEND := Agg
 # single-threaded numerics everywhere: parallelism comes from jobs (threads, joblib workers), not BLAS
@@ -50,6 +58,8 @@ venv: $(VENV)/.installed ## Create the virtual environment from requirements.loc
 # compat editable mode puts the project folder on sys.path: Hydra finds the project's launchers
 # (hydra_plugins/replication_launcher) by listing the hydra_plugins namespace, which the default mode hides
 $(VENV)/.installed: requirements.lock pyproject.toml
+	@[ -n "$(PYTHON)" ] && $(PYTHON) -c '$(SUPPORTED)' || { echo "error: make needs Python 3.11, 3.12 or 3.13 \
+	  (python3.11 ... on PATH, or PYTHON=/path/to/python); found: '$(PYTHON)'" >&2; exit 2; }
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -r requirements.lock

@@ -48,8 +48,14 @@ def run_many(
             on_result(i, res)
         return res
 
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        return list(pool.map(one, range(len(params))))
+    pool = ThreadPoolExecutor(max_workers=workers)
+    try:
+        results = list(pool.map(one, range(len(params))))
+    except BaseException:  # Ctrl-C or a divergence: the running runs finish their files, no new run starts
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown()
+    return results
 
 
 def warm() -> None:

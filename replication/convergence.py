@@ -13,13 +13,13 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from pathlib import Path
 
 import pandas as pd
 
 from .batch import run_many
 from .catalog import cells, run_name
 from .compose import compose_all, table_overrides
+from .outputs import write_text
 from .simulation import SimulationDiverged
 
 TOLERANCE = 0.01
@@ -69,10 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("overrides", nargs="*")
     a = ap.parse_args(argv)
     df = study(sorted(a.steps, reverse=True), a.overrides)
-    Path(a.out).parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(a.out + ".tmp")
-    df.to_csv(tmp, index=False)
-    tmp.replace(a.out)
+    write_text(a.out, df.to_csv(index=False))
     return 0
 
 

@@ -1,31 +1,43 @@
 """Atomic output writing: every file is written under a temporary name and renamed into place, so an
-interrupted ``make`` never leaves a half-written figure, table or report that a later ``make`` would
-take as done.  Figures carry no timestamps, so a rebuild is byte-identical."""
+interrupted ``make`` never leaves a half-written figure, table, report or result that a later ``make``
+would take as done; the temporary file is removed if the write is interrupted (Ctrl-C included).
+Figures carry no timestamps, so a rebuild is byte-identical."""
 
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
 
 
-def write_text(path: str | os.PathLike, text: str) -> Path:
+def atomic_write(path: str | os.PathLike, write: Callable[[Path], None]) -> Path:
+    """``write(tmp)`` then rename tmp to ``path``; tmp (unique to this process and thread) never survives."""
+    import threading
+
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    tmp = path.with_name(f"{path.name}.{os.getpid()}.{threading.get_ident()}.tmp")
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
     return path
+
+
+def write_text(path: str | os.PathLike, text: str) -> Path:
+    return atomic_write(path, lambda tmp: tmp.write_text(text))
 
 
 def save_figure(fig, stem: str | os.PathLike, formats: tuple[str, ...] = ("pdf", "png"), dpi: int = 200) -> list[Path]:
     """Save ``fig`` as stem.pdf and stem.png (metadata without dates)."""
     out = []
     for fmt in formats:
-        path = Path(f"{stem}.{fmt}")
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp")
         meta = {"CreationDate": None} if fmt == "pdf" else {"Software": None}
-        fig.savefig(tmp, format=fmt, dpi=dpi, metadata=meta)
-        os.replace(tmp, path)
-        out.append(path)
+        out.append(
+            atomic_write(
+                f"{stem}.{fmt}", lambda tmp, fmt=fmt, meta=meta: fig.savefig(tmp, format=fmt, dpi=dpi, metadata=meta)
+            )
+        )
     return out

@@ -47,18 +47,19 @@ class SimResult:
         return df
 
     def save(self, path: str | os.PathLike) -> Path:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_name(path.name + ".tmp")
-        with open(tmp, "wb") as fh:
-            np.savez(
-                fh,
-                __metrics__=json.dumps(self.metrics, sort_keys=True),
-                __config__=json.dumps(self.config, sort_keys=True),
-                **self.signals,
-            )
-        os.replace(tmp, path)
-        return path
+        """Write the .npz atomically (outputs.atomic_write)."""
+        from .outputs import atomic_write
+
+        def write(tmp: Path) -> None:
+            with open(tmp, "wb") as fh:
+                np.savez(
+                    fh,
+                    __metrics__=json.dumps(self.metrics, sort_keys=True),
+                    __config__=json.dumps(self.config, sort_keys=True),
+                    **self.signals,
+                )
+
+        return atomic_write(path, write)
 
     @classmethod
     def load(cls, path: str | os.PathLike) -> "SimResult":

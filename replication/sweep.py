@@ -107,11 +107,16 @@ def run_jobs(jobs: list[tuple[Path, object, list[str]]], workers: int = 2, progr
         write_result(out, res, overrides)
         return i, Outcome(out, True)
 
-    with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+    pool = ThreadPoolExecutor(max_workers=max(1, workers))
+    try:
         for fut in as_completed([pool.submit(one, j) for j in valid]):
             i, o = fut.result()
             outcomes[i] = o
             bar.update(o.ok)
+    except BaseException:  # Ctrl-C: the running jobs finish their files, no new job starts
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown()
     return outcomes  # type: ignore[return-value]
 
 

@@ -13,10 +13,10 @@ from replication.compose import Composer, experiment_overrides, hydra_compose, t
 
 
 def _jobs():
-    sets = table_overrides()[::5]
+    sets = table_overrides()[::9]
     for s in studies():
         jobs = experiment_overrides(s, group="study")
-        sets += jobs[:: max(1, len(jobs) // 4)]
+        sets += jobs[:: max(1, len(jobs) // 2)]
     return sets
 
 

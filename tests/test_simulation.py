@@ -152,3 +152,25 @@ def test_single_run_cannot_replace_a_table_cell(tmp_path):
     swept.rename(tmp_path / "t" / cell / "result.npz")
     with pytest.raises(SystemExit, match="not the table runner's result"):
         load_cell(tmp_path / "t", "circle", "proposed", 0.5, True)
+
+
+def test_one_run_can_be_drawn_from_its_folder(compose_cfg, tmp_path):
+    """python -m replication.plot_run <folder> draws the run's four panels from the file alone."""
+    res = run(compose_cfg("trajectory=square", "sim.laps=0.05"))
+    res.save(tmp_path / "r" / "result.npz")
+    done = subprocess.run(
+        [sys.executable, "-m", "replication.plot_run", str(tmp_path / "r")],
+        capture_output=True,
+        text=True,
+        cwd=Path(__file__).parent.parent,
+    )
+    assert done.returncode == 0, done.stderr
+    for ext in ("pdf", "png"):
+        assert (tmp_path / "r" / f"run.{ext}").stat().st_size > 1000
+    bad = subprocess.run(
+        [sys.executable, "-m", "replication.plot_run", str(tmp_path / "nothing")],
+        capture_output=True,
+        text=True,
+        cwd=Path(__file__).parent.parent,
+    )
+    assert bad.returncode == 2 and "no result file" in bad.stderr and "Traceback" not in bad.stderr
