@@ -60,3 +60,17 @@ hydra:
     config:
       override_dirname:
         exclude_keys: [experiment, out_dir]
+  help:
+    app_name: replication.simulate
+    header: |
+      python -m replication.simulate [key=value ...]      one closed-loop run (Zhao et al. 2025, Section 4)
+      python -m replication.simulate -m key=a,b ...       a sweep (hydra/launcher=batch: in this process)
+      Exit status: 0 done, 1 diverged, 2 bad input, 3 a sweep in which some jobs failed.
+    template: |
+      ${hydra.help.header}
+      == Configuration groups (group=option) ==
+      $APP_CONFIG_GROUPS
+      ${parameters_help:}
+
+      Every key is checked before any simulation; REPORT.md section 3 explains the D-... choices.
+      ${hydra.help.footer}

@@ -5,6 +5,7 @@ Resolvers (registered when this module is imported, which every entry point that
 Hydra launchers' worker processes included):
     ${pick:list,index}   element ``index`` of ``list`` (a path's speed by speed_level 0, 1, 2)
     ${plus:a,b}          a + b (a study's disturbance window end from its start)
+    ${parameters_help:}  the parameter table of ``--help`` (params.help_text)
 
 Fast compose.  A Hydra compose costs about 0.1 s, almost all of it in building the defaults list and
 merging the YAML files, which depends only on the config-group overrides (``controller=group1``,
@@ -33,6 +34,14 @@ def register_resolvers() -> None:
         OmegaConf.register_new_resolver("pick", lambda seq, i: seq[int(i)])
     if not OmegaConf.has_resolver("plus"):
         OmegaConf.register_new_resolver("plus", lambda a, b: float(a) + float(b))
+    if not OmegaConf.has_resolver("parameters_help"):  # hydra.help.template (python -m replication.simulate --help)
+        OmegaConf.register_new_resolver("parameters_help", _parameters_help)
+
+
+def _parameters_help() -> str:
+    from .params import help_text
+
+    return help_text()
 
 
 register_resolvers()

@@ -481,6 +481,26 @@ class RunParams:
         return Kernel(**blocks, run=run)
 
 
+def help_text() -> str:
+    """The config keys with their defaults (the dataclasses'), units and allowed values."""
+    from .schema import describe
+
+    lines = [
+        "== Parameters (key, default, unit, allowed) ==",
+        "Top level:",
+        f"  {'speed_level':34s} {'1':18s} {'':12s} 0, 1 or 2: which of trajectory.speeds sets speed",
+    ]
+    lines += describe(RunParams, "")
+    for f in dataclasses.fields(RunParams):
+        if f.metadata.get("block"):
+            lines.append(f"{f.name}:")
+            lines += describe(type(f.default_factory()), f.name)
+    for strategy, (kin, dyn) in STRATEGY_LAWS.items():
+        lines.append(f"controller={strategy} (controller.kinematic.*, controller.dynamic.*):")
+        lines += describe(LAWS[kin], "controller.kinematic") + describe(LAWS[dyn], "controller.dynamic")
+    return "\n".join(lines)
+
+
 # The kernel's types, generated from the dataclasses above (module attributes, so numba's cache can pickle them).
 BLOCKS = tuple(f.name for f in dataclasses.fields(RunParams) if f.metadata.get("block"))
 for _cls in [type(f.default_factory()) for f in dataclasses.fields(RunParams) if f.metadata.get("block")] + list(

@@ -196,6 +196,30 @@ def to_dict(obj) -> dict:
     return out
 
 
+def describe(cls, prefix: str) -> list[str]:
+    """One line per config key of block ``cls``: key, default, unit, allowed values (for --help)."""
+    lines = []
+    for f in fields(cls):
+        d = _default(f)
+        if not f.init or dataclasses.is_dataclass(d):
+            continue
+        rng: Range = f.metadata.get("range", Range())
+        opts = choices(cls, f.name)
+        allowed = (
+            f"one of {', '.join(opts)}"
+            if opts
+            else "true or false"
+            if isinstance(d, bool)
+            else rng.describe(f.name).removeprefix("must satisfy ").removeprefix("must be ")
+        )
+        unit = f.metadata.get("unit", "")
+        lines.append(
+            f"  {_join(prefix, f.name):34s} {str(list(d) if isinstance(d, tuple) else d):18s} "
+            f"{('[' + unit + ']') if unit else '':12s} {allowed}"
+        )
+    return lines
+
+
 # --------------------------------------------------------------------------------- kernel types
 def _kernel_fields(cls) -> list[str]:
     numeric = [

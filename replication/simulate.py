@@ -45,7 +45,7 @@ def main(cfg: DictConfig) -> None:
         params = RunParams.from_cfg(cfg)
         if hc.mode != RunMode.MULTIRUN:
             out = out / f"{cfg.run_name}_{params.config_hash()}"
-        res = run_params(params, label=str(cfg.run_name))
+        res = run_params(params, label=str(cfg.run_name), progress=hc.mode != RunMode.MULTIRUN)
     except (ConfigError, SimulationDiverged) as exc:
         if hc.mode != RunMode.MULTIRUN:  # one clean message, no traceback; exit 2: bad input, 1: diverged
             print(f"error: {exc}", file=sys.stderr)

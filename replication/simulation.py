@@ -23,6 +23,10 @@ stops and raises ``SimulationDiverged`` with the time and state.
 
 from __future__ import annotations
 
+import sys
+import threading
+import time
+
 import numba as nb
 import numpy as np
 
@@ -214,8 +218,21 @@ def initial_state(params, kernel) -> np.ndarray:
     return x0
 
 
-def run_params(params, label: str = ""):
-    """Simulate one validated RunParams; returns a SimResult (see result.py)."""
+NS_PER_STEP = 800  # about what one RK4 step costs here (make bench): the progress display's estimate
+
+
+def _progress(n_steps: int, done, stream=sys.stderr) -> None:
+    """Elapsed time every second while a long run integrates (the compiled loop releases the GIL)."""
+    est, t0 = n_steps * NS_PER_STEP * 1e-9, time.perf_counter()
+    while not done.wait(1.0):
+        stream.write(f"\r[run] {time.perf_counter() - t0:5.1f} s of about {est:.0f} s ({n_steps:,} RK4 steps)")
+        stream.flush()
+    stream.write("\n")
+
+
+def run_params(params, label: str = "", progress: bool = False):
+    """Simulate one validated RunParams; returns a SimResult (see result.py).  With ``progress`` a run
+    estimated at over 5 s shows its elapsed time on stderr."""
     from .result import SimResult
 
     kernel = params.kernel()
@@ -225,7 +242,15 @@ def run_params(params, label: str = ""):
     rec_every = round(params.sim.record_dt / h)
     noise = noise_sequence(params, params.duration)
     x0 = initial_state(params, kernel)
-    status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = integrate(x0, kernel, noise, hold, h, n_steps, rec_every)
+    done = threading.Event()
+    if progress and n_steps * NS_PER_STEP * 1e-9 > 5.0:
+        threading.Thread(target=_progress, args=(n_steps, done), daemon=True).start()
+    try:
+        status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = integrate(
+            x0, kernel, noise, hold, h, n_steps, rec_every
+        )
+    finally:
+        done.set()
     if status != 0:
         raise SimulationDiverged(n_done * h, dict(zip(STATE_NAMES, x_end)), label)
     T = n_steps * h

@@ -171,3 +171,41 @@ def test_same_seed_bit_identical_other_seed_differs(compose_cfg):
         assert np.array_equal(a.signals[k], b.signals[k]), k
     assert a.metrics == b.metrics
     assert a.metrics["RMS_xy"] != c.metrics["RMS_xy"]
+
+
+def test_help_lists_every_key_with_its_range():
+    """--help (Hydra's help template) lists every config key of every block with its unit and allowed values."""
+    import subprocess
+    import sys
+
+    from replication.params import LAWS, RunParams
+
+    out = subprocess.run(
+        [sys.executable, "-m", "replication.simulate", "--help"],
+        capture_output=True,
+        text=True,
+        cwd=Path(__file__).resolve().parent.parent,
+        check=True,
+    ).stdout
+    for f in dataclasses.fields(RunParams):
+        if f.metadata.get("block"):
+            for g in dataclasses.fields(type(f.default_factory())):
+                assert f"{f.name}.{g.name} " in out, f"{f.name}.{g.name} missing from --help"
+    for cls in LAWS.values():
+        for g in dataclasses.fields(cls):
+            assert f".{g.name} " in out, g.name
+    assert "0 < eps < 1" in out and "one of proof, nonsingular" in out and "[m/s]" in out and "speed_level" in out
+
+
+def test_long_run_shows_its_progress():
+    import io
+    import threading
+
+    from replication.simulation import _progress
+
+    buf, done = io.StringIO(), threading.Event()
+    th = threading.Thread(target=_progress, args=(10**10, done, buf))
+    th.start()
+    threading.Timer(1.3, done.set).start()
+    th.join(timeout=5)
+    assert "[run]" in buf.getvalue() and "s of about 8000 s" in buf.getvalue(), buf.getvalue()
