@@ -8,7 +8,7 @@ Each law returns w with  B_m u = d2V_c - g_m + w - n x3^  (n = 1 with NESO feedf
 PTNFTSMC, Theorem 2 (eqs 35-40).  Surface (35):
     S = e + (1/alpha) sig(e)^p1 + (1/beta) sig(de)^q1
     dS/dt = a + (q1/beta) |de|^(q1-1) d2e,   a = de (1 + (p1/alpha) |e|^(p1-1))               (36)
-  with the predefined-time reaching term (c1..c3 from Lemma 1 with T3, see nonlinearities.py)
+  with the predefined-time reaching term (c1..c3 from Lemma 1 with T3, see gains.py)
     Rch = c1 S + c2 sig(S)^(1-eps) + c3 sig(S)^(1+eps) + c4 sat(S / phi)          (Remark 5)
   and the equivalent control (39) = the a-term below.  Two placements of Rch (deviation D-REACH):
     proof:        w = (beta/q1) |de|^(1-q1) (a + Rch)  ->  dS/dt = -Rch + ..., the V4 of (43) exactly,
