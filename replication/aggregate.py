@@ -431,6 +431,9 @@ def study_mismatch(df):
     return StudySummary(fig, text)
 
 
+FAILED_SHOWN = 10  # failed jobs listed in a study's REPORT section (all are in its CSV)
+
+
 def _seconds(t: float) -> str:
     return "never settled" if math.isinf(t) else f"{t:.2f} s"
 
@@ -468,9 +471,16 @@ def aggregate(
         "",
     ]
     if len(failed):
-        lines += ["| failed job | reason |", "|---|---|"] + [
-            f"| {r.job} | {str(r.reason)[:200].replace('|', '/')} |" for r in failed.head(10).itertuples()
+        shown = failed.head(FAILED_SHOWN)
+        lines += ["| failed job | reason (first 200 characters) |", "|---|---|"] + [
+            f"| {r.job} | {str(r.reason)[:200].replace('|', '/')} |" for r in shown.itertuples()
         ]
+        if len(failed) > len(shown):
+            lines += [
+                "",
+                f"{len(failed) - len(shown)} more failed jobs are not shown; every job and its full reason "
+                f"is a row of `results/ablations/{study}.csv` (made by `make studies`).",
+            ]
     write_text(Path(root) / f"{study}.md", "\n".join(lines) + "\n")
     return df
 
