@@ -20,6 +20,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 CONF_DIR = ROOT / "conf"
+PAPER_TABLES = ROOT / "data" / "paper_tables.csv"  # the only place the paper's numbers live
 
 # column order of Tables 3-8; a strategy's position is also its integer code in the compiled loop
 STRATEGIES = ("group2", "group1", "proposed")

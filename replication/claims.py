@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .catalog import PATHS, STRATEGIES, cells, load_cell, speeds
+from .catalog import PAPER_TABLES, PATHS, STRATEGIES, cells, load_cell, speeds
 from .metrics import settle_time
 from .outputs import write_text
 from .result import SimResult
@@ -75,6 +75,25 @@ def feature_table(results: dict) -> pd.DataFrame:
         f = features(res) if isinstance(res, SimResult) else {"RMS_xy": math.nan, "RMS_theta": math.nan}
         rows.append({"trajectory": traj, "strategy": ctrl, "speed": speed, "neso": neso, **f})
     return pd.DataFrame(rows)
+
+
+def _cell_order(F: pd.DataFrame) -> pd.DataFrame:
+    key = {**{p: i for i, p in enumerate(PATHS)}, **{s: i for i, s in enumerate(STRATEGIES)}}
+    by = ["trajectory", "strategy", "speed", "neso"]
+    return F.sort_values(by, key=lambda c: c.map(key) if c.name in ("trajectory", "strategy") else c).reset_index(
+        drop=True
+    )
+
+
+def paper_features() -> pd.DataFrame:
+    """The paper's Tables 3-8 (data/paper_tables.csv) as a feature table with RMS_xy and RMS_theta only:
+    every claim that needs nothing else is judged on the paper's own numbers too."""
+    P = pd.read_csv(PAPER_TABLES)
+    F = P.pivot_table(index=["trajectory", "strategy", "speed", "neso"], columns="metric", values="value")
+    F = F.reset_index()
+    F.columns.name = None
+    F["neso"] = F["neso"].astype(bool)
+    return _cell_order(F)
 
 
 def load_results(root: str | Path) -> dict:
@@ -246,24 +265,32 @@ EXPECTED = {
 }
 
 
-def ledger(F: pd.DataFrame) -> pd.DataFrame:
+NOT_IN_TABLES = "not in the tables"
+
+
+def judge(claim: Claim, F: pd.DataFrame) -> tuple[str, str]:
+    """(verdict, evidence) of one claim on a feature table: holds, fails, n/a (cannot be judged, e.g. runs
+    diverged), or NOT_IN_TABLES when the table lacks a feature the claim needs (the paper's tables hold RMS only)."""
+    if F[["RMS_xy", "RMS_theta"]].isna().any().any():
+        return "n/a", f"{int(F.RMS_xy.isna().sum())} runs diverged"
+    try:
+        ok, evidence = claim.evaluate(F)
+    except KeyError as exc:
+        return NOT_IN_TABLES, f"needs {exc.args[0]}"
+    return ("n/a" if ok is None else ("holds" if ok else "fails")), evidence
+
+
+def ledger(F: pd.DataFrame, paper: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row per claim: our verdict and evidence; with ``paper`` (paper_features()) also the verdict the
+    same claim function gives on the paper's own Tables 3-8."""
     rows = []
     for c in CLAIMS:
-        if F[["RMS_xy", "RMS_theta"]].isna().any().any():
-            verdict, evidence = "n/a", f"{int(F.RMS_xy.isna().sum())} runs diverged"
-        else:
-            ok, evidence = c.evaluate(F)
-            verdict = "n/a" if ok is None else ("holds" if ok else "fails")
-        rows.append(
-            {
-                "id": c.id,
-                "source": c.source,
-                "claim": c.text,
-                "verdict": verdict,
-                "evidence": evidence,
-                "test": f"tests/test_claims.py::test_claim[{c.id}]",
-            }
-        )
+        verdict, evidence = judge(c, F)
+        row = {"id": c.id, "source": c.source, "claim": c.text, "verdict": verdict, "evidence": evidence}
+        if paper is not None:
+            row["paper_verdict"], row["paper_evidence"] = judge(c, paper)
+        row["test"] = f"tests/test_claims.py::test_claim[{c.id}]"
+        rows.append(row)
     return pd.DataFrame(rows)
 
 
@@ -273,11 +300,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="results/claims.csv")
     a = ap.parse_args(argv)
     F = feature_table(load_results(a.results))
-    L = ledger(F)
+    L = ledger(F, paper_features())
     write_text(a.out, L.to_csv(index=False))
     write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.6g"))
     for r in L.itertuples():
-        print(f"{r.id:4s} {r.verdict:6s} {r.claim} -- {r.evidence}")
+        print(f"{r.id:4s} {r.verdict:6s} (paper's tables: {r.paper_verdict}) {r.claim} -- {r.evidence}")
     return 0
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from .catalog import FIGURE_KINDS, FIGURES, PATH_LABEL, TABLES, figure_stem, studies, study_title
-from .claims import CLAIMS, EXPECTED
+from .claims import CLAIMS, EXPECTED, NOT_IN_TABLES
 from .outputs import write_text
 
 THEORY_CLAIMS = [
@@ -68,13 +68,21 @@ def figures_block() -> str:
 def ledger_block() -> str:
     L = pd.read_csv("results/claims.csv", keep_default_na=False)
     theory = json.loads(Path("results/theory.json").read_text())
-    lines = ["| id | source | claim | verdict | evidence (our numbers) | test |", "|---|---|---|---|---|---|"]
+    lines = [
+        "| id | source | claim | verdict | evidence (our numbers) | the paper's own Tables 3-8 | test |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for tid, src, text, test in THEORY_CLAIMS:
         verdict, ev = theory[tid]
-        lines.append(f"| {tid} | {src} | {text} | **{verdict}** | {cell(ev)} | `{test}` |")
+        lines.append(f"| {tid} | {src} | {text} | **{verdict}** | {cell(ev)} | - | `{test}` |")
     for r in L.itertuples():
         flag = "" if r.verdict == EXPECTED[r.id] else " (differs from the ledger's expected verdict!)"
-        lines.append(f"| {r.id} | {r.source} | {r.claim} | **{r.verdict}**{flag} | {cell(r.evidence)} | `{r.test}` |")
+        paper = "-" if r.paper_verdict == NOT_IN_TABLES else f"{r.paper_verdict}: {cell(r.paper_evidence)}"
+        if r.paper_verdict == "fails":
+            paper = "**not supported by the paper's own tables**: " + paper
+        lines.append(
+            f"| {r.id} | {r.source} | {r.claim} | **{r.verdict}**{flag} | {cell(r.evidence)} | {paper} | `{r.test}` |"
+        )
     return "\n".join(lines) + "\n"
 
 

@@ -14,10 +14,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from .catalog import PATH_LABEL, ROOT, STRATEGIES, STRATEGY_LABEL, TABLES, load_cell
+from .catalog import PAPER_TABLES as PAPER
+from .catalog import PATH_LABEL, STRATEGIES, STRATEGY_LABEL, TABLES, load_cell
 from .outputs import write_text
 
-PAPER = ROOT / "data" / "paper_tables.csv"
 METRIC = {"RMS_xy": "RMS_xy [m]", "RMS_theta": "RMS_theta [rad]"}
 
 

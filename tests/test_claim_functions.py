@@ -1,0 +1,97 @@
+"""The claim functions of claims.py on inputs whose answer is known: small synthetic feature tables built so
+that a claim holds, or fails in one place, and the paper's own Tables 3-8 (data/paper_tables.csv), whose
+verdicts are derived by hand below.  A claim function that cannot come out either way fails here."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from replication.catalog import cells
+from replication.claims import CLAIMS, NOT_IN_TABLES, judge, paper_features
+
+BY_ID = {c.id: c for c in CLAIMS}
+BASE = {"group2": 3.0, "group1": 2.0, "proposed": 1.0}  # proposed lowest everywhere
+
+
+def table(rms=lambda path, strategy, speed, neso: BASE[strategy] * (1 + speed) * (0.9 if neso else 1.0)):
+    """54 cells with RMS_xy = RMS_theta = rms(cell); the default: proposed lowest, RMS grows with speed,
+    NESO lowers every RMS by 10 %."""
+    rows = [
+        {"trajectory": p, "strategy": s, "speed": v, "neso": n, "RMS_xy": rms(p, s, v, n), "RMS_theta": rms(p, s, v, n)}
+        for p, s, v, n in cells()
+    ]
+    return pd.DataFrame(rows)
+
+
+def verdict(cid, F):
+    return judge(BY_ID[cid], F)[0]
+
+
+def test_the_reference_table_makes_the_rms_claims_hold():
+    F = table()
+    for cid in ("C1", "C2", "C3", "C5"):
+        assert verdict(cid, F) == "holds", (cid, judge(BY_ID[cid], F))
+
+
+@pytest.mark.parametrize("neso,cid,other", [(False, "C1", "C2"), (True, "C2", "C1")])
+def test_lowest_rms_fails_on_one_cell(neso, cid, other):
+    """Group 1 below the proposed strategy in a single cell (eight, 1.0 m/s) with or without NESO."""
+
+    def rms(p, s, v, n):
+        if (p, v, n, s) == ("eight", 1.0, neso, "group1"):
+            return 0.5
+        return BASE[s] * (1 + v) * (0.9 if n else 1.0)
+
+    F = table(rms)
+    assert judge(BY_ID[cid], F) == ("fails", "proposed lowest in 16/18 cell-metrics")
+    assert verdict(other, F) == "holds"
+
+
+def test_neso_claim_fails_when_one_strategy_gains_nothing():
+    F = table(lambda p, s, v, n: BASE[s] * (1 + v) * (1.0 if s == "group1" else (0.9 if n else 1.0)))
+    ok, ev = BY_ID["C3"].evaluate(F)
+    assert not ok and "group1 0/18" in ev, ev
+
+
+def test_speed_claim_fails_when_one_series_falls():
+    F = table(lambda p, s, v, n: BASE[s] * ((2 - v) if (p, s, n) == ("square", "group2", True) else (1 + v)))
+    ok, ev = BY_ID["C5"].evaluate(F)
+    assert not ok and "17/18" in ev, ev
+
+
+def test_group2_on_the_square_and_low_speed_advantage():
+    assert verdict("C9", table()) == "holds"  # Group 2 (3x) is the worst everywhere
+    worst_g1 = table(lambda p, s, v, n: 5.0 if (p, s) == ("square", "group1") else BASE[s] * (1 + v))
+    assert verdict("C9", worst_g1) == "fails"
+    # proposed / best baseline smallest at the lowest speed on every path: holds; reversed on one path: fails
+    adv = table(lambda p, s, v, n: v * (1 + v) if s == "proposed" else 2.0 * (1 + v))
+    assert verdict("C10", adv) == "holds"
+    rev = table(lambda p, s, v, n: (1 / v if p == "circle" else v) * (1 + v) if s == "proposed" else 9.0 * (1 + v))
+    assert verdict("C10", rev) == "fails"
+
+
+def test_claims_needing_time_series_are_not_judged_on_tables():
+    F = table()
+    for cid in ("C4", "C6", "C7", "C8"):
+        assert verdict(cid, F) == NOT_IN_TABLES, cid
+
+
+def test_verdicts_on_the_papers_own_tables():
+    """Derived by reading Tables 3-8:
+    C1, C2  fail, 17/18: on the eight at 1.0 m/s Group 1's RMS_theta is below the proposed strategy's, without
+            NESO (0.13027 < 0.14563, Table 4) and with it (0.12838 < 0.14586, Table 7); every other cell-metric
+            is the proposed strategy's.
+    C3      fails: Group 1's RMS is lower with NESO in only 7 of its 18 comparisons (Table 6 repeats Table 3 at
+            0.5 and 1.0 m/s, so those are ties).
+    C5      fails: RMS_xy grows with speed in 14 of 18 series.
+    C9      holds: Group 2 has the highest RMS_xy on the square at 0.6 m/s, with and without NESO.
+    C10     holds: proposed / best baseline is smallest at the lowest speed on all three paths."""
+    P = paper_features()
+    assert len(P) == 54
+    got = {cid: judge(BY_ID[cid], P) for cid in ("C1", "C2", "C3", "C5", "C9", "C10")}
+    assert got["C1"] == ("fails", "proposed lowest in 17/18 cell-metrics")
+    assert got["C2"] == ("fails", "proposed lowest in 17/18 cell-metrics")
+    assert got["C3"][0] == "fails" and "group1 7/18" in got["C3"][1], got["C3"]
+    assert got["C5"] == ("fails", "RMS_xy increases with speed in 14/18 series")
+    assert got["C9"][0] == "holds" and got["C10"][0] == "holds", got
