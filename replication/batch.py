@@ -20,6 +20,7 @@ from pathlib import Path
 
 from .catalog import STRATEGIES
 from .compose import compose_all, experiment_overrides
+from .outputs import require_writable
 from .params import ConfigError, RunParams
 from .result import SimResult
 from .simulation import SimulationDiverged, run_params
@@ -28,14 +29,20 @@ from .simulation import SimulationDiverged, run_params
 def run_many(
     cfgs: list, workers: int = 2, keep_going: bool = False, on_result=None
 ) -> list[SimResult | SimulationDiverged]:
-    """Validate every config first (ConfigError before any run), then simulate on ``workers`` threads.
+    """Validate every config first (ConfigError before any run), then simulate them (simulate_many)."""
+    params = [RunParams.from_cfg(c) for c in cfgs]
+    return simulate_many(params, [str(c.run_name) for c in cfgs], workers, keep_going, on_result)
+
+
+def simulate_many(
+    params: list[RunParams], labels: list[str], workers: int = 2, keep_going: bool = False, on_result=None
+) -> list[SimResult | SimulationDiverged]:
+    """Simulate validated parameters on ``workers`` threads (the compiled loop releases the GIL).
 
     With ``keep_going`` a diverged run is returned as its SimulationDiverged instead of raising.
-    ``on_result(i, result)`` is called as each run finishes (batch.main saves it there, so an interrupted
-    batch keeps what it finished).
+    ``on_result(i, result)`` is called in the worker thread as each run finishes (batch.main saves it
+    there, so an interrupted batch keeps what it finished; the sweeps write their job's files there).
     """
-    params = [RunParams.from_cfg(c) for c in cfgs]
-    labels = [str(c.run_name) for c in cfgs]
 
     def one(i):
         try:
@@ -48,7 +55,7 @@ def run_many(
             on_result(i, res)
         return res
 
-    pool = ThreadPoolExecutor(max_workers=workers)
+    pool = ThreadPoolExecutor(max_workers=max(1, workers))
     try:
         results = list(pool.map(one, range(len(params))))
     except BaseException:  # Ctrl-C or a divergence: the running runs finish their files, no new run starts
@@ -82,10 +89,6 @@ def main(argv: list[str] | None = None) -> int:
         warm()
         return 0
     cfgs = compose_all(experiment_overrides(a.experiment, a.overrides))
-    for out in {Path(str(c.out_dir)) for c in cfgs}:  # before any simulation: can the results be written?
-        if not _writable(out):
-            print(f"error: config key 'out_dir' = '{out}' is not a writable folder", file=sys.stderr)
-            return 2
 
     def save(i, res):
         cfg = cfgs[i]
@@ -93,20 +96,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{cfg.run_name:40s} RMS_xy = {res.metrics['RMS_xy']:.5f}  RMS_theta = {res.metrics['RMS_theta']:.5f}")
 
     try:
+        for out in {str(c.out_dir) for c in cfgs}:  # before any simulation: can the results be written?
+            require_writable(out)
         run_many(cfgs, a.workers, on_result=save)
     except (ConfigError, SimulationDiverged) as exc:  # every config is validated before the first run
         print(f"error: {exc}", file=sys.stderr)
         return 2 if isinstance(exc, ConfigError) else 1
     return 0
-
-
-def _writable(folder: Path) -> bool:
-    """folder is (or can be made) a writable directory; it is created if missing."""
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return False
-    return folder.is_dir() and os.access(folder, os.W_OK)
 
 
 if __name__ == "__main__":

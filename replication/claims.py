@@ -68,13 +68,11 @@ def features(res: SimResult) -> dict:
 def feature_table(results: dict) -> pd.DataFrame:
     """results: {(trajectory, strategy, speed, neso): SimResult or None (diverged)} -> one row per run."""
     rows = []
-    # rows in the catalog's cell order whatever order the runs came in (ties are then broken the same way)
-    order = lambda cell: (PATHS.index(cell[0]), STRATEGIES.index(cell[1]), cell[2], cell[3])  # noqa: E731
-    for traj, ctrl, speed, neso in sorted(results, key=order):
-        res = results[(traj, ctrl, speed, neso)]
+    for (traj, ctrl, speed, neso), res in results.items():
         f = features(res) if isinstance(res, SimResult) else {"RMS_xy": math.nan, "RMS_theta": math.nan}
         rows.append({"trajectory": traj, "strategy": ctrl, "speed": speed, "neso": neso, **f})
-    return pd.DataFrame(rows)
+    # the catalog's cell order whatever order the runs came in (ties are then broken the same way)
+    return _cell_order(pd.DataFrame(rows))
 
 
 def _cell_order(F: pd.DataFrame) -> pd.DataFrame:

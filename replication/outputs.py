@@ -26,6 +26,20 @@ def atomic_write(path: str | os.PathLike, write: Callable[[Path], None]) -> Path
     return path
 
 
+def require_writable(folder: str | os.PathLike, key: str = "out_dir") -> Path:
+    """The folder, created if missing; ConfigError naming ``key`` if it cannot be a writable directory."""
+    from .schema import ConfigError
+
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        pass
+    if not (folder.is_dir() and os.access(folder, os.W_OK)):
+        raise ConfigError(f"config key '{key}' = '{folder}' is not a writable folder")
+    return folder
+
+
 def write_text(path: str | os.PathLike, text: str) -> Path:
     return atomic_write(path, lambda tmp: tmp.write_text(text))
 

@@ -384,7 +384,7 @@ class RunParams:
     def check(self, prefix: str = "") -> None:
         """Cross-block checks (run by build after each block checked itself)."""
         h = self.sim.step
-        n_steps = round(self.sim.laps * self.lap_time / h)
+        n_steps = round(self.duration / h)
         require(
             n_steps >= round(self.sim.record_dt / h),
             "sim.laps",

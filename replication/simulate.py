@@ -22,6 +22,7 @@ from hydra.types import RunMode
 from omegaconf import DictConfig
 
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
+from .outputs import require_writable
 from .params import ConfigError, RunParams
 from .result import SimResult
 from .simulation import SimulationDiverged, run_params
@@ -77,13 +78,9 @@ def precheck(argv: list[str]) -> None:
         return
     try:
         RunParams.from_cfg(cfg)
+        require_writable(str(cfg.out_dir))
     except ConfigError as exc:
         print(f"error: {exc}", file=sys.stderr)
-        sys.exit(2)
-    from .batch import _writable
-
-    if not _writable(Path(str(cfg.out_dir))):
-        print(f"error: config key 'out_dir' = '{cfg.out_dir}' is not a writable folder", file=sys.stderr)
         sys.exit(2)
 
 

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import json
 import sys
+import threading
 import time
 from collections import Counter
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -80,7 +80,8 @@ class Progress:
 
 def run_jobs(jobs: list[tuple[Path, object, list[str]]], workers: int = 2, progress: bool = True) -> list[Outcome]:
     """Run jobs (output folder, composed config or the exception its composition raised, overrides)."""
-    from .simulation import SimulationDiverged, run_params
+    from .batch import simulate_many
+    from .simulation import SimulationDiverged
 
     outcomes: list[Outcome | None] = [None] * len(jobs)
     bar = Progress(len(jobs), progress)
@@ -97,26 +98,21 @@ def run_jobs(jobs: list[tuple[Path, object, list[str]]], workers: int = 2, progr
             outcomes[i] = Outcome(out, False, type(exc).__name__, str(exc))
             bar.update(False)
 
-    def one(job):
-        i, out, params, label, overrides = job
-        try:
-            res = run_params(params, label)
-        except SimulationDiverged as exc:
-            write_failure(out, exc, overrides)
-            return i, Outcome(out, False, type(exc).__name__, str(exc))
-        write_result(out, res, overrides)
-        return i, Outcome(out, True)
+    lock = threading.Lock()
 
-    pool = ThreadPoolExecutor(max_workers=max(1, workers))
-    try:
-        for fut in as_completed([pool.submit(one, j) for j in valid]):
-            i, o = fut.result()
+    def done(k: int, res) -> None:  # in the worker thread, as each run finishes
+        i, out, _, _, overrides = valid[k]
+        if isinstance(res, SimulationDiverged):
+            write_failure(out, res, overrides)
+            o = Outcome(out, False, type(res).__name__, str(res))
+        else:
+            write_result(out, res, overrides)
+            o = Outcome(out, True)
+        with lock:
             outcomes[i] = o
             bar.update(o.ok)
-    except BaseException:  # Ctrl-C: the running jobs finish their files, no new job starts
-        pool.shutdown(wait=True, cancel_futures=True)
-        raise
-    pool.shutdown()
+
+    simulate_many([v[2] for v in valid], [v[3] for v in valid], workers, keep_going=True, on_result=done)
     return outcomes  # type: ignore[return-value]
 
 
