@@ -23,7 +23,7 @@ from .compose import compose_all, experiment_overrides
 from .outputs import require_writable
 from .params import ConfigError, RunParams
 from .result import SimResult
-from .simulation import SimulationDiverged, run_params
+from .simulation import SimulationDiverged, compile_loop, run_params
 
 
 def run_many(
@@ -55,6 +55,8 @@ def simulate_many(
             on_result(i, res)
         return res
 
+    if params:
+        compile_loop(params[0])  # here, in the main thread, where Ctrl-C can stop the compilation
     pool = ThreadPoolExecutor(max_workers=max(1, workers))
     try:
         results = list(pool.map(one, range(len(params))))

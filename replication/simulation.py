@@ -23,9 +23,11 @@ stops and raises ``SimulationDiverged`` with the time and state.
 
 from __future__ import annotations
 
+import signal
 import sys
 import threading
 import time
+from contextlib import contextmanager
 
 import numba as nb
 import numpy as np
@@ -230,11 +232,45 @@ def _progress(n_steps: int, done, stream=sys.stderr) -> None:
     stream.write("\n")
 
 
+@contextmanager
+def interruptible_compilation(*dispatchers):
+    """Let Ctrl-C stop the process while numba compiles ``dispatchers`` for the first time.
+
+    Measured: a SIGINT during compilation lands in LLVM's ctypes callbacks, which print "Exception
+    ignored" and swallow the KeyboardInterrupt, and the run goes on to the end.  So while any of the
+    dispatchers has no compiled signature yet, SIGINT takes the system's default action (the process
+    ends at once).  Nothing of ours is open for writing then, and numba writes its cache files under
+    temporary names.  Only the main thread can change a signal's handler; elsewhere this does nothing.
+    """
+    if (
+        all(d.signatures for d in dispatchers)
+        or threading.current_thread() is not threading.main_thread()
+        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
+    ):
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.SIG_DFL)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def compile_loop(params) -> None:
+    """Compile (or load from the cache) the closed loop and its integrator for ``params``' kernel type;
+    interruptible (see interruptible_compilation).  Call it in the main thread before running threads."""
+    with interruptible_compilation(integrate):
+        kernel = params.kernel()
+        x0 = initial_state(params, kernel)
+        integrate(x0, kernel, np.zeros((1, 2)), 1, params.sim.step, 0, 1)
+
+
 def run_params(params, label: str = "", progress: bool = False):
     """Simulate one validated RunParams; returns a SimResult (see result.py).  With ``progress`` a run
     estimated at over 5 s shows its elapsed time on stderr."""
     from .result import SimResult
 
+    compile_loop(params)
     kernel = params.kernel()
     h = params.sim.step
     n_steps = round(params.duration / h)

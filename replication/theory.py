@@ -28,7 +28,7 @@ from .metrics import settle_time
 from .outputs import write_text
 from .params import PTNFTSMC, ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
 from .plant import B_m_solve, B_m_times, g_m
-from .simulation import RK4_C2, RK4_C3, RK4_C4, rk4_stage, rk4_update
+from .simulation import RK4_C2, RK4_C3, RK4_C4, interruptible_compilation, rk4_stage, rk4_update
 from .sliding_mode import ftnftsmc, ptnftsmc
 from .trajectory import reference
 
@@ -133,13 +133,15 @@ def kinematic_loop(pose0, p, h: float, n_steps: int) -> np.ndarray:
     """Theorem-1 loop from robot pose (x, y, theta) [m, m, rad]; rows (t, e_x, e_y, e_theta, zeta)."""
     x = np.zeros(4)
     x[0:3] = pose0
-    return _rk4_record(KINEMATIC, x, p, h, n_steps)
+    with interruptible_compilation(_rk4_record):
+        return _rk4_record(KINEMATIC, x, p, h, n_steps)
 
 
 def velocity_loop(e0, de0, p, h: float, n_steps: int) -> np.ndarray:
     """Dynamic loop from velocity errors e0, de0 (2 each); rows (t, S_v, S_w, e_v, e_w)."""
     x = np.array([0.5 - e0[0], 0.2 - e0[1], 0.1 - de0[0], 0.0 - de0[1]])  # V_c(0) - e0, dV_c(0) - de0
-    return _rk4_record(VELOCITY, x, p, h, n_steps)
+    with interruptible_compilation(_rk4_record):
+        return _rk4_record(VELOCITY, x, p, h, n_steps)
 
 
 def kinematic_run(params: RunParams, e0, duration: float) -> np.ndarray:

@@ -57,3 +57,54 @@ def test_interrupted_sweep_leaves_no_partial_file(tmp_path):
     assert not list(tmp_path.rglob("*.tmp")), sorted(tmp_path.rglob("*.tmp"))
     for f in tmp_path.rglob("result.npz"):
         SimResult.load(f)
+
+
+def test_interrupt_during_first_compilation_stops_at_once(tmp_path):
+    """numba's compiler swallows KeyboardInterrupt (LLVM's ctypes callbacks print "Exception ignored" and
+    the run goes on to the end, measured).  With an empty cache the first small function is cached about
+    1.5 s after start and the closed loop's machine code is generated over the next 3-6 s; a Ctrl-C 2.5 s
+    after the first cache file lands in the compilation and must end the process within 2 s, with no
+    result written.  Whether the unguarded compiler would swallow it depends on the phase it lands in
+    (Python-level passes raise KeyboardInterrupt, LLVM's code generation does not), so the next test pins
+    the guard itself."""
+    import os
+
+    env = dict(os.environ, REPLICATION_CACHE_DIR=str(tmp_path / "cache"))
+    cmd = [sys.executable, "-m", "replication.simulate", "+experiment=circle", f"out_dir={tmp_path / 'out'}"]
+    p = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    t0 = time.time()
+    while not list((tmp_path / "cache").rglob("*.nbc")) and time.time() - t0 < 60 and p.poll() is None:
+        time.sleep(0.05)
+    time.sleep(2.5)
+    assert p.poll() is None, "the run ended before the interrupt: the test interrupted nothing"
+    t0 = time.time()
+    p.send_signal(signal.SIGINT)
+    try:
+        p.wait(timeout=2.0)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        pytest.fail("Ctrl-C during the first compilation did not stop the run within 2 s")
+    assert time.time() - t0 < 2.0
+    assert p.returncode != 0
+    assert not list((tmp_path / "out").rglob("result.npz")), "the interrupted run still wrote its result"
+
+
+def test_compilation_guard_gives_sigint_its_default_action_only_while_compiling():
+    """The mechanism behind the test above, which depends on when the signal lands: while a dispatcher
+    has no compiled signature SIGINT takes the default action (ends the process), and Python's handler
+    is back afterwards and whenever everything is compiled already."""
+    import numba as nb
+
+    from replication.simulation import interruptible_compilation
+
+    @nb.njit
+    def fresh(a):
+        return a + 1
+
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with interruptible_compilation(fresh):
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_DFL
+        fresh(1)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with interruptible_compilation(fresh):  # compiled now: Ctrl-C raises KeyboardInterrupt as usual
+        assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
