@@ -4,6 +4,7 @@ defaults:
   - plant: qbot2
   - trajectory: circle
   - controller: proposed
+  - reading: default   # the open choices of the paper (conf/reading/default.yaml)
   - override hydra/launcher: batch   # sweeps in this process (hydra_plugins/replication_launcher); also local, slurm
   - override hydra/sweeper: batch    # the basic sweeper without its 0.1 s-per-job up-front composition
   - override hydra/job_logging: stdout   # no log files in the output folders
@@ -25,7 +26,7 @@ observer:         # NESO, eqs (24)-(25), Remark 3
 
 disturbance:      # Section 4.1 (D-DIST)
   enabled: true
-  entry: lumped   # where the disturbance enters (D-DIST; the options: params.DisturbanceParams)
+  entry: ${reading.disturbance_entry}   # where the disturbance enters (D-DIST; the options: params.DisturbanceParams)
   mean: 5.0
   variance: 0.1
   sample_time: 0.1
@@ -34,6 +35,7 @@ disturbance:      # Section 4.1 (D-DIST)
 
 command_filter:   # source of V_c, dV_c/dt, d2V_c/dt2 (D-VCDOT)
   omega: 200.0
+  start: ${reading.filter_start}   # D-INIT
 
 sim:
   step: 1.0e-3    # fixed RK4 step [s] (D-STEP, see results/convergence.csv: python -m replication.convergence)

@@ -323,6 +323,9 @@ class CommandFilterParams:
     """Second-order command filter that supplies V_c and its two derivatives (D-VCDOT)."""
 
     omega: float = param(200.0, gt=0, unit="rad/s")  # natural frequency, critically damped
+    # D-INIT: the filter starts on the kinematic law's V_c^raw(0) (so e_V(0) = -V_c(0) for the robot at rest),
+    # or at rest like the robot (V_c(0) = 0, e_V(0) = 0); its derivatives start at 0 either way
+    start: Literal["command", "rest"] = "command"
 
 
 @dataclass(frozen=True)
@@ -361,6 +364,7 @@ class RunParams:
     # config keys that steer composition or output, not the simulation
     NOT_PARAMS = (
         "hydra",
+        "reading",
         "out_dir",
         "run_name",
         "experiment_runs",

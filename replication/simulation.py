@@ -210,13 +210,15 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
 
 
 def initial_state(params, kernel) -> np.ndarray:
-    """Robot at rest at the trajectory's initial pose; the command filter starts on V_c^raw(0)."""
+    """Robot at rest at the trajectory's initial pose; the command filter starts on V_c^raw(0)
+    (``command_filter.start = command``) or at rest (``rest``), D-INIT."""
     x0 = np.zeros(N_STATE)
     x0[X.x : X.theta + 1] = params.trajectory.initial_pose
     x0[X.gamma_v] = x0[X.gamma_w] = kernel.aitsmc.gamma0
-    dx, out = np.empty(N_STATE), np.empty(N_OUT)
-    closed_loop(0.0, x0, inputs(0.0, 0.0, 0.0, kernel), kernel, dx, out)
-    x0[X.v_c], x0[X.omega_c] = out[Y.v_c_raw], out[Y.omega_c_raw]
+    if params.command_filter.start == "command":
+        dx, out = np.empty(N_STATE), np.empty(N_OUT)
+        closed_loop(0.0, x0, inputs(0.0, 0.0, 0.0, kernel), kernel, dx, out)
+        x0[X.v_c], x0[X.omega_c] = out[Y.v_c_raw], out[Y.omega_c_raw]
     return x0
 
 

@@ -28,6 +28,8 @@ EXTRA = [
     ["~mismatch", "sim.laps=0.5"],
     ["+extra_key=3", "trajectory=eight", "trajectory.eight_speed=peak"],
     ["hydra.sweep.dir=/tmp/x", "hydra/launcher=local", "controller=group1"],
+    ["reading=literal", "controller=group2", "trajectory=eight"],
+    ["reading.eight_x0=-0.5", "trajectory=eight", "reading.filter_start=rest", "controller=proposed"],
 ]
 
 

@@ -209,3 +209,43 @@ def test_long_run_shows_its_progress():
     threading.Timer(1.3, done.set).start()
     th.join(timeout=5)
     assert "[run]" in buf.getvalue() and "s of about 8000 s" in buf.getvalue(), buf.getvalue()
+
+
+@pytest.mark.parametrize(
+    "overrides, key, want",
+    [
+        (["reading=literal", "controller=group2"], ("controller", "dynamic", "surface"), "printed"),
+        (["reading=literal", "controller=proposed"], ("controller", "kinematic", "vc_form"), "printed"),
+        (["reading=literal", "controller=proposed"], ("controller", "dynamic", "q1"), 1.4),
+        (["reading.q1=0.5", "reading.p1=1.5"], ("controller", "dynamic", "q1"), 0.5),
+        (["reading.eight_x0=-0.5", "trajectory=eight"], ("trajectory", "initial_pose"), (-0.5, 0.0, 0.0)),
+        (["reading.eight_x0=-0.5", "trajectory=circle"], ("trajectory", "initial_pose"), (0.0, 0.0, 0.0)),
+        (["reading.filter_start=rest"], ("command_filter", "start"), "rest"),
+        (["reading.disturbance_entry=force"], ("disturbance", "entry"), "force"),
+    ],
+)
+def test_reading_keys_reach_the_fields_they_steer(overrides, key, want):
+    """A reading (conf/reading/) sets each open choice once; the value must arrive in the field it names,
+    and only on the runs whose path or law has that field."""
+    from replication.compose import compose_all
+
+    p = RunParams.from_cfg(compose_all([overrides])[0])
+    got = p
+    for k in key:
+        got = getattr(got, k)
+    assert got == want, f"{overrides}: {'.'.join(key)} = {got!r}, expected {want!r}"
+
+
+@pytest.mark.parametrize("start", ["command", "rest"])
+def test_command_filter_start_D_INIT(start):
+    """D-INIT: the command filter starts on V_c^raw(0) (e_V(0) = -V_c^raw(0), the robot being at rest)
+    or at rest (V_c(0) = 0 = V(0)); its derivatives start at 0 either way."""
+    from replication.compose import compose_all
+    from replication.simulation import run_params
+
+    cfg = compose_all([[f"command_filter.start={start}", "sim.laps=0.01"]])[0]
+    s = run_params(RunParams.from_cfg(cfg)).signals
+    assert s["v_c_raw"][0] > 0.1, s["v_c_raw"][0]  # the circle's kinematic law commands a forward speed at t = 0
+    want = (s["v_c_raw"][0], s["omega_c_raw"][0]) if start == "command" else (0.0, 0.0)
+    assert (s["v_c"][0], s["omega_c"][0]) == want, (start, s["v_c"][0], s["omega_c"][0], want)
+    assert s["dv_c"][0] == s["domega_c"][0] == 0.0

@@ -12,5 +12,5 @@ dynamic:
   beta: 4.0
   k: 0.05
   gamma0: 0.0
-  surface: damped               # D-AITSMC
-  adaptive_law: leaky           # D-ADAPT
+  surface: ${reading.aitsmc_surface}   # D-AITSMC
+  adaptive_law: ${reading.adaptive_law}   # D-ADAPT

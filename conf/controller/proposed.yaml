@@ -7,16 +7,16 @@ kinematic:
   k1: 4.0
   k2: 8.0
   b7: 0.01
-  vc_form: exact       # D-VC
+  vc_form: ${reading.vc_form}   # D-VC
   sign_layer: 0.0      # sat() layer for sgn(zeta); 0 = sgn (D-SAT)
 dynamic:
   eps: ${controller.kinematic.eps}   # Table 2 has one epsilon (0.5) for both theorems
   T3: 0.5
   alpha: 30.0
   beta: 10.0
-  p1: 1.6666666666666667   # 5/3, Table 2 (D-PQ)
-  q1: 1.4                  # 7/5, Table 2 (D-PQ)
+  p1: ${reading.p1}   # D-PQ
+  q1: ${reading.q1}   # D-PQ
   c4: 0.01
   sat_layer: 0.05          # Remark 5 boundary layer (D-SAT)
-  reaching: proof          # D-REACH
-  edot_floor: 1.0e-3
+  reaching: ${reading.reaching}   # D-REACH
+  edot_floor: ${reading.edot_floor}   # D-REACH
