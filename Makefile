@@ -34,7 +34,7 @@ $(TARGETS_MK): $(wildcard $(M)/*.py conf/*.yaml conf/*/*.yaml) | $(VENV)/.instal
 	@mkdir -p $(@D)
 	$(PY) -m replication.catalog make > $@.tmp && mv $@.tmp $@
 
-BASE_CONF := conf/config.yaml $(wildcard conf/plant/*.yaml conf/controller/*.yaml)
+BASE_CONF := conf/config.yaml conf/reading/default.yaml $(wildcard conf/plant/*.yaml conf/controller/*.yaml)
 # One compilation per source tree (the numba cache folder is named by a hash of the package's sources),
 # filled by a single recipe before any parallel one reads it.
 WARM := $(CACHE_DIR)/.warm
@@ -91,11 +91,12 @@ endef
 $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 
 ALL_CONF := $(BASE_CONF) $(wildcard conf/experiment/*.yaml conf/trajectory/*.yaml)
-results/claims.csv results/features.csv &: $(RESULTS) $(SRC_claims)
+# the tie band comes from the step study and the Monte Carlo seed spread
+results/claims.csv results/features.csv &: $(RESULTS) $(SRC_claims) results/convergence.csv results/ablations/montecarlo.csv
 	$(PY) -m replication.claims
 results/theory.json results/theory.md &: $(SRC_theory) | $(WARM)
 	$(PY) -m replication.theory
-results/sensitivity.csv: $(SRC_sensitivity) $(ALL_CONF) | $(WARM)
+results/sensitivity.csv: $(SRC_sensitivity) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
 	$(PY) -m replication.sensitivity
 results/convergence.csv: $(SRC_convergence) $(ALL_CONF) | $(WARM)
 	$(PY) -m replication.convergence

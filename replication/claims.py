@@ -4,9 +4,12 @@
 
 Each claim is a function of per-run features (RMS, settling times, heading overshoot, in-window error)
 returning True (holds), False (fails) or None (cannot be judged, "n/a") and the evidence (counts).
-``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration;
-tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI verifies the
-ledger.  sensitivity.py evaluates the same claims under the other readings of the paper.
+Every comparison is made within a tie band (``Band``) measured from the numerical error: differences
+smaller than the two values' errors are ties, counted as ties, and a claim decided only by ties is a
+"tie".  ``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration, with
+its reason; tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI
+verifies the ledger; tests/test_claim_functions.py checks each claim function on tables with known
+answers.  sensitivity.py and readings.py evaluate the same claims under the other readings of the paper.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ import pandas as pd
 from .catalog import PAPER_TABLES, PATHS, STRATEGIES, cells, load_cell, speeds
 from .metrics import settle_time
 from .outputs import write_text
+from .params import SimParams
 from .result import SimResult
 
 POS_TOL = 0.05  # [m]   position error that counts as "converged"
@@ -98,44 +102,131 @@ def load_results(root: str | Path) -> dict:
     return {cell: load_cell(root, *cell) for cell in cells()}
 
 
+# ------------------------------------------------------------------------------------------ tie band
+TIE = "tie"  # a claim whose deciding comparisons are all inside the tie band (neither holds nor fails)
+
+
+@dataclass(frozen=True)
+class Band:
+    """The numerical error of each compared value: two values are a tie when they differ by no more than
+    the sum of their errors.  An RMS value x has error ``rel |x| + abs_``; a settling time ``dt``.
+
+    Our runs: ``rel`` = the step error at the default step (Richardson: 16/15 of the largest relative
+    change when h is halved, results/convergence.csv) plus twice the largest relative seed spread of the
+    Monte Carlo study; ``dt`` = one record_dt.  The paper's tables: ``abs_`` = half a unit of the coarsest
+    printed digit (some cells have 4 decimals)."""
+
+    rel: float = 0.0
+    abs_: float = 0.0
+    dt: float = 0.0  # [s]
+    source: str = "exact comparison"
+
+    def err(self, x: float) -> float:
+        return self.rel * abs(x) + self.abs_
+
+    def cmp(self, a: float, b: float, ea: float | None = None, eb: float | None = None) -> int:
+        """-1 if a < b beyond the band, +1 if a > b beyond it, 0 for a tie (ea, eb: errors if not err())."""
+        if a == b:  # also inf == inf: two runs that never settle
+            return 0
+        tol = (self.err(a) if ea is None else ea) + (self.err(b) if eb is None else eb)
+        return 0 if abs(a - b) <= tol else (-1 if a < b else 1)
+
+    def cmp_time(self, a: float, b: float) -> int:
+        return self.cmp(a, b, self.dt, self.dt)
+
+    def ratio(self, num: float, den: float) -> tuple[float, float]:
+        """num / den and its error."""
+        r = num / den
+        return r, abs(r) * (self.err(num) / abs(num) + self.err(den) / abs(den))
+
+    def describe(self) -> str:
+        parts = [f"+-{100 * self.rel:.2g} % per RMS value"] if self.rel else []
+        parts += [f"+-{self.abs_:g} per value"] if self.abs_ else []
+        parts += [f"+-{self.dt:g} s per settling time"] if self.dt else []
+        return (", ".join(parts) or "none") + f" ({self.source})"
+
+
+EXACT = Band()
+PAPER_BAND = Band(abs_=5e-5, source="half a unit of the paper's coarsest printed digit, 1e-4")
+
+
+CONVERGENCE_CSV = "results/convergence.csv"
+MONTECARLO_CSV = "results/ablations/montecarlo.csv"
+
+
+def default_band() -> Band:
+    """The band of REPORT.md's ledgers: from CONVERGENCE_CSV and MONTECARLO_CSV (make builds both first)."""
+    sim = SimParams()
+    return measured_band(pd.read_csv(CONVERGENCE_CSV), pd.read_csv(MONTECARLO_CSV), sim.step, sim.record_dt)
+
+
+def measured_band(convergence: pd.DataFrame, montecarlo: pd.DataFrame | None, step: float, dt: float) -> Band:
+    """Band from the step-convergence study (rows at the default ``step``) and the Monte Carlo study."""
+    at = convergence[convergence.step == step]
+    step_err = 16 / 15 * float(at[["rel_change_RMS_xy", "rel_change_RMS_theta"]].max().max())
+    source = f"step error {100 * step_err:.2g} % at h = {step:g} s"
+    seed = 0.0
+    if montecarlo is not None and len(montecarlo):
+        ok = montecarlo[montecarlo.status == "ok"]
+        g = ok.groupby(["trajectory", "strategy", "speed", "neso_on"])[["RMS_xy", "RMS_theta"]]
+        seed = 2 * float((g.std() / g.mean()).max().max())
+        source += f" + seed spread {100 * seed:.2g} % (2 sd over {ok.seed.nunique()} seeds)"
+    return Band(rel=step_err + seed, dt=dt, source=source)
+
+
+def _verdict(wins: int, ties: int, losses: int):
+    """holds (every comparison decided for the claim), fails (one decided against it), else a tie."""
+    return False if losses else (True if not ties else TIE)
+
+
+def _counts(wins: int, ties: int, n: int) -> str:
+    return f"{wins}/{n}" + (f" ({ties} tied)" if ties else "")
+
+
 # ------------------------------------------------------------------------------------------ claims
 def _cells(F: pd.DataFrame, neso=None):
     d = F if neso is None else F[F.neso == neso]
     return d.groupby(["trajectory", "speed", "neso"])
 
 
-def _lowest(F: pd.DataFrame, neso: bool) -> tuple[bool, str]:
-    n = k = 0
+def _lowest(F: pd.DataFrame, neso: bool, band: Band):
+    n = wins = ties = 0
     for _, g in _cells(F, neso):
+        g = g.set_index("strategy")
         for m in ("RMS_xy", "RMS_theta"):
             n += 1
-            k += g.loc[g[m].idxmin(), "strategy"] == "proposed"
-    return k == n, f"proposed lowest in {k}/{n} cell-metrics"
+            c = band.cmp(g.loc["proposed", m], g[m].drop("proposed").min())
+            wins, ties = wins + (c < 0), ties + (c == 0)
+    return _verdict(wins, ties, n - wins - ties), f"proposed lowest in {_counts(wins, ties, n)} cell-metrics"
 
 
-def c_lowest_without(F):
-    return _lowest(F, False)
+def c_lowest_without(F, band=EXACT):
+    return _lowest(F, False, band)
 
 
-def c_lowest_with(F):
-    return _lowest(F, True)
+def c_lowest_with(F, band=EXACT):
+    return _lowest(F, True, band)
 
 
-def c_neso_reduces(F):
+def c_neso_reduces(F, band=EXACT):
+    """Every strategy's RMS lower with NESO, beyond the band, in a majority of its 18 comparisons."""
     parts, ok = [], True
     for c in STRATEGIES:
         d = F[F.strategy == c].pivot_table(
             index=["trajectory", "speed"], columns="neso", values=["RMS_xy", "RMS_theta"]
         )
-        lower = int((d.xs(True, axis=1, level=1) < d.xs(False, axis=1, level=1)).to_numpy().sum())
-        ok &= lower > d.size / 4  # a majority of the 18 comparisons
-        parts.append(f"{c} {lower}/{d.size // 2}")
+        on, off = d.xs(True, axis=1, level=1).to_numpy().ravel(), d.xs(False, axis=1, level=1).to_numpy().ravel()
+        cmp = [band.cmp(a, b) for a, b in zip(on, off)]
+        lower, tied = cmp.count(-1), cmp.count(0)
+        ok &= lower > len(cmp) / 2
+        parts.append(f"{c} {_counts(lower, tied, len(cmp))}")
     return ok, "RMS lower with NESO: " + ", ".join(parts)
 
 
-def c_neso_window(F):
+def c_neso_window(F, band=EXACT):
     """Where the disturbance measurably raises the error (without NESO, in-window > IMPACT x the
-    window before), NESO must cut the in-window error by >= 20 % in most runs of every strategy."""
+    window before), NESO must cut the in-window error by >= 20 % in most runs of every strategy.
+    (Both thresholds are far outside the tie band.)"""
     ok, parts = None, []  # None: the disturbance is visible in no run, so the claim cannot be judged
     for c in STRATEGIES:
         d = F[F.strategy == c].pivot_table(index=["trajectory", "speed"], columns="neso", values=["win_err", "pre_err"])
@@ -149,67 +240,91 @@ def c_neso_window(F):
     return ok, "; ".join(parts)
 
 
-def c_speed(F):
-    n = k = 0
+def c_speed(F, band=EXACT):
+    n = rising = tied = 0
     for _, g in F.groupby(["trajectory", "strategy", "neso"]):
         n += 1
-        k += bool(np.all(np.diff(g.sort_values("speed")["RMS_xy"].to_numpy()) > 0))
-    return k == n, f"RMS_xy increases with speed in {k}/{n} series"
+        x = g.sort_values("speed")["RMS_xy"].to_numpy()
+        steps = [band.cmp(b, a) for a, b in zip(x[:-1], x[1:])]
+        rising += all(c > 0 for c in steps)
+        tied += min(steps) == 0 and -1 not in steps
+    return _verdict(
+        rising, tied, n - rising - tied
+    ), f"RMS_xy increases with speed in {_counts(rising, tied, n)} series"
 
 
-def c_fastest(F):
-    n = first = second = 0
+def c_fastest(F, band=EXACT):
+    n = first = second = tied = 0
     for _, g in _cells(F):
         n += 1
-        order = g.sort_values("t_pos")["strategy"].tolist()
-        first += order[0] == "proposed"
-        second += order[0] == "proposed" and order[1] == "group1"
+        t = g.set_index("strategy")["t_pos"]
+        c1 = band.cmp_time(t["proposed"], min(t["group1"], t["group2"]))
+        c2 = band.cmp_time(t["group1"], t["group2"])
+        first += c1 < 0
+        second += c1 < 0 and c2 < 0
+        tied += c1 <= 0 and c2 <= 0 and 0 in (c1, c2)
     return (
-        first == n and second == n,
-        f"proposed fastest to {POS_TOL} m in {first}/{n} runs, then Group 1 in {second}/{n}",
+        _verdict(second, tied, n - second - tied),
+        f"proposed fastest to {POS_TOL} m in {first}/{n} runs, then Group 1 in {_counts(second, tied, n)}",
     )
 
 
-def c_velocity_fastest(F):
-    n = k = 0
+def c_velocity_fastest(F, band=EXACT):
+    n = k = tied = 0
     for _, g in _cells(F):
         n += 1
-        k += g.loc[g["t_vel"].idxmin(), "strategy"] == "proposed"
-    return k == n, f"proposed velocity errors settle first in {k}/{n} runs"
+        t = g.set_index("strategy")["t_vel"]
+        c = band.cmp_time(t["proposed"], min(t["group1"], t["group2"]))
+        k, tied = k + (c < 0), tied + (c == 0)
+    return _verdict(k, tied, n - k - tied), f"proposed velocity errors settle first in {_counts(k, tied, n)} runs"
 
 
-def c_square_oscillation(F):
+def c_square_oscillation(F, band=EXACT):
     d = F[F.trajectory == "square"]
-    ok, parts = True, []
+    wins = ties = n = 0
+    parts = []
     for neso in (False, True):
         g = d[d.neso == neso].pivot_table(index="speed", columns="strategy", values="overshoot")
-        more = bool(((g["group1"] > g["proposed"]) & (g["group2"] > g["proposed"])).all())
-        grows = all(bool(np.all(np.diff(g[c].to_numpy()) > 0)) for c in ("group1", "group2"))
-        ok &= more and grows
+        for base in ("group1", "group2"):
+            cmp = [band.cmp(b, p) for b, p in zip(g[base], g["proposed"])]  # baseline more than the proposed
+            cmp += [band.cmp(b, a) for a, b in zip(g[base].to_numpy()[:-1], g[base].to_numpy()[1:])]  # grows
+            n, wins, ties = n + len(cmp), wins + cmp.count(1), ties + cmp.count(0)
         parts.append(
             f"NESO {'on' if neso else 'off'}: heading overshoot [rad] by speed "
             + "; ".join(f"{c} " + "/".join(f"{x:.3f}" for x in g[c]) for c in STRATEGIES)
         )
-    return ok, " | ".join(parts)
+    return _verdict(wins, ties, n - wins - ties), f"{_counts(wins, ties, n)} comparisons as claimed | " + " | ".join(
+        parts
+    )
 
 
-def c_group2_square(F):
+def c_group2_square(F, band=EXACT):
     d = F[(F.trajectory == "square") & (F.speed == max(speeds("square")))]
-    worst = [d[d.neso == n].set_index("strategy")["RMS_xy"].idxmax() for n in (False, True)]
-    return all(
-        w == "group2" for w in worst
-    ), f"highest RMS_xy on the square at {max(speeds('square'))} m/s: {worst} (NESO off, on)"
+    cmp, worst = [], []
+    for n in (False, True):
+        r = d[d.neso == n].set_index("strategy")["RMS_xy"]
+        worst.append(r.idxmax())
+        cmp.append(band.cmp(r["group2"], r.drop("group2").max()))
+    wins, ties = cmp.count(1), cmp.count(0)
+    return _verdict(wins, ties, 2 - wins - ties), (
+        f"highest RMS_xy on the square at {max(speeds('square'))} m/s: {worst} (NESO off, on)"
+        + (f"; {ties} within the tie band" if ties else "")
+    )
 
 
-def c_low_speed_advantage(F):
-    k, parts = 0, []
+def c_low_speed_advantage(F, band=EXACT):
+    """proposed / best baseline RMS_xy (without NESO) smallest at the lowest speed on every path."""
+    wins = ties = 0
+    parts = []
     d = F[F.neso == False]  # noqa: E712
     for traj in PATHS:
         g = d[d.trajectory == traj].pivot_table(index="speed", columns="strategy", values="RMS_xy")
-        ratio = g["proposed"] / g[["group1", "group2"]].min(axis=1)
-        k += ratio.idxmin() == min(speeds(traj))
-        parts.append(f"{traj} " + "/".join(f"{r:.2f}" for r in ratio))
-    return k == len(PATHS), "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
+        r = [band.ratio(row["proposed"], min(row["group1"], row["group2"])) for _, row in g.iterrows()]
+        cmp = [band.cmp(r[0][0], x, r[0][1], e) for x, e in r[1:]]
+        wins, ties = wins + all(c < 0 for c in cmp), ties + (0 in cmp and 1 not in cmp)
+        parts.append(f"{traj} " + "/".join(f"{x:.2f}" for x, _ in r))
+    n = len(PATHS)
+    return _verdict(wins, ties, n - wins - ties), "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
 
 
 @dataclass(frozen=True)
@@ -217,7 +332,7 @@ class Claim:
     id: str
     source: str
     text: str
-    evaluate: Callable[[pd.DataFrame], tuple[bool | None, str]]
+    evaluate: Callable[[pd.DataFrame, Band], tuple[bool | str | None, str]]
 
 
 CLAIMS = [
@@ -248,45 +363,52 @@ CLAIMS = [
     Claim("C10", "4.4", "The proposed strategy's advantage is largest at low speed", c_low_speed_advantage),
 ]
 
-# Verdicts stated in REPORT.md's ledger for the default configuration (checked by tests/test_claims.py).
+# The verdicts REPORT.md's ledger states for the default configuration, each with its reason (checked by
+# tests/test_claims.py on fresh simulations with a freshly measured tie band).
 EXPECTED = {
-    "C1": "fails",
-    "C2": "fails",
-    "C3": "fails",
-    "C4": "holds",
-    "C5": "fails",
-    "C6": "fails",
-    "C7": "holds",
-    "C8": "fails",
-    "C9": "fails",
-    "C10": "holds",
+    "C1": (
+        "fails",
+        "Group 2 has the lower RMS_xy on the circle and the eight at 1.0 m/s (circle 0.5 m/s: a tie), "
+        "Group 1 the lower RMS_theta on the eight at 1.0 m/s",
+    ),
+    "C2": ("fails", "the same cells as C1: under the lumped disturbance NESO moves no RMS beyond the band"),
+    "C3": ("fails", "NESO's effect on RMS is inside the tie band for nearly every comparison (lumped reading)"),
+    "C4": ("holds", "inside the window NESO cuts the baselines' error where the disturbance shows"),
+    "C5": ("fails", "Group 2 on the square: RMS_xy at 0.3 m/s is below that at 0.15 m/s, with and without NESO"),
+    "C6": ("fails", "Group 2 reaches 0.05 m first in most runs; the proposed law only on about half of them"),
+    "C7": ("holds", "the predefined-time sliding surface settles e_V first in every run"),
+    "C8": ("fails", "Group 1's overshoot does not grow monotonically with speed"),
+    "C9": ("fails", "Group 1, not Group 2, has the highest RMS_xy on the square at 0.6 m/s"),
+    "C10": ("holds", "proposed / best-baseline RMS ratio is smallest at the lowest speed on every path"),
 }
 
 
 NOT_IN_TABLES = "not in the tables"
 
 
-def judge(claim: Claim, F: pd.DataFrame) -> tuple[str, str]:
-    """(verdict, evidence) of one claim on a feature table: holds, fails, n/a (cannot be judged, e.g. runs
-    diverged), or NOT_IN_TABLES when the table lacks a feature the claim needs (the paper's tables hold RMS only)."""
+def judge(claim: Claim, F: pd.DataFrame, band: Band = EXACT) -> tuple[str, str]:
+    """(verdict, evidence) of one claim on a feature table: holds, fails, tie (every deciding comparison
+    inside ``band``), n/a (cannot be judged, e.g. runs diverged), or NOT_IN_TABLES when the table lacks a
+    feature the claim needs (the paper's tables hold RMS only)."""
     if F[["RMS_xy", "RMS_theta"]].isna().any().any():
         return "n/a", f"{int(F.RMS_xy.isna().sum())} runs diverged"
     try:
-        ok, evidence = claim.evaluate(F)
+        ok, evidence = claim.evaluate(F, band)
     except KeyError as exc:
         return NOT_IN_TABLES, f"needs {exc.args[0]}"
-    return ("n/a" if ok is None else ("holds" if ok else "fails")), evidence
+    return ({None: "n/a", TIE: TIE, True: "holds", False: "fails"}[ok]), evidence
 
 
-def ledger(F: pd.DataFrame, paper: pd.DataFrame | None = None) -> pd.DataFrame:
-    """One row per claim: our verdict and evidence; with ``paper`` (paper_features()) also the verdict the
-    same claim function gives on the paper's own Tables 3-8."""
+def ledger(F: pd.DataFrame, band: Band = EXACT, paper: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row per claim: our verdict and evidence within ``band``; with ``paper`` (paper_features()) also
+    the verdict the same claim function gives on the paper's own Tables 3-8 (within PAPER_BAND)."""
     rows = []
     for c in CLAIMS:
-        verdict, evidence = judge(c, F)
+        verdict, evidence = judge(c, F, band)
         row = {"id": c.id, "source": c.source, "claim": c.text, "verdict": verdict, "evidence": evidence}
+        row["band"] = band.describe()
         if paper is not None:
-            row["paper_verdict"], row["paper_evidence"] = judge(c, paper)
+            row["paper_verdict"], row["paper_evidence"] = judge(c, paper, PAPER_BAND)
         row["test"] = f"tests/test_claims.py::test_claim[{c.id}]"
         rows.append(row)
     return pd.DataFrame(rows)
@@ -298,11 +420,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="results/claims.csv")
     a = ap.parse_args(argv)
     F = feature_table(load_results(a.results))
-    L = ledger(F, paper_features())
+    band = default_band()
+    L = ledger(F, band, paper_features())
     write_text(a.out, L.to_csv(index=False))
     write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.6g"))
     for r in L.itertuples():
         print(f"{r.id:4s} {r.verdict:6s} (paper's tables: {r.paper_verdict}) {r.claim} -- {r.evidence}")
+    print(f"tie band: {band.describe()}")
     return 0
 
 

@@ -76,7 +76,7 @@ def ledger_block() -> str:
         verdict, ev = theory[tid]
         lines.append(f"| {tid} | {src} | {text} | **{verdict}** | {cell(ev)} | - | `{test}` |")
     for r in L.itertuples():
-        flag = "" if r.verdict == EXPECTED[r.id] else " (differs from the ledger's expected verdict!)"
+        flag = "" if r.verdict == EXPECTED[r.id][0] else " (differs from the ledger's expected verdict!)"
         paper = "-" if r.paper_verdict == NOT_IN_TABLES else f"{r.paper_verdict}: {cell(r.paper_evidence)}"
         if r.paper_verdict == "fails":
             paper = "**not supported by the paper's own tables**: " + paper

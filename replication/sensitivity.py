@@ -15,7 +15,7 @@ import sys
 import pandas as pd
 
 from .batch import run_many
-from .claims import feature_table, ledger
+from .claims import default_band, feature_table, ledger
 from .compose import cell_key, compose_all, table_overrides
 from .outputs import write_text
 from .result import SimResult
@@ -63,7 +63,7 @@ def evaluate(overrides: list[str], strategies, trajectory) -> pd.DataFrame:
     cfgs = compose_all(sets)
     results = run_many(cfgs, keep_going=True)
     runs = {cell_key(c): (r if isinstance(r, SimResult) else None) for c, r in zip(cfgs, results)}
-    return ledger(feature_table(runs))
+    return ledger(feature_table(runs), default_band())
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from replication.catalog import cells
-from replication.claims import CLAIMS, NOT_IN_TABLES, judge, paper_features
+from replication.claims import CLAIMS, NOT_IN_TABLES, PAPER_BAND, Band, judge, paper_features
 
 BY_ID = {c.id: c for c in CLAIMS}
 BASE = {"group2": 3.0, "group1": 2.0, "proposed": 1.0}  # proposed lowest everywhere
@@ -82,16 +82,57 @@ def test_verdicts_on_the_papers_own_tables():
     C1, C2  fail, 17/18: on the eight at 1.0 m/s Group 1's RMS_theta is below the proposed strategy's, without
             NESO (0.13027 < 0.14563, Table 4) and with it (0.12838 < 0.14586, Table 7); every other cell-metric
             is the proposed strategy's.
-    C3      fails: Group 1's RMS is lower with NESO in only 7 of its 18 comparisons (Table 6 repeats Table 3 at
-            0.5 and 1.0 m/s, so those are ties).
+    C3      fails: Group 1's RMS is lower with NESO in only 7 of its 18 comparisons; 10 are ties within the
+            paper's rounding (Table 6 repeats Table 3 at 0.5 and 1.0 m/s, and a few cells differ by < 1e-4).
     C5      fails: RMS_xy grows with speed in 14 of 18 series.
     C9      holds: Group 2 has the highest RMS_xy on the square at 0.6 m/s, with and without NESO.
     C10     holds: proposed / best baseline is smallest at the lowest speed on all three paths."""
     P = paper_features()
     assert len(P) == 54
-    got = {cid: judge(BY_ID[cid], P) for cid in ("C1", "C2", "C3", "C5", "C9", "C10")}
+    got = {cid: judge(BY_ID[cid], P, PAPER_BAND) for cid in ("C1", "C2", "C3", "C5", "C9", "C10")}
     assert got["C1"] == ("fails", "proposed lowest in 17/18 cell-metrics")
     assert got["C2"] == ("fails", "proposed lowest in 17/18 cell-metrics")
-    assert got["C3"][0] == "fails" and "group1 7/18" in got["C3"][1], got["C3"]
+    assert got["C3"][0] == "fails" and "group1 7/18 (10 tied)" in got["C3"][1], got["C3"]
     assert got["C5"] == ("fails", "RMS_xy increases with speed in 14/18 series")
     assert got["C9"][0] == "holds" and got["C10"][0] == "holds", got
+
+
+BAND = Band(rel=0.005, dt=0.01, source="test")
+
+
+def test_band_comparisons():
+    """Two values tie when they differ by no more than the sum of their errors (rel |x| + abs_)."""
+    assert BAND.cmp(1.0, 1.009) == 0 and BAND.cmp(1.0, 1.011) == -1 and BAND.cmp(1.011, 1.0) == 1
+    assert Band(abs_=0.01).cmp(0.10, 0.119) == 0 and Band(abs_=0.01).cmp(0.10, 0.121) == -1
+    assert BAND.cmp_time(1.0, 1.015) == 0 and BAND.cmp_time(1.0, 1.025) == -1
+    assert BAND.cmp_time(float("inf"), float("inf")) == 0
+    r, e = BAND.ratio(1.0, 2.0)
+    assert r == 0.5 and abs(e - 0.005) < 1e-12  # relative errors add: 0.5 * (0.005 + 0.005)
+
+
+def test_differences_inside_the_band_are_ties_not_wins():
+    """Proposed 0.3 % below Group 1 everywhere: a win exactly, a tie within a 0.5 % band; 2 % below: a win."""
+    near = table(lambda p, s, v, n: (0.997 if s == "proposed" else 1.0) * (1 + v) * (1.0 if s != "group2" else 2.0))
+    assert verdict("C1", near) == "holds"
+    assert judge(BY_ID["C1"], near, BAND) == ("tie", "proposed lowest in 0/18 (18 tied) cell-metrics")
+    far = table(lambda p, s, v, n: (0.98 if s == "proposed" else 1.0) * (1 + v) * (1.0 if s != "group2" else 2.0))
+    assert judge(BY_ID["C1"], far, BAND)[0] == "holds"
+
+
+def test_neso_effect_inside_the_band_does_not_count_as_a_decrease():
+    """NESO lowering every RMS by 0.1 % (below a 0.5 % band) is no decrease: C3 fails; by 10 %, it holds."""
+    tiny = table(lambda p, s, v, n: BASE[s] * (1 + v) * (0.999 if n else 1.0))
+    assert verdict("C3", tiny) == "holds"  # an exact comparison is fooled
+    ok, ev = BY_ID["C3"].evaluate(tiny, BAND)
+    assert ok is False and "group2 0/18 (18 tied)" in ev, ev
+    assert BY_ID["C3"].evaluate(table(), BAND)[0] is True
+
+
+def test_speed_series_with_a_flat_step_is_a_tie():
+    flat = table(lambda p, s, v, n: BASE[s] * (1 + max(v, 0.5)) if p == "circle" else BASE[s] * (1 + v))
+    assert judge(BY_ID["C5"], flat, BAND) == ("tie", "RMS_xy increases with speed in 12/18 (6 tied) series")
+
+
+def test_group2_worst_within_the_band_is_a_tie():
+    close = table(lambda p, s, v, n: {"group2": 3.0, "group1": 2.995, "proposed": 1.0}[s] * (1 + v))
+    assert judge(BY_ID["C9"], close, BAND)[0] == "tie" and verdict("C9", close) == "holds"
