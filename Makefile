@@ -43,12 +43,14 @@ fig = figures/$(FIGURE_$(1)).pdf figures/$(FIGURE_$(1)).png
 FIGURES := $(foreach n,$(FIGURE_NUMBERS),$(call fig,$(n)))
 TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/table$(n).$(e))) tables/all.csv
 ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv results/convergence.csv
+READINGS := results/readings.csv results/readings_factors.csv results/readings_best_fit.csv conf/reading/best_fit.yaml
+READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
 LAUNCHER ?= batch
 
-.PHONY: all help test bench results figures tables report studies ablations clean venv lint
+.PHONY: all help test bench results figures tables report studies ablations readings clean venv lint
 
-all: results figures tables studies report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, REPORT.md
+all: results figures tables studies readings report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, REPORT.md
 
 help: ## List the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | column -t -s $$'\t'
@@ -80,7 +82,7 @@ endef
 $(foreach p,$(PATHS),$(eval $(call results_rule,$(p))))
 
 tables: $(TABLES) ## Tables 3-8: paper, ours, ratio (CSV, Markdown, LaTeX)
-$(TABLES) &: $(RESULTS) data/paper_tables.csv $(SRC_tables)
+$(TABLES) &: $(RESULTS) data/paper_tables.csv results/readings_best_fit.csv $(SRC_tables)
 	$(PY) -m replication.tables
 
 figures: $(FIGURES) ## Figures 4-18 (PDF and PNG)
@@ -101,8 +103,15 @@ results/sensitivity.csv: $(SRC_sensitivity) $(ALL_CONF) results/convergence.csv 
 results/convergence.csv: $(SRC_convergence) $(ALL_CONF) | $(WARM)
 	$(PY) -m replication.convergence
 
+readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices: 1024 readings from 3,024 runs (~3 min on 2 cores)
+# conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
+$(READINGS) &: $(SRC_readings) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+	$(PY) -m replication.readings
+$(READINGS_FIG) &: results/readings.csv $(SRC_readings_plot)
+	$(PY) -m replication.readings_plot
+
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md $(SRC_report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD)
+REPORT.md: report/REPORT.src.md $(SRC_report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG)
 	$(PY) -m replication.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)
@@ -131,5 +140,5 @@ bench: $(VENV)/.installed ## Benchmark: 54 runs wall time, time per step, ratio 
 	$(PY) -m replication.bench
 
 clean: ## Remove everything `make all` makes (keeps .venv)
-	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build
+	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build conf/reading/best_fit.yaml
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +

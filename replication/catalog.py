@@ -144,18 +144,7 @@ def make_variables() -> str:
         f"STUDIES := {' '.join(studies())}",
         f"CACHE_DIR := {cache_dir()}",
     ]
-    for m in (
-        "batch",
-        "theory",
-        "sensitivity",
-        "convergence",
-        "simulate",
-        "figures",
-        "tables",
-        "claims",
-        "report",
-        "aggregate",
-    ):
+    for m in sorted(f.stem for f in (ROOT / "replication").glob("*.py") if f.stem != "__init__"):
         lines.append(f"SRC_{m} := {' '.join(sources(m))}")
     for p in PATHS:
         lines.append(

@@ -16,6 +16,7 @@ import re
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from .catalog import FIGURE_KINDS, FIGURES, PATH_LABEL, TABLES, figure_stem, studies, study_title
@@ -135,7 +136,135 @@ def ablations_block() -> str:
     return "\n".join(out)
 
 
+# ------------------------------------------------------------------------------------------ readings
+DECIDES = 0.25  # a factor decides a claim when flipping it moves the claim's share of "holds" by this much
+MATCH_RATIO = 1.1  # "reproduces the magnitudes": median |ours / paper - 1| within 10 %
+
+
+def _readings():
+    from .readings import FACTORS
+
+    R = pd.read_csv("results/readings.csv", keep_default_na=False)
+    return R, FACTORS, pd.read_csv("results/readings_factors.csv", keep_default_na=False)
+
+
+def _flipped(row, factors) -> str:
+    on = [f"{f.id} {f.name}" for f in factors if int(row[f.name])]
+    return ", ".join(on) or "(defaults)"
+
+
+def deciding(R: pd.DataFrame, factors, claim: str) -> list[tuple[str, float]]:
+    """(factor, change of the share of readings where the claim holds when the factor is flipped)."""
+    judged = R[R[claim] != "n/a"]
+    out = []
+    for f in factors:
+        on, off = judged[judged[f.name] == 1], judged[judged[f.name] == 0]
+        if len(on) and len(off):
+            d = (on[claim] == "holds").mean() - (off[claim] == "holds").mean()
+            if abs(d) >= DECIDES:
+                out.append((f"{f.id} {f.name}", float(d)))
+    return sorted(out, key=lambda x: -abs(x[1]))
+
+
+def status(claim: str, R: pd.DataFrame, factors, ours: str, paper: str) -> str:
+    """replicated / not replicated / depends on reading / not supported by the paper's own tables."""
+    verdicts = set(R[R[claim] != "n/a"][claim])
+    if paper in ("fails", "tie"):
+        head = "not supported by the paper's own tables"
+    elif verdicts == {"holds"}:
+        head = "replicated (in every reading)"
+    elif "holds" not in verdicts:
+        head = "not replicated (in no reading)"
+    else:
+        dec = deciding(R, factors, claim)
+        by = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in dec[:3]) or "no single choice"
+        head = f"depends on reading: decided by {by}"
+    share = (R[claim] == "holds").sum()
+    return f"{head}; default reading: {ours}; holds in {share}/{len(R)} readings"
+
+
+def summary_block() -> str:
+    R, factors, _ = _readings()
+    L = pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
+    lines = ["| id | claim | status | paper's own tables |", "|---|---|---|---|"]
+    for c in CLAIMS:
+        r = L.loc[c.id]
+        lines.append(
+            f"| {c.id} | {c.text} | {cell(status(c.id, R, factors, r.verdict, r.paper_verdict))} | {r.paper_verdict} |"
+        )
+    default = R[R.changes == 0].iloc[0]
+    lines += [
+        "",
+        f"Headline count (proposed strategy lowest, of 36 cell-metrics): default reading {default.best}"
+        f"{f' (+{default.best_tied} tied)' if default.best_tied else ''}; over the {len(R)} readings of the search "
+        f"{R.best.min()} to {R.best.max()} (median {R.best.median():.0f}); winners agree with the paper in "
+        f"{default.agree}/36 by default, {R.agree.min()} to {R.agree.max()} over the search.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def readings_block() -> str:
+    R, factors, F = _readings()
+    lines = [
+        "| factor | deviation | alternative (default: conf/reading/default.yaml) | cells it steers | strategies | paths |",
+        "|---|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r.factor} | {r.deviation} | {cell(r.alternative)} | {r.cells} | {r.strategies} | {r.paths} |"
+        for r in F.itertuples()
+    ]
+    top = R.sort_values(["agree", "best", "med_log", "changes"], ascending=[False, False, True, True], kind="stable")
+    lines += [
+        "",
+        "The ten best-agreeing readings (agree: our lowest strategy is the paper's, of 36 cell-metrics; best: the "
+        "proposed strategy lowest; med: median |log(ours / paper)| over the 108 cells and per strategy):",
+        "",
+        "| rank | choices flipped from the defaults | agree | best | med | med Group 2 | med Group 1 | med proposed |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for i, (_, r) in enumerate(top.head(10).iterrows(), 1):
+        lines.append(
+            f"| {i} | {cell(_flipped(r, factors))} | {r.agree}{f' (+{r.agree_tied})' if r.agree_tied else ''} | "
+            f"{r.best}{f' (+{r.best_tied})' if r.best_tied else ''} | {r.med_log:.3f} | {r.med_log_group2:.3f} | "
+            f"{r.med_log_group1:.3f} | {r.med_log_proposed:.3f} |"
+        )
+    default = R[R.changes == 0].iloc[0]
+    tol = float(np.log(MATCH_RATIO))
+    both = R[(R.agree == 36) & (R.med_log <= tol)]
+    closest = R.sort_values("med_log").iloc[0]
+    diverged = int((R.C1 == "n/a").sum())
+    lines += [
+        "",
+        f"Default reading: agree {default.agree}/36, best {default.best}/36, median |log ratio| {default.med_log:.3f}. "
+        f"Does any reading reproduce both the paper's ranking (all 36 winners) and its magnitudes (median "
+        f"|log ratio| <= log {MATCH_RATIO:g} = {tol:.3f})? **{'yes' if len(both) else 'no'}**"
+        + (f" ({len(both)} readings)." if len(both) else ": ")
+        + (
+            ""
+            if len(both)
+            else f"the most winners any reading matches is {R.agree.max()}/36; the closest magnitudes are "
+            f"{closest.med_log:.3f} ({cell(_flipped(closest, factors))}, agree {closest.agree}/36)."
+        ),
+        f"{diverged} of the {len(R)} readings contain a diverged run (their claims are n/a and their cells do not "
+        "count as agreements).",
+        "",
+        "Which choices decide each claim (the change of the share of readings in which the claim holds when one "
+        f"choice is flipped, listed from {100 * DECIDES:.0f} percentage points):",
+        "",
+        "| claim | verdicts over the readings | deciding choices |",
+        "|---|---|---|",
+    ]
+    for c in CLAIMS:
+        counts = R[c.id].value_counts()
+        shown = ", ".join(f"{v} {n}" for v, n in counts.items())
+        dec = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(R, factors, c.id)) or "none"
+        lines.append(f"| {c.id} | {shown} | {cell(dec)} |")
+    return "\n".join(lines) + "\n"
+
+
 BLOCKS = {
+    "summary": summary_block,
+    "readings": readings_block,
     "ablations": ablations_block,
     "tables": tables_block,
     "figures": figures_block,

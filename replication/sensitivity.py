@@ -18,39 +18,23 @@ from .batch import run_many
 from .claims import default_band, feature_table, ledger
 from .compose import cell_key, compose_all, table_overrides
 from .outputs import write_text
+from .readings import FACTORS
 from .result import SimResult
 
 ALL = ("group2", "group1", "proposed")
-# (deviation id, description, overrides, strategies they apply to, trajectories they apply to)
+# (deviation id, description, overrides, strategies they apply to, trajectories they apply to): the
+# defaults, each factor of the reading search alone (a reading key steers only the runs that use it, so
+# it applies to all), and the choices that are not binary readings
 VARIANTS = [
     ("-", "defaults", [], ALL, None),
-    ("D-DIST", "disturbance enters as a force", ["disturbance.entry=force"], ALL, None),
+    *[(f.id, f.alternative, list(f.overrides), ALL, None) for f in FACTORS],
     ("D-DIST", "disturbance enters as wheel torques", ["disturbance.entry=wheel_torque"], ALL, None),
     ("D-DIST", "disturbance window [0.1, 0.3]", ["disturbance.t1=0.1", "disturbance.t2=0.3"], ALL, None),
     ("D-DIST", "no disturbance", ["disturbance.enabled=false"], ALL, None),
     ("D-TSIM", "two laps", ["sim.laps=2"], ALL, None),
     ("D-SAT", "sign instead of sat (layer 0)", ["controller.dynamic.sat_layer=0.0"], ("proposed",), None),
     ("D-SAT", "wide sat layer 0.2", ["controller.dynamic.sat_layer=0.2"], ("proposed",), None),
-    ("D-VC", "v_c as printed in (16)", ["controller.kinematic.vc_form=printed"], ("proposed",), None),
-    (
-        "D-PQ",
-        "Remark 4 exponents p1 = 1.5, q1 = 0.5",
-        ["controller.dynamic.p1=1.5", "controller.dynamic.q1=0.5"],
-        ("proposed",),
-        None,
-    ),
-    (
-        "D-REACH",
-        "reaching terms outside (nonsingular)",
-        ["controller.dynamic.reaching=nonsingular"],
-        ("proposed",),
-        None,
-    ),
     ("D-VCDOT", "command filter 50 rad/s", ["command_filter.omega=50"], ALL, None),
-    ("D-EIGHT0", "figure-eight start x0 = -0.5", ["trajectory.initial_pose=[-0.5,0.0,0.0]"], ALL, "eight"),
-    ("D-SPEED", "figure-eight speed = its peak speed", ["trajectory.eight_speed=peak"], ALL, "eight"),
-    ("D-AITSMC", "Group 2 surface as printed (undamped)", ["controller.dynamic.surface=printed"], ("group2",), None),
-    ("D-ADAPT", "Group 2 integral adaptive law", ["controller.dynamic.adaptive_law=integral"], ("group2",), None),
 ]
 
 

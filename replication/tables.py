@@ -2,8 +2,9 @@
 
     python -m replication.tables [--results results/runs] [--out tables]
 
-Reads the 54 result files and ``data/paper_tables.csv`` (the only place the paper's numbers live;
-they appear only in the "paper" column).  Writes tables/table{3..8}.{csv,md,tex} and tables/all.csv.
+Reads the 54 result files, ``data/paper_tables.csv`` (the only place the paper's numbers live; they
+appear only in the "paper" rows) and the best-fit reading's RMS of the reading search
+(results/readings_best_fit.csv, readings.py).  Writes tables/table{3..8}.{csv,md,tex} and tables/all.csv.
 """
 
 from __future__ import annotations
@@ -40,12 +41,26 @@ def ours(results: str | Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def side_by_side(results: str | Path) -> pd.DataFrame:
-    """Tidy table: table, trajectory, neso, metric, strategy, speed, paper, ours, ratio (= ours / paper)."""
+ROWS = {  # column of the tidy table -> (row label, format)
+    "paper": ("paper", "{:.5g}"),
+    "ours": ("ours (default)", "{:.5f}"),
+    "ratio": ("ratio", "{:.2f}"),
+    "best_fit": ("best-fit reading", "{:.5f}"),
+    "ratio_best_fit": ("ratio", "{:.2f}"),
+}
+KEY = ["trajectory", "neso", "strategy", "speed"]
+
+
+def side_by_side(results: str | Path, best_fit: str | Path) -> pd.DataFrame:
+    """Tidy table: table, trajectory, neso, metric, strategy, speed, paper, ours, ratio (= ours / paper),
+    best_fit (the best-fit reading, conf/reading/best_fit.yaml), ratio_best_fit (= best_fit / paper)."""
     paper = pd.read_csv(PAPER).rename(columns={"value": "paper"})
-    o = ours(results).melt(id_vars=["trajectory", "neso", "strategy", "speed"], var_name="metric", value_name="ours")
-    df = paper.merge(o, on=["trajectory", "neso", "strategy", "speed", "metric"], how="left", validate="1:1")
+    o = ours(results).melt(id_vars=KEY, var_name="metric", value_name="ours")
+    b = pd.read_csv(best_fit).melt(id_vars=KEY, var_name="metric", value_name="best_fit")
+    df = paper.merge(o, on=[*KEY, "metric"], how="left", validate="1:1")
+    df = df.merge(b, on=[*KEY, "metric"], how="left", validate="1:1")
     df["ratio"] = df["ours"] / df["paper"]
+    df["ratio_best_fit"] = df["best_fit"] / df["paper"]
     order = {s: i for i, s in enumerate(STRATEGIES)}
     df = df.sort_values(
         ["table", "metric", "strategy", "speed"], key=lambda c: c.map(order) if c.name == "strategy" else c
@@ -58,13 +73,13 @@ def _wide(df: pd.DataFrame) -> list[tuple[str, list[str]]]:
     rows = []
     for metric in ("RMS_xy", "RMS_theta"):
         d = df[df.metric == metric]
-        for what, fmt in (("paper", "{:.5g}"), ("ours", "{:.5f}"), ("ratio", "{:.2f}")):
+        for what, (label, fmt) in ROWS.items():
             cells = [
                 fmt.format(d[(d.strategy == s) & (d.speed == v)][what].iloc[0])
                 for s in STRATEGIES
                 for v in sorted(d[d.strategy == s].speed.unique())
             ]
-            rows.append((f"{METRIC[metric]} {what}", cells))
+            rows.append((f"{METRIC[metric]} {label}", cells))
     return rows
 
 
@@ -74,7 +89,7 @@ def markdown(df: pd.DataFrame, number: int) -> str:
     head = ["RMS"] + [f"{STRATEGY_LABEL[s].split(' (')[0]} {v}" for s in STRATEGIES for v in speeds]
     lines = [
         f"**Table {number}.** RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} "
-        f"NESO (speeds in m/s; ratio = ours / paper).",
+        f"NESO (speeds in m/s; ratio = the row above / paper; best-fit reading: conf/reading/best_fit.yaml).",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
@@ -92,7 +107,7 @@ def latex(df: pd.DataFrame, number: int) -> str:
         r"\centering",
         r"\small",
         rf"\caption{{RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} NESO: "
-        r"paper, ours, ratio.}",
+        r"paper, ours (default reading), ratio to the paper, best-fit reading, ratio to the paper.}",
         rf"\label{{tab:table{number}}}",
         rf"\begin{{tabular}}{{{cols}}}",
         r"\hline",
@@ -106,8 +121,8 @@ def latex(df: pd.DataFrame, number: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_all(results: str | Path, out: str | Path) -> pd.DataFrame:
-    df = side_by_side(results)
+def write_all(results: str | Path, out: str | Path, best_fit: str | Path) -> pd.DataFrame:
+    df = side_by_side(results, best_fit)
     out = Path(out)
     write_text(out / "all.csv", df.to_csv(index=False, float_format="%.6g"))
     for number in TABLES.values():
@@ -122,8 +137,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", default="results/runs")
     ap.add_argument("--out", default="tables")
+    ap.add_argument("--best-fit", default="results/readings_best_fit.csv", help="made by replication.readings")
     a = ap.parse_args(argv)
-    write_all(a.results, a.out)
+    write_all(a.results, a.out, a.best_fit)
     return 0
 
 
