@@ -33,6 +33,8 @@ from .result import SimResult
 POS_TOL = 0.05  # [m]   position error that counts as "converged"
 VEL_TOL = 0.01  # [m/s] and [rad/s] for e_v, e_omega
 IMPACT = 1.2  # in-window / pre-window error above which the disturbance has a measurable impact
+CORNER_WINDOW = 1.0  # [s] after a corner of the square in which its control peak is measured
+NESO_TOL = 0.2  # relative RMS estimation error of F_m that counts as "NESO estimates the disturbance"
 
 
 def features(res: SimResult) -> dict:
@@ -42,30 +44,76 @@ def features(res: SimResult) -> dict:
                   opens (and, on the square, before the first corner) [s]
     overshoot     -min e_theta [rad]: on the square e_theta steps by +pi/2 at each corner, so a negative
                   e_theta is the swing past the new heading (the "oscillation" of Section 4.3)
+    osc_early     back-and-forth of the heading error over the same initial period: its total variation
+                  minus its net change [rad] (0 for a monotone transient; Section 4.1's "oscillation in
+                  the early control stages")
     win_err, pre_err  RMS position error [m] inside the disturbance window and in an equally long
                   window just before it
+    neso_err      NESO's relative RMS estimation error of F_m inside the window, the worse channel:
+                  RMS(x3^ - F_m) / RMS(F_m) (the observer always runs, so with or without feedforward)
+    u_peak        max |u_r|, |u_l| over the run [V]
+    square only (corners at t_k = k side / speed, k >= 1; the start's 90-degree turn is the first turn):
+    turn2_err     RMS position error [m] over the side after the second turn (t_1 to t_2)
+    u_corner      max |u| within CORNER_WINDOW after each corner, the largest over the corners [V]
+    t_recover     mean over the corners of the time until the position error stays below POS_TOL for
+                  the rest of that side [s] (inf: never)
     """
     s, cfg = res.signals, res.config
     t = s["t"]
     T = t[-1]
     t1, t2 = cfg["disturbance"]["t1"] * T, cfg["disturbance"]["t2"] * T
     end = t1
-    if cfg["trajectory"]["name"] == "square":
+    square = cfg["trajectory"]["name"] == "square"
+    if square:
         end = min(end, cfg["trajectory"]["side"] / cfg["speed"])
     pre = t < end
     pos = np.hypot(s["e_x"], s["e_y"])
     win = (t >= t1) & (t < t2)
     before = (t >= 2 * t1 - t2) & (t < t1)
     rms = lambda m: float(np.sqrt(np.mean(pos[m] ** 2))) if m.any() else math.nan  # noqa: E731
-    return {
+    u = np.maximum(np.abs(s["u_r"]), np.abs(s["u_l"]))
+    eth = s["e_theta"][pre]
+    out = {
         "RMS_xy": res.metrics["RMS_xy"],
         "RMS_theta": res.metrics["RMS_theta"],
         "t_pos": settle_time(t[pre], pos[pre], POS_TOL),
         "t_vel": max(settle_time(t[pre], s["e_v"][pre], VEL_TOL), settle_time(t[pre], s["e_omega"][pre], VEL_TOL)),
         "overshoot": float(max(0.0, -s["e_theta"].min())),
+        "osc_early": float(np.abs(np.diff(eth)).sum() - abs(eth[-1] - eth[0])) if len(eth) > 1 else math.nan,
         "win_err": rms(win),
         "pre_err": rms(before),
-        "u_peak": float(max(np.abs(s["u_r"]).max(), np.abs(s["u_l"]).max())),
+        "neso_err": _neso_error(s, win),
+        "u_peak": float(u.max()),
+    }
+    if square:
+        out.update(_corners(t, pos, u, cfg["trajectory"]["side"] / cfg["speed"]))
+    return out
+
+
+def _neso_error(s, win) -> float:
+    worst = math.nan
+    for c in ("v", "w"):
+        f, est = s[f"F_m_{c}"][win], s[f"F_hat_{c}"][win]
+        ref = float(np.sqrt(np.mean(f**2))) if win.any() else 0.0
+        if ref > 0:
+            e = float(np.sqrt(np.mean((est - f) ** 2))) / ref
+            worst = e if math.isnan(worst) else max(worst, e)
+    return worst
+
+
+def _corners(t, pos, u, side_time: float) -> dict:
+    corners = np.arange(1, int(t[-1] / side_time + 1e-9) + 1) * side_time
+    corners = corners[corners < t[-1]]
+    peaks, recover = [], []
+    for tk in corners:
+        side = (t >= tk) & (t < tk + side_time)
+        peaks.append(float(u[(t >= tk) & (t < tk + CORNER_WINDOW)].max()))
+        recover.append(max(settle_time(t[side], pos[side], POS_TOL) - tk, 0.0))  # 0: settled throughout
+    after2 = (t >= side_time) & (t < 2 * side_time)
+    return {
+        "turn2_err": float(np.sqrt(np.mean(pos[after2] ** 2))) if after2.any() else math.nan,
+        "u_corner": max(peaks) if peaks else math.nan,
+        "t_recover": float(np.mean(recover)) if recover else math.nan,
     }
 
 
@@ -327,6 +375,98 @@ def c_low_speed_advantage(F, band=EXACT):
     return _verdict(wins, ties, n - wins - ties), "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
 
 
+def c_group2_early_oscillation(F, band=EXACT):
+    """Circle (4.1): Group 2 oscillates most in the early stage, more so at higher speed, and converges last."""
+    d = F[F.trajectory == "circle"]
+    wins = ties = n = 0
+    parts = []
+    for neso in (False, True):
+        g = d[d.neso == neso].pivot_table(index="speed", columns="strategy", values=["osc_early", "t_pos"])
+        osc, tp = g["osc_early"], g["t_pos"]
+        cmp = [band.cmp(o["group2"], o.drop("group2").max()) for _, o in osc.iterrows()]  # most oscillation
+        cmp += [band.cmp(b, a) for a, b in zip(osc["group2"].to_numpy()[:-1], osc["group2"].to_numpy()[1:])]
+        cmp += [band.cmp_time(r["group2"], r.drop("group2").max()) for _, r in tp.iterrows()]  # converges last
+        n, wins, ties = n + len(cmp), wins + cmp.count(1), ties + cmp.count(0)
+        if not neso:
+            parts.append(
+                "early heading back-and-forth [rad] by speed: "
+                + "; ".join(f"{c} " + "/".join(f"{x:.3f}" for x in osc[c]) for c in STRATEGIES)
+            )
+    return _verdict(wins, ties, n - wins - ties), f"{_counts(wins, ties, n)} comparisons as claimed | " + parts[0]
+
+
+def c_second_turn(F, band=EXACT):
+    """Square (4.3): after the second right-angle turn Group 2's position error is the highest, at every speed."""
+    d = F[F.trajectory == "square"]
+    cmp = []
+    for _, g in d.groupby(["speed", "neso"]):
+        r = g.set_index("strategy")["turn2_err"]
+        cmp.append(band.cmp(r["group2"], r.drop("group2").max()))
+    wins, ties = cmp.count(1), cmp.count(0)
+    top = d[(d.speed == d.speed.max()) & ~d.neso].set_index("strategy")["turn2_err"]
+    return _verdict(wins, ties, len(cmp) - wins - ties), (
+        f"Group 2 highest after the second turn in {_counts(wins, ties, len(cmp))} runs; at {d.speed.max()} m/s "
+        "without NESO [m]: " + ", ".join(f"{c} {top[c]:.3f}" for c in STRATEGIES)
+    )
+
+
+def c_corner_response(F, band=EXACT):
+    """Square (4.3, Fig. 18): at the corners the proposed law gives a larger control output and recovers sooner."""
+    d = F[F.trajectory == "square"]
+    wins = ties = n = 0
+    for _, g in d.groupby(["speed", "neso"]):
+        r = g.set_index("strategy")
+        cmp = [band.cmp(r.loc["proposed", "u_corner"], r["u_corner"].drop("proposed").max()) * -1]  # larger
+        cmp += [band.cmp_time(r.loc["proposed", "t_recover"], r["t_recover"].drop("proposed").min())]  # sooner
+        n, wins, ties = n + 2, wins + cmp.count(-1), ties + cmp.count(0)
+    top = d[(d.speed == d.speed.max()) & ~d.neso].set_index("strategy")
+    return _verdict(wins, ties, n - wins - ties), (
+        f"{_counts(wins, ties, n)} comparisons as claimed; at {d.speed.max()} m/s without NESO, corner peak |u| [V] "
+        + ", ".join(f"{c} {top.loc[c, 'u_corner']:.3g}" for c in STRATEGIES)
+        + "; mean recovery [s] "
+        + ", ".join(f"{c} {top.loc[c, 't_recover']:.2f}" for c in STRATEGIES)
+    )
+
+
+def c_neso_where(F, band=EXACT):
+    """4.4: NESO's reduction of RMS_xy is larger at the highest speed than at the lowest (every path and
+    strategy) and larger on the eight and the square than on the circle (every strategy, mean over speeds)."""
+    wins = ties = n = 0
+    gain = {}
+    for (traj, c), g in F.groupby(["trajectory", "strategy"]):
+        d = g.pivot_table(index="speed", columns="neso", values="RMS_xy")
+        rs = [band.ratio(row[True], row[False]) for _, row in d.iterrows()]  # on / off and its error
+        gain[traj, c] = [(1 - r, e) for r, e in rs]
+        (lo, elo), (hi, ehi) = gain[traj, c][0], gain[traj, c][-1]
+        cm = band.cmp(hi, lo, ehi, elo)
+        n, wins, ties = n + 1, wins + (cm > 0), ties + (cm == 0)
+    for c in STRATEGIES:
+        circ = np.mean([x for x, _ in gain["circle", c]]), np.mean([e for _, e in gain["circle", c]])
+        for traj in ("eight", "square"):
+            m = np.mean([x for x, _ in gain[traj, c]]), np.mean([e for _, e in gain[traj, c]])
+            cm = band.cmp(m[0], circ[0], m[1], circ[1])
+            n, wins, ties = n + 1, wins + (cm > 0), ties + (cm == 0)
+    shown = ", ".join(f"{c} " + "/".join(f"{100 * x:.2g}" for x, _ in gain["square", c]) for c in STRATEGIES)
+    return _verdict(wins, ties, n - wins - ties), (
+        f"{_counts(wins, ties, n)} comparisons as claimed; NESO's RMS_xy reduction [%] on the square by speed: {shown}"
+    )
+
+
+def c_neso_estimates(F, band=EXACT):
+    """Section 3.2.1 in closed loop: inside the disturbance window NESO's x3^ follows F_m within NESO_TOL
+    (relative RMS, the worse channel) in every run."""
+    e = F["neso_err"]
+    if e.isna().all():
+        return None, "no disturbance inside the window"
+    ok = int((e < NESO_TOL).sum())
+    worst = F.loc[e.idxmax()]
+    where = f"{worst.trajectory} {worst.strategy} {worst.speed} m/s, NESO {'on' if worst.neso else 'off'}"
+    return bool(ok == e.notna().sum()), (
+        f"relative RMS error of x3^ below {NESO_TOL:g} in {ok}/{int(e.notna().sum())} runs; "
+        f"median {e.median():.3g}, worst {e.max():.3g} ({where})"
+    )
+
+
 @dataclass(frozen=True)
 class Claim:
     id: str
@@ -361,6 +501,26 @@ CLAIMS = [
     ),
     Claim("C9", "4.3-4.4", "Group 2 deteriorates most on the right-angle path at high speed", c_group2_square),
     Claim("C10", "4.4", "The proposed strategy's advantage is largest at low speed", c_low_speed_advantage),
+    Claim(
+        "C11",
+        "4.1",
+        "On the circle Group 2 oscillates most in the early stage, more at higher speed, and converges last",
+        c_group2_early_oscillation,
+    ),
+    Claim("C12", "4.3", "Passing the second right-angle turn, Group 2 deteriorates further", c_second_turn),
+    Claim(
+        "C13",
+        "4.3 (Fig. 18)",
+        "At the right angles the proposed law gives a larger control output and a shorter response",
+        c_corner_response,
+    ),
+    Claim(
+        "C14",
+        "4.4",
+        "NESO's error reduction is largest at high speed and on the complex (eight, right-angle) paths",
+        c_neso_where,
+    ),
+    Claim("C15", "3.2.1", "In closed loop the NESO estimates the lumped disturbance F_m", c_neso_estimates),
 ]
 
 # The verdicts REPORT.md's ledger states for the default configuration, each with its reason (checked by
@@ -380,6 +540,17 @@ EXPECTED = {
     "C8": ("fails", "Group 1's overshoot does not grow monotonically with speed"),
     "C9": ("fails", "Group 1, not Group 2, has the highest RMS_xy on the square at 0.6 m/s"),
     "C10": ("holds", "proposed / best-baseline RMS ratio is smallest at the lowest speed on every path"),
+    "C11": ("fails", "Group 2 swings most early on, but less at higher speed, and it does not converge last"),
+    "C12": (
+        "fails",
+        "after the second turn Group 1's error is the highest; Group 2 is between Group 1 and the proposed",
+    ),
+    "C13": (
+        "holds",
+        "the proposed law's corner peaks are the largest (about 280 V, unsaturated) and it recovers first",
+    ),
+    "C14": ("fails", "NESO's RMS reduction is inside the tie band nearly everywhere under the lumped reading"),
+    "C15": ("holds", "x3^ follows F_m to within about 6-9 % RMS inside the window in every run"),
 }
 
 

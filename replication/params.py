@@ -154,7 +154,7 @@ class Theorem1Params:
     T1: float = param(2.0, gt=0, unit="s")
     T2: float = param(2.0, gt=0, unit="s")
     k1: float = param(4.0, gt=0)
-    k2: float = param(8.0, gt=0)
+    k2: float = param(8.0, ge=0)  # 0: omega_c without the y-error term (the laws the abstract improves on)
     b7: float = param(0.01, ge=0, unit="m/s")
     # exact: v_ref cos(e_theta) + omega_c e_y (needed by (18)); printed: v_ref + omega_ref e_y (D-VC)
     vc_form: Literal["exact", "printed"] = "exact"
@@ -383,7 +383,9 @@ class RunParams:
             cfg = _resolve(cfg)
         cfg = {k: v for k, v in cfg.items() if k not in cls.NOT_PARAMS}
         controller = ControllerParams.from_cfg(cfg.pop("controller", {}))
-        return dataclasses.replace(build(cls, cfg, ""), controller=controller)
+        params = dataclasses.replace(build(cls, cfg, ""), controller=controller)
+        params.check()  # again: build checked the cross-field rules with the default controller
+        return params
 
     def check(self, prefix: str = "") -> None:
         """Cross-block checks (run by build after each block checked itself)."""
@@ -420,6 +422,18 @@ class RunParams:
             h,
             f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)",
         )
+        # D-REACH, reaching = proof with q1 > 1: near de = 0 the law is w = G (de gain + Rch) with G = (beta/q1)
+        # floor^(1-q1), a mode d(de)/dt = -G de of rate >= G; RK4 needs |lambda h| < 2.78, keep G h < 1.
+        d = self.controller.dynamic
+        if isinstance(d, PTNFTSMCParams) and d.reaching == "proof" and d.q1 > 1:
+            G = d.beta / d.q1 * d.edot_floor_power
+            require(
+                G * h < 1.0,
+                "controller.dynamic.edot_floor",
+                d.edot_floor,
+                f"gives the reaching gain (beta/q1) floor^(1-q1) = {G:.4g} 1/s near de = 0, too fast for "
+                f"sim.step = {h} (needs gain * step < 1): a larger floor, or sim.step < {1.0 / G:.3g} s",
+            )
         # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped and the model's m, I
         # are the robot's: a voltage limit exposes the whole pole, a mass error the fraction |1 - 1/factor|.
         pole = self.plant.R_m / self.plant.L_m

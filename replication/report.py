@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from .catalog import FIGURE_KINDS, FIGURES, PATH_LABEL, TABLES, figure_stem, studies, study_title
-from .claims import CLAIMS, EXPECTED, NOT_IN_TABLES
+from .claims import CLAIMS, EXPECTED, NOT_IN_TABLES, PAPER_BAND
 from .outputs import write_text
 
 THEORY_CLAIMS = [
@@ -43,6 +43,12 @@ THEORY_CLAIMS = [
         "tests/test_sliding_mode_theory.py::test_S_reaches_layer_before_T3_proof_placement",
     ),
     ("NESO", "Section 3.2.1", "the NESO error system is Hurwitz and has a Lyapunov function", "tests/test_observer.py"),
+    (
+        "K2",
+        "Abstract; Section 1",
+        "the y-axis error term k2 atan(e_y) in omega_c removes the persisting e_y of laws without it",
+        "tests/test_kinematic_theory.py::test_k2_term_removes_persisting_ey",
+    ),
 ]
 
 
@@ -84,7 +90,16 @@ def ledger_block() -> str:
         lines.append(
             f"| {r.id} | {r.source} | {r.claim} | **{r.verdict}**{flag} | {cell(r.evidence)} | {paper} | `{r.test}` |"
         )
+    for c in study_claims():
+        row = [c["id"], c["source"], c["claim"], f"**{c['verdict']}**", cell(c["evidence"]), "-", f"`{c['test']}`"]
+        lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
+
+
+def study_claims() -> list[dict]:
+    """Ledger rows judged on a study (aggregate writes results/ablations/<study>_claim.json)."""
+    files = [Path(f"results/ablations/{s}_claim.json") for s in studies()]
+    return [json.loads(f.read_text()) for f in files if f.exists()]
 
 
 def _score(evidence: str) -> str:
@@ -183,6 +198,11 @@ def status(claim: str, R: pd.DataFrame, factors, ours: str, paper: str) -> str:
     return f"{head}; default reading: {ours}; holds in {share}/{len(R)} readings"
 
 
+def band_block() -> str:
+    L = pd.read_csv("results/claims.csv", keep_default_na=False)
+    return f"Tie band of our runs: {L.band.iloc[0]}. The paper's tables: {PAPER_BAND.describe()}.\n"
+
+
 def summary_block() -> str:
     R, factors, _ = _readings()
     L = pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
@@ -192,6 +212,12 @@ def summary_block() -> str:
         lines.append(
             f"| {c.id} | {c.text} | {cell(status(c.id, R, factors, r.verdict, r.paper_verdict))} | {r.paper_verdict} |"
         )
+    theory = json.loads(Path("results/theory.json").read_text())
+    others = [(tid, text, theory[tid][0]) for tid, _, text, _ in THEORY_CLAIMS]
+    others += [(c["id"], c["claim"], c["verdict"]) for c in study_claims()]
+    for cid, text, verdict in others:
+        head = "replicated" if verdict == "holds" else "not replicated"
+        lines.append(f"| {cid} | {text} | {head} (default reading; not part of the search) | - |")
     default = R[R.changes == 0].iloc[0]
     lines += [
         "",
@@ -206,7 +232,7 @@ def summary_block() -> str:
 def readings_block() -> str:
     R, factors, F = _readings()
     lines = [
-        "| factor | deviation | alternative (default: conf/reading/default.yaml) | cells it steers | strategies | paths |",
+        "| factor | deviation | alternative (default: conf/reading/default.yaml) | cells | strategies | paths |",
         "|---|---|---|---|---|---|",
     ]
     lines += [
@@ -263,6 +289,7 @@ def readings_block() -> str:
 
 
 BLOCKS = {
+    "band": band_block,
     "summary": summary_block,
     "readings": readings_block,
     "ablations": ablations_block,

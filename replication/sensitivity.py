@@ -35,6 +35,7 @@ VARIANTS = [
     ("D-SAT", "sign instead of sat (layer 0)", ["controller.dynamic.sat_layer=0.0"], ("proposed",), None),
     ("D-SAT", "wide sat layer 0.2", ["controller.dynamic.sat_layer=0.2"], ("proposed",), None),
     ("D-VCDOT", "command filter 50 rad/s", ["command_filter.omega=50"], ALL, None),
+    ("K2", "no y-error term in omega_c (k2 = 0)", ["controller.kinematic.k2=0"], ("proposed",), None),
 ]
 
 

@@ -37,6 +37,9 @@ VEL_STEP = 1e-4  # [s]
 ZETA_TOL = 1e-4  # [m]; the sgn(zeta) ripple is about b7 h = 1e-5
 VEL_E0 = (-10.0, -1.0, -1e-2, 1e-2, 1.0, 10.0)
 VEL_DE0 = (-10.0, -1.0, 0.0, 1e-2, 1.0, 10.0)
+K2_EY0 = (-10.0, -1.0, -0.1, -0.01, 0.01, 0.1, 1.0, 10.0)  # [m] initial e_y with e_x = e_theta = 0
+K2_TIME = 30.0  # [s]
+K2_TOL = 1e-2  # [m]
 
 
 def initial_errors(n_random: int = 48, seed: int = 2025) -> np.ndarray:
@@ -239,6 +242,18 @@ def measure() -> tuple[list[dict], dict]:
         "reaching = proof: worst / T3 = "
         + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows if "proof" in r["bound"])
         + "; reaching = nonsingular exceeds T3",
+    )
+    # K2 (abstract, introduction): without k2 atan(e_y) in omega_c, e_y persists once e_x, e_theta are 0
+    left = {
+        k2: [abs(kinematic_run(with_kinematic(k2=k2), (0.0, ey, 0.0), K2_TIME)[-1, 2]) for ey in K2_EY0]
+        for k2 in (8.0, 0.0)
+    }
+    kept = [abs(a / ey) for a, ey in zip(left[0.0], K2_EY0)]
+    verdict["K2"] = (
+        "holds" if max(left[8.0]) < K2_TOL and min(kept) > 0.99 else "fails",
+        f"from e_y(0) = +-0.01..10 m (e_x = e_theta = 0), |e_y| after {K2_TIME:g} s: "
+        f"k2 = 8: at most {max(left[8.0]):.2g} m; "
+        f"k2 = 0: {100 * min(kept):.1f}-{100 * max(kept):.1f} % of e_y(0) remain",
     )
     from .observer import error_matrix, lyapunov_P
 

@@ -15,7 +15,7 @@ from hydra.core.global_hydra import GlobalHydra
 from replication.aggregate import HANDLERS, collect
 from replication.catalog import CONF_DIR, studies
 from replication.compose import compose_all, experiment_overrides
-from replication.params import RunParams
+from replication.params import ConfigError, RunParams
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -28,7 +28,19 @@ def test_study_composes_and_validates(study):
     for c in cfgs:
         if study == "step" and float(c.sim.step) > 1e-3:
             continue  # deliberately unstable steps: they must fail at run time, not here
+        if study == "edot_floor" and _floor_too_fast(c):  # deliberately rejected: the floor-step tie
+            with pytest.raises(ConfigError, match="edot_floor"):
+                RunParams.from_cfg(c)
+            continue
         RunParams.from_cfg(c)
+
+
+def _floor_too_fast(c) -> bool:
+    """(beta/q1) floor^(1-q1) h >= 1 with reaching = proof and q1 > 1 (computed here from the config)."""
+    d = c.controller.dynamic
+    if d.reaching != "proof" or d.q1 <= 1:
+        return False
+    return d.beta / d.q1 * d.edot_floor ** (1 - d.q1) * c.sim.step >= 1
 
 
 def test_every_study_has_an_aggregation_and_a_title():

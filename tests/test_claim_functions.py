@@ -136,3 +136,64 @@ def test_speed_series_with_a_flat_step_is_a_tie():
 def test_group2_worst_within_the_band_is_a_tie():
     close = table(lambda p, s, v, n: {"group2": 3.0, "group1": 2.995, "proposed": 1.0}[s] * (1 + v))
     assert judge(BY_ID["C9"], close, BAND)[0] == "tie" and verdict("C9", close) == "holds"
+
+
+def with_features(F, **cols):
+    """F with extra feature columns, each a function of (path, strategy, speed, neso)."""
+    F = F.copy()
+    for name, fn in cols.items():
+        F[name] = [fn(r.trajectory, r.strategy, r.speed, r.neso) for r in F.itertuples()]
+    return F
+
+
+def test_group2_early_oscillation_C11():
+    """Holds: Group 2 swings most, more with speed, settles last; fails when its swing shrinks with speed."""
+    osc = lambda p, s, v, n: 3.0 + v if s == "group2" else 1.0  # noqa: E731
+    tpos = lambda p, s, v, n: 10.0 if s == "group2" else 2.0  # noqa: E731
+    F = with_features(table(), osc_early=osc, t_pos=tpos)
+    assert judge(BY_ID["C11"], F, BAND)[0] == "holds", judge(BY_ID["C11"], F, BAND)
+    shrink = with_features(F, osc_early=lambda p, s, v, n: 3.0 - v if s == "group2" else 1.0)
+    assert judge(BY_ID["C11"], shrink, BAND)[0] == "fails"
+    level = with_features(F, osc_early=lambda p, s, v, n: 3.0 if s == "group2" else 1.0)  # flat: ties only
+    assert judge(BY_ID["C11"], level, BAND)[0] == "tie"
+
+
+def test_second_turn_C12():
+    F = with_features(table(), turn2_err=lambda p, s, v, n: 0.1 if s == "group2" else 0.05)
+    assert verdict("C12", F) == "holds"
+    g1 = with_features(table(), turn2_err=lambda p, s, v, n: {"group1": 0.2, "group2": 0.1}.get(s, 0.05))
+    assert verdict("C12", g1) == "fails"
+
+
+def test_corner_response_C13():
+    u = lambda p, s, v, n: 300.0 if s == "proposed" else 200.0  # noqa: E731
+    F = with_features(table(), u_corner=u, t_recover=lambda p, s, v, n: 1.0 if s == "proposed" else 2.0)
+    assert verdict("C13", F) == "holds"
+    slow = with_features(F, t_recover=lambda p, s, v, n: 3.0 if s == "proposed" else 2.0)
+    assert verdict("C13", slow) == "fails"
+    small = with_features(F, u_corner=lambda p, s, v, n: 100.0 if s == "proposed" else 200.0)
+    assert verdict("C13", small) == "fails"
+
+
+def test_neso_benefit_where_C14():
+    """NESO's reduction grows with speed and is tripled on the eight and the square: holds; shrinking with
+    speed: fails; a 0.1 % reduction everywhere inside a 0.5 % band: ties, so the claim is a tie."""
+
+    def rms(gain):
+        return lambda p, s, v, n: BASE[s] * (1 + v) * ((1 - gain(p, v)) if n else 1.0)
+
+    grow = table(rms(lambda p, v: 0.1 * v * (1 if p == "circle" else 3)))
+    assert judge(BY_ID["C14"], grow, BAND)[0] == "holds", judge(BY_ID["C14"], grow, BAND)
+    shrink = table(rms(lambda p, v: 0.01 / v * (1 if p == "circle" else 3)))
+    assert judge(BY_ID["C14"], shrink, BAND)[0] == "fails"
+    tiny = table(rms(lambda p, v: 0.001))
+    assert judge(BY_ID["C14"], tiny, BAND)[0] == "tie"
+
+
+def test_neso_estimates_C15():
+    F = with_features(table(), neso_err=lambda p, s, v, n: 0.1)
+    assert verdict("C15", F) == "holds"
+    bad = with_features(table(), neso_err=lambda p, s, v, n: 0.5 if (p, s) == ("eight", "group1") else 0.1)
+    assert judge(BY_ID["C15"], bad)[0] == "fails" and "48/54" in judge(BY_ID["C15"], bad)[1]
+    none = with_features(table(), neso_err=lambda p, s, v, n: float("nan"))
+    assert verdict("C15", none) == "n/a"

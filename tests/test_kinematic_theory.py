@@ -108,3 +108,17 @@ def test_ey_converges_only_asymptotically(params_of):
     assert times[1] > 2.0 + 2.0, f"e_y from 1 m settled by T1 + T2: {times}"
     assert all(a < b for a, b in zip(times, times[1:])), f"e_y settling times {times} do not grow with e_y(0)"
     assert times[-1] > 10 * (2.0 + 2.0), times
+
+
+@pytest.mark.parametrize("ey0", [-10.0, -1.0, -0.1, -0.01, 0.01, 0.1, 1.0, 10.0])
+def test_k2_term_removes_persisting_ey(params_of, ey0):
+    """Abstract and Section 1: without a y-error term in omega_c, e_y persists once e_x and e_theta are 0.
+    From (0, e_y0, 0): with k2 = 0 the law leaves e_y where it is (|e_y| stays within 1 % of |e_y0| for 30 s);
+    with Table 2's k2 = 8 it falls below 1 cm within 30 s, from 1 cm to 10 m and both signs."""
+    ends = {}
+    for k2 in (0.0, 8.0):
+        p = params_of(f"controller.kinematic.k2={k2}")
+        rec = kinematic_run(p, np.array([0.0, ey0, 0.0]), 30.0)
+        ends[k2] = rec[:, 2]
+    assert np.all(np.abs(np.abs(ends[0.0]) - abs(ey0)) <= 0.01 * abs(ey0)), (ey0, np.abs(ends[0.0]).min())
+    assert abs(ends[8.0][-1]) < 1e-2, f"k2 = 8: e_y(30 s) = {ends[8.0][-1]:.3g} m from e_y0 = {ey0} m"

@@ -15,7 +15,7 @@ from replication.disturbance import noise_sequence
 from replication.gains import lemma1_settling_time
 from replication.metrics import rms, rms_of_signal, settle_time
 from replication.simulation import initial_state, integrate
-from replication.theory import kinematic_loop, pose_for_error, velocity_loop
+from replication.theory import kinematic_loop, pose_for_error, velocity_loop, with_dynamic
 
 STEPS = (4e-4, 2e-4, 1e-4)
 
@@ -128,9 +128,9 @@ def test_reaching_time_equals_lemma1_with_c4_zero_and_no_layer(params_of):
     """With c4 = 0 and sign instead of sat, reaching = proof gives dS/dt = -(c1 S + c2 sig^(1-eps) +
     c3 sig^(1+eps)) exactly (|de| stays above the floor), so |S| falls to tol at
     T3 (z0/(1+z0) - z_tol/(1+z_tol)), z = (S^2/2)^(eps/2), Lemma 1 read backwards; to within 2 steps."""
-    p = params_of(
-        "controller.dynamic.c4=0.0", "controller.dynamic.sat_layer=0.0", "controller.dynamic.edot_floor=1e-12"
-    )
+    # built directly (theory.with_dynamic): the floor 1e-12 is far too fast for the closed loop's step check,
+    # and it must never act here, since |de| stays above it on the reduced loop integrated at h = 1e-4
+    p = with_dynamic(c4=0.0, sat_layer=0.0, edot_floor=1e-12)
     k, d = p.kernel(), p.controller.dynamic
     h, tol = 1e-4, 1e-3
     for e0, de0 in itertools.product((-2.0, -0.1, 0.5, 3.0), (-1.0, 0.3, 2.0)):
