@@ -73,7 +73,7 @@ def test_group2_on_the_square_and_low_speed_advantage():
 
 def test_claims_needing_time_series_are_not_judged_on_tables():
     F = table()
-    for cid in ("C4", "C6", "C7", "C8"):
+    for cid in ("C4", "C6", "C7", "C8", "C11", "C12", "C13", "C15"):
         assert verdict(cid, F) == NOT_IN_TABLES, cid
 
 
@@ -86,15 +86,18 @@ def test_verdicts_on_the_papers_own_tables():
             paper's rounding (Table 6 repeats Table 3 at 0.5 and 1.0 m/s, and a few cells differ by < 1e-4).
     C5      fails: RMS_xy grows with speed in 14 of 18 series.
     C9      holds: Group 2 has the highest RMS_xy on the square at 0.6 m/s, with and without NESO.
-    C10     holds: proposed / best baseline is smallest at the lowest speed on all three paths."""
+    C10     holds: proposed / best baseline is smallest at the lowest speed on all three paths.
+    C14     fails: on the square NESO lowers the proposed RMS_xy by 5.1 % at 0.15 m/s (0.030856 -> 0.029278,
+            Tables 5, 8) but raises it at 0.6 m/s (0.11077 -> 0.11087): not larger at high speed."""
     P = paper_features()
     assert len(P) == 54
-    got = {cid: judge(BY_ID[cid], P, PAPER_BAND) for cid in ("C1", "C2", "C3", "C5", "C9", "C10")}
+    got = {cid: judge(BY_ID[cid], P, PAPER_BAND) for cid in ("C1", "C2", "C3", "C5", "C9", "C10", "C14")}
     assert got["C1"] == ("fails", "proposed lowest in 17/18 cell-metrics")
     assert got["C2"] == ("fails", "proposed lowest in 17/18 cell-metrics")
     assert got["C3"][0] == "fails" and "group1 7/18 (10 tied)" in got["C3"][1], got["C3"]
     assert got["C5"] == ("fails", "RMS_xy increases with speed in 14/18 series")
     assert got["C9"][0] == "holds" and got["C10"][0] == "holds", got
+    assert got["C14"][0] == "fails" and "proposed 5.1/0.18/-0.09" in got["C14"][1], got["C14"]
 
 
 BAND = Band(rel=0.005, dt=0.01, source="test")
