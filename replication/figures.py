@@ -4,9 +4,11 @@
     python -m replication.figures all
 
 Per trajectory (circle 4-8, eight 9-13, square 14-18), in the paper's order:
-    paths without NESO (three speeds, zoom inset), paths with NESO, pose errors (a-c without NESO,
-    d-f with), velocity errors (same layout), dynamic controller outputs of the proposed strategy
-    (same layout).
+    paths without NESO (three speeds, zoom inset, start pose and direction), paths with NESO, pose
+    errors |e| on log axes (a-c without NESO, d-f with), velocity errors |e_v|, |e_omega| on log axes
+    and the speed v against v_ref (same layout), armature voltages u_r, u_l of all three strategies
+    (linear, clipped to the operating range with the peaks annotated, +-12 V lines, a zoom of the
+    proposed law's limit cycle).  The disturbance window is shaded in every time series.
 The style (style.py) is shared with the study figures.  PDF and PNG, written atomically.
 """
 
@@ -21,20 +23,25 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.ticker import SymmetricalLogLocator  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
 
 from .catalog import FIGURES, STRATEGIES, figure_stem, load_cell, speeds  # noqa: E402
 from .outputs import save_figure  # noqa: E402
 from .result import SimResult  # noqa: E402
-from .style import LINES, STYLE, WIDTH, plot, top_legend  # noqa: E402
+from .style import STYLE, WIDTH, plot, top_legend  # noqa: E402
 
 PANEL = "abcdef"
 # zoom inset: (fraction of the run whose reference point is zoomed, inset box in axes fractions)
 INSET = {
-    "circle": (0.5, [0.3, 0.3, 0.4, 0.4]),
-    "eight": (0.45, [0.3, 0.7, 0.4, 0.28]),
-    "square": (0.5, [0.3, 0.3, 0.4, 0.4]),
+    "circle": (0.5, [0.32, 0.3, 0.36, 0.36]),
+    "eight": (0.45, [0.36, 0.62, 0.28, 0.36]),
+    "square": (0.5, [0.32, 0.3, 0.36, 0.36]),
 }
+ZOOM = 0.15  # [m] half-width of the path zoom
+U_SUPPLY = 12.0  # [V] Qbot 2 supply: drawn for reference, not enforced in the paper's runs (sim.u_max = inf)
+FLOOR = 1e-12  # plotted floor of |e| on the log axes (each row shows DECADES below its maximum)
+DECADES = {"pose": 4, "velocity": 9}  # the proposed law's |e_v| sits near 3e-8 (its command rides the limit cycle)
+WINDOW = dict(color="0.85", lw=0, zorder=0)  # the disturbance window
 
 
 class Runs:
@@ -50,9 +57,22 @@ class Runs:
         return self._cache[key]
 
 
+def window(r: SimResult) -> tuple[float, float] | None:
+    """The disturbance window [t1 T, t2 T) of a run [s] (None if the disturbance is off)."""
+    d, T = r.config["disturbance"], r["t"][-1]
+    return (d["t1"] * T, d["t2"] * T) if d["enabled"] and d["t2"] > d["t1"] else None
+
+
+def shade(ax, r: SimResult, label: bool = False) -> None:
+    w = window(r)
+    if w:
+        ax.axvspan(*w, **WINDOW, label="disturbance window" if label else None)
+
+
+# ------------------------------------------------------------------------------------------ paths
 def paths(runs: Runs, neso: bool):
     vs = speeds(runs.traj)
-    fig, axes = plt.subplots(1, 3, figsize=(WIDTH, 2.6), layout="constrained")
+    fig, axes = plt.subplots(1, 3, figsize=(WIDTH, 2.8), layout="constrained")
 
     def draw_paths(target, v):
         ref = runs("proposed", v, neso)
@@ -67,38 +87,63 @@ def paths(runs: Runs, neso: bool):
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(f"({p}) {v} m/s")
         ax.set_xlabel("x [m]")
-        # zoom on the reference point in the disturbance window, inset where the path leaves room
+        x0, y0, th0 = ref["x"][0], ref["y"][0], ref["theta"][0]
+        ax.plot(x0, y0, "o", color="black", ms=3.5, zorder=5, label="start pose (arrow: heading)")
+        ax.annotate(
+            "",
+            xy=(x0 + 0.5 * np.cos(th0), y0 + 0.5 * np.sin(th0)),
+            xytext=(x0, y0),
+            arrowprops=dict(arrowstyle="-|>", color="black", lw=0.8, mutation_scale=7),
+            zorder=5,
+        )
+        j, k = int(0.1 * ref["t"].size), int(0.1 * ref["t"].size) + 5  # direction of travel on the reference
+        ax.annotate(
+            "",
+            xy=(ref["x_ref"][k], ref["y_ref"][k]),
+            xytext=(ref["x_ref"][j], ref["y_ref"][j]),
+            arrowprops=dict(arrowstyle="-|>", color="black", lw=0, mutation_scale=10),
+            zorder=5,
+        )
+        # zoom on the reference point in the middle of the disturbance window, marked by a square (no
+        # connector lines: they would run across the paths), equal aspect, with ticks
         frac, box = INSET[runs.traj]
         i = int(frac * (ref["t"].size - 1))
-        cx, cy, w = ref["x_ref"][i], ref["y_ref"][i], 0.15
+        cx, cy = ref["x_ref"][i], ref["y_ref"][i]
+        ax.add_patch(Rectangle((cx - ZOOM, cy - ZOOM), 2 * ZOOM, 2 * ZOOM, fill=False, ec="0.2", lw=0.6, zorder=6))
         ins = ax.inset_axes(box)
+        ins.set_in_layout(False)
         draw_paths(ins, v)
-        ins.set_xlim(cx - w, cx + w)
-        ins.set_ylim(cy - w, cy + w)
-        ins.set_xticks([])
-        ins.set_yticks([])
+        ins.set_xlim(cx - ZOOM, cx + ZOOM)
+        ins.set_ylim(cy - ZOOM, cy + ZOOM)
+        ins.set_aspect("equal", adjustable="box")
+        ins.set_xticks(np.round([cx - ZOOM / 1.5, cx + ZOOM / 1.5], 2))
+        ins.set_yticks(np.round([cy - ZOOM / 1.5, cy + ZOOM / 1.5], 2))
+        ins.tick_params(labelsize=5, length=2, pad=1)
+        ins.set_title(f"zoom {2 * ZOOM:g} m x {2 * ZOOM:g} m", fontsize=5, pad=1)
         ins.grid(False)
-        ax.indicate_inset_zoom(ins, edgecolor="0.3", lw=0.6)
     axes[0].set_ylabel("y [m]")
-    top_legend(fig, axes[0], ncol=4)
+    top_legend(fig, axes[0], ncol=5)
     return fig
 
 
-def _grid(runs: Runs, signals: list[tuple[str, str]], height_per_row=0.95):
-    """Panels (a-c without NESO, d-f with) x speeds, each panel a stack of the given signals."""
+# ------------------------------------------------------------------------------------------ time series
+def _grid(runs: Runs, rows: list[tuple], height_per_row=0.95):
+    """Panels (a-c without NESO, d-f with) x speeds, each panel a stack of ``rows``: (label, draw(ax, run,
+    strategy), decades shown on a log axis or None).  Each signal row shares its y-limits over the speeds
+    and both NESO settings; the disturbance window is shaded (legend entry on the first block's last row)."""
     vs = speeds(runs.traj)
-    n = len(signals)
-    fig = plt.figure(figsize=(WIDTH, height_per_row * 2 * n + 0.4), layout="constrained")
+    n = len(rows)
+    fig = plt.figure(figsize=(WIDTH, height_per_row * 2 * n + 0.5), layout="constrained")
     blocks = fig.subfigures(2, 1, hspace=0.03)
     axes = np.empty((2 * n, 3), dtype=object)
     for row, (neso, sub) in enumerate(zip((False, True), blocks)):
         axes[row * n : (row + 1) * n] = sub.subplots(n, 3, sharex="col")
         for col, v in enumerate(vs):
-            for k, (name, ylabel) in enumerate(signals):
+            for k, (ylabel, draw_fn, _) in enumerate(rows):
                 ax = axes[row * n + k, col]
                 for c in STRATEGIES:
-                    r = runs(c, v, neso)
-                    plot(ax, r["t"], r[name], c)
+                    draw_fn(ax, runs(c, v, neso), c)
+                shade(ax, runs("proposed", v, neso), label=(row, col, k) == (0, 0, n - 1))
                 if k == 0:
                     ax.set_title(f"({PANEL[3 * row + col]}) {v} m/s, {'with' if neso else 'without'} NESO")
                 if col == 0:
@@ -106,45 +151,121 @@ def _grid(runs: Runs, signals: list[tuple[str, str]], height_per_row=0.95):
         for ax in axes[(row + 1) * n - 1]:
             ax.set_xlabel("t [s]")
         sub.align_ylabels(axes[row * n : (row + 1) * n, 0])
+    for k in range(n):  # one y-range per signal row
+        same = [axes[r * n + k, c] for r in range(2) for c in range(3)]
+        lo = min(a.get_ylim()[0] for a in same)
+        hi = max(a.get_ylim()[1] for a in same)
+        if rows[k][2]:
+            lo = max(lo, hi / 10 ** rows[k][2])
+        for a in same:
+            a.set_ylim(lo, hi)
     return fig, axes
 
 
+def _abs_log(name: str):
+    def draw_fn(ax, r, c):
+        plot(ax, r["t"], np.maximum(np.abs(r[name]), FLOOR), c)
+        ax.set_yscale("log")
+
+    return draw_fn
+
+
 def pose_errors(runs: Runs):
-    fig, axes = _grid(
-        runs, [("e_x", "$e_x$ [m]"), ("e_y", "$e_y$ [m]"), ("e_theta", r"$e_\theta$ [rad]")], height_per_row=0.75
-    )
-    top_legend(fig, axes[0, 0])
+    d = DECADES["pose"]
+    rows = [
+        ("$|e_x|$ [m]", _abs_log("e_x"), d),
+        ("$|e_y|$ [m]", _abs_log("e_y"), d),
+        (r"$|e_\theta|$ [rad]", _abs_log("e_theta"), d),
+    ]
+    fig, axes = _grid(runs, rows, height_per_row=0.75)
+    top_legend(fig, axes[2, 0], ncol=4)
     return fig
+
+
+def _speed(ax, r, c):
+    plot(ax, r["t"], r["v"], c)
+    if c == STRATEGIES[-1]:
+        plot(ax, r["t"], r["v_ref"], "reference")
 
 
 def velocity_errors(runs: Runs):
-    fig, axes = _grid(runs, [("e_v", "$e_v$ [m/s]"), ("e_omega", r"$e_\omega$ [rad/s]")], height_per_row=0.85)
-    for ax in axes.flat:
-        ax.set_yscale("symlog", linthresh=1e-2)
-        ax.yaxis.set_major_locator(SymmetricalLogLocator(base=100, linthresh=1e-2))
-        lo, hi = ax.get_ylim()  # keep the decade ticks when the data stay inside the linear band
-        ax.set_ylim(min(lo, -0.1), max(hi, 0.1))
-    top_legend(fig, axes[0, 0])
+    d = DECADES["velocity"]
+    rows = [
+        ("$|e_v|$ [m/s]", _abs_log("e_v"), d),
+        (r"$|e_\omega|$ [rad/s]", _abs_log("e_omega"), d),
+        ("$v$ [m/s]", _speed, None),
+    ]
+    fig, axes = _grid(runs, rows, height_per_row=0.8)
+    top_legend(fig, axes[2, 0], ncol=5)
     return fig
 
 
+# ------------------------------------------------------------------------------------------ voltages
+def limit_cycle(t, u) -> tuple[float, float]:
+    """(frequency [Hz], peak-to-peak [V]) of the oscillation of u about its mean over the record t."""
+    d = u - u.mean()
+    crossings = np.count_nonzero(np.diff(np.signbit(d)))
+    return crossings / 2 / (t[-1] - t[0]), float(u.max() - u.min())
+
+
 def control(runs: Runs):
-    """Armature voltages u_r (solid) and u_l (dashed) of the proposed strategy."""
+    """Armature voltages of the three strategies, one row per channel; linear axes clipped to the
+    operating range with the clipped peaks annotated; +-12 V lines; a zoom of the proposed law's band."""
     vs = speeds(runs.traj)
-    fig, axes = plt.subplots(2, 3, figsize=(WIDTH, 3.6), sharex="col", layout="constrained")
-    for row, neso in enumerate((False, True)):
+    fig, axes = plt.subplots(4, 3, figsize=(WIDTH, 6.2), sharex="col", layout="constrained")
+    for block, neso in enumerate((False, True)):
         for col, v in enumerate(vs):
-            ax = axes[row, col]
-            r = runs("proposed", v, neso)
-            ax.plot(r["t"], r["u_r"], color=LINES["proposed"][1], lw=0.8, label="$u_r$")
-            ax.plot(r["t"], r["u_l"], color="#e7298a", lw=0.8, ls=(0, (4, 1.5)), label="$u_l$")
-            ax.set_title(f"({PANEL[3 * row + col]}) {v} m/s, {'with' if neso else 'without'} NESO")
-            ax.set_yscale("symlog", linthresh=1.0)
-            ax.yaxis.set_major_locator(SymmetricalLogLocator(base=10, linthresh=1.0))
-        axes[row, 0].set_ylabel("armature voltage [V]")
+            rs = {c: runs(c, v, neso) for c in STRATEGIES}
+            for ch, name in enumerate(("u_r", "u_l")):
+                ax = axes[2 * block + ch, col]
+                shade(ax, rs["proposed"], label=(block, col, ch) == (0, 0, 0))
+                for c, r in rs.items():
+                    plot(ax, r["t"], r[name], c, lw=0.6)
+                lim = max(1.5 * U_SUPPLY, *(1.5 * np.percentile(np.abs(r[name]), 99) for r in rs.values()))
+                ax.set_ylim(-lim, lim)
+                for sgn in (1, -1):
+                    ax.axhline(
+                        sgn * U_SUPPLY,
+                        color="black",
+                        lw=0.6,
+                        ls=(0, (2, 2)),
+                        label="$\\pm$12 V supply (not enforced)" if (block, col, ch, sgn) == (0, 0, 0, 1) else None,
+                    )
+                peaks = {c: float(np.abs(r[name]).max()) for c, r in rs.items()}
+                short = {"group2": "G2", "group1": "G1", "proposed": "proposed"}
+                clipped = [f"{short[c]} {p:.0f}" for c, p in peaks.items() if p > lim]
+                if clipped:
+                    ax.text(
+                        0.99,
+                        0.02,
+                        "clipped, peaks [V]: " + ", ".join(clipped),
+                        transform=ax.transAxes,
+                        ha="right",
+                        va="bottom",
+                        fontsize=5.5,
+                        bbox=dict(fc="white", ec="none", pad=0.5),
+                    ).set_in_layout(False)
+                title = f"({PANEL[3 * block + col]}) {v} m/s, {'with' if neso else 'without'} NESO" if ch == 0 else None
+                if title:
+                    ax.set_title(title)
+                if col == 0:
+                    ax.set_ylabel(f"${name[0]}_{name[2]}$ [V]")
+                if ch == 0:  # zoom on the proposed law's band late in the run
+                    r = rs["proposed"]
+                    t0 = 0.85 * r["t"][-1]
+                    m = (r["t"] >= t0) & (r["t"] < t0 + 1.0)
+                    f, pp = limit_cycle(r["t"][m], r[name][m])
+                    zm = (r["t"] >= t0) & (r["t"] < t0 + 0.2)
+                    ins = ax.inset_axes([0.6, 0.6, 0.38, 0.3])
+                    ins.set_in_layout(False)
+                    plot(ins, r["t"][zm], r[name][zm], "proposed", lw=0.6)
+                    ins.tick_params(labelsize=5, length=2, pad=1)
+                    rate = 1.0 / (r["t"][1] - r["t"][0])
+                    ins.set_title(f"proposed: {f:.0f} Hz, {pp:.2g} V p-p ({rate:.0f} Hz record)", fontsize=5, pad=1)
+                    ins.grid(False)
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")
-    axes[0, 0].legend(loc="upper right", frameon=False)
+    top_legend(fig, axes[0, 0], ncol=5)
     return fig
 
 
