@@ -26,6 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import yaml  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
 from .catalog import STRATEGIES, studies  # noqa: E402
@@ -90,6 +91,9 @@ def collect(folder: Path) -> pd.DataFrame:
                 "reason": f"{f['error']}: {f['reason']}",
                 **parse_overrides(f["overrides"]),
             }
+            for key, col in (("controller", "strategy"), ("trajectory", "trajectory_name")):
+                if key in row:  # a swept strategy or path: the failed run is drawn where it belongs
+                    row[col] = row[key]
         else:
             row = {"job": job.name, "status": "failed", "reason": "no result file (job did not finish)"}
         rows.append(row)
@@ -121,17 +125,69 @@ def handler(name: str):
     return deco
 
 
+SYMBOL = {  # axis names of the swept keys (the unit comes from the parameter's declaration)
+    "controller.kinematic.eps": "$\\varepsilon$",
+    "observer.omega0": "$\\omega_0$",
+    "controller.dynamic.sat_layer": "sat() layer $\\phi$",
+    "sim.step": "step $h$",
+    "sim.u_max": "voltage limit $u_{max}$",
+    "mismatch.m_factor": "$m_{true}/m$",
+    "mismatch.I_factor": "$I_{true}/I$",
+    "reading.edot_floor": "floor of $|\\dot e|$",
+}
+METRIC_LABEL = {"RMS_xy": "RMS$_{xy}$ [m]", "RMS_theta": r"RMS$_\theta$ [rad]"}
+
+
+def axis_label(key: str) -> str:
+    from .params import unit_of
+
+    unit = unit_of(key)
+    return SYMBOL.get(key, key.split(".")[-1]) + (f" [{unit}]" if unit else "")
+
+
+def default_of(key: str):
+    """The swept key's default (the config without overrides), None if it has none."""
+    from omegaconf import OmegaConf
+
+    from .compose import compose_all
+
+    return OmegaConf.select(compose_all([[]])[0], key, default=None)
+
+
 def _lines(ax, df, x, y, by="strategy", logx=False):
+    """One line per strategy over the ok rows of df; failed runs as crosses on the top edge at their x;
+    the tested values as ticks; the default value dotted."""
+    ok = df[df.status == "ok"] if "status" in df else df
+    failed = df[df.status == "failed"] if "status" in df else df.iloc[:0]
     for c in STRATEGIES:
-        d = df[df[by] == c].sort_values(x)
+        d = ok[ok[by] == c].sort_values(x)
+        label, colour, ls = LINES[c]
         if len(d):
-            label, colour, ls = LINES[c]
             ax.plot(d[x], d[y], color=colour, linestyle=ls, marker="o", ms=3, label=label)
+        bad = failed[failed[by] == c][x].dropna() if by in failed else []
+        if len(bad):
+            ax.plot(
+                bad,
+                np.ones(len(bad)),
+                ls="",
+                marker="x",
+                ms=5,
+                color=colour,
+                clip_on=False,
+                transform=ax.get_xaxis_transform(),
+                label=f"{label.split(' (')[0]}: failed (diverged)",
+            )
     if logx:
         ax.set_xscale("log")
         ax.xaxis.set_minor_formatter(NullFormatter())
-    ax.set_xlabel(x)
-    ax.set_ylabel(y)
+    tested = sorted(v for v in df[x].dropna().unique() if np.isfinite(v))
+    if 1 < len(tested) <= 8:
+        ax.set_xticks(tested, [f"{v:g}" for v in tested])
+    d0 = default_of(x)
+    if isinstance(d0, (int, float)) and np.isfinite(d0):
+        ax.axvline(d0, color="black", lw=0.6, ls=":", label="default")
+    ax.set_xlabel(axis_label(x))
+    ax.set_ylabel(METRIC_LABEL.get(y, y))
 
 
 def _panels(n, height=2.3):
@@ -195,21 +251,28 @@ def study_predefined_times(df):
     return StudySummary(fig, text)
 
 
-def _by_param(df, param, label, logx=False, metric="RMS_xy"):
-    ok = df[df.status == "ok"]
-    trajs = sorted(ok.trajectory_name.unique())
+def _by_param(df, param, label=None, logx=False, metric="RMS_xy", fixed=""):
+    """One panel per path; ``fixed`` (the study's fixed conditions) goes into the titles."""
+    trajs = sorted(df[df.status == "ok"].trajectory_name.unique())
     fig, ax = _panels(len(trajs))
     for a, traj in zip(ax, trajs):
-        _lines(a, ok[ok.trajectory_name == traj], param, metric, logx=logx)
+        _lines(a, df[df.trajectory_name == traj], param, metric, logx=logx)
         a.set_title(traj)
-        a.set_xlabel(label)
-    top_legend(fig, ax[0])
+        if label:
+            a.set_xlabel(label)
+    handles = {}
+    for a in ax:  # the union of the panels' legend entries (failures may show in one panel only)
+        for h, lab in zip(*a.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=4, frameon=False, bbox_to_anchor=(0.5, 1.0))
+    if fixed:
+        fig.suptitle(f"fixed: {fixed}", fontsize=7, y=-0.02, va="top")
     return fig
 
 
 @handler("eps")
 def study_eps(df):
-    fig = _by_param(df, "controller.kinematic.eps", "epsilon")
+    fig = _by_param(df, "controller.kinematic.eps", fixed="proposed, 0.5 m/s, NESO on")
     ok = df[df.status == "ok"]
     best = ok.loc[ok.groupby("trajectory_name").RMS_xy.idxmin()][
         ["trajectory_name", "controller.kinematic.eps", "RMS_xy"]
@@ -224,7 +287,7 @@ def study_eps(df):
 
 @handler("omega0")
 def study_omega0(df):
-    fig = _by_param(df, "observer.omega0", "omega0 [rad/s]", logx=True)
+    fig = _by_param(df, "observer.omega0", logx=True, fixed="force disturbance, NESO on")
     ok = df[df.status == "ok"]
     g = ok.groupby(["strategy", "observer.omega0"]).RMS_xy.mean().unstack()
     failed = df[df.status == "failed"].groupby("observer.omega0").size()
@@ -265,7 +328,7 @@ def study_sat_layer(df):
 
 @handler("step")
 def study_step(df):
-    fig = _by_param(df, "sim.step", "step [s]", logx=True)
+    fig = _by_param(df, "sim.step", logx=True, fixed="top speed, NESO on")
     failed = df[df.status == "failed"]
     text = (
         f"{len(failed)} of {len(df)} jobs failed (listed with their reason in the table); "
@@ -417,25 +480,52 @@ def study_montecarlo(df):
                 }
             )
     S = pd.DataFrame(rows)
-    fig, ax = _panels(3, height=2.4)
+    spread = ok.groupby(["trajectory_name", "speed", "neso_on", "strategy"])[["RMS_xy", "RMS_theta"]].std(ddof=1)
+    fig, ax = _panels(3, height=2.5)
     for a, traj in zip(ax, ("circle", "eight", "square")):
-        d = S[(S.trajectory == traj) & (S.metric == "RMS_xy") & (S.neso == False)]  # noqa: E712
-        for k, c in enumerate(STRATEGIES):
-            a.errorbar(
-                np.arange(len(d)) + 0.2 * (k - 1),
-                d[f"{c}_mean"],
-                yerr=d[f"{c}_ci95"],
-                fmt="o",
-                ms=3,
-                color=LINES[c][1],
-                label=LINES[c][0],
-                capsize=2,
+        d = S[(S.trajectory == traj) & (S.metric == "RMS_xy")]
+        for neso, mk in ((False, "o"), (True, "s")):
+            dn = d[d.neso == neso].sort_values("speed")
+            means = dn[[f"{c}_mean" for c in STRATEGIES]].to_numpy()
+            srt = np.sort(means, axis=1)
+            x = np.arange(len(dn)) + (0.12 if neso else -0.12)
+            a.plot(
+                x,
+                srt[:, 1] - srt[:, 0],
+                ls="",
+                marker=mk,
+                ms=4,
+                color="black",
+                label=f"gap between the two best, NESO {'on' if neso else 'off'}",
             )
-        a.set_xticks(range(len(d)), [f"{v:g}" for v in d.speed])
+            for c in STRATEGIES:
+                sd = [2 * spread.loc[(traj, v, neso, c), "RMS_xy"] for v in dn.speed]
+                a.plot(
+                    x,
+                    np.maximum(sd, 1e-12),
+                    ls="",
+                    marker=mk,
+                    ms=3,
+                    mfc="none",
+                    color=LINES[c][1],
+                    label=f"{LINES[c][0].split(' (')[0]}: 2 sd over seeds" if not neso else None,
+                )
+        a.set_yscale("log")
+        a.set_xticks(range(3), [f"{v:g}" for v in sorted(d.speed.unique())])
         a.set_xlabel("speed [m/s]")
-        a.set_title(f"{traj}, NESO off")
-    ax[0].set_ylabel("RMS_xy [m], mean +- 95 % CI")
-    top_legend(fig, ax[0])
+        a.set_title(f"{traj}: RMS$_{{xy}}$, 30 seeds per cell")
+    ax[0].set_ylabel("[m] (log)")
+    handles = {}
+    for a in ax:
+        for h, lab in zip(*a.get_legend_handles_labels()):
+            handles.setdefault(lab, h)
+    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=3, frameon=False, bbox_to_anchor=(0.5, 1.0))
+    fig.suptitle(
+        "filled: the gap the ranking rests on; hollow: the seed spread (circles NESO off, squares NESO on)",
+        fontsize=7,
+        y=-0.02,
+        va="top",
+    )
     seeds = int(S.seeds.min()) if len(S) else 0
     stable = int((S.proposed_wins_share.isin([0.0, 1.0])).sum())
     best = int((S.best_by_mean == "proposed").sum())
@@ -452,8 +542,10 @@ def study_montecarlo(df):
 @handler("saturation")
 def study_saturation(df):
     ok = df[df.status == "ok"].copy()
-    ok["limit"] = ok["sim.u_max"].replace(math.inf, 100.0)
-    fig = _by_param(ok.assign(status="ok"), "limit", "u_max [V] (inf plotted at 100)", logx=True)
+    plotted = df.assign(**{"sim.u_max": df["sim.u_max"].replace(math.inf, 100.0)})
+    fig = _by_param(plotted, "sim.u_max", logx=True, fixed="top speed, NESO on, h = 1e-4 s")
+    for a in fig.axes:
+        a.set_xticks([6, 12, 24, 100], ["6", "12", "24", "none"])
     peak = ok[ok["sim.u_max"] == math.inf].pivot_table(index="strategy", columns="trajectory_name", values="u_peak")
     rms = ok.pivot_table(index=["strategy", "trajectory_name"], columns="sim.u_max", values="RMS_xy")
     text = (
@@ -469,14 +561,48 @@ def study_saturation(df):
 @handler("mismatch")
 def study_mismatch(df):
     ok = df[df.status == "ok"]
-    fig, ax = _panels(2)
-    for a, (fac, other) in zip(
-        ax, (("mismatch.m_factor", "mismatch.I_factor"), ("mismatch.I_factor", "mismatch.m_factor"))
-    ):
-        d = ok[(ok[other] == 1.0) & (ok.neso == True)].groupby(["strategy", fac]).RMS_xy.mean().reset_index()  # noqa: E712
-        _lines(a, d, fac, "RMS_xy")
-        a.set_title(f"{fac.split('.')[-1]} varied, NESO on (mean of circle, square)")
-    top_legend(fig, ax[0])
+    mf, If = "mismatch.m_factor", "mismatch.I_factor"
+    fig, ax = _panels(3, height=2.5)
+    ms, Is = sorted(df[mf].unique()), sorted(df[If].unique())
+    nom = ok[(ok[mf] == 1.0) & (ok[If] == 1.0)].groupby("strategy").RMS_xy.mean()
+    for a, c in zip(ax, STRATEGIES):
+        grid = np.full((len(Is), len(ms)), np.nan)
+        nfail = np.zeros_like(grid, dtype=int)
+        ntot = np.zeros_like(nfail)
+        for i, I in enumerate(Is):
+            for j, m in enumerate(ms):
+                cell = df[(df[mf] == m) & (df[If] == I) & (df.controller == c)]
+                good = cell[cell.status == "ok"]
+                ntot[i, j], nfail[i, j] = len(cell), int((cell.status == "failed").sum())
+                if len(good):
+                    grid[i, j] = good.RMS_xy.mean() / nom[c]
+        im = a.imshow(np.log10(grid), origin="lower", cmap="magma_r", vmin=-0.5, vmax=2.0)
+        for i in range(len(Is)):
+            for j in range(len(ms)):
+                txt = f"{grid[i, j]:.2g}x" if np.isfinite(grid[i, j]) else ""
+                if nfail[i, j]:
+                    a.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, hatch="///", ec="0.4", lw=0))
+                    txt += f"\n{nfail[i, j]}/{ntot[i, j]} failed"
+                a.text(
+                    j,
+                    i,
+                    txt,
+                    ha="center",
+                    va="center",
+                    fontsize=5.5,
+                    color="white" if np.isfinite(grid[i, j]) and np.log10(grid[i, j]) > 1.2 else "black",
+                )
+        a.set_xticks(range(len(ms)), [f"{m:g}" for m in ms])
+        a.set_yticks(range(len(Is)), [f"{i:g}" for i in Is])
+        a.set_xlabel(axis_label(mf))
+        a.set_ylabel(axis_label(If))
+        a.set_title(f"{LINES[c][0]}")
+        a.grid(False)
+    fig.colorbar(im, ax=ax, shrink=0.8, label="log10 (RMS$_{xy}$ / nominal)")
+    fig.suptitle(
+        "mean over circle and square, NESO off and on, finished runs; hatched: runs that diverged (count shown)",
+        fontsize=7,
+    )
     nominal = ok[(ok["mismatch.m_factor"] == 1.0) & (ok["mismatch.I_factor"] == 1.0)]
     fails = df[df.status == "failed"].groupby(["mismatch.m_factor", "mismatch.I_factor"]).size()
     worst = ok.groupby(["strategy", "neso"]).apply(

@@ -499,6 +499,23 @@ class RunParams:
         return Kernel(**blocks, run=run)
 
 
+def unit_of(key: str, strategy: str = "proposed") -> str:
+    """The unit of dotted config key ``key`` (controller.* of ``strategy``'s laws); '' if none or unknown."""
+    parts = key.split(".")
+    if parts[0] == "controller" and len(parts) == 3:
+        kin, dyn = STRATEGY_LAWS[strategy]
+        cls = LAWS[kin if parts[1] == "kinematic" else dyn]
+    else:
+        cls = RunParams
+        for part in parts[:-1]:
+            f = {f.name: f for f in dataclasses.fields(cls)}.get(part)
+            if f is None or not f.metadata.get("block"):
+                return ""
+            cls = type(f.default_factory())
+    f = {f.name: f for f in dataclasses.fields(cls)}.get(parts[-1])
+    return f.metadata.get("unit", "") if f else ""
+
+
 def help_text() -> str:
     """The config keys with their defaults (the dataclasses'), units and allowed values."""
     from .schema import describe
