@@ -48,9 +48,9 @@ READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
 LAUNCHER ?= batch
 
-.PHONY: all help test bench results figures tables report studies ablations readings clean venv lint
+.PHONY: all help test bench results figures tables report studies ablations readings digital clean venv lint
 
-all: results figures tables studies readings report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, REPORT.md
+all: results figures tables studies readings digital report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, the digital protocol, REPORT.md
 
 help: ## List the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | column -t -s $$'\t'
@@ -103,6 +103,18 @@ results/sensitivity.csv: $(SRC_sensitivity) $(ALL_CONF) results/convergence.csv 
 results/convergence.csv: $(SRC_convergence) $(ALL_CONF) | $(WARM)
 	$(PY) -m replication.convergence
 
+# the paper's 54 runs under the embedded setting of conf/reading/digital_1khz.yaml (REPORT section 12)
+DIGITAL := results/digital_1khz
+DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/digital_1khz/table$(n).$(e))) tables/digital_1khz/all.csv
+digital: $(DIGITAL)/claims.csv $(DIGITAL_TABLES) ## The 54 table runs with a 1 kHz controller, Qbot 2 sensing, +-12 V (reading=digital_1khz)
+$(DIGITAL)/.done: conf/reading/digital_1khz.yaml conf/sensing/qbot2.yaml $(ALL_CONF) $(SRC_batch) | $(WARM)
+	$(PY) -m replication.batch --experiment rms reading=digital_1khz out_dir=$(DIGITAL)/runs
+	touch $@
+$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_claims) results/convergence.csv results/ablations/montecarlo.csv
+	$(PY) -m replication.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv
+$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv $(SRC_tables)
+	$(PY) -m replication.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
+
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices: 1024 readings from 3,024 runs (~3 min on 2 cores)
 # conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
 $(READINGS) &: $(SRC_readings) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
@@ -111,7 +123,7 @@ $(READINGS_FIG) &: results/readings.csv $(SRC_readings_plot)
 	$(PY) -m replication.readings_plot
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md $(SRC_report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG)
+REPORT.md: report/REPORT.src.md $(SRC_report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES)
 	$(PY) -m replication.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)
@@ -140,5 +152,5 @@ bench: $(VENV)/.installed ## Benchmark: 54 runs wall time, time per step, ratio 
 	$(PY) -m replication.bench
 
 clean: ## Remove everything `make all` makes (keeps .venv)
-	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build conf/reading/best_fit.yaml
+	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build conf/reading/best_fit.yaml tables/digital_1khz
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +

@@ -1,6 +1,7 @@
 # Base configuration of one closed-loop run (Section 4 of the paper).
 # Every key maps onto a field of replication/params.py; D-... tags refer to REPORT.md's deviations.
 defaults:
+  - _self_   # first: a config group may then override this file's values (reading=digital_1khz sets digital, sim)
   - plant: qbot2
   - trajectory: circle
   - controller: proposed
@@ -8,7 +9,6 @@ defaults:
   - override hydra/launcher: batch   # sweeps in this process (hydra_plugins/replication_launcher); also local, slurm
   - override hydra/sweeper: batch    # the basic sweeper without its 0.1 s-per-job up-front composition
   - override hydra/job_logging: stdout   # no log files in the output folders
-  - _self_
 
 speed_level: 1    # which of the path's three paper speeds (trajectory.speeds) to run: 0, 1 or 2
 speed: ${pick:${trajectory.speeds},${speed_level}}   # reference speed [m/s] (D-SPEED); may be set directly
@@ -36,6 +36,15 @@ disturbance:      # Section 4.1 (D-DIST)
 command_filter:   # source of V_c, dV_c/dt, d2V_c/dt2 (D-VCDOT)
   omega: 200.0
   start: ${reading.filter_start}   # D-INIT
+
+digital:          # a digital implementation (beyond the paper): 0 = continuous controller as in the paper
+  sample_time: 0.0          # controller period [s]
+  dvdt_source: measured     # dV/dt for g_m and the NESO: measured | neso | difference (D-VDOT)
+  dvdt_filter: 0.2          # bandwidth x sample_time of the encoder-velocity difference's filter
+  encoder_counts: 0.0       # counts per wheel revolution (0: exact); Qbot 2 (Kobuki): 2578.33
+  pose_noise_xy: 0.0        # [m] sd of the measured x, y
+  pose_noise_theta: 0.0     # [rad] sd of the measured heading
+  actuator_lag: 0.0         # [s] motor-driver time constant (0: none)
 
 sim:
   step: 1.0e-3    # fixed RK4 step [s] (D-STEP, see results/convergence.csv: python -m replication.convergence)

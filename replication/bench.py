@@ -78,7 +78,7 @@ def _kernel_only(cfgs) -> None:
     """ns per RK4 step of integrate() alone (no Python around it), best of 3, per strategy."""
     from .disturbance import noise_sequence
     from .params import RunParams
-    from .simulation import initial_state, integrate
+    from .simulation import initial_state, integrate, measurement_noise
 
     best: dict[str, float] = {}
     jobs = []
@@ -94,6 +94,8 @@ def _kernel_only(cfgs) -> None:
             h,
             n,
             round(p.sim.record_dt / h),
+            measurement_noise(p),
+            round(p.digital.sample_time / h),
         )
         jobs.append((p.controller.name, n, args))
     for _ in range(3):

@@ -329,6 +329,45 @@ class CommandFilterParams:
 
 
 @dataclass(frozen=True)
+class DigitalParams:
+    """A digital implementation of the controllers (beyond the paper; simulation.py explains the scheme).
+
+    sample_time = 0 is the paper's continuous-time controller, evaluated in every RK4 stage; > 0: the
+    kinematic law, the command filter, the dynamic law and the NESO run at the sample instants on sampled
+    signals (their states advanced by forward Euler over one period, as an embedded loop would) and the
+    voltages are held in between.  The sensing options need a sampled controller.
+    """
+
+    sample_time: float = param(0.0, ge=0, le=0.05, unit="s")  # controller period Ts; 0: continuous
+    # D-VDOT: dV/dt fed to g_m and the NESO: the plant's (measured acceleration), the NESO's x2^, or a
+    # first-order-filtered difference of the encoder velocity
+    dvdt_source: Literal["measured", "neso", "difference"] = "measured"
+    # the filter of the difference: its bandwidth times sample_time (0.2: 2000 rad/s at 10 kHz, 20 rad/s at
+    # 100 Hz), a fixed fraction of the sample rate as an embedded filter would be designed; < 1 for a
+    # stable forward-Euler filter
+    dvdt_filter: float = param(0.2, gt=0, lt=1)
+    # wheel encoders, counts per wheel revolution (0: exact angles); the Qbot 2's Kobuki base has 2578.33
+    encoder_counts: float = param(0.0, ge=0, unit="counts/rev")
+    pose_noise_xy: float = param(0.0, ge=0, unit="m")  # sd of Gaussian noise on the measured x, y
+    pose_noise_theta: float = param(0.0, ge=0, unit="rad")  # sd of Gaussian noise on the measured heading
+    actuator_lag: float = param(0.0, ge=0, unit="s")  # first-order motor-driver time constant; 0: none
+
+    sampled = property(lambda s: s.sample_time > 0, doc="a sampled-data controller")
+
+    def check(self, prefix: str) -> None:
+        if not self.sampled:
+            for key, value, ideal in (
+                ("dvdt_source", self.dvdt_source, "measured"),
+                ("encoder_counts", self.encoder_counts, 0.0),
+                ("pose_noise_xy", self.pose_noise_xy, 0.0),
+                ("pose_noise_theta", self.pose_noise_theta, 0.0),
+            ):
+                require(
+                    value == ideal, f"{prefix}.{key}", value, f"needs a sampled controller ({prefix}.sample_time > 0)"
+                )
+
+
+@dataclass(frozen=True)
 class SimParams:
     step: float = param(1e-3, gt=0, le=0.01, unit="s")  # fixed RK4 step, chosen by the convergence study (D-STEP)
     laps: float = param(1.0, gt=0)  # run duration in laps of the reference (D-TSIM)
@@ -357,6 +396,7 @@ class RunParams:
     disturbance: DisturbanceParams = block(DisturbanceParams)
     command_filter: CommandFilterParams = block(CommandFilterParams)
     sim: SimParams = block(SimParams)
+    digital: DigitalParams = block(DigitalParams)
     speed: float = param(0.5, gt=0, le=5.0, unit="m/s")
     neso: bool = True  # NESO feedforward (-x3^) on/off; the observer always runs
     seed: int = param(0, ge=0)
@@ -422,6 +462,22 @@ class RunParams:
             h,
             f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)",
         )
+        dg = self.digital
+        if dg.sampled:
+            ratio = dg.sample_time / h
+            require(
+                abs(ratio - round(ratio)) < 1e-6 and ratio >= 1,
+                "digital.sample_time",
+                dg.sample_time,
+                f"must be a whole multiple (>= 1) of sim.step = {h} (the plant is integrated between samples)",
+            )
+        if dg.actuator_lag > 0:
+            require(
+                h < dg.actuator_lag,
+                "digital.actuator_lag",
+                dg.actuator_lag,
+                f"must exceed sim.step = {h} (RK4 on the driver's pole 1/lag)",
+            )
         # D-REACH, reaching = proof with q1 > 1: near de = 0 the law is w = G (de gain + Rch) with G = (beta/q1)
         # floor^(1-q1), a mode d(de)/dt = -G de of rate >= G; RK4 needs |lambda h| < 2.78, keep G h < 1.
         d = self.controller.dynamic
@@ -557,6 +613,8 @@ VC_EXACT = code(Theorem1Params, "vc_form", "exact")
 REACH_PROOF = code(PTNFTSMCParams, "reaching", "proof")
 AITSMC_DAMPED = code(AITSMCParams, "surface", "damped")
 ADAPT_LEAKY = code(AITSMCParams, "adaptive_law", "leaky")
+DVDT_NESO = code(DigitalParams, "dvdt_source", "neso")
+DVDT_DIFFERENCE = code(DigitalParams, "dvdt_source", "difference")
 ENTRY_FORCE, ENTRY_WHEEL_TORQUE, ENTRY_LUMPED = (
     code(DisturbanceParams, "entry", e) for e in ("force", "wheel_torque", "lumped")
 )

@@ -288,7 +288,36 @@ def readings_block() -> str:
     return "\n".join(lines) + "\n"
 
 
+def digital_block() -> str:
+    """The ledger of the 54 runs under reading=digital_1khz beside the continuous default's."""
+    L = pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
+    D = pd.read_csv("results/digital_1khz/claims.csv", keep_default_na=False).set_index("id")
+    F = pd.read_csv("results/features.csv")
+    G = pd.read_csv("results/digital_1khz/features.csv")
+    key = ["trajectory", "strategy", "speed", "neso"]
+    m = F.merge(G, on=key, suffixes=("", "_d"))
+    lines = [
+        "| id | claim | continuous (default) | digital: 1 kHz, Qbot 2 sensing, +-12 V, 1 ms lag | evidence (digital) |",
+        "|---|---|---|---|---|",
+    ]
+    for c in CLAIMS:
+        changed = " (changed)" if D.loc[c.id, "verdict"] != L.loc[c.id, "verdict"] else ""
+        lines.append(
+            f"| {c.id} | {c.text} | {L.loc[c.id, 'verdict']} | **{D.loc[c.id, 'verdict']}**{changed} | "
+            f"{cell(D.loc[c.id, 'evidence'])} |"
+        )
+    ratio = ", ".join(
+        f"{s} {np.median(g.RMS_xy_d / g.RMS_xy):.2f} (range {(g.RMS_xy_d / g.RMS_xy).min():.2f}-"
+        f"{(g.RMS_xy_d / g.RMS_xy).max():.2f})"
+        for s, g in m.groupby("strategy", sort=False)
+    )
+    links = ", ".join(f"[Table {n}](tables/digital_1khz/table{n}.md)" for n in sorted(TABLES.values()))
+    lines += ["", f"RMS_xy digital / continuous over the 18 runs of each strategy, median: {ratio}. Tables: {links}."]
+    return "\n".join(lines) + "\n"
+
+
 BLOCKS = {
+    "digital": digital_block,
     "band": band_block,
     "summary": summary_block,
     "readings": readings_block,

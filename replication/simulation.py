@@ -37,10 +37,10 @@ from .disturbance import entry, noise_sequence
 from .kinematic import classical, pose_error, theorem1
 from .metrics import rms
 from .observer import neso_rhs
-from .params import FTNFTSMC, PTNFTSMC, THEOREM1
+from .params import DVDT_DIFFERENCE, DVDT_NESO, FTNFTSMC, PTNFTSMC, THEOREM1
 from .plant import B_m_solve, B_m_times, acceleration, g_m, plant_rhs
 from .sliding_mode import aitsmc, ftnftsmc, ptnftsmc
-from .state import N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
+from .state import CTRL_END, CTRL_FIRST, N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
 from .trajectory import reference
 
 
@@ -60,11 +60,15 @@ def inputs(t, f1, f2, p):
     return (f1, f2, xr, yr, thr, vr, wr)
 
 
-@nb.njit(cache=True, nogil=True)
-def closed_loop(t, x, u, p, dx, out):
-    """d/dt of the closed-loop state into dx; recorded signals into out; u = inputs(t, f1, f2, p)."""
-    xr, yr, thr, vr, wr = u[2], u[3], u[4], u[5], u[6]
-    ex, ey, eth = pose_error(x[X.x], x[X.y], x[X.theta], xr, yr, thr)
+@nb.njit(cache=True, nogil=True, inline="always")
+def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
+    """The controller of Figure 2: kinematic law -> command filter -> dynamic law (+ NESO feedforward).
+
+    Reads the measured pose (px, py, pth) [m, m, rad], velocities (v, w), their derivatives (vdot, wdot)
+    and the controller's states in x; writes the controller-state derivatives into dx[CTRL_FIRST:CTRL_END]
+    and its signals into out; returns the commanded voltages (u_r, u_l) [V] (after sim.u_max)."""
+    xr, yr, thr, vr, wr = ref
+    ex, ey, eth = pose_error(px, py, pth, xr, yr, thr)
     if p.run.kinematic == THEOREM1:
         vc, wc, zeta, dz = theorem1(ex, ey, eth, x[X.z], vr, wr, p.theorem1)
     else:
@@ -77,11 +81,9 @@ def closed_loop(t, x, u, p, dx, out):
     ddw_c = filter_accel(wc, x[X.omega_c], x[X.domega_c], wf)
     dx[X.v_c], dx[X.omega_c], dx[X.dv_c], dx[X.domega_c] = x[X.dv_c], x[X.domega_c], ddv_c, ddw_c
 
-    F1, F2, du_r, du_l = entry(u[0], u[1], p)
-    vdot, wdot = acceleration(x, F1, F2, p)
-    ev, ew = x[X.v_c] - x[X.v], x[X.omega_c] - x[X.omega]
+    ev, ew = x[X.v_c] - v, x[X.omega_c] - w
     dev, dew = x[X.dv_c] - vdot, x[X.domega_c] - wdot
-    gv, gw = g_m(x[X.v], x[X.omega], vdot, wdot, p)
+    gv, gw = g_m(v, w, vdot, wdot, p)
 
     dx[X.ai_v], dx[X.ai_w], dx[X.gamma_v], dx[X.gamma_w] = 0.0, 0.0, 0.0, 0.0
     if p.run.dynamic == PTNFTSMC:
@@ -103,26 +105,93 @@ def closed_loop(t, x, u, p, dx, out):
     u_r = min(max(u_r, -u_max), u_max)
     u_l = min(max(u_l, -u_max), u_max)
     bu_v, bu_w = B_m_times(u_r, u_l, p)
+    dx[X.xh1_v], dx[X.xh2_v], dx[X.F_hat_v] = neso_rhs(v, x[X.xh1_v], x[X.xh2_v], x[X.F_hat_v], bu_v, gv, p.observer)
+    dx[X.xh1_w], dx[X.xh2_w], dx[X.F_hat_w] = neso_rhs(w, x[X.xh1_w], x[X.xh2_w], x[X.F_hat_w], bu_w, gw, p.observer)
+    out[Y.v_c_raw], out[Y.omega_c_raw], out[Y.e_v], out[Y.e_omega] = vc, wc, ev, ew
+    out[Y.de_v], out[Y.de_omega] = dev, dew
+    out[Y.zeta], out[Y.S_v], out[Y.S_w] = zeta, Sv, Sw
+    return u_r, u_l
 
-    plant_rhs(x, u_r + du_r, u_l + du_l, F1, F2, p, dx)
-    dx[X.xh1_v], dx[X.xh2_v], dx[X.F_hat_v] = neso_rhs(
-        x[X.v], x[X.xh1_v], x[X.xh2_v], x[X.F_hat_v], bu_v, gv, p.observer
-    )
-    dx[X.xh1_w], dx[X.xh2_w], dx[X.F_hat_w] = neso_rhs(
-        x[X.omega], x[X.xh1_w], x[X.xh2_w], x[X.F_hat_w], bu_w, gw, p.observer
-    )
+
+@nb.njit(cache=True, nogil=True)
+def closed_loop(t, x, u, p, dx, out):
+    """d/dt of the closed-loop state into dx; recorded signals into out; u = inputs(t, f1, f2, p).
+
+    Continuous controller (digital.sample_time = 0): control() on the true state in every call.  Sampled:
+    the plant runs on the held voltages x[u_hold] and the controller's states stand still between the
+    samples (digital_update advances them); out keeps the controller signals of the last sample."""
+    xr, yr, thr, vr, wr = u[2], u[3], u[4], u[5], u[6]
+    F1, F2, du_r, du_l = entry(u[0], u[1], p)
+    vdot, wdot = acceleration(x, F1, F2, p)
+    if p.digital.sample_time > 0.0:
+        for q in range(CTRL_FIRST, CTRL_END):
+            dx[q] = 0.0
+        u_r, u_l = x[X.u_hold_r], x[X.u_hold_l]
+    else:
+        u_r, u_l = control(
+            t, x, x[X.x], x[X.y], x[X.theta], x[X.v], x[X.omega], vdot, wdot, (xr, yr, thr, vr, wr), p, dx, out
+        )
+    # motor driver: the plant receives u_act, a first-order lag of the command (or the command itself)
+    lag = p.digital.actuator_lag
+    if lag > 0.0:
+        dx[X.u_act_r], dx[X.u_act_l] = (u_r - x[X.u_act_r]) / lag, (u_l - x[X.u_act_l]) / lag
+        u_pr, u_pl = x[X.u_act_r], x[X.u_act_l]
+    else:
+        dx[X.u_act_r], dx[X.u_act_l] = 0.0, 0.0
+        u_pr, u_pl = u_r, u_l
+    bu_v, bu_w = B_m_times(u_pr, u_pl, p)
+    plant_rhs(x, u_pr + du_r, u_pl + du_l, F1, F2, p, dx)
+    r, R = p.plant.r, p.plant.R
+    dx[X.phi_r], dx[X.phi_l] = (x[X.v] + R * x[X.omega]) / r, (x[X.v] - R * x[X.omega]) / r
+    for q in (X.u_hold_r, X.u_hold_l, X.enc_r, X.enc_l, X.v_meas, X.w_meas, X.dv_f, X.dw_f):
+        dx[q] = 0.0  # discrete states: they change only at the samples
 
     # lumped disturbance seen by the reduced model (7): d2V - B_m u - g_m (dF/dt = 0 between noise jumps)
+    gv, gw = g_m(x[X.v], x[X.omega], vdot, wdot, p)
     gain = p.plant.torque_gain
     vddot = gain * (dx[X.i_r] + dx[X.i_l]) / p.run.m_true
     wddot = p.plant.R * gain * (dx[X.i_r] - dx[X.i_l]) / p.run.I_true
     out[Y.x_ref], out[Y.y_ref], out[Y.theta_ref], out[Y.v_ref], out[Y.omega_ref] = xr, yr, thr, vr, wr
-    out[Y.e_x], out[Y.e_y], out[Y.e_theta] = ex, ey, eth
-    out[Y.v_c_raw], out[Y.omega_c_raw], out[Y.e_v], out[Y.e_omega] = vc, wc, ev, ew
-    out[Y.de_v], out[Y.de_omega] = dev, dew
-    out[Y.u_r], out[Y.u_l], out[Y.zeta], out[Y.S_v], out[Y.S_w] = u_r, u_l, zeta, Sv, Sw
+    out[Y.e_x], out[Y.e_y], out[Y.e_theta] = pose_error(x[X.x], x[X.y], x[X.theta], xr, yr, thr)
+    out[Y.u_r], out[Y.u_l] = u_pr, u_pl
     out[Y.F_m_v], out[Y.F_m_w] = vddot - bu_v - gv, wddot - bu_w - gw
     out[Y.dv], out[Y.domega] = vdot, wdot
+
+
+@nb.njit(cache=True, nogil=True)
+def digital_update(t, x, u, noise, p, dxc, out):
+    """One sample of the digital controller at t [s], in place on x: measure, run control(), advance the
+    controller's states by forward Euler over the period, hold the voltages.  noise = 3 standard-normal
+    draws for the pose measurement."""
+    d = p.digital
+    Ts = d.sample_time
+    F1, F2, _, _ = entry(u[0], u[1], p)
+    vdot, wdot = acceleration(x, F1, F2, p)
+    px = x[X.x] + d.pose_noise_xy * noise[0]
+    py = x[X.y] + d.pose_noise_xy * noise[1]
+    pth = x[X.theta] + d.pose_noise_theta * noise[2]
+    if d.encoder_counts > 0.0:  # velocities from the difference of the quantised wheel angles
+        q = 2.0 * np.pi / d.encoder_counts
+        enc_r, enc_l = np.floor(x[X.phi_r] / q) * q, np.floor(x[X.phi_l] / q) * q
+        wr_ = (enc_r - x[X.enc_r]) / Ts
+        wl_ = (enc_l - x[X.enc_l]) / Ts
+        r, R = p.plant.r, p.plant.R
+        v, w = r * (wr_ + wl_) / 2.0, r * (wr_ - wl_) / (2.0 * R)
+        x[X.enc_r], x[X.enc_l] = enc_r, enc_l
+    else:
+        v, w = x[X.v], x[X.omega]
+    if d.dvdt_source == DVDT_NESO:
+        vdot, wdot = x[X.xh2_v], x[X.xh2_w]
+    elif d.dvdt_source == DVDT_DIFFERENCE:
+        a = d.dvdt_filter  # bandwidth x Ts
+        x[X.dv_f] += a * ((v - x[X.v_meas]) / Ts - x[X.dv_f])
+        x[X.dw_f] += a * ((w - x[X.w_meas]) / Ts - x[X.dw_f])
+        vdot, wdot = x[X.dv_f], x[X.dw_f]
+    x[X.v_meas], x[X.w_meas] = v, w
+    u_r, u_l = control(t, x, px, py, pth, v, w, vdot, wdot, (u[2], u[3], u[4], u[5], u[6]), p, dxc, out)
+    for q in range(CTRL_FIRST, CTRL_END):
+        x[q] += Ts * dxc[q]
+    x[X.u_hold_r], x[X.u_hold_l] = u_r, u_l
 
 
 # Classical RK4 (one definition for the whole package; the theory loops of theory.py use it too):
@@ -155,8 +224,10 @@ def _unsafe(x, limit):
 
 
 @nb.njit(cache=True, nogil=True)
-def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
-    """Fixed-step RK4 of closed_loop.
+def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sample_steps):
+    """Fixed-step RK4 of closed_loop; with sample_steps > 0 a digital_update every sample_steps steps
+    (at the start of the step, so the held voltages stay constant over whole RK4 steps), meas_noise
+    holding one row of pose-noise draws per sample.
 
     Returns (status, n_done, rec_state, rec_out, sq_xy, sq_th, x): status 0 = finished, 1 = diverged
     at step n_done with state x; rec_* hold the samples at steps 0, rec_every, ...; sq_* are
@@ -180,6 +251,8 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
         j = min(i // hold_steps, noise.shape[0] - 1)
         f1, f2 = noise[j, 0], noise[j, 1]
         u = (f1, f2, ref[0], ref[1], ref[2], ref[3], ref[4])
+        if sample_steps > 0 and i % sample_steps == 0:
+            digital_update(t, x, u, meas_noise[min(i // sample_steps, meas_noise.shape[0] - 1)], p, k4, out)
         closed_loop(t, x, u, p, k1, out)
         cur_xy = out[Y.e_x] * out[Y.e_x] + out[Y.e_y] * out[Y.e_y]
         cur_th = out[Y.e_theta] * out[Y.e_theta]
@@ -207,6 +280,16 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every):
         if _unsafe(x, p.sim.divergence_limit):
             return 1, i + 1, rec_state, rec_out, sq_xy, sq_th, x
     return 0, n_steps, rec_state, rec_out, sq_xy, sq_th, x
+
+
+def measurement_noise(params) -> np.ndarray:
+    """Standard-normal pose-noise draws, one row (x, y, theta) per controller sample, from numpy's PCG64
+    seeded with (seed, 1): a stream of its own, so the disturbance draws do not change with it."""
+    d = params.digital
+    if not d.sampled or (d.pose_noise_xy == 0.0 and d.pose_noise_theta == 0.0):
+        return np.zeros((1, 3))
+    n = int(np.ceil(params.duration / d.sample_time + 1e-9)) + 1
+    return np.random.default_rng([params.seed, 1]).standard_normal((n, 3))
 
 
 def initial_state(params, kernel) -> np.ndarray:
@@ -264,7 +347,7 @@ def compile_loop(params) -> None:
     with interruptible_compilation(integrate):
         kernel = params.kernel()
         x0 = initial_state(params, kernel)
-        integrate(x0, kernel, np.zeros((1, 2)), 1, params.sim.step, 0, 1)
+        integrate(x0, kernel, np.zeros((1, 2)), 1, params.sim.step, 0, 1, np.zeros((1, 3)), 0)
 
 
 def run_params(params, label: str = "", progress: bool = False):
@@ -279,13 +362,14 @@ def run_params(params, label: str = "", progress: bool = False):
     hold = round(params.disturbance.sample_time / h)
     rec_every = round(params.sim.record_dt / h)
     noise = noise_sequence(params, params.duration)
+    meas_noise, sample_steps = measurement_noise(params), round(params.digital.sample_time / h)
     x0 = initial_state(params, kernel)
     done = threading.Event()
     if progress and n_steps * NS_PER_STEP * 1e-9 > 5.0:
         threading.Thread(target=_progress, args=(n_steps, done), daemon=True).start()
     try:
         status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = integrate(
-            x0, kernel, noise, hold, h, n_steps, rec_every
+            x0, kernel, noise, hold, h, n_steps, rec_every, meas_noise, sample_steps
         )
     finally:
         done.set()

@@ -33,6 +33,19 @@ STATE_LAYOUT = (
     ("ai_w", "rad/s^2", "AITSMC surface integral"),
     ("gamma_v", "-", "AITSMC adaptive gain"),
     ("gamma_w", "-", "AITSMC adaptive gain"),
+    # digital implementation (params.DigitalParams); constant in a continuous-controller run
+    ("phi_r", "rad", "right wheel angle (what the encoder counts)"),
+    ("phi_l", "rad", "left wheel angle (what the encoder counts)"),
+    ("u_hold_r", "V", "sampled controller: right voltage held since the last sample"),
+    ("u_hold_l", "V", "sampled controller: left voltage held since the last sample"),
+    ("u_act_r", "V", "motor-driver output (first-order lag of the command)"),
+    ("u_act_l", "V", "motor-driver output (first-order lag of the command)"),
+    ("enc_r", "rad", "quantised right wheel angle at the last sample"),
+    ("enc_l", "rad", "quantised left wheel angle at the last sample"),
+    ("v_meas", "m/s", "velocity measured at the last sample"),
+    ("w_meas", "rad/s", "angular velocity measured at the last sample"),
+    ("dv_f", "m/s^2", "filtered difference of the measured v (dvdt_source = difference)"),
+    ("dw_f", "rad/s^2", "filtered difference of the measured omega"),
 )
 # recorded signals computed by the closed loop besides the state
 OUTPUT_LAYOUT = (
@@ -67,3 +80,6 @@ X = namedtuple("StateIndex", STATE_NAMES)(*range(N_STATE))
 Y = namedtuple("OutputIndex", OUT_NAMES)(*range(N_OUT))
 N_PLANT = X.i_l + 1  # the full-order plant's states come first
 UNITS = {"t": "s", **{n: u for n, u, _ in STATE_LAYOUT}, **{n: u for n, u, _ in OUTPUT_LAYOUT}}
+# the controller's own states z .. gamma_w: integrated in every RK4 stage with a continuous controller,
+# advanced by forward Euler at the samples of a sampled one (simulation.digital_update)
+CTRL_FIRST, CTRL_END = X.z, X.gamma_w + 1

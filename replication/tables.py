@@ -41,9 +41,10 @@ def ours(results: str | Path) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+OURS_LABEL = "ours (default)"
 ROWS = {  # column of the tidy table -> (row label, format)
     "paper": ("paper", "{:.5g}"),
-    "ours": ("ours (default)", "{:.5f}"),
+    "ours": (OURS_LABEL, "{:.5f}"),
     "ratio": ("ratio", "{:.2f}"),
     "best_fit": ("best-fit reading", "{:.5f}"),
     "ratio_best_fit": ("ratio", "{:.2f}"),
@@ -68,12 +69,13 @@ def side_by_side(results: str | Path, best_fit: str | Path) -> pd.DataFrame:
     return df.reset_index(drop=True)
 
 
-def _wide(df: pd.DataFrame) -> list[tuple[str, list[str]]]:
+def _wide(df: pd.DataFrame, ours_label: str = OURS_LABEL) -> list[tuple[str, list[str]]]:
     """Rows (label, cells) in the paper's layout: columns strategy x speed."""
     rows = []
     for metric in ("RMS_xy", "RMS_theta"):
         d = df[df.metric == metric]
         for what, (label, fmt) in ROWS.items():
+            label = ours_label if what == "ours" else label
             cells = [
                 fmt.format(d[(d.strategy == s) & (d.speed == v)][what].iloc[0])
                 for s in STRATEGIES
@@ -83,7 +85,7 @@ def _wide(df: pd.DataFrame) -> list[tuple[str, list[str]]]:
     return rows
 
 
-def markdown(df: pd.DataFrame, number: int) -> str:
+def markdown(df: pd.DataFrame, number: int, ours_label: str = OURS_LABEL) -> str:
     traj, neso = df.trajectory.iloc[0], bool(df.neso.iloc[0])
     speeds = sorted(df.speed.unique())
     head = ["RMS"] + [f"{STRATEGY_LABEL[s].split(' (')[0]} {v}" for s in STRATEGIES for v in speeds]
@@ -94,11 +96,11 @@ def markdown(df: pd.DataFrame, number: int) -> str:
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
     ]
-    lines += ["| " + " | ".join([label, *cells]) + " |" for label, cells in _wide(df)]
+    lines += ["| " + " | ".join([label, *cells]) + " |" for label, cells in _wide(df, ours_label)]
     return "\n".join(lines) + "\n"
 
 
-def latex(df: pd.DataFrame, number: int) -> str:
+def latex(df: pd.DataFrame, number: int, ours_label: str = OURS_LABEL) -> str:
     traj, neso = df.trajectory.iloc[0], bool(df.neso.iloc[0])
     speeds = sorted(df.speed.unique())
     cols = "l" + "r" * (3 * len(speeds))
@@ -115,21 +117,21 @@ def latex(df: pd.DataFrame, number: int) -> str:
         "Speed (m/s) & " + " & ".join(str(v) for _ in STRATEGIES for v in speeds) + r" \\",
         r"\hline",
     ]
-    for label, cells in _wide(df):
+    for label, cells in _wide(df, ours_label):
         lines.append(label.replace("_", r"\_") + " & " + " & ".join(cells) + r" \\")
     lines += [r"\hline", r"\end{tabular}", r"\end{table}"]
     return "\n".join(lines) + "\n"
 
 
-def write_all(results: str | Path, out: str | Path, best_fit: str | Path) -> pd.DataFrame:
+def write_all(results: str | Path, out: str | Path, best_fit: str | Path, ours_label: str = OURS_LABEL) -> pd.DataFrame:
     df = side_by_side(results, best_fit)
     out = Path(out)
     write_text(out / "all.csv", df.to_csv(index=False, float_format="%.6g"))
     for number in TABLES.values():
         d = df[df.table == number]
         write_text(out / f"table{number}.csv", d.to_csv(index=False, float_format="%.6g"))
-        write_text(out / f"table{number}.md", markdown(d, number))
-        write_text(out / f"table{number}.tex", latex(d, number))
+        write_text(out / f"table{number}.md", markdown(d, number, ours_label))
+        write_text(out / f"table{number}.tex", latex(d, number, ours_label))
     return df
 
 
@@ -138,8 +140,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--results", default="results/runs")
     ap.add_argument("--out", default="tables")
     ap.add_argument("--best-fit", default="results/readings_best_fit.csv", help="made by replication.readings")
+    ap.add_argument("--label", default=OURS_LABEL, help="row label of the results' values")
     a = ap.parse_args(argv)
-    write_all(a.results, a.out, a.best_fit)
+    write_all(a.results, a.out, a.best_fit, a.label)
     return 0
 
 

@@ -35,7 +35,7 @@ def test_closed_loop_rk4_local_error_is_fifth_order(params_of):
     noise = np.zeros((4, 2))
 
     def step(h, n):
-        return integrate(x0, k, noise, 10**9, h, n, n)[-1]
+        return integrate(x0, k, noise, 10**9, h, n, n, np.zeros((1, 3)), 0)[-1]
 
     err = [np.linalg.norm(step(h, 1) - step(h / 64, 64)) for h in STEPS]
     r = _ratios(err)

@@ -1,0 +1,17 @@
+# @package _global_
+# The paper's 54-run protocol under a plausible embedded setting (beyond the paper): the default reading of
+# every open choice, a 1 kHz controller, the Qbot 2 sensor set (encoders, pose noise), the +-12 V supply and a
+# 1 ms motor-driver lag.  dV/dt stays measured (an accelerometer, as D-VDOT assumes): with the NESO's x2^ in
+# its place and the +-12 V limit the strategies diverge at 1 kHz (the digital study, REPORT section 12).
+# Select with reading=digital_1khz.
+defaults:
+  - /reading/default@reading
+  - /sensing/qbot2
+  - _self_
+
+digital:
+  sample_time: 1.0e-3
+  actuator_lag: 1.0e-3
+sim:
+  step: 1.0e-4
+  u_max: 12.0
