@@ -274,11 +274,7 @@ def _by_param(df, param, label=None, logx=False, metric="RMS_xy", fixed=""):
         a.set_title(traj)
         if label:
             a.set_xlabel(label)
-    handles = {}
-    for a in ax:  # the union of the panels' legend entries (failures may show in one panel only)
-        for h, lab in zip(*a.get_legend_handles_labels()):
-            handles.setdefault(lab, h)
-    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=4, frameon=False, bbox_to_anchor=(0.5, 1.0))
+    top_legend(fig, list(ax), ncol=4)
     if fixed:
         fig.suptitle(f"fixed: {fixed}", fontsize=7, y=-0.02, va="top")
     return fig
@@ -422,11 +418,7 @@ def study_digital(df):
     for a in axes.flat:
         a.set_xticks(rates, [f"{r:g}" for r in rates])
         a.xaxis.set_minor_formatter(NullFormatter())
-    handles = {}
-    for a in axes.flat:
-        for h, lab in zip(*a.get_legend_handles_labels()):
-            handles.setdefault(lab, h)
-    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=4, frameon=False, bbox_to_anchor=(0.5, 1.0))
+    top_legend(fig, list(axes.flat), ncol=4)
     fig.suptitle(
         "three paths at the middle speed, NESO on, plant integrated at 1e-4 s; reference: the strategy's 10 kHz run "
         "with exact sensing, measured dV/dt, no limit",
@@ -491,7 +483,7 @@ def study_edot_floor(df):
     ax[0].set_yscale("log")
     ax[0].set_title("circle, 0.5 m/s (x: rejected, gain x step >= 1)")
     ax[1].set_title("circle, 0.5 m/s")
-    fig.legend(*ax[0].get_legend_handles_labels(), loc="lower center", ncol=2, frameon=False, bbox_to_anchor=(0.5, 1.0))
+    top_legend(fig, ax[0], ncol=2)
     u = ok.pivot_table(index=["reading.reaching", "exponents", step], columns=floor, values="u_peak")
     default = u.loc[("proof", "table2", 1e-3)]
     coarse = u.loc[("proof", "table2", 2.5e-4)]
@@ -552,12 +544,32 @@ def study_disturbance(df):
                     ms=3,
                     label=f"{LINES[c][0].split(' (')[0]}, NESO {'on' if neso else 'off'}",
                 )
+                bad = df[
+                    (df.status == "failed")
+                    & (df["disturbance.t1"] == 0.4)
+                    & (df["disturbance.entry"] == entry)
+                    & (df.neso == neso)
+                    & (df.strategy == c)
+                ]["disturbance.mean"].replace(0.0, 0.5)
+                a.plot(
+                    bad,
+                    np.full(len(bad), 1.0 - 0.04 * (STRATEGIES.index(c) + 3 * neso)),
+                    ls="",
+                    marker="x",
+                    ms=5,
+                    color=LINES[c][1],
+                    clip_on=False,
+                    transform=a.get_xaxis_transform(),
+                    label=f"{LINES[c][0].split(' (')[0]}, NESO {'on' if neso else 'off'}: diverged",
+                )
         a.set_xscale("log")
         a.set_yscale("log")
-        a.set_xlabel("disturbance mean (0 plotted at 0.5)")
-        a.set_ylabel("RMS_xy [m]")
+        a.set_xticks([0.5, 5, 50, 500], ["0", "5", "50", "500"])
+        a.set_xlabel("disturbance mean (as drawn, in the units of the entry)")
+        a.set_ylabel(METRIC_LABEL["RMS_xy"])
         a.set_title(f"entry = {entry}, window [0.4, 0.6]")
-    top_legend(fig, ax[1])
+    top_legend(fig, list(ax), ncol=4, fontsize=6)
+    fig.suptitle("fixed: top speed; crosses on the top edge: diverged runs", fontsize=7, y=-0.02, va="top")
     okall = df[df.status == "ok"]
     g = okall.groupby(["disturbance.entry", "disturbance.mean", "neso", "strategy"]).RMS_xy.mean().unstack()
     fails = df[df.status == "failed"].groupby(["disturbance.entry", "disturbance.mean"]).size()
@@ -634,11 +646,7 @@ def study_montecarlo(df):
         a.set_xlabel("speed [m/s]")
         a.set_title(f"{traj}: RMS$_{{xy}}$, 30 seeds per cell")
     ax[0].set_ylabel("[m] (log)")
-    handles = {}
-    for a in ax:
-        for h, lab in zip(*a.get_legend_handles_labels()):
-            handles.setdefault(lab, h)
-    fig.legend(handles.values(), handles.keys(), loc="lower center", ncol=3, frameon=False, bbox_to_anchor=(0.5, 1.0))
+    top_legend(fig, list(ax), ncol=3)
     fig.suptitle(
         "filled: the gap the ranking rests on; hollow: the seed spread (circles NESO off, squares NESO on)",
         fontsize=7,

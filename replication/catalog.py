@@ -48,8 +48,8 @@ FIGURE_KINDS = {
     "control": "Armature voltages u_r, u_l of the three strategies on the {n} path: (a-c) without NESO, (d-f) with "
     "NESO; linear axes clipped to the operating range, the clipped peaks (unsaturated: the paper's runs have no "
     "limit) written in each panel; dotted: the Qbot 2's +-12 V supply; inset: the proposed law's band, a limit "
-    "cycle of its sig() terms with the command filter, late in the run (frequency and peak-to-peak from the "
-    "recorded samples)",
+    "cycle of its sig() terms with the command filter, late in the run (frequency and peak-to-peak of the "
+    "record, sampled at 100 Hz: a faster cycle would show aliased)",
 }
 FIRST_TABLE, FIRST_FIGURE = 3, 4
 

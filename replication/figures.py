@@ -88,10 +88,11 @@ def paths(runs: Runs, neso: bool):
         ax.set_title(f"({p}) {v} m/s")
         ax.set_xlabel("x [m]")
         x0, y0, th0 = ref["x"][0], ref["y"][0], ref["theta"][0]
+        L = 0.1 * float(np.ptp(ref["x_ref"]))  # heading arrow, a tenth of the path's width
         ax.plot(x0, y0, "o", color="black", ms=3.5, zorder=5, label="start pose (arrow: heading)")
         ax.annotate(
             "",
-            xy=(x0 + 0.5 * np.cos(th0), y0 + 0.5 * np.sin(th0)),
+            xy=(x0 + L * np.cos(th0), y0 + L * np.sin(th0)),
             xytext=(x0, y0),
             arrowprops=dict(arrowstyle="-|>", color="black", lw=0.8, mutation_scale=7),
             zorder=5,
@@ -260,8 +261,7 @@ def control(runs: Runs):
                     ins.set_in_layout(False)
                     plot(ins, r["t"][zm], r[name][zm], "proposed", lw=0.6)
                     ins.tick_params(labelsize=5, length=2, pad=1)
-                    rate = 1.0 / (r["t"][1] - r["t"][0])
-                    ins.set_title(f"proposed: {f:.0f} Hz, {pp:.2g} V p-p ({rate:.0f} Hz record)", fontsize=5, pad=1)
+                    ins.set_title(f"proposed, record: {f:.0f} Hz, {pp:.2g} V p-p", fontsize=5, pad=1)
                     ins.grid(False)
     for ax in axes[-1]:
         ax.set_xlabel("t [s]")

@@ -119,7 +119,7 @@ def sensitivity_block() -> str:
             base = S[(S.choice == "defaults") & (S.claim == i)].verdict.iloc[0]
             mark = "**" if (v != base and choice != "defaults") else ""
             cells.append(f"{mark}{v}{_score(g.loc[i, 'evidence']) if i in ('C1', 'C2') else ''}{mark}")
-        lines.append(f"| {dev} | {choice} | " + " | ".join(cells) + " |")
+        lines.append(f"| {dev} | {cell(choice)} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -181,15 +181,29 @@ def deciding(R: pd.DataFrame, factors, claim: str) -> list[tuple[str, float]]:
     return sorted(out, key=lambda x: -abs(x[1]))
 
 
+def common(R: pd.DataFrame, factors, claim: str) -> str:
+    """The choices set the same way in every reading where the claim holds ("-": it never holds; "none":
+    no choice is shared), e.g. a claim that holds only with the printed AITSMC surface."""
+    held = R[R[claim] == "holds"]
+    if not len(held) or len(held) == len(R[R[claim] != "n/a"]):
+        return "-"
+    fixed = [
+        f"{f.id} {f.name} {'on' if held[f.name].iloc[0] else 'off'}" for f in factors if held[f.name].nunique() == 1
+    ]
+    return ", ".join(fixed) or "none"
+
+
 def status(claim: str, R: pd.DataFrame, factors, ours: str, paper: str) -> str:
     """replicated / not replicated / depends on reading / not supported by the paper's own tables."""
-    verdicts = set(R[R[claim] != "n/a"][claim])
+    judged = R[R[claim] != "n/a"]
+    verdicts = set(judged[claim])
+    every = f"{len(judged)} readings whose runs all finish" if len(judged) < len(R) else "every reading"
     if paper in ("fails", "tie"):
         head = "not supported by the paper's own tables"
     elif verdicts == {"holds"}:
-        head = "replicated (in every reading)"
+        head = f"replicated (in {every})"
     elif "holds" not in verdicts:
-        head = "not replicated (in no reading)"
+        head = f"not replicated (in none of the {every})"
     else:
         dec = deciding(R, factors, claim)
         by = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in dec[:3]) or "no single choice"
@@ -277,14 +291,14 @@ def readings_block() -> str:
         "Which choices decide each claim (the change of the share of readings in which the claim holds when one "
         f"choice is flipped, listed from {100 * DECIDES:.0f} percentage points):",
         "",
-        "| claim | verdicts over the readings | deciding choices |",
-        "|---|---|---|",
+        "| claim | verdicts over the readings | deciding choices | set alike in every reading where it holds |",
+        "|---|---|---|---|",
     ]
     for c in CLAIMS:
         counts = R[c.id].value_counts()
         shown = ", ".join(f"{v} {n}" for v, n in counts.items())
         dec = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(R, factors, c.id)) or "none"
-        lines.append(f"| {c.id} | {shown} | {cell(dec)} |")
+        lines.append(f"| {c.id} | {shown} | {cell(dec)} | {cell(common(R, factors, c.id))} |")
     return "\n".join(lines) + "\n"
 
 

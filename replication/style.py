@@ -39,7 +39,13 @@ def plot(ax, x, y, who: str, **kw):
     return ax.plot(x, y, color=colour, linestyle=ls, label=label, **kw)
 
 
-def top_legend(fig, ax, ncol: int = 3):
-    """The figure's legend above the panels, from the handles of ``ax``."""
-    handles, labels = ax.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 1.0))
+def top_legend(fig, ax, ncol: int = 3, **kw):
+    """The figure's legend above the panels: the entries of ``ax`` (one axes or several; each label once,
+    in the order first met, so an entry drawn in one panel only still appears)."""
+    entries = {}
+    for a in ax if isinstance(ax, (list, tuple)) or hasattr(ax, "flat") else [ax]:
+        for h, label in zip(*a.get_legend_handles_labels()):
+            entries.setdefault(label, h)
+    fig.legend(
+        entries.values(), entries.keys(), loc="lower center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 1.0), **kw
+    )
