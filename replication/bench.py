@@ -143,7 +143,9 @@ def _composition() -> None:
 
 def _sweep(launcher: str, n: int, out: Path, study: str | None = None) -> float:
     """Wall time of a sweep: the study, or n tiny jobs (the Monte Carlo study's seeds of one cell)."""
+    # 0.03 s of simulated time: record at 0.01 s (the Monte Carlo study's 0.5 s would be longer than the run)
     one_cell = ["trajectory=circle", "controller=proposed", "speed_level=0", "neso=false", "sim.laps=0.0005"]
+    one_cell += ["sim.record_dt=0.01"]
     args = [f"+study={study}"] if study else ["+study=montecarlo", f"seed=range(0,{n})", *one_cell]
     cmd = [
         sys.executable,
