@@ -29,8 +29,11 @@ ifeq ($(filter-out $(NO_TARGETS),$(or $(MAKECMDGOALS),all)),)
 else
 include $(TARGETS_MK)
 endif
-# (re)generated whenever the package or the configuration changes; make then restarts with it
-$(TARGETS_MK): $(wildcard $(M)/*.py conf/*.yaml conf/*/*.yaml) | $(VENV)/.installed
+# (re)generated whenever the package or the configuration changes; make then restarts with it.  Not on the
+# configuration that make itself writes (best_fit.yaml: the reading search's output), or a fresh clone would
+# run the search just to read the target lists.
+GENERATED_CONF := conf/reading/best_fit.yaml
+$(TARGETS_MK): $(filter-out $(GENERATED_CONF),$(wildcard $(M)/*.py conf/*.yaml conf/*/*.yaml)) | $(VENV)/.installed
 	@mkdir -p $(@D)
 	$(PY) -m replication.catalog make > $@.tmp && mv $@.tmp $@
 
@@ -43,7 +46,7 @@ fig = figures/$(FIGURE_$(1)).pdf figures/$(FIGURE_$(1)).png
 FIGURES := $(foreach n,$(FIGURE_NUMBERS),$(call fig,$(n)))
 TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/table$(n).$(e))) tables/all.csv
 ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv results/convergence.csv
-READINGS := results/readings.csv results/readings_factors.csv results/readings_best_fit.csv conf/reading/best_fit.yaml
+READINGS := results/readings.csv results/readings_factors.csv results/readings_best_fit.csv $(GENERATED_CONF)
 READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
 LAUNCHER ?= batch
@@ -152,5 +155,5 @@ bench: $(VENV)/.installed ## Benchmark: 54 runs wall time, time per step, ratio 
 	$(PY) -m replication.bench
 
 clean: ## Remove everything `make all` makes (keeps .venv)
-	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build conf/reading/best_fit.yaml tables/digital_1khz
+	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build $(GENERATED_CONF) tables/digital_1khz
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +
