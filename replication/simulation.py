@@ -239,8 +239,8 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sampl
     rec_out = np.empty((n_rec, N_OUT))
     x = x0.copy()
     k1, k2, k3, k4, xs = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    out = np.empty(N_OUT)
-    scratch = np.empty(N_OUT)
+    out = np.zeros(N_OUT)  # a sampled run leaves the controller entries to digital_update: never read unset
+    scratch = np.zeros(N_OUT)
     sq_xy = 0.0
     sq_th = 0.0
     prev_xy = 0.0
@@ -299,8 +299,11 @@ def initial_state(params, kernel) -> np.ndarray:
     x0[X.x : X.theta + 1] = params.trajectory.initial_pose
     x0[X.gamma_v] = x0[X.gamma_w] = kernel.aitsmc.gamma0
     if params.command_filter.start == "command":
-        dx, out = np.empty(N_STATE), np.empty(N_OUT)
-        closed_loop(0.0, x0, inputs(0.0, 0.0, 0.0, kernel), kernel, dx, out)
+        # V_c^raw(0) of the law on the true state: evaluated as a continuous controller whatever
+        # digital.sample_time is (a sampled closed_loop does not run the law, and out would stay unset)
+        continuous = kernel._replace(digital=kernel.digital._replace(sample_time=0.0))
+        dx, out = np.zeros(N_STATE), np.zeros(N_OUT)
+        closed_loop(0.0, x0, inputs(0.0, 0.0, 0.0, continuous), continuous, dx, out)
         x0[X.v_c], x0[X.omega_c] = out[Y.v_c_raw], out[Y.omega_c_raw]
     return x0
 

@@ -106,3 +106,41 @@ def test_wheel_angles_integrate_the_wheel_speeds():
 def test_digital_config_is_checked(overrides, key):
     with pytest.raises(ConfigError, match=key.replace(".", r"\.")):
         RunParams.from_cfg(compose_all([overrides])[0])
+
+
+def test_encoder_velocities_follow_the_true_ones():
+    """v_meas, w_meas from the count differences track v, omega to within a few count resolutions
+    (Ts = 5 ms, 200 Hz with the NESO's dV/dt, at which the proposed law tracks: r q / Ts = 1.7 cm/s for v);
+    a sign or scale error in the wheel-to-body map fails this."""
+    N, Ts = 2578.33, 5e-3
+    res = run(
+        "sim.laps=0.1",
+        "sim.step=1e-4",
+        "sim.record_dt=5e-3",
+        f"digital.sample_time={Ts}",
+        f"digital.encoder_counts={N}",
+        "digital.dvdt_source=neso",
+    )
+    p, s = res.params, res.signals
+    res_v = p.plant.r * 2 * np.pi / N / Ts
+    late = s["t"] > 0.5  # after the start, where v changes fastest within one period
+    assert np.median(np.abs(s["v_meas"][late] - s["v"][late])) < 3 * res_v, np.abs(s["v_meas"] - s["v"]).max()
+    assert np.median(np.abs(s["w_meas"][late] - s["omega"][late])) < 3 * res_v / p.plant.R
+    # omega is about 0.2 rad/s on the circle: its mean catches a sign or scale error the quantisation hides
+    assert abs(s["w_meas"][late].mean() - s["omega"][late].mean()) < 0.1 * abs(s["omega"][late].mean())
+
+
+@pytest.mark.parametrize("source, state", [("difference", "dv_f"), ("neso", "xh2_v")])
+def test_dvdt_sources_estimate_the_acceleration(source, state):
+    """The filtered difference (10 kHz, bandwidth 0.2 / Ts) and the NESO's x2^ follow the true dV/dt: correlation
+    > 0.9 after the first 0.2 s (Group 1, which tracks with either source at this rate)."""
+    s = run(
+        "controller=group1",
+        "sim.laps=0.1",
+        "sim.step=1e-4",
+        "sim.record_dt=1e-3",
+        "digital.sample_time=1e-4",
+        f"digital.dvdt_source={source}",
+    ).signals
+    late = s["t"] > 0.2
+    assert np.corrcoef(s[state][late], s["dv"][late])[0, 1] > 0.9, source
