@@ -144,3 +144,16 @@ def test_dvdt_sources_estimate_the_acceleration(source, state):
     ).signals
     late = s["t"] > 0.2
     assert np.corrcoef(s[state][late], s["dv"][late])[0, 1] > 0.9, source
+
+
+def test_sampled_run_starts_the_command_filter_like_the_continuous_one():
+    """D-INIT with a sampled controller: the filter starts on the law's V_c^raw(0) at the true state, the
+    same values as the continuous run (a sampled closed_loop does not evaluate the law, so reading them from
+    its output would read unset memory)."""
+    from replication.simulation import initial_state
+
+    cont = RunParams.from_cfg(compose_all([["sim.step=1e-4"]])[0])
+    samp = RunParams.from_cfg(compose_all([["sim.step=1e-4", "digital.sample_time=1e-3"]])[0])
+    a, b = initial_state(cont, cont.kernel()), initial_state(samp, samp.kernel())
+    assert np.array_equal(a, b), (a[8:10], b[8:10])
+    assert a[8] > 0.1  # V_c(0) of the circle's law: a forward speed

@@ -2,7 +2,8 @@
 # The paper's 54-run protocol under a plausible embedded setting (beyond the paper): the default reading of
 # every open choice, a 1 kHz controller, the Qbot 2 sensor set (encoders, pose noise), the +-12 V supply and a
 # 1 ms motor-driver lag.  dV/dt stays measured (an accelerometer, as D-VDOT assumes): with the NESO's x2^ in
-# its place and the +-12 V limit the strategies diverge at 1 kHz (the digital study, REPORT section 12).
+# its place and the rest of this profile every strategy diverges within 20 ms (circle, 0.25 m/s; without the
+# sensor set and the lag the NESO's x2^ with +-12 V tracks: the digital study, REPORT sections 11 and 12).
 # Select with reading=digital_1khz.
 defaults:
   - /reading/default@reading
