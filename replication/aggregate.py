@@ -30,7 +30,7 @@ from matplotlib.patches import Rectangle  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
 from .catalog import STRATEGIES, studies  # noqa: E402
-from .claims import features  # noqa: E402
+from .claims import features, initial_period  # noqa: E402
 from .metrics import settle_time  # noqa: E402
 from .outputs import save_figure, write_text  # noqa: E402
 from .result import SimResult  # noqa: E402
@@ -62,11 +62,7 @@ def pt_features(res: SimResult) -> dict:
     t_S = max(settle_time(t, s["S_v"], 0.05), settle_time(t, s["S_w"], 0.05))
     # the same two settling times over the initial transient only (before the disturbance window and, on
     # the square, the first corner, as claims.features measures t_pos): corners re-excite zeta and S
-    c = res.config
-    end = c["disturbance"]["t1"] * t[-1]
-    if c["trajectory"]["name"] == "square":
-        end = min(end, c["trajectory"]["side"] / c["speed"])
-    pre = t < end
+    pre = initial_period(t, res.config)
     t_S_pre = max(settle_time(t[pre], s["S_v"][pre], 0.05), settle_time(t[pre], s["S_w"][pre], 0.05))
     return {
         "t_zeta": tz,
@@ -168,6 +164,22 @@ def default_of(key: str):
     return OmegaConf.select(compose_all([[]])[0], key, default=None)
 
 
+def _mark_failed(ax, xs, colour, label=None, row: int = 0, spacing: float = 0.045):
+    """Failed runs at x positions xs as crosses on the top edge of ax, series ``row`` drawn ``spacing``
+    (axes fraction) lower per row so that several series at one x stay apart."""
+    ax.plot(
+        xs,
+        np.full(len(xs), 1.0 - spacing * row),
+        ls="",
+        marker="x",
+        ms=5,
+        color=colour,
+        clip_on=False,
+        transform=ax.get_xaxis_transform(),
+        label=label,
+    )
+
+
 def _lines(ax, df, x, y, by="strategy", logx=False):
     """One line per strategy over the ok rows of df; failed runs as crosses on the top edge at their x;
     the tested values as ticks; the default value dotted."""
@@ -180,17 +192,7 @@ def _lines(ax, df, x, y, by="strategy", logx=False):
             ax.plot(d[x], d[y], color=colour, linestyle=ls, marker="o", ms=3, label=label)
         bad = failed[failed[by] == c][x].dropna() if by in failed else []
         if len(bad):
-            ax.plot(
-                bad,
-                np.ones(len(bad)),
-                ls="",
-                marker="x",
-                ms=5,
-                color=colour,
-                clip_on=False,
-                transform=ax.get_xaxis_transform(),
-                label=f"{label.split(' (')[0]}: failed (diverged)",
-            )
+            _mark_failed(ax, bad, colour, f"{label.split(' (')[0]}: failed (diverged)")
     if logx:
         ax.set_xscale("log")
         ax.xaxis.set_minor_formatter(NullFormatter())
@@ -388,17 +390,8 @@ def study_digital(df):
                 label, colour, ls = LINES[c]
                 x = sorted(worst)
                 a.plot(x, [worst[r] for r in x], color=colour, ls=ls, marker="o", ms=3, label=label if first else None)
-                a.plot(
-                    failed_at,
-                    np.full(len(failed_at), 1.0 - 0.045 * STRATEGIES.index(c)),  # one row per strategy
-                    ls="",
-                    marker="x",
-                    ms=5,
-                    color=colour,
-                    clip_on=False,
-                    transform=a.get_xaxis_transform(),
-                    label=f"{label.split(' (')[0]}: a path diverged" if first else None,
-                )
+                label_failed = f"{label.split(' (')[0]}: a path diverged" if first else None
+                _mark_failed(a, failed_at, colour, label_failed, row=STRATEGIES.index(c))
                 ok_rates = []
                 for r in sorted(d["rate"].unique(), reverse=True):  # from the fastest down, to the first failure
                     if r in worst and worst[r] <= DEGRADE:
@@ -551,17 +544,8 @@ def study_disturbance(df):
                     & (df.neso == neso)
                     & (df.strategy == c)
                 ]["disturbance.mean"].replace(0.0, 0.5)
-                a.plot(
-                    bad,
-                    np.full(len(bad), 1.0 - 0.04 * (STRATEGIES.index(c) + 3 * neso)),
-                    ls="",
-                    marker="x",
-                    ms=5,
-                    color=LINES[c][1],
-                    clip_on=False,
-                    transform=a.get_xaxis_transform(),
-                    label=f"{LINES[c][0].split(' (')[0]}, NESO {'on' if neso else 'off'}: diverged",
-                )
+                label_failed = f"{LINES[c][0].split(' (')[0]}, NESO {'on' if neso else 'off'}: diverged"
+                _mark_failed(a, bad, LINES[c][1], label_failed, row=STRATEGIES.index(c) + 3 * neso, spacing=0.04)
         a.set_xscale("log")
         a.set_yscale("log")
         a.set_xticks([0.5, 5, 50, 500], ["0", "5", "50", "500"])

@@ -62,11 +62,8 @@ def features(res: SimResult) -> dict:
     t = s["t"]
     T = t[-1]
     t1, t2 = cfg["disturbance"]["t1"] * T, cfg["disturbance"]["t2"] * T
-    end = t1
     square = cfg["trajectory"]["name"] == "square"
-    if square:
-        end = min(end, cfg["trajectory"]["side"] / cfg["speed"])
-    pre = t < end
+    pre = initial_period(t, cfg)
     pos = np.hypot(s["e_x"], s["e_y"])
     win = (t >= t1) & (t < t2)
     before = (t >= 2 * t1 - t2) & (t < t1)
@@ -88,6 +85,15 @@ def features(res: SimResult) -> dict:
     if square:
         out.update(_corners(t, pos, u, cfg["trajectory"]["side"] / cfg["speed"]))
     return out
+
+
+def initial_period(t: np.ndarray, cfg: dict) -> np.ndarray:
+    """Mask of the initial transient of a run recorded at t [s]: before the disturbance window opens and,
+    on the square, before the first corner (where the settling times of the ledger are measured)."""
+    end = cfg["disturbance"]["t1"] * t[-1]
+    if cfg["trajectory"]["name"] == "square":
+        end = min(end, cfg["trajectory"]["side"] / cfg["speed"])
+    return t < end
 
 
 def _neso_error(s, win) -> float:
