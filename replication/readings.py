@@ -182,9 +182,14 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
     return pd.DataFrame(rows), tables, factors
 
 
+def ranked(R: pd.DataFrame) -> pd.DataFrame:
+    """The readings best first: most agreements, most proposed wins, smallest median |log ratio|, fewest
+    changes from the defaults (the order of REPORT.md's top ten; the first is best_fit.yaml)."""
+    return R.sort_values(["agree", "best", "med_log", "changes"], ascending=[False, False, True, True], kind="stable")
+
+
 def best_reading(R: pd.DataFrame) -> pd.Series:
-    order = R.sort_values(["agree", "best", "med_log", "changes"], ascending=[False, False, True, True], kind="stable")
-    return order.iloc[0]
+    return ranked(R).iloc[0]
 
 
 def best_fit_yaml(row: pd.Series) -> str:

@@ -22,6 +22,7 @@ import pandas as pd
 from .catalog import FIGURE_KINDS, FIGURES, PATH_LABEL, TABLES, figure_stem, studies, study_title
 from .claims import CLAIMS, EXPECTED, NOT_IN_TABLES, PAPER_BAND
 from .outputs import write_text
+from .readings import FACTORS, ranked
 
 THEORY_CLAIMS = [
     (
@@ -157,8 +158,7 @@ MATCH_RATIO = 1.1  # "reproduces the magnitudes": median |ours / paper - 1| with
 
 
 def _readings():
-    from .readings import FACTORS
-
+    """The search's readings (results/readings.csv), its factors, and the cells each factor steers."""
     R = pd.read_csv("results/readings.csv", keep_default_na=False)
     return R, FACTORS, pd.read_csv("results/readings_factors.csv", keep_default_na=False)
 
@@ -253,7 +253,7 @@ def readings_block() -> str:
         f"| {r.factor} | {r.deviation} | {cell(r.alternative)} | {r.cells} | {r.strategies} | {r.paths} |"
         for r in F.itertuples()
     ]
-    top = R.sort_values(["agree", "best", "med_log", "changes"], ascending=[False, False, True, True], kind="stable")
+    top = ranked(R)
     lines += [
         "",
         "The ten best-agreeing readings (agree: our lowest strategy is the paper's, of 36 cell-metrics; best: the "
