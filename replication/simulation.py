@@ -346,7 +346,10 @@ def interruptible_compilation(*dispatchers):
 
 def compile_loop(params) -> None:
     """Compile (or load from the cache) the closed loop and its integrator for ``params``' kernel type;
-    interruptible (see interruptible_compilation).  Call it in the main thread before running threads."""
+    interruptible (see interruptible_compilation).  Call it in the main thread before running threads.
+    Every kernel has the same type, so once integrate has a signature there is nothing to do."""
+    if integrate.signatures:
+        return
     with interruptible_compilation(integrate):
         kernel = params.kernel()
         x0 = initial_state(params, kernel)
