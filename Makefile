@@ -1,7 +1,7 @@
 # Replication of Zhao et al. (2025). `make help` lists the targets.
 # results -> figures, tables, claims -> REPORT.md. The first target that needs Python creates .venv.
 # The lists (strategies, paths, speeds, run files, figures, studies, each rule's sources) are not typed
-# here: `python -m replication.catalog make` writes them to .build/targets.mk from the package and conf/.
+# here: `python -m replication.make` writes them to .build/targets.mk from the package and conf/.
 SHELL := /bin/bash
 .DELETE_ON_ERROR:
 # A supported interpreter (3.11-3.13: Hydra 1.3.8 and the pinned numba); PYTHON=... chooses another.
@@ -33,9 +33,9 @@ endif
 # configuration that make itself writes (best_fit.yaml: the reading search's output), or a fresh clone would
 # run the search just to read the target lists.
 GENERATED_CONF := conf/reading/best_fit.yaml
-$(TARGETS_MK): $(filter-out $(GENERATED_CONF),$(wildcard $(M)/*.py conf/*.yaml conf/*/*.yaml)) | $(VENV)/.installed
+$(TARGETS_MK): $(filter-out $(GENERATED_CONF),$(shell find $(M) -name '*.py') $(wildcard conf/*.yaml conf/*/*.yaml)) | $(VENV)/.installed
 	@mkdir -p $(@D)
-	$(PY) -m replication.catalog make > $@.tmp && mv $@.tmp $@
+	$(PY) -m $(M).make > $@.tmp && mv $@.tmp $@
 
 BASE_CONF := conf/config.yaml conf/reading/default.yaml $(wildcard conf/plant/*.yaml conf/controller/*.yaml)
 # One compilation per source tree (the numba cache folder is named by a hash of the package's sources),
@@ -72,62 +72,62 @@ $(VENV)/.installed: requirements.lock pyproject.toml
 	touch $@
 
 $(WARM): | $(VENV)/.installed
-	$(PY) -m replication.batch --warm
+	$(PY) -m $(M).running.batch --warm
 	@mkdir -p $(@D) && touch $@
 
 results: $(RESULTS) ## The 54 result files under results/runs/ (one per Table 3-8 cell)
 
 # One process per experiment (one compilation load, two threads); each file is written atomically.
 define results_rule
-$(RUNS_$(1)) &: conf/experiment/$(1).yaml conf/trajectory/$(1).yaml $(BASE_CONF) $(SRC_batch) | $(WARM)
-	$(PY) -m replication.batch --experiment $(1)
+$(RUNS_$(1)) &: conf/experiment/$(1).yaml conf/trajectory/$(1).yaml $(BASE_CONF) $(SRC_running.batch) | $(WARM)
+	$(PY) -m $(M).running.batch --experiment $(1)
 endef
 $(foreach p,$(PATHS),$(eval $(call results_rule,$(p))))
 
 tables: $(TABLES) ## Tables 3-8: paper, ours, ratio (CSV, Markdown, LaTeX)
-$(TABLES) &: $(RESULTS) data/paper_tables.csv results/readings_best_fit.csv $(SRC_tables)
-	$(PY) -m replication.tables
+$(TABLES) &: $(RESULTS) data/paper_tables.csv results/readings_best_fit.csv $(SRC_reporting.tables)
+	$(PY) -m $(M).reporting.tables
 
 figures: $(FIGURES) ## Figures 4-18 (PDF and PNG)
 define figure_rule
-$(call fig,$(1)) &: $(RUNS_$(FIGURE_PATH_$(1))) $(SRC_figures)
-	$(PY) -m replication.figures $(1)
+$(call fig,$(1)) &: $(RUNS_$(FIGURE_PATH_$(1))) $(SRC_reporting.figures)
+	$(PY) -m $(M).reporting.figures $(1)
 endef
 $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 
 ALL_CONF := $(BASE_CONF) $(wildcard conf/experiment/*.yaml conf/trajectory/*.yaml)
 # the tie band comes from the step study and the Monte Carlo seed spread
-results/claims.csv results/features.csv &: $(RESULTS) $(SRC_claims) results/convergence.csv results/ablations/montecarlo.csv
-	$(PY) -m replication.claims
-results/theory.json results/theory.md &: $(SRC_theory) | $(WARM)
-	$(PY) -m replication.theory
-results/sensitivity.csv: $(SRC_sensitivity) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
-	$(PY) -m replication.sensitivity
-results/convergence.csv: $(SRC_convergence) $(ALL_CONF) | $(WARM)
-	$(PY) -m replication.convergence
+results/claims.csv results/features.csv &: $(RESULTS) $(SRC_analysis.claims) results/convergence.csv results/ablations/montecarlo.csv
+	$(PY) -m $(M).analysis.claims
+results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
+	$(PY) -m $(M).analysis.theory
+results/sensitivity.csv: $(SRC_analysis.sensitivity) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+	$(PY) -m $(M).analysis.sensitivity
+results/convergence.csv: $(SRC_analysis.convergence) $(ALL_CONF) | $(WARM)
+	$(PY) -m $(M).analysis.convergence
 
 # the paper's 54 runs under the embedded setting of conf/reading/digital_1khz.yaml (REPORT section 12)
 DIGITAL := results/digital_1khz
 DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/digital_1khz/table$(n).$(e))) tables/digital_1khz/all.csv
 digital: $(DIGITAL)/claims.csv $(DIGITAL_TABLES) ## The 54 table runs with a 1 kHz controller, Qbot 2 sensing, +-12 V (reading=digital_1khz)
-$(DIGITAL)/.done: conf/reading/digital_1khz.yaml conf/sensing/qbot2.yaml $(ALL_CONF) $(SRC_batch) | $(WARM)
-	$(PY) -m replication.batch --experiment rms reading=digital_1khz out_dir=$(DIGITAL)/runs
+$(DIGITAL)/.done: conf/reading/digital_1khz.yaml conf/sensing/qbot2.yaml $(ALL_CONF) $(SRC_running.batch) | $(WARM)
+	$(PY) -m $(M).running.batch --experiment rms reading=digital_1khz out_dir=$(DIGITAL)/runs
 	touch $@
-$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_claims) results/convergence.csv results/ablations/montecarlo.csv
-	$(PY) -m replication.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv
-$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv $(SRC_tables)
-	$(PY) -m replication.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
+$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) results/convergence.csv results/ablations/montecarlo.csv
+	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv
+$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv $(SRC_reporting.tables)
+	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices: 1024 readings from 3,024 runs (~3 min on 2 cores)
 # conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
-$(READINGS) &: $(SRC_readings) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
-	$(PY) -m replication.readings
-$(READINGS_FIG) &: results/readings.csv $(SRC_readings_plot)
-	$(PY) -m replication.readings_plot
+$(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+	$(PY) -m $(M).analysis.search
+$(READINGS_FIG) &: results/readings.csv $(SRC_reporting.readings_plot)
+	$(PY) -m $(M).reporting.readings_plot
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md $(SRC_report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES)
-	$(PY) -m replication.report
+REPORT.md: report/REPORT.src.md $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES)
+	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)
 ablations: studies report ## The studies and the REPORT.md sections they fill (LAUNCHER=batch|local|batch_slurm|slurm)
@@ -135,12 +135,12 @@ ablations: studies report ## The studies and the REPORT.md sections they fill (L
 # One multirun per study (LAUNCHER=batch: in this process on both cores; local: joblib; batch_slurm or
 # slurm on a cluster).
 define study_rule
-results/ablations/$(1)/.done: conf/study/$(1).yaml conf/study_defaults.yaml $(wildcard conf/hydra/launcher/$(LAUNCHER).yaml) $(ALL_CONF) $(SRC_simulate) | $(WARM)
+results/ablations/$(1)/.done: conf/study/$(1).yaml conf/study_defaults.yaml $(wildcard conf/hydra/launcher/$(LAUNCHER).yaml) $(ALL_CONF) $(SRC_running.simulate) | $(WARM)
 	rm -rf results/ablations/$(1)
-	time $(PY) -m replication.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER) || [ $$$$? -eq 3 ]  # 3: some jobs failed, by design
+	time $(PY) -m $(M).running.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER) || [ $$$$? -eq 3 ]  # 3: some jobs failed, by design
 	touch $$@
-results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf figures/ablations/$(1).png &: results/ablations/$(1)/.done $(SRC_aggregate)
-	$(PY) -m replication.aggregate $(1)
+results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf figures/ablations/$(1).png &: results/ablations/$(1)/.done $(SRC_study_$(1))
+	$(PY) -m $(M).analysis.studies.aggregate $(1)
 endef
 $(foreach s,$(STUDIES),$(eval $(call study_rule,$(s))))
 
@@ -152,7 +152,7 @@ lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject
 	$(PY) -m ruff format --check replication tests hydra_plugins
 
 bench: $(VENV)/.installed ## Benchmark: 54 runs wall time, time per step, ratio against solve_ivp
-	$(PY) -m replication.bench
+	$(PY) -m $(M).bench
 
 clean: ## Remove everything `make all` makes (keeps .venv)
 	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build $(GENERATED_CONF) tables/digital_1khz

@@ -25,8 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .batch import run_many
-from .compose import compose_all, table_overrides
+from .running.batch import run_many
+from .running.compose import compose_all, table_overrides
 
 REF_RUN = ["trajectory=circle", "controller=proposed", "speed=1.0", "neso=true"]
 
@@ -35,11 +35,11 @@ def _solve_ivp_run(rtol: float) -> dict:
     """(In a NUMBA_DISABLE_JIT=1 process) the REF_RUN closed loop with solve_ivp RK45; returns RMS and time."""
     from scipy.integrate import solve_ivp
 
-    from .disturbance import noise_sequence
-    from .metrics import rms_of_signal
-    from .params import RunParams
-    from .simulation import closed_loop, initial_state, inputs
-    from .state import N_OUT, N_STATE, Y
+    from .engine.params import RunParams
+    from .engine.simulation import closed_loop, initial_state, inputs
+    from .model.disturbance import noise_sequence
+    from .model.metrics import rms_of_signal
+    from .model.state import N_OUT, N_STATE, Y
 
     params = RunParams.from_cfg(compose_all([REF_RUN])[0])
     k = params.kernel()
@@ -76,9 +76,9 @@ def _ours(extra: list[str]) -> tuple[float, dict]:
 
 def _kernel_only(cfgs) -> None:
     """ns per RK4 step of integrate() alone (no Python around it), best of 3, per strategy."""
-    from .disturbance import noise_sequence
-    from .params import RunParams
-    from .simulation import initial_state, integrate, measurement_noise
+    from .engine.params import RunParams
+    from .engine.simulation import initial_state, integrate, measurement_noise
+    from .model.disturbance import noise_sequence
 
     best: dict[str, float] = {}
     jobs = []
@@ -117,9 +117,9 @@ def _kernel_only(cfgs) -> None:
 
 
 def _composition() -> None:
-    from .catalog import studies  # noqa: F401  (the study files are what is composed)
-    from .compose import Composer, experiment_overrides, hydra_compose
-    from .params import RunParams
+    from .engine.params import RunParams
+    from .layout import studies  # noqa: F401  (the study files are what is composed)
+    from .running.compose import Composer, experiment_overrides, hydra_compose
 
     jobs = experiment_overrides("montecarlo", group="study")[:1000]
     t0 = time.perf_counter()

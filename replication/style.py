@@ -4,7 +4,7 @@ Imports matplotlib only (no numba, no Hydra)."""
 
 from __future__ import annotations
 
-from .catalog import STRATEGY_LABEL
+from .paper import STRATEGY_LABEL
 
 WIDTH = 7.0  # in
 STYLE = {

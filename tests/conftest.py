@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from replication.compose import compose_all
-from replication.params import RunParams
+from replication.engine.params import RunParams
+from replication.running.compose import compose_all
 
 
 @pytest.fixture

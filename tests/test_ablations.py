@@ -12,10 +12,10 @@ import pytest
 from hydra import compose, initialize_config_dir
 from hydra.core.global_hydra import GlobalHydra
 
-from replication.aggregate import HANDLERS, collect
-from replication.catalog import CONF_DIR, studies
-from replication.compose import compose_all, experiment_overrides
-from replication.params import ConfigError, RunParams
+from replication.analysis.studies.common import collect
+from replication.engine.params import ConfigError, RunParams
+from replication.layout import CONF_DIR, studies
+from replication.running.compose import compose_all, experiment_overrides
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -44,10 +44,14 @@ def _floor_too_fast(c) -> bool:
 
 
 def test_every_study_has_an_aggregation_and_a_title():
-    """conf/study/*.yaml is the list of studies; each needs a handler in aggregate.py and a study_title."""
-    from replication.catalog import study_title
+    """conf/study/*.yaml is the list of studies; each has a summary (its own module in analysis/studies/ or
+    the generic one) and a study_title."""
+    from replication.analysis.studies import summarizer
+    from replication.analysis.studies.common import generic_summary
+    from replication.layout import study_title
 
-    assert set(HANDLERS) == set(studies()), (sorted(HANDLERS), studies())
+    own = [s for s in studies() if summarizer(s) is not generic_summary]
+    assert own == studies(), f"studies without their own module: {sorted(set(studies()) - set(own))}"
     assert all(study_title(s) for s in studies())
 
 
@@ -86,7 +90,7 @@ def test_failed_job_is_listed_with_its_reason(tmp_path):
     cmd = [
         sys.executable,
         "-m",
-        "replication.simulate",
+        "replication.running.simulate",
         "-m",
         "+study=step",
         "sim.step=2e-3,1e-3",
@@ -110,7 +114,7 @@ def test_study_sweep_lands_in_its_own_folder(tmp_path):
     cmd = [
         sys.executable,
         "-m",
-        "replication.simulate",
+        "replication.running.simulate",
         "-m",
         "+study=eps",
         "controller.kinematic.eps=0.5",

@@ -15,8 +15,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 # Group 2 on the circle at 1 m/s: with the sign of |S| flipped in the adaptive law the run diverges.
 SCRIPT = """
-from replication.params import RunParams
-from replication.simulation import SimulationDiverged, run_params
+from replication.engine.params import RunParams
+from replication.engine.simulation import SimulationDiverged, run_params
 p = RunParams.from_cfg({"controller": {"name": "group2"}, "speed": 1.0, "sim": {"laps": 0.05}})
 try:
     print("RMS_xy", repr(run_params(p).metrics["RMS_xy"]))
@@ -52,7 +52,7 @@ def test_source_hash_covers_every_module(tmp_path):
         check=True,
     ).stdout.strip()
     before = h()
-    for name in ("sliding_mode.py", "state.py", "params.py"):
+    for name in ("model/sliding_mode.py", "model/state.py", "engine/params.py", "analysis/claims.py"):
         f = pkg / name
         f.write_text(f.read_text() + "\n# edited\n")
         after = h()
@@ -64,7 +64,7 @@ def test_edited_law_is_recompiled_not_loaded_from_cache(tmp_path):
     pkg = _copy(tmp_path)
     first = _run(tmp_path)
     assert first.startswith("RMS_xy"), first
-    law = pkg / "sliding_mode.py"
+    law = pkg / "model" / "sliding_mode.py"
     text = law.read_text()
     assert text.count(LAW) == 1, "the adaptive law's line moved; update LAW in this test"
     law.write_text(text.replace(LAW, MUTANT))

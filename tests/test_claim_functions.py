@@ -7,8 +7,10 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from replication.catalog import cells
-from replication.claims import CLAIMS, NOT_IN_TABLES, PAPER_BAND, Band, judge, paper_features
+from replication.analysis.band import PAPER_BAND, Band
+from replication.analysis.claims import CLAIMS, NOT_IN_TABLES, judge
+from replication.analysis.features import paper_features
+from replication.paper import cells
 
 BY_ID = {c.id: c for c in CLAIMS}
 BASE = {"group2": 3.0, "group1": 2.0, "proposed": 1.0}  # proposed lowest everywhere

@@ -9,10 +9,12 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from replication.batch import run_many
-from replication.claims import CLAIMS, EXPECTED, feature_table, judge, measured_band
-from replication.compose import cell_key, compose_all, table_overrides
-from replication.params import SimParams
+from replication.analysis.band import measured_band
+from replication.analysis.claims import CLAIMS, EXPECTED, judge
+from replication.analysis.features import feature_table
+from replication.engine.params import SimParams
+from replication.running.batch import run_many
+from replication.running.compose import cell_key, compose_all, table_overrides
 
 SEEDS = (1, 2)
 

@@ -6,9 +6,9 @@ import shutil
 
 import numpy as np
 
-from replication.compare import compare
-from replication.result import SimResult
-from replication.simulate import run
+from replication.engine.result import SimResult
+from replication.reporting.compare import compare
+from replication.running.simulate import run
 
 
 def test_compare_detects_a_changed_bit(compose_cfg, tmp_path):

@@ -8,8 +8,8 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
-from replication.catalog import studies
-from replication.compose import Composer, experiment_overrides, hydra_compose, table_overrides
+from replication.layout import studies
+from replication.running.compose import Composer, experiment_overrides, hydra_compose, table_overrides
 
 
 def _jobs():

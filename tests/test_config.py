@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication.params import ConfigError, RunParams
-from replication.simulate import run
+from replication.engine.params import ConfigError, RunParams
+from replication.running.simulate import run
 
 BAD = [
     # (override, key named in the message, fragment of the allowed range)
@@ -82,7 +82,7 @@ def test_command_line_error_is_one_message_without_traceback(override, key):
     import sys
 
     done = subprocess.run(
-        [sys.executable, "-m", "replication.simulate", override],
+        [sys.executable, "-m", "replication.running.simulate", override],
         capture_output=True,
         text=True,
         cwd=Path(__file__).resolve().parent.parent,
@@ -121,7 +121,7 @@ def test_bad_baseline_input(compose_cfg, group, override, key, allowed):
 @pytest.mark.parametrize("trajectory", ["circle", "eight", "square"])
 def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajectory):
     """The YAML files and the dataclass defaults describe the same paper; a drift between them is a bug."""
-    from replication.params import LAWS, STRATEGY_LAWS
+    from replication.engine.params import LAWS, STRATEGY_LAWS
 
     kin, dyn = (LAWS[n] for n in STRATEGY_LAWS[controller])
     p = params_of(f"controller={controller}", f"trajectory={trajectory}")
@@ -145,8 +145,8 @@ def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajector
 )
 def test_run_folder_naming_agrees_with_the_readers(compose_cfg, o):
     """tables/figures/claims find a run by run_dir(); it must be the folder that config.yaml's run_name names."""
-    from replication.catalog import run_file
-    from replication.compose import cell_key
+    from replication.engine.result import run_file
+    from replication.running.compose import cell_key
 
     cfg = compose_cfg(*o)
     assert run_file(Path("x"), *cell_key(cfg)).parent.name == cfg.run_name
@@ -154,7 +154,8 @@ def test_run_folder_naming_agrees_with_the_readers(compose_cfg, o):
 
 def test_speed_lists_are_the_papers():
     """conf/trajectory/*.yaml hold the paper's three speeds per path (Sections 4.1-4.3)."""
-    from replication.catalog import PATHS, speeds
+    from replication.layout import speeds
+    from replication.paper import PATHS
 
     assert {p: speeds(p) for p in PATHS} == {
         "circle": (0.25, 0.5, 1.0),
@@ -178,10 +179,10 @@ def test_help_lists_every_key_with_its_range():
     import subprocess
     import sys
 
-    from replication.params import LAWS, RunParams
+    from replication.engine.params import LAWS, RunParams
 
     out = subprocess.run(
-        [sys.executable, "-m", "replication.simulate", "--help"],
+        [sys.executable, "-m", "replication.running.simulate", "--help"],
         capture_output=True,
         text=True,
         cwd=Path(__file__).resolve().parent.parent,
@@ -201,7 +202,7 @@ def test_long_run_shows_its_progress():
     import io
     import threading
 
-    from replication.simulation import _progress
+    from replication.engine.simulation import _progress
 
     buf, done = io.StringIO(), threading.Event()
     th = threading.Thread(target=_progress, args=(10**10, done, buf))
@@ -227,7 +228,7 @@ def test_long_run_shows_its_progress():
 def test_reading_keys_reach_the_fields_they_steer(overrides, key, want):
     """A reading (conf/reading/) sets each open choice once; the value must arrive in the field it names,
     and only on the runs whose path or law has that field."""
-    from replication.compose import compose_all
+    from replication.running.compose import compose_all
 
     p = RunParams.from_cfg(compose_all([overrides])[0])
     got = p
@@ -240,8 +241,8 @@ def test_reading_keys_reach_the_fields_they_steer(overrides, key, want):
 def test_command_filter_start_D_INIT(start):
     """D-INIT: the command filter starts on V_c^raw(0) (e_V(0) = -V_c^raw(0), the robot being at rest)
     or at rest (V_c(0) = 0 = V(0)); its derivatives start at 0 either way."""
-    from replication.compose import compose_all
-    from replication.simulation import run_params
+    from replication.engine.simulation import run_params
+    from replication.running.compose import compose_all
 
     cfg = compose_all([[f"command_filter.start={start}", "sim.laps=0.01"]])[0]
     s = run_params(RunParams.from_cfg(cfg)).signals

@@ -8,9 +8,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from replication.compose import compose_all
-from replication.params import ConfigError, RunParams
-from replication.simulation import run_params
+from replication.engine.params import ConfigError, RunParams
+from replication.engine.simulation import run_params
+from replication.running.compose import compose_all
 
 
 def run(*overrides):
@@ -150,7 +150,7 @@ def test_sampled_run_starts_the_command_filter_like_the_continuous_one():
     """D-INIT with a sampled controller: the filter starts on the law's V_c^raw(0) at the true state, the
     same values as the continuous run (a sampled closed_loop does not evaluate the law, so reading them from
     its output would read unset memory)."""
-    from replication.simulation import initial_state
+    from replication.engine.simulation import initial_state
 
     cont = RunParams.from_cfg(compose_all([["sim.step=1e-4"]])[0])
     samp = RunParams.from_cfg(compose_all([["sim.step=1e-4", "digital.sample_time=1e-3"]])[0])

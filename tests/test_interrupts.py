@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from replication.result import SimResult
+from replication.engine.result import SimResult
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -29,7 +29,15 @@ def _interrupt(cmd: list[str], folder: Path, n_done: int) -> None:
 
 @pytest.mark.parametrize("n_done", [3])
 def test_interrupted_batch_leaves_no_partial_file_and_reruns(tmp_path, n_done):
-    cmd = [sys.executable, "-m", "replication.batch", "--experiment", "circle", f"out_dir={tmp_path}", "sim.laps=6"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.running.batch",
+        "--experiment",
+        "circle",
+        f"out_dir={tmp_path}",
+        "sim.laps=6",
+    ]
     _interrupt(cmd, tmp_path, n_done)
     done = list(tmp_path.rglob("result.npz"))
     assert len(done) < 18, "the batch finished before the interrupt: the test interrupted nothing"
@@ -45,7 +53,7 @@ def test_interrupted_sweep_leaves_no_partial_file(tmp_path):
     cmd = [
         sys.executable,
         "-m",
-        "replication.simulate",
+        "replication.running.simulate",
         "-m",
         "+study=montecarlo",
         "trajectory=circle",
@@ -70,7 +78,7 @@ def test_interrupt_during_first_compilation_stops_at_once(tmp_path):
     import os
 
     env = dict(os.environ, REPLICATION_CACHE_DIR=str(tmp_path / "cache"))
-    cmd = [sys.executable, "-m", "replication.simulate", "+experiment=circle", f"out_dir={tmp_path / 'out'}"]
+    cmd = [sys.executable, "-m", "replication.running.simulate", "+experiment=circle", f"out_dir={tmp_path / 'out'}"]
     p = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     t0 = time.time()
     while not list((tmp_path / "cache").rglob("*.nbc")) and time.time() - t0 < 60 and p.poll() is None:
@@ -95,7 +103,7 @@ def test_compilation_guard_gives_sigint_its_default_action_only_while_compiling(
     is back afterwards and whenever everything is compiled already."""
     import numba as nb
 
-    from replication.simulation import interruptible_compilation
+    from replication.engine.simulation import interruptible_compilation
 
     @nb.njit
     def fresh(a):

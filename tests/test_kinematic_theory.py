@@ -17,9 +17,9 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from replication.gains import lemma1_settling_time, predefined_time_gains
-from replication.metrics import settle_time
-from replication.theory import ZETA_TOL, initial_errors, kinematic_run
+from replication.analysis.theory import ZETA_TOL, initial_errors, kinematic_run
+from replication.model.gains import lemma1_settling_time, predefined_time_gains
+from replication.model.metrics import settle_time
 
 H = 1e-3
 CASES = initial_errors()

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication.aggregate import collect
+from replication.analysis.studies.common import collect
 
 ROOT = Path(__file__).resolve().parent.parent
 SWEEP = ["+study=eps", "controller.kinematic.eps=0.3,0.5", "trajectory=circle,square", "sim.laps=0.02"]
@@ -20,7 +20,7 @@ SWEEP = ["+study=eps", "controller.kinematic.eps=0.3,0.5", "trajectory=circle,sq
 
 def _multirun(tmp: Path, name: str, *extra: str) -> Path:
     out = tmp / name
-    cmd = [sys.executable, "-m", "replication.simulate", "-m", *SWEEP, f"hydra.sweep.dir={out}", *extra]
+    cmd = [sys.executable, "-m", "replication.running.simulate", "-m", *SWEEP, f"hydra.sweep.dir={out}", *extra]
     done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 0, done.stderr[-2000:]
     return out
@@ -59,7 +59,7 @@ def test_a_job_that_does_not_compose_fails_alone(tmp_path):
     cmd = [
         sys.executable,
         "-m",
-        "replication.simulate",
+        "replication.running.simulate",
         "-m",
         "speed_level=1,5",
         "controller=proposed,group1",

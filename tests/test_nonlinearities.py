@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from replication.nonlinearities import fal, power, sig, sig_pair, switch
+from replication.model.nonlinearities import fal, power, sig, sig_pair, switch
 
 X = np.concatenate([-np.logspace(-12, 6, 37), [0.0], np.logspace(-12, 6, 37)])
 EXPONENTS = [0.1, 0.5, 0.55, 5 / 7, 1.0, 1.4, 1.5, 5 / 3, 2.5]

@@ -11,11 +11,11 @@ import math
 import numpy as np
 import pytest
 
-from replication.disturbance import noise_sequence
-from replication.gains import lemma1_settling_time
-from replication.metrics import rms, rms_of_signal, settle_time
-from replication.simulation import initial_state, integrate
-from replication.theory import kinematic_loop, pose_for_error, velocity_loop, with_dynamic
+from replication.analysis.theory import kinematic_loop, pose_for_error, velocity_loop, with_dynamic
+from replication.engine.simulation import initial_state, integrate
+from replication.model.disturbance import noise_sequence
+from replication.model.gains import lemma1_settling_time
+from replication.model.metrics import rms, rms_of_signal, settle_time
 
 STEPS = (4e-4, 2e-4, 1e-4)
 
@@ -113,7 +113,7 @@ def test_disturbance_is_held_between_samples_in_the_loop(params_of):
         "sim.record_dt=1e-3",
         "controller=group1",
     )
-    from replication.simulation import run_params
+    from replication.engine.simulation import run_params
 
     res = run_params(p)
     fm = res.signals["F_m_v"]

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from replication.gains import bandwidth_gains
-from replication.observer import error_matrix, lyapunov_P, neso_rhs
-from replication.plant import B_m_times, g_m, reduced_rhs
+from replication.model.gains import bandwidth_gains
+from replication.model.observer import error_matrix, lyapunov_P, neso_rhs
+from replication.model.plant import B_m_times, g_m, reduced_rhs
 
 OMEGA0 = [10.0, 50.0, 150.0, 300.0, 1000.0]
 

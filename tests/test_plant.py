@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from replication.plant import acceleration, currents_from_acceleration, plant_rhs, reduced_matrices, reduced_rhs
+from replication.model.plant import acceleration, currents_from_acceleration, plant_rhs, reduced_matrices, reduced_rhs
 
 
 def voltages(t):

@@ -7,9 +7,11 @@ import pandas as pd
 import pytest
 import yaml
 
-from replication.claims import PAPER_BAND, paper_features
-from replication.compose import cell_key, compose_all, table_overrides
-from replication.readings import FACTORS, NAMES, best_fit_yaml, distinct_runs, score, steering
+from replication.analysis.band import PAPER_BAND
+from replication.analysis.features import paper_features
+from replication.analysis.readings import FACTORS, NAMES, best_fit_yaml, score
+from replication.analysis.search import distinct_runs, steering
+from replication.running.compose import cell_key, compose_all, table_overrides
 
 # Derived from the laws, not from the code: what each choice can touch.
 EXPECTED_SCOPE = {

@@ -10,8 +10,8 @@ import math
 import numba
 import pytest
 
-from replication.gains import bandwidth_gains, predefined_time_gains
-from replication.params import LAWS, RunParams
+from replication.engine.params import LAWS, RunParams
+from replication.model.gains import bandwidth_gains, predefined_time_gains
 from replication.schema import ConfigError, Range, choices
 
 
@@ -105,7 +105,7 @@ def test_kernel_carries_every_yaml_key_and_the_derived_gains(params_of, controll
 
 
 def test_result_rebuilds_params_and_converts_to_pandas(compose_cfg):
-    from replication.simulate import run
+    from replication.running.simulate import run
 
     cfg = compose_cfg("controller=group1", "trajectory=eight", "sim.laps=0.02", "seed=4")
     res = run(cfg)

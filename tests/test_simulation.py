@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from replication.metrics import rms_of_signal
-from replication.result import SimResult
-from replication.simulate import run
-from replication.simulation import SimulationDiverged
+from replication.engine.result import SimResult
+from replication.engine.simulation import SimulationDiverged
+from replication.model.metrics import rms_of_signal
+from replication.running.simulate import run
 
 FAST = ("sim.laps=0.5",)
 
@@ -42,7 +42,7 @@ def test_sat_tends_to_sign(compose_cfg, traj):
 @pytest.mark.parametrize("c4", [0.5, 2.0])
 def test_sat_removes_chattering_of_S(params_of, c4):
     """On the ideal reduced model, sign(S) makes S zig-zag about 0 once reached; sat(S/phi) does not."""
-    from replication.theory import velocity_loop
+    from replication.analysis.theory import velocity_loop
 
     h, n = 1e-4, 20000
     tv = {}
@@ -96,7 +96,7 @@ def test_multirun_writes_fixed_folders(tmp_path):
     cmd = [
         sys.executable,
         "-m",
-        "replication.simulate",
+        "replication.running.simulate",
         "-m",
         "controller=proposed,group1",
         "trajectory=circle",
@@ -120,7 +120,7 @@ def test_sweep_jobs_never_share_a_folder(tmp_path):
     cmd = [
         sys.executable,
         "-m",
-        "replication.simulate",
+        "replication.running.simulate",
         "-m",
         "seed=0,1,2",
         "sim.laps=0.3",
@@ -137,15 +137,23 @@ def test_sweep_jobs_never_share_a_folder(tmp_path):
 def test_single_run_cannot_replace_a_table_cell(tmp_path):
     """A one-off run writes <cell>_<config hash>/, never the table runner's <cell>/ that make uses; a reader
     of table cells refuses a file that is not the table runner's."""
-    from replication.catalog import load_cell
+    from replication.engine.result import load_cell
 
-    cmd = [sys.executable, "-m", "replication.simulate", "sim.laps=0.02", "seed=3", f"out_dir={tmp_path}"]
+    cmd = [sys.executable, "-m", "replication.running.simulate", "sim.laps=0.02", "seed=3", f"out_dir={tmp_path}"]
     subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=Path(__file__).parent.parent)
     cell = "circle_proposed_v0.5_nesoTrue"
     assert not (tmp_path / cell).exists()
     (one,) = tmp_path.glob(f"{cell}_*/result.npz")
     # a sweep's file moved into a cell folder is refused with a message naming it
-    cmd = [sys.executable, "-m", "replication.simulate", "-m", "seed=5", "sim.laps=0.02", f"out_dir={tmp_path / 's'}"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.running.simulate",
+        "-m",
+        "seed=5",
+        "sim.laps=0.02",
+        f"out_dir={tmp_path / 's'}",
+    ]
     subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=Path(__file__).parent.parent)
     (swept,) = (tmp_path / "s").glob("*/result.npz")
     (tmp_path / "t" / cell).mkdir(parents=True)
@@ -159,7 +167,7 @@ def test_one_run_can_be_drawn_from_its_folder(compose_cfg, tmp_path):
     res = run(compose_cfg("trajectory=square", "sim.laps=0.05"))
     res.save(tmp_path / "r" / "result.npz")
     done = subprocess.run(
-        [sys.executable, "-m", "replication.plot_run", str(tmp_path / "r")],
+        [sys.executable, "-m", "replication.reporting.plot_run", str(tmp_path / "r")],
         capture_output=True,
         text=True,
         cwd=Path(__file__).parent.parent,
@@ -168,7 +176,7 @@ def test_one_run_can_be_drawn_from_its_folder(compose_cfg, tmp_path):
     for ext in ("pdf", "png"):
         assert (tmp_path / "r" / f"run.{ext}").stat().st_size > 1000
     bad = subprocess.run(
-        [sys.executable, "-m", "replication.plot_run", str(tmp_path / "nothing")],
+        [sys.executable, "-m", "replication.reporting.plot_run", str(tmp_path / "nothing")],
         capture_output=True,
         text=True,
         cwd=Path(__file__).parent.parent,

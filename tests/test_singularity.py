@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import pytest
 
-from replication.compose import compose_all
-from replication.params import ConfigError, RunParams
-from replication.simulation import run_params
+from replication.engine.params import ConfigError, RunParams
+from replication.engine.simulation import run_params
+from replication.running.compose import compose_all
 
 
 def u_peak(*overrides):

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pytest
 
-from replication.theory import reach_times
+from replication.analysis.theory import reach_times
 
 
 @pytest.mark.parametrize("T3", [0.25, 0.5, 1.0])

@@ -1,4 +1,4 @@
-"""Hydra launchers of this project for ``python -m replication.simulate -m ...`` sweeps.
+"""Hydra launchers of this project for ``python -m replication simulate -m ...`` sweeps.
 
 ``hydra/launcher=batch`` (the default, conf/config.yaml): all jobs of a sweep in this process on the
 compiled batch runner's threads (replication/sweep.py), writing per job what the joblib launcher's jobs
@@ -72,7 +72,7 @@ class ReplicationLauncher(Launcher):
         from hydra._internal.config_loader_impl import get_overrides_dirname
         from hydra.core.override_parser.overrides_parser import OverridesParser
 
-        from replication.sweep import compose_jobs
+        from replication.running.sweep import compose_jobs
 
         assert self.config is not None
         hc = self.config.hydra
@@ -129,7 +129,7 @@ FAILED_JOBS_EXIT = 3  # exit status of a sweep in which some jobs failed (each h
 
 def _finish(outcomes, sweep_dir, returns):
     """Print the sweep's summary; exit with status 3 if any job failed (0 otherwise)."""
-    from replication.sweep import summary
+    from replication.running.sweep import summary
 
     print(summary(outcomes, sweep_dir), flush=True)
     if any(not o.ok for o in outcomes):
@@ -139,7 +139,7 @@ def _finish(outcomes, sweep_dir, returns):
 
 class BatchLauncher(ReplicationLauncher):
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int) -> Sequence[JobReturn]:
-        from replication.sweep import run_jobs
+        from replication.running.sweep import run_jobs
 
         sweep_dir, jobs = self._jobs(job_overrides, initial_job_idx)
         log.info(f"batch launcher: {len(jobs)} jobs in this process on {self.params['workers']} threads -> {sweep_dir}")
@@ -151,7 +151,7 @@ class BatchSlurmLauncher(ReplicationLauncher):
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int) -> Sequence[JobReturn]:
         import submitit
 
-        from replication.sweep import Outcome, run_chunk
+        from replication.running.sweep import Outcome, run_chunk
 
         sweep_dir, jobs = self._jobs(job_overrides, initial_job_idx)
         p = self.params

@@ -25,7 +25,7 @@ ConfigStore.instance().store(group="hydra/sweeper", name="batch", node=BatchSwee
 class BatchSweeper(BasicSweeper):
     def validate_batch_is_legal(self, batch) -> None:
         from hydra_plugins.replication_launcher.batch_launcher import ReplicationLauncher
-        from replication.compose import compose_all
+        from replication.running.compose import compose_all
 
         if isinstance(self.launcher, ReplicationLauncher):
             return

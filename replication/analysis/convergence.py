@@ -1,0 +1,78 @@
+"""Step-convergence study that fixes the default integration step (deviation D-STEP).
+
+    python -m replication convergence [--steps 2e-3 1e-3 5e-4 2.5e-4 1.25e-4] [overrides...]
+
+Runs all 54 table cells at each step h and compares each RMS with the run at h/2.  The criterion of the
+simulation-core issue: the default step is the largest h for which every RMS_xy and RMS_theta of the 54
+runs changes by less than 1 % when h is halved.  Prints one line per step and writes
+``results/convergence.csv`` (one row per run and step).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+import pandas as pd
+
+from ..engine.result import run_name
+from ..engine.simulation import SimulationDiverged
+from ..outputs import write_text
+from ..paper import cells
+from ..running.batch import run_many
+from ..running.compose import compose_all, table_overrides
+
+TOLERANCE = 0.01
+
+
+def study(steps: list[float], extra: list[str], workers: int = 2) -> pd.DataFrame:
+    rows = []
+    for h in steps:
+        cfgs = compose_all(table_overrides([f"sim.step={h!r}", *extra]))
+        for cfg, res in zip(cfgs, run_many(cfgs, workers, keep_going=True)):
+            diverged = isinstance(res, SimulationDiverged)
+            rows.append(
+                {
+                    "run": str(cfg.run_name),
+                    "step": h,
+                    "diverged": diverged,
+                    **{k: math.nan if diverged else res.metrics[k] for k in ("RMS_xy", "RMS_theta")},
+                }
+            )
+    # rows in the tables' cell order (the sweep's job order is Hydra's, alphabetical for glob(*))
+    order = {run_name(*c): i for i, c in enumerate(cells())}
+    df = pd.DataFrame(rows)
+    df = df.iloc[sorted(range(len(df)), key=lambda i: (-df.step.iloc[i], order[df.run.iloc[i]]))].reset_index(drop=True)
+    wide = df.pivot(index="run", columns="step")
+    out = []
+    for a, b in zip(steps[:-1], steps[1:]):
+        for m in ("RMS_xy", "RMS_theta"):
+            rel = (wide[(m, a)] - wide[(m, b)]).abs() / wide[(m, b)].abs()
+            df.loc[df.step == a, f"rel_change_{m}"] = df.loc[df.step == a, "run"].map(rel).values
+        per_run = df.loc[df.step == a].set_index("run")[["rel_change_RMS_xy", "rel_change_RMS_theta"]]
+        per_run = per_run.fillna(math.inf).max(axis=1)  # a diverged run (NaN) never counts as converged
+        out.append((a, b, float(per_run.max()), per_run.idxmax()))
+    for a, b, worst, run in out:
+        verdict = "converged" if worst < TOLERANCE else "not converged"
+        if math.isinf(worst):
+            verdict = "diverged at one of the two steps"
+        print(f"h = {a:.4g} s -> h/2 = {b:.4g} s: worst relative RMS change {100 * worst:.3f} % ({run}) {verdict}")
+    ok = [a for a, _, worst, _ in out if worst < TOLERANCE]
+    print(f"largest step meeting the {100 * TOLERANCE:.0f} % criterion: {max(ok) if ok else 'none'}")
+    return df
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=float, nargs="+", default=[2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4])
+    ap.add_argument("--out", default="results/convergence.csv")
+    ap.add_argument("overrides", nargs="*")
+    a = ap.parse_args(argv)
+    df = study(sorted(a.steps, reverse=True), a.overrides)
+    write_text(a.out, df.to_csv(index=False))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

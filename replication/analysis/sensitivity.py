@@ -1,0 +1,81 @@
+"""Sensitivity of the claims ledger to the choices the paper leaves open.
+
+    python -m replication sensitivity [--out results/sensitivity.csv]
+
+For each alternative reading (one deviation of REPORT.md at a time, everything else at its default) the
+54 table runs are simulated again and every claim of claims.py re-evaluated.  The result is the
+choice x claim -> verdict table of REPORT.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import pandas as pd
+
+from ..engine.result import SimResult
+from ..outputs import write_text
+from ..running.batch import run_many
+from ..running.compose import cell_key, compose_all, table_overrides
+from .band import default_band
+from .claims import ledger
+from .features import feature_table
+from .readings import FACTORS
+
+ALL = ("group2", "group1", "proposed")
+# (deviation id, description, overrides, strategies they apply to, trajectories they apply to): the
+# defaults, each factor of the reading search alone (a reading key steers only the runs that use it, so
+# it applies to all), and the choices that are not binary readings
+VARIANTS = [
+    ("-", "defaults", [], ALL, None),
+    *[(f.id, f.alternative, list(f.overrides), ALL, None) for f in FACTORS],
+    ("D-DIST", "disturbance enters as wheel torques", ["disturbance.entry=wheel_torque"], ALL, None),
+    ("D-DIST", "disturbance window [0.1, 0.3]", ["disturbance.t1=0.1", "disturbance.t2=0.3"], ALL, None),
+    ("D-DIST", "no disturbance", ["disturbance.enabled=false"], ALL, None),
+    ("D-TSIM", "two laps", ["sim.laps=2"], ALL, None),
+    ("D-SAT", "sign instead of sat (layer 0)", ["controller.dynamic.sat_layer=0.0"], ("proposed",), None),
+    ("D-SAT", "wide sat layer 0.2", ["controller.dynamic.sat_layer=0.2"], ("proposed",), None),
+    ("D-VCDOT", "command filter 50 rad/s", ["command_filter.omega=50"], ALL, None),
+    ("K2", "no y-error term in omega_c (k2 = 0)", ["controller.kinematic.k2=0"], ("proposed",), None),
+]
+
+
+def evaluate(overrides: list[str], strategies, trajectory) -> pd.DataFrame:
+    sets = []
+    for o, cfg in zip(table_overrides(), compose_all(table_overrides())):
+        traj, ctrl = cell_key(cfg)[:2]
+        applies = ctrl in strategies and (trajectory is None or traj == trajectory)
+        sets.append(o + (overrides if applies else []))
+    cfgs = compose_all(sets)
+    results = run_many(cfgs, keep_going=True)
+    runs = {cell_key(c): (r if isinstance(r, SimResult) else None) for c, r in zip(cfgs, results)}
+    sim = cfgs[0].sim  # the band at the step the runs used
+    return ledger(feature_table(runs), default_band(float(sim.step), float(sim.record_dt)))
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="results/sensitivity.csv")
+    a = ap.parse_args(argv)
+    rows = []
+    for dev, desc, overrides, strategies, traj in VARIANTS:
+        L = evaluate(overrides, strategies, traj)
+        for r in L.itertuples():
+            rows.append(
+                {
+                    "deviation": dev,
+                    "choice": desc,
+                    "overrides": " ".join(overrides),
+                    "claim": r.id,
+                    "verdict": r.verdict,
+                    "evidence": r.evidence,
+                }
+            )
+        print(f"{dev:9s} {desc:40s} " + " ".join(f"{r.id}:{r.verdict}" for r in L.itertuples()), flush=True)
+    write_text(a.out, pd.DataFrame(rows).to_csv(index=False))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

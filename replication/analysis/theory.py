@@ -1,0 +1,295 @@
+"""Measured settling times against the predefined-time bounds T1, T2, T3 of the proofs.
+
+    python -m replication theory        # writes results/theory.{md,json} for REPORT.md
+
+The tests (tests/test_*_theory.py) assert on the same measurements; this module holds the pieces
+both use: the reduced closed loops that are the objects of the proofs, the initial-condition grids and
+the error-to-pose map (the settling-time definition is metrics.settle_time).
+
+Reduced closed loops, integrated with the package's one RK4 step (simulation.rk4_step):
+    kinematic loop  Theorem 1 with ideal velocity tracking (V = V_c), state (x, y, theta, z)
+    velocity loop   a dynamic law on the ideal reduced model (7) (F_m = 0, no NESO) tracking
+                    V_c(t) = (0.5 + 0.1 sin t, 0.2 cos t), state (v, omega, dv, domega)
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+import sys
+
+import numba as nb
+import numpy as np
+
+from ..engine.params import PTNFTSMC, ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
+from ..engine.simulation import RK4_C2, RK4_C3, RK4_C4, interruptible_compilation, rk4_stage, rk4_update
+from ..model.gains import lemma1_settling_time
+from ..model.kinematic import pose_error, theorem1
+from ..model.metrics import settle_time
+from ..model.plant import B_m_solve, B_m_times, g_m
+from ..model.sliding_mode import ftnftsmc, ptnftsmc
+from ..model.trajectory import reference
+from ..outputs import write_text
+
+KIN_STEP = 1e-3  # [s]
+VEL_STEP = 1e-4  # [s]
+ZETA_TOL = 1e-4  # [m]; the sgn(zeta) ripple is about b7 h = 1e-5
+VEL_E0 = (-10.0, -1.0, -1e-2, 1e-2, 1.0, 10.0)
+VEL_DE0 = (-10.0, -1.0, 0.0, 1e-2, 1.0, 10.0)
+K2_EY0 = (-10.0, -1.0, -0.1, -0.01, 0.01, 0.1, 1.0, 10.0)  # [m] initial e_y with e_x = e_theta = 0
+K2_TIME = 30.0  # [s]
+K2_TOL = 1e-2  # [m]
+
+
+def initial_errors(n_random: int = 48, seed: int = 2025) -> np.ndarray:
+    """Pose errors (e_x, e_y, e_theta): all sign patterns of the largest and smallest, plus a seeded
+    log-uniform set; e_x, e_y in [1e-2, 1e2] m, e_theta in [1e-2, 3.1] rad (it is wrapped to (-pi, pi])."""
+    signs = np.array(list(itertools.product((-1, 1), repeat=3)), float)
+    big, small = signs * [100.0, 100.0, 3.1], signs * [1e-2, 1e-2, 1e-2]
+    rng = np.random.default_rng(seed)
+    mag = 10 ** rng.uniform(-2, 2, (n_random, 3))
+    mag[:, 2] = 10 ** rng.uniform(-2, np.log10(3.1), n_random)
+    return np.vstack([big, small, mag * rng.choice([-1.0, 1.0], (n_random, 3))])
+
+
+def pose_for_error(e, kernel, t: float = 0.0) -> np.ndarray:
+    """Robot pose q with R(theta)(q_ref(t) - q) = e: the inverse of eq. (14)."""
+    xr, yr, thr, _, _ = reference(t, kernel)
+    th = thr - e[2]
+    c, s = np.cos(th), np.sin(th)
+    return np.array([xr - (c * e[0] - s * e[1]), yr - (s * e[0] + c * e[1]), th])
+
+
+@nb.njit(cache=True)
+def _kinematic_rhs(t, x, u, p, dx, out):
+    """Theorem 1 closed loop with ideal velocity tracking (V = V_c): state (x, y, theta, z)."""
+    xr, yr, thr, vr, wr = reference(t, p)
+    ex, ey, eth = pose_error(x[0], x[1], x[2], xr, yr, thr)
+    vc, wc, zeta, dz = theorem1(ex, ey, eth, x[3], vr, wr, p.theorem1)
+    dx[0] = vc * np.cos(x[2])
+    dx[1] = vc * np.sin(x[2])
+    dx[2] = wc
+    dx[3] = dz
+    out[0], out[1], out[2], out[3] = ex, ey, eth, zeta
+
+
+@nb.njit(cache=True)
+def _velocity_rhs(t, x, u, p, dx, out):
+    """Dynamic law on the ideal reduced model (7) tracking V_c(t): state (v, omega, dv, domega)."""
+    vc, wc = 0.5 + 0.1 * np.sin(t), 0.2 * np.cos(t)
+    dvc, dwc = 0.1 * np.cos(t), -0.2 * np.sin(t)
+    ddvc, ddwc = -0.1 * np.sin(t), -0.2 * np.cos(t)
+    ev, ew, dev, dew = vc - x[0], wc - x[1], dvc - x[2], dwc - x[3]
+    if p.run.dynamic == PTNFTSMC:
+        wv, Sv = ptnftsmc(ev, dev, p.ptnftsmc)
+        ww, Sw = ptnftsmc(ew, dew, p.ptnftsmc)
+    else:
+        wv, Sv = ftnftsmc(ev, dev, p.ftnftsmc)
+        ww, Sw = ftnftsmc(ew, dew, p.ftnftsmc)
+    gv, gw = g_m(x[0], x[1], x[2], x[3], p)
+    u_r, u_l = B_m_solve(ddvc - gv + wv, ddwc - gw + ww, p)
+    bv, bw = B_m_times(u_r, u_l, p)
+    dx[0], dx[1] = x[2], x[3]
+    dx[2], dx[3] = bv + gv, bw + gw
+    out[0], out[1], out[2], out[3] = Sv, Sw, ev, ew
+
+
+KINEMATIC, VELOCITY = 0, 1  # which reduced loop _rk4_record integrates
+
+
+@nb.njit(cache=True, inline="always")
+def _rhs(which, t, x, u, p, dx, out):
+    if which == KINEMATIC:
+        _kinematic_rhs(t, x, u, p, dx, out)
+    else:
+        _velocity_rhs(t, x, u, p, dx, out)
+
+
+@nb.njit(cache=True)
+def _rk4_record(which, x, p, h, n_steps):
+    """Fixed-step RK4 (simulation.py's nodes and weights) of reduced loop ``which`` (no input),
+    recording rows (t, out[0..3]) at every step."""
+    n = x.shape[0]
+    rec = np.empty((n_steps + 1, 5))
+    k1, k2, k3, k4, xs = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    out, scratch = np.empty(4), np.empty(4)
+    u = (0.0, 0.0)
+    for i in range(n_steps + 1):
+        t = i * h
+        _rhs(which, t, x, u, p, k1, out)
+        rec[i, 0] = t
+        rec[i, 1:] = out
+        if i == n_steps:
+            break
+        rk4_stage(x, k1, RK4_C2, h, xs)
+        _rhs(which, t + RK4_C2 * h, xs, u, p, k2, scratch)
+        rk4_stage(x, k2, RK4_C3, h, xs)
+        _rhs(which, t + RK4_C3 * h, xs, u, p, k3, scratch)
+        rk4_stage(x, k3, RK4_C4, h, xs)
+        _rhs(which, t + RK4_C4 * h, xs, u, p, k4, scratch)
+        rk4_update(x, k1, k2, k3, k4, h)
+    return rec
+
+
+def kinematic_loop(pose0, p, h: float, n_steps: int) -> np.ndarray:
+    """Theorem-1 loop from robot pose (x, y, theta) [m, m, rad]; rows (t, e_x, e_y, e_theta, zeta)."""
+    x = np.zeros(4)
+    x[0:3] = pose0
+    with interruptible_compilation(_rk4_record):
+        return _rk4_record(KINEMATIC, x, p, h, n_steps)
+
+
+def velocity_loop(e0, de0, p, h: float, n_steps: int) -> np.ndarray:
+    """Dynamic loop from velocity errors e0, de0 (2 each); rows (t, S_v, S_w, e_v, e_w)."""
+    x = np.array([0.5 - e0[0], 0.2 - e0[1], 0.1 - de0[0], 0.0 - de0[1]])  # V_c(0) - e0, dV_c(0) - de0
+    with interruptible_compilation(_rk4_record):
+        return _rk4_record(VELOCITY, x, p, h, n_steps)
+
+
+def kinematic_run(params: RunParams, e0, duration: float) -> np.ndarray:
+    """Theorem-1 loop with ideal velocity tracking from pose error e0; rows (t, e_x, e_y, e_th, zeta)."""
+    k = params.kernel()
+    return kinematic_loop(pose_for_error(np.asarray(e0, float), k), k, KIN_STEP, int(round(duration / KIN_STEP)))
+
+
+def reach_times(params: RunParams, layer: float, duration: float) -> list[tuple[float, float, float]]:
+    """(reaching time of |S| <= layer, e0, de0) per grid point and channel on the ideal reduced model.
+
+    Channel v starts from (e0, de0), channel omega from (-e0, de0), so both signs meet every de0.
+    """
+    k = params.kernel()
+    n = int(round(duration / VEL_STEP))
+    out = []
+    for e0, de0 in itertools.product(VEL_E0, VEL_DE0):
+        rec = velocity_loop(np.array([e0, -e0]), np.array([de0, de0]), k, VEL_STEP, n)
+        out += [(settle_time(rec[:, 0], rec[:, c], layer), e, de0) for c, e in ((1, e0), (2, -e0))]
+    return out
+
+
+def with_kinematic(**kw) -> RunParams:
+    return RunParams(controller=ControllerParams("proposed", Theorem1Params(**kw), PTNFTSMCParams()))
+
+
+def with_dynamic(**kw) -> RunParams:
+    return RunParams(controller=ControllerParams("proposed", Theorem1Params(), PTNFTSMCParams(**kw)))
+
+
+def measure() -> tuple[list[dict], dict]:
+    """Rows of the theory table and the verdicts of the four theory claims of the ledger."""
+    cases = initial_errors()
+    rows, verdict = [], {}
+    t2_ok = True
+    for T2 in (0.5, 1.0, 2.0, 4.0):
+        p = with_kinematic(T2=T2)
+        ts = [(settle_time(r[:, 0], r[:, 4], ZETA_TOL), e) for e in cases for r in [kinematic_run(p, e, T2 + 3.0)]]
+        worst, e = max(ts, key=lambda x: x[0])
+        t2_ok &= worst <= T2
+        rows.append(
+            {
+                "bound": f"T2 (zeta to {ZETA_TOL:g} m)",
+                "value": T2,
+                "worst": worst,
+                "lemma1": lemma1_settling_time(abs(e[0]), 0.5, T2),
+                "cases": len(cases),
+            }
+        )
+    verdict["T2"] = (
+        "holds" if t2_ok else "fails",
+        "worst zeta settling / T2 = " + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows),
+    )
+    # T1: |e_x|, |e_theta| at t_zeta + T1 over the grid (the proof's claim is that both are 0)
+    p = with_kinematic()
+    T1 = p.controller.kinematic.T1
+    left = []
+    for e in cases:
+        r = kinematic_run(p, e, 2.0 + T1 + 1.0)
+        i = min(np.searchsorted(r[:, 0], settle_time(r[:, 0], r[:, 4], ZETA_TOL) + T1), len(r) - 1)
+        left.append(max(abs(r[i, 1]), abs(r[i, 3])))
+    bad = int(np.sum(np.array(left) > 1e-2))
+    rows.append(
+        {
+            "bound": "T1 (e_x, e_theta to 1e-2 after zeta = 0)",
+            "value": T1,
+            "worst": float("nan"),
+            "lemma1": float("nan"),
+            "cases": len(cases),
+        }
+    )
+    verdict["T1"] = (
+        "fails" if bad else "holds",
+        f"max(|e_x|, |e_theta|) > 1e-2 at t_zeta + T1 in {bad}/{len(cases)} cases (largest {max(left):.3g})",
+    )
+    t3_ok = True
+    for T3 in (0.25, 0.5, 1.0):
+        for reach in ("proof", "nonsingular"):
+            p = with_dynamic(T3=T3, reaching=reach)
+            res = reach_times(p, p.controller.dynamic.sat_layer, 2 * T3 + 3.0)
+            worst = max(r[0] for r in res)
+            if reach == "proof":
+                t3_ok &= worst <= T3
+            rows.append(
+                {
+                    "bound": f"T3 (S to the {p.controller.dynamic.sat_layer} layer, reaching={reach})",
+                    "value": T3,
+                    "worst": worst,
+                    "lemma1": float("nan"),
+                    "cases": len(res),
+                }
+            )
+    verdict["T3"] = (
+        "holds" if t3_ok else "fails",
+        "reaching = proof: worst / T3 = "
+        + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows if "proof" in r["bound"])
+        + "; reaching = nonsingular exceeds T3",
+    )
+    # K2 (abstract, introduction): without k2 atan(e_y) in omega_c, e_y persists once e_x, e_theta are 0
+    left = {
+        k2: [abs(kinematic_run(with_kinematic(k2=k2), (0.0, ey, 0.0), K2_TIME)[-1, 2]) for ey in K2_EY0]
+        for k2 in (8.0, 0.0)
+    }
+    kept = [abs(a / ey) for a, ey in zip(left[0.0], K2_EY0)]
+    verdict["K2"] = (
+        "holds" if max(left[8.0]) < K2_TOL and min(kept) > 0.99 else "fails",
+        f"from e_y(0) = +-0.01..10 m (e_x = e_theta = 0), |e_y| after {K2_TIME:g} s: "
+        f"k2 = 8: at most {max(left[8.0]):.2g} m; "
+        f"k2 = 0: {100 * min(kept):.1f}-{100 * max(kept):.1f} % of e_y(0) remain",
+    )
+    from ..model.observer import error_matrix, lyapunov_P
+
+    o = RunParams().observer
+    A = error_matrix(o.kappa1, o.kappa2, o.kappa3)
+    hurwitz = bool(np.all(np.linalg.eigvals(A).real < 0))
+    pd_ = bool(np.linalg.eigvalsh(lyapunov_P(A)).min() > 0)
+    verdict["NESO"] = (
+        "holds" if hurwitz and pd_ else "fails",
+        f"eigenvalues of (27) all at -w0 = -{RunParams().observer.omega0:g}; P > 0: {pd_}",
+    )
+    return rows, verdict
+
+
+def markdown(rows: list[dict]) -> str:
+    lines = [
+        "| bound | value [s] | measured worst [s] | Lemma 1 for the worst case [s] | cases |",
+        "|---|---|---|---|---|",
+    ]
+    fmt = lambda x: "-" if x != x else ("never in the record" if x == float("inf") else f"{x:.3f}")  # noqa: E731
+    lines += [f"| {r['bound']} | {r['value']} | {fmt(r['worst'])} | {fmt(r['lemma1'])} | {r['cases']} |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="results/theory")
+    a = ap.parse_args(argv)
+    rows, verdict = measure()
+    write_text(a.out + ".md", markdown(rows))
+    write_text(a.out + ".json", json.dumps(verdict, indent=1, sort_keys=True) + "\n")
+    print(markdown(rows))
+    for k, (v, ev) in verdict.items():
+        print(f"{k}: {v} -- {ev}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

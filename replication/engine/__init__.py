@@ -1,0 +1,1 @@
+"""The compiled closed loop, its integrator and parameters, and the one result type."""

@@ -1,0 +1,403 @@
+"""The run's parameters: the blocks that belong to no single law or model object (the model mismatch,
+the integrator, the digital implementation), the controller (a strategy's pair of law blocks), and
+``RunParams``, which holds every block, checks the cross-block rules and hands the numeric view to the
+compiled loop (``RunParams.kernel()``).
+
+Each block is a frozen dataclass whose field names are the YAML keys and whose fields state their range
+once (schema.py); the blocks of the paper's objects live beside the equations they parameterise
+(model/plant.py, model/kinematic.py, ...).  Every choice the paper leaves open is a field with a default in
+``conf/`` and an entry in REPORT.md's deviations list; the ``D-...`` tags in the comments point to those
+entries.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections import namedtuple
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any, Literal
+
+from ..model.command_filter import CommandFilterParams
+from ..model.disturbance import DisturbanceParams
+from ..model.kinematic import ClassicalKinematicParams, Theorem1Params
+from ..model.observer import ObserverParams
+from ..model.plant import PlantParams
+from ..model.sliding_mode import AITSMCParams, FTNFTSMCParams, PTNFTSMCParams
+from ..model.state import OUT_NAMES, STATE_NAMES
+from ..model.trajectory import TrajectoryParams
+from ..paper import STRATEGIES
+from ..schema import ConfigError, block, build, code, kernel_block, kernel_type, param, require, to_dict
+
+__all__ = ["ConfigError", "RunParams"]
+
+
+@dataclass(frozen=True)
+class MismatchParams:
+    """The true robot against the controllers' model (beyond the paper): m_true = m * m_factor, I likewise.
+
+    ``plant`` is the model every controller and the NESO use; the simulated physics uses the scaled
+    values, so the difference enters the lumped disturbance F_m seen by the reduced model.
+    """
+
+    m_factor: float = param(1.0, ge=0.1, le=10.0, symbol="factor")
+    I_factor: float = param(1.0, ge=0.1, le=10.0, symbol="factor")
+
+
+RECORD_LIMIT = 2e9  # [bytes] of recorded signals one run may allocate
+
+
+def _resolve(cfg) -> dict:
+    """A DictConfig resolved to plain containers; an interpolation that fails names its key.  speed_level
+    (an index into trajectory.speeds) is checked first, so its message says what it must be."""
+    from omegaconf import OmegaConf
+    from omegaconf.errors import OmegaConfBaseException
+
+    if "speed_level" in cfg and "trajectory" in cfg and "speeds" in cfg.trajectory:
+        lvl, n = cfg._get_node("speed_level")._value(), len(cfg.trajectory.speeds)
+        require(
+            isinstance(lvl, int) and not isinstance(lvl, bool) and 0 <= lvl < n,
+            "speed_level",
+            lvl,
+            f"must be an integer 0..{n - 1} (an index into trajectory.speeds = {list(cfg.trajectory.speeds)})",
+        )
+    try:
+        return OmegaConf.to_container(cfg, resolve=True)
+    except OmegaConfBaseException as exc:
+        key = getattr(exc, "full_key", None) or "?"
+        raise ConfigError(f"config key '{key}' could not be resolved: {str(exc).splitlines()[0]}") from None
+
+
+# -------------------------------------------------------------------------------------- controllers
+LAWS = {
+    "theorem1": Theorem1Params,
+    "classical": ClassicalKinematicParams,
+    "ptnftsmc": PTNFTSMCParams,
+    "ftnftsmc": FTNFTSMCParams,
+    "aitsmc": AITSMCParams,
+}
+STRATEGY_LAWS = {
+    "proposed": ("theorem1", "ptnftsmc"),
+    "group1": ("classical", "ftnftsmc"),
+    "group2": ("classical", "aitsmc"),
+}
+KINEMATIC_LAWS = ("theorem1", "classical")  # a law's position is its code in p.run.kinematic
+DYNAMIC_LAWS = ("ptnftsmc", "ftnftsmc", "aitsmc")  # ... and in p.run.dynamic
+assert set(STRATEGY_LAWS) == set(STRATEGIES) and set(KINEMATIC_LAWS + DYNAMIC_LAWS) == set(LAWS)
+
+
+@dataclass(frozen=True)
+class ControllerParams:
+    """A strategy (the name) with its kinematic and its dynamic law block (conf/controller/<name>.yaml)."""
+
+    name: Literal[STRATEGIES] = "proposed"
+    kinematic: Any = dataclasses.field(default_factory=Theorem1Params)
+    dynamic: Any = dataclasses.field(default_factory=PTNFTSMCParams)
+
+    @classmethod
+    def from_cfg(cls, data: Mapping[str, Any], prefix: str = "controller") -> "ControllerParams":
+        if not isinstance(data, Mapping):
+            raise ConfigError(f"config key '{prefix}' must be a mapping, got {data!r}")
+        name = data.get("name")
+        require(name in STRATEGIES, f"{prefix}.name", name, f"must be one of {', '.join(STRATEGIES)}")
+        extra = sorted(set(data) - {"name", "kinematic", "dynamic"})
+        if extra:
+            raise ConfigError(f"unknown config key '{prefix}.{extra[0]}'; allowed: name, kinematic, dynamic")
+        kin, dyn = (LAWS[n] for n in STRATEGY_LAWS[name])
+        return cls(
+            name,
+            build(kin, data.get("kinematic", {}), f"{prefix}.kinematic"),
+            build(dyn, data.get("dynamic", {}), f"{prefix}.dynamic"),
+        )
+
+    def law(self, name: str):
+        """The block of law ``name`` (LAWS): this strategy's own, or the default block if inactive."""
+        for b in (self.kinematic, self.dynamic):
+            if type(b) is LAWS[name]:
+                return b
+        return LAWS[name]()
+
+
+@dataclass(frozen=True)
+class DigitalParams:
+    """A digital implementation of the controllers (beyond the paper; simulation.py explains the scheme).
+
+    sample_time = 0 is the paper's continuous-time controller, evaluated in every RK4 stage; > 0: the
+    kinematic law, the command filter, the dynamic law and the NESO run at the sample instants on sampled
+    signals (their states advanced by forward Euler over one period, as an embedded loop would) and the
+    voltages are held in between.  The sensing options need a sampled controller.
+    """
+
+    sample_time: float = param(0.0, ge=0, le=0.05, unit="s")  # controller period Ts; 0: continuous
+    # D-VDOT: dV/dt fed to g_m and the NESO: the plant's (measured acceleration), the NESO's x2^, or a
+    # first-order-filtered difference of the encoder velocity
+    dvdt_source: Literal["measured", "neso", "difference"] = "measured"
+    # the filter of the difference: its bandwidth times sample_time (0.2: 2000 rad/s at 10 kHz, 20 rad/s at
+    # 100 Hz), a fixed fraction of the sample rate as an embedded filter would be designed; < 1 for a
+    # stable forward-Euler filter
+    dvdt_filter: float = param(0.2, gt=0, lt=1)
+    # wheel encoders, counts per wheel revolution (0: exact angles); the Qbot 2's Kobuki base has 2578.33
+    encoder_counts: float = param(0.0, ge=0, unit="counts/rev")
+    pose_noise_xy: float = param(0.0, ge=0, unit="m")  # sd of Gaussian noise on the measured x, y
+    pose_noise_theta: float = param(0.0, ge=0, unit="rad")  # sd of Gaussian noise on the measured heading
+    actuator_lag: float = param(0.0, ge=0, unit="s")  # first-order motor-driver time constant; 0: none
+
+    sampled = property(lambda s: s.sample_time > 0, doc="a sampled-data controller")
+
+    def check(self, prefix: str) -> None:
+        if not self.sampled:
+            for key, value, ideal in (
+                ("dvdt_source", self.dvdt_source, "measured"),
+                ("encoder_counts", self.encoder_counts, 0.0),
+                ("pose_noise_xy", self.pose_noise_xy, 0.0),
+                ("pose_noise_theta", self.pose_noise_theta, 0.0),
+            ):
+                require(
+                    value == ideal, f"{prefix}.{key}", value, f"needs a sampled controller ({prefix}.sample_time > 0)"
+                )
+
+
+@dataclass(frozen=True)
+class SimParams:
+    step: float = param(1e-3, gt=0, le=0.01, unit="s")  # fixed RK4 step, chosen by the convergence study (D-STEP)
+    laps: float = param(1.0, gt=0)  # run duration in laps of the reference (D-TSIM)
+    record_dt: float = param(0.01, gt=0, unit="s")  # output sample period of the recorded signals
+    u_max: float = param(math.inf, gt=0, finite=False, unit="V", why="(.inf for no limit)")  # none in the paper
+    divergence_limit: float = param(1e6, gt=0)  # |state| above this stops the run as diverged
+
+    def check(self, prefix: str) -> None:
+        ratio = self.record_dt / self.step
+        require(
+            abs(ratio - round(ratio)) < 1e-6 and ratio >= 1,
+            f"{prefix}.record_dt",
+            self.record_dt,
+            f"must be a whole multiple (>= 1) of sim.step = {self.step}",
+        )
+
+
+# ------------------------------------------------------------------------------------------ the run
+@dataclass(frozen=True)
+class RunParams:
+    plant: PlantParams = block(PlantParams)
+    mismatch: MismatchParams = block(MismatchParams)
+    trajectory: TrajectoryParams = block(TrajectoryParams)
+    controller: ControllerParams = dataclasses.field(default_factory=ControllerParams)
+    observer: ObserverParams = block(ObserverParams)
+    disturbance: DisturbanceParams = block(DisturbanceParams)
+    command_filter: CommandFilterParams = block(CommandFilterParams)
+    sim: SimParams = block(SimParams)
+    digital: DigitalParams = block(DigitalParams)
+    speed: float = param(0.5, gt=0, le=5.0, unit="m/s")
+    neso: bool = True  # NESO feedforward (-x3^) on/off; the observer always runs
+    seed: int = param(0, ge=0)
+
+    # config keys that steer composition or output, not the simulation
+    NOT_PARAMS = (
+        "hydra",
+        "reading",
+        "out_dir",
+        "run_name",
+        "experiment_runs",
+        "speed_level",
+        "study",
+        "study_title",
+        "derived",
+        "overrides",
+    )
+
+    # ------------------------------------------------------------------ construction and checks
+    @classmethod
+    def from_cfg(cls, cfg: Mapping[str, Any]) -> "RunParams":
+        """Validated parameters from a resolved config mapping (OmegaConf containers are converted)."""
+        if not isinstance(cfg, dict):  # a DictConfig: resolve it (omegaconf is imported only if used)
+            cfg = _resolve(cfg)
+        cfg = {k: v for k, v in cfg.items() if k not in cls.NOT_PARAMS}
+        controller = ControllerParams.from_cfg(cfg.pop("controller", {}))
+        params = dataclasses.replace(build(cls, cfg, ""), controller=controller)
+        params.check()  # again: build checked the cross-field rules with the default controller
+        return params
+
+    def check(self, prefix: str = "") -> None:
+        """Cross-block checks (run by build after each block checked itself)."""
+        h = self.sim.step
+        n_steps = round(self.duration / h)
+        require(
+            n_steps >= round(self.sim.record_dt / h),
+            "sim.laps",
+            self.sim.laps,
+            f"must give at least one record_dt of simulated time (one lap is {self.lap_time:.4g} s)",
+        )
+        n_rec = n_steps // round(self.sim.record_dt / h) + 1
+        size = n_rec * (len(STATE_NAMES) + len(OUT_NAMES)) * 8
+        require(
+            size <= RECORD_LIMIT,
+            "sim.laps",
+            self.sim.laps,
+            f"records {size / 1e9:.3g} GB of signals (limit {RECORD_LIMIT / 1e9:g} GB): fewer laps or a larger "
+            f"sim.record_dt (now {self.sim.record_dt:g} s)",
+        )
+        ts, h = self.disturbance.sample_time, self.sim.step
+        require(
+            abs(ts / h - round(ts / h)) < 1e-6,
+            "disturbance.sample_time",
+            ts,
+            f"must be a whole multiple of sim.step = {h} (the held noise must switch on step boundaries)",
+        )
+        # RK4 is stable for |lambda h| < 2.78; keep the fastest designed mode (command filter or NESO) well inside.
+        o = self.observer
+        fastest = max(self.command_filter.omega, o.kappa1 / o.fal_sigma ** (1 - o.fal_alpha))
+        require(
+            fastest * h < 1.0,
+            "sim.step",
+            h,
+            f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)",
+        )
+        dg = self.digital
+        if dg.sampled:
+            ratio = dg.sample_time / h
+            require(
+                abs(ratio - round(ratio)) < 1e-6 and ratio >= 1,
+                "digital.sample_time",
+                dg.sample_time,
+                f"must be a whole multiple (>= 1) of sim.step = {h} (the plant is integrated between samples)",
+            )
+        if dg.actuator_lag > 0:
+            require(
+                h < dg.actuator_lag,
+                "digital.actuator_lag",
+                dg.actuator_lag,
+                f"must exceed sim.step = {h} (RK4 on the driver's pole 1/lag)",
+            )
+        # D-REACH, reaching = proof with q1 > 1: near de = 0 the law is w = G (de gain + Rch) with G = (beta/q1)
+        # floor^(1-q1), a mode d(de)/dt = -G de of rate >= G; RK4 needs |lambda h| < 2.78, keep G h < 1.
+        d = self.controller.dynamic
+        if isinstance(d, PTNFTSMCParams) and d.reaching == "proof" and d.q1 > 1:
+            G = d.beta / d.q1 * d.edot_floor_power
+            require(
+                G * h < 1.0,
+                "controller.dynamic.edot_floor",
+                d.edot_floor,
+                f"gives the reaching gain (beta/q1) floor^(1-q1) = {G:.4g} 1/s near de = 0, too fast for "
+                f"sim.step = {h} (needs gain * step < 1): a larger floor, or sim.step < {1.0 / G:.3g} s",
+            )
+        # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped and the model's m, I
+        # are the robot's: a voltage limit exposes the whole pole, a mass error the fraction |1 - 1/factor|.
+        pole = self.plant.R_m / self.plant.L_m
+        exposed = max(
+            abs(1 - 1 / self.mismatch.m_factor),
+            abs(1 - 1 / self.mismatch.I_factor),
+            1.0 if math.isfinite(self.sim.u_max) else 0.0,
+        )
+        if exposed > 0:
+            require(
+                exposed * pole * h < 2.0,
+                "sim.step",
+                h,
+                f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max or mismatch set, the electrical pole "
+                f"{exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2",
+            )
+
+    def config_hash(self) -> str:
+        """10 hex digits of sha256 over the resolved parameters (YAML keys): names a run's folder."""
+        import hashlib
+        import json
+
+        return hashlib.sha256(json.dumps(to_dict(self), sort_keys=True).encode()).hexdigest()[:10]
+
+    def as_dict(self) -> dict:
+        """Plain-dict form of the resolved parameters (YAML keys), plus the derived run quantities."""
+        d = to_dict(self)
+        d["derived"] = {"duration": self.duration, "lap_time": self.lap_time, "rate": self.rate}
+        return d
+
+    # ------------------------------------------------------------------ derived quantities
+    @property
+    def rate(self) -> float:
+        """Angular rate [1/s] of the reference parameter (circle w, eight a; square: 0)."""
+        return self.trajectory.rate(self.speed)
+
+    @property
+    def lap_time(self) -> float:
+        """Duration of one lap of the reference [s]."""
+        return self.trajectory.lap_time(self.speed)
+
+    @property
+    def duration(self) -> float:
+        """Simulated time T_sim [s], a whole number of steps."""
+        n = round(self.sim.laps * self.lap_time / self.sim.step)
+        return n * self.sim.step
+
+    def kernel(self):
+        """The numeric view the compiled loop reads: one NamedTuple per block (inactive laws at their
+        defaults, so every strategy shares one kernel type and one compilation) and the run block."""
+        blocks = {n: kernel_block(getattr(self, n)) for n in BLOCKS}
+        blocks.update({n: kernel_block(self.controller.law(n)) for n in LAWS})
+        kin, dyn = STRATEGY_LAWS[self.controller.name]
+        run = RunKernel(
+            kinematic=KINEMATIC_LAWS.index(kin),
+            dynamic=DYNAMIC_LAWS.index(dyn),
+            neso=self.neso,
+            speed=self.speed,
+            rate=self.rate,
+            m_true=self.plant.m * self.mismatch.m_factor,
+            I_true=self.plant.I * self.mismatch.I_factor,
+        )
+        return Kernel(**blocks, run=run)
+
+
+def unit_of(key: str, strategy: str = "proposed") -> str:
+    """The unit of dotted config key ``key`` (controller.* of ``strategy``'s laws); '' if none or unknown."""
+    parts = key.split(".")
+    if parts[0] == "controller" and len(parts) == 3:
+        kin, dyn = STRATEGY_LAWS[strategy]
+        cls = LAWS[kin if parts[1] == "kinematic" else dyn]
+    else:
+        cls = RunParams
+        for part in parts[:-1]:
+            f = {f.name: f for f in dataclasses.fields(cls)}.get(part)
+            if f is None or not f.metadata.get("block"):
+                return ""
+            cls = type(f.default_factory())
+    f = {f.name: f for f in dataclasses.fields(cls)}.get(parts[-1])
+    return f.metadata.get("unit", "") if f else ""
+
+
+def help_text() -> str:
+    """The config keys with their defaults (the dataclasses'), units and allowed values."""
+    from ..schema import describe
+
+    lines = [
+        "== Parameters (key, default, unit, allowed) ==",
+        "Top level:",
+        f"  {'speed_level':34s} {'1':18s} {'':12s} 0, 1 or 2: which of trajectory.speeds sets speed",
+    ]
+    lines += describe(RunParams, "")
+    for f in dataclasses.fields(RunParams):
+        if f.metadata.get("block"):
+            lines.append(f"{f.name}:")
+            lines += describe(type(f.default_factory()), f.name)
+    for strategy, (kin, dyn) in STRATEGY_LAWS.items():
+        lines.append(f"controller={strategy} (controller.kinematic.*, controller.dynamic.*):")
+        lines += describe(LAWS[kin], "controller.kinematic") + describe(LAWS[dyn], "controller.dynamic")
+    return "\n".join(lines)
+
+
+# The kernel's types, generated from the dataclasses above (module attributes, so numba's cache can pickle them).
+BLOCKS = tuple(f.name for f in dataclasses.fields(RunParams) if f.metadata.get("block"))
+for _cls in [type(f.default_factory()) for f in dataclasses.fields(RunParams) if f.metadata.get("block")] + list(
+    LAWS.values()
+):
+    kernel_type(_cls, globals())
+# run-level quantities: the strategy's kinematic and dynamic law (codes in KINEMATIC_LAWS, DYNAMIC_LAWS), NESO
+# feedforward, speed [m/s], reference rate [1/s], the true mass [kg] and inertia [kg m^2] of the simulated robot
+# (plant model x mismatch factor)
+RunKernel = namedtuple("RunKernel", "kinematic dynamic neso speed rate m_true I_true")
+Kernel = namedtuple("Kernel", [*BLOCKS, *LAWS, "run"])
+del _cls
+
+# integer codes of the choices the laws branch on (compile-time constants in numba)
+THEOREM1, CLASSICAL = (KINEMATIC_LAWS.index(n) for n in ("theorem1", "classical"))
+PTNFTSMC, FTNFTSMC, AITSMC = (DYNAMIC_LAWS.index(n) for n in ("ptnftsmc", "ftnftsmc", "aitsmc"))
+DVDT_NESO = code(DigitalParams, "dvdt_source", "neso")
+DVDT_DIFFERENCE = code(DigitalParams, "dvdt_source", "difference")

@@ -1,0 +1,80 @@
+"""Draw one run from its result file: path against the reference, pose errors, velocity errors and the
+armature voltages, the disturbance window shaded.  Reads the file only.
+
+    python -m replication plot_run results/runs/circle_proposed_v0.5_nesoTrue      # -> <folder>/run.{pdf,png}
+    python -m replication plot_run path/to/result.npz --out /tmp/one_run
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from ..engine.result import SimResult  # noqa: E402
+from ..model.state import UNITS  # noqa: E402
+from ..outputs import save_figure  # noqa: E402
+from ..style import LINES, STYLE, WIDTH  # noqa: E402
+
+
+def draw(res: SimResult):
+    s, c = res.signals, res.config
+    t = s["t"]
+    colour = LINES[c["controller"]["name"]][1] if c["controller"]["name"] in LINES else "C0"
+    fig, ax = plt.subplots(2, 2, figsize=(WIDTH, 4.8), layout="constrained")
+    a = ax[0, 0]
+    a.plot(s["x_ref"], s["y_ref"], color="black", ls=(0, (1, 1)), label="reference")
+    a.plot(s["x"], s["y"], color=colour, label="robot")
+    a.plot(s["x"][0], s["y"][0], "o", color=colour, ms=4, label="start")
+    a.set_aspect("equal", adjustable="datalim")
+    a.set_xlabel("x [m]")
+    a.set_ylabel("y [m]")
+    a.legend(frameon=False, fontsize=6)
+    d = c["disturbance"]
+    window = (d["t1"] * t[-1], d["t2"] * t[-1]) if d["enabled"] and d["t2"] > d["t1"] else None
+    for a, names, ylabel in (
+        (ax[0, 1], ("e_x", "e_y", "e_theta"), "pose error"),
+        (ax[1, 0], ("e_v", "e_omega"), "velocity error"),
+        (ax[1, 1], ("u_r", "u_l"), "armature voltage"),
+    ):
+        for n, ls in zip(names, ("-", "--", ":")):
+            a.plot(t, s[n], ls=ls, lw=0.9, label=f"{n} [{UNITS[n]}]")
+        if window:
+            a.axvspan(*window, color="0.9", zorder=0, label="disturbance")
+        a.set_xlabel("t [s]")
+        a.set_ylabel(ylabel)
+        a.legend(frameon=False, fontsize=6)
+    m = res.metrics
+    fig.suptitle(
+        f"{c['trajectory']['name']}, {c['controller']['name']}, {c['speed']} m/s, NESO "
+        f"{'on' if c['neso'] else 'off'}: RMS_xy {m['RMS_xy']:.4g} m, RMS_theta {m['RMS_theta']:.4g} rad",
+        fontsize=8,
+    )
+    return fig
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("result", help="a run folder or its result.npz")
+    ap.add_argument("--out", help="output stem (default: <run folder>/run)")
+    a = ap.parse_args(argv)
+    f = Path(a.result)
+    f = f / "result.npz" if f.is_dir() else f
+    if not f.exists():
+        print(f"error: no result file at {f}", file=sys.stderr)
+        return 2
+    with plt.rc_context(STYLE):
+        fig = draw(SimResult.load(f))
+        out = save_figure(fig, a.out or f.parent / "run")
+        plt.close(fig)
+    print(" ".join(str(p) for p in out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Running configurations: Hydra composition, the table runner, in-process sweeps and the Hydra CLI."""

@@ -1,0 +1,146 @@
+"""Hydra composition: the config folder, the resolvers the YAML uses, the job lists of experiments and
+studies (what ``python -m replication simulate -m +experiment=<name>`` would launch), and a fast compose.
+
+Resolvers (registered when this module is imported, which every entry point that composes does, the
+Hydra launchers' worker processes included):
+    ${pick:list,index}   element ``index`` of ``list`` (a path's speed by speed_level 0, 1, 2)
+    ${plus:a,b}          a + b (a study's disturbance window end from its start)
+    ${parameters_help:}  the parameter table of ``--help`` (params.help_text)
+
+Fast compose.  A Hydra compose costs about 0.1 s, almost all of it in building the defaults list and
+merging the YAML files, which depends only on the config-group overrides (``controller=group1``,
+``+experiment=circle``, ``hydra/launcher=batch``).  ``Composer`` composes once per combination of group
+overrides and applies the value overrides (``seed=3``, ``controller.dynamic.q1=0.5``, ``+a.b=1``,
+``~a.b``) to a copy with Hydra's own override code (same grammar, types, struct rules and errors).
+tests/test_compose.py checks the result against Hydra's compose for every experiment and study job.
+"""
+
+from __future__ import annotations
+
+import itertools
+import pickle
+
+from hydra import compose, initialize_config_dir
+from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
+from hydra.core.global_hydra import GlobalHydra
+from hydra.core.override_parser.overrides_parser import OverridesParser
+from omegaconf import DictConfig, OmegaConf, open_dict
+
+from ..layout import CONF_DIR
+
+
+def register_resolvers() -> None:
+    if not OmegaConf.has_resolver("pick"):
+        OmegaConf.register_new_resolver("pick", lambda seq, i: seq[int(i)])
+    if not OmegaConf.has_resolver("plus"):
+        OmegaConf.register_new_resolver("plus", lambda a, b: float(a) + float(b))
+    if not OmegaConf.has_resolver("parameters_help"):  # hydra.help.template (python -m replication simulate --help)
+        OmegaConf.register_new_resolver("parameters_help", _parameters_help)
+
+
+def _parameters_help() -> str:
+    from ..engine.params import help_text
+
+    return help_text()
+
+
+register_resolvers()
+
+
+def hydra_compose(overrides: list[str], return_hydra_config: bool = False) -> DictConfig:
+    """One full Hydra compose of conf/config.yaml (GlobalHydra cleared around it)."""
+    GlobalHydra.instance().clear()
+    try:
+        with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+            return compose("config", overrides=list(overrides), return_hydra_config=return_hydra_config)
+    finally:
+        GlobalHydra.instance().clear()
+
+
+class Composer:
+    """``compose(overrides)`` equal to Hydra's, with the composition of the group overrides cached."""
+
+    def __init__(self) -> None:
+        self._parser = OverridesParser.create()
+        self._bases: dict[tuple, bytes] = {}  # pickled: unpickling a copy is 7x faster than deepcopy
+        self._parsed: dict[str, object] = {}  # override line -> Override (sweeps repeat most lines)
+
+    def _parse(self, line: str):
+        if line not in self._parsed:
+            self._parsed[line] = self._parser.parse_overrides([line])[0]
+        return self._parsed[line]
+
+    @staticmethod
+    def is_group(override) -> bool:
+        """A config-group override (its key names a folder of conf/, a hydra/ group, or has an @package)."""
+        key = override.key_or_group
+        return override.package is not None or "/" in key or (CONF_DIR / key).is_dir()
+
+    def __call__(self, overrides: list[str], return_hydra_config: bool = False) -> DictConfig:
+        parsed = [self._parse(line) for line in overrides]
+        if any(o.is_sweep_override() for o in parsed):
+            return hydra_compose(overrides, return_hydra_config)  # Hydra's own message for a sweep in compose
+        groups = tuple(o.input_line for o in parsed if self.is_group(o))
+        values = [o for o in parsed if not self.is_group(o) and (return_hydra_config or not o.is_hydra_override())]
+        key = (groups, return_hydra_config)
+        if key not in self._bases:
+            self._bases[key] = pickle.dumps(hydra_compose(list(groups), return_hydra_config))
+        cfg = pickle.loads(self._bases[key])
+        ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
+        if return_hydra_config:  # what Hydra records about the overrides of this composition
+            task = [o for o in parsed if not o.is_hydra_override()]
+            od = cfg.hydra.job.config.override_dirname
+            with open_dict(cfg.hydra):
+                cfg.hydra.overrides.task = [o.input_line for o in task]
+                cfg.hydra.overrides.hydra = [o.input_line for o in parsed if o.is_hydra_override()]
+                cfg.hydra.job.override_dirname = get_overrides_dirname(
+                    task, list(od.exclude_keys), od.item_sep, od.kv_sep
+                )
+        return cfg
+
+
+_COMPOSER = Composer()
+
+
+def compose_all(override_sets: list[list[str]], return_hydra_config: bool = False) -> list[DictConfig]:
+    """One composed config per override set (Hydra semantics; the group composition is cached)."""
+    return [_COMPOSER(list(o), return_hydra_config) for o in override_sets]
+
+
+def experiment_overrides(
+    name: str, extra: list[str] | tuple[str, ...] = (), group: str = "experiment"
+) -> list[list[str]]:
+    """One override list per job of ``conf/<group>/<name>.yaml``: the product of its
+    ``hydra.sweeper.params`` (what ``-m`` would launch), or the union of its ``experiment_runs``."""
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose("config", overrides=[f"+{group}={name}", *extra], return_hydra_config=True)
+        if "experiment_runs" not in cfg:
+            params = cfg.hydra.sweeper.params or {}
+            keys = list(params)
+            values = [sweep_values(k, str(params[k])) for k in keys]
+    GlobalHydra.instance().clear()
+    if "experiment_runs" in cfg:
+        return [o for sub in cfg.experiment_runs for o in experiment_overrides(str(sub), extra, group)]
+    grid = itertools.product(*values)
+    return [[f"+{group}={name}", *(f"{k}={v}" for k, v in zip(keys, vals)), *extra] for vals in grid]
+
+
+def sweep_values(key: str, spec: str) -> list[str]:
+    """The values of one sweep parameter, parsed by Hydra's own override grammar (lists, range(),
+    glob(*) over a config group's options, ...); call inside an initialized Hydra context."""
+    parser = OverridesParser.create(config_loader=GlobalHydra.instance().config_loader())
+    ov = parser.parse_overrides([f"{key}={spec}"])[0]
+    if not ov.is_sweep_override():
+        return [spec]
+    return list(ov.sweep_string_iterator())
+
+
+def table_overrides(extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:
+    """The 54 runs of Tables 3-8 (Section 4.4 = the circle, eight and square experiments)."""
+    return experiment_overrides("rms", extra)
+
+
+def cell_key(cfg) -> tuple[str, str, float, bool]:
+    """(trajectory, strategy, speed, neso) of a composed config: the table cell it fills."""
+    return str(cfg.trajectory.name), str(cfg.controller.name), float(cfg.speed), bool(cfg.neso)
