@@ -9,11 +9,12 @@ PYTHON ?= $(firstword $(foreach v,3.11 3.12 3.13,$(shell command -v python$(v) 2
 VENV := .venv
 PY := $(VENV)/bin/python
 SUPPORTED := import sys; sys.exit(not (3, 11) <= sys.version_info[:2] <= (3, 13))
-# a .venv of an unsupported interpreter, or one whose install did not finish, is rebuilt from scratch
-ifneq ($(wildcard $(VENV)),)
-ifneq ($(shell [ -f $(VENV)/.installed ] && $(PY) -c '$(SUPPORTED)' 2>/dev/null && echo ok),ok)
-$(shell rm -rf $(VENV))
-endif
+# A .venv of an unsupported interpreter, or one whose install did not finish, is rebuilt from scratch by the
+# recipe of $(VENV)/.installed (FORCE makes it run); reading the Makefile only looks (make -n, make help).
+VENV_USABLE := $(shell [ -f $(VENV)/.installed ] && $(PY) -c '$(SUPPORTED)' 2>/dev/null && echo yes)
+# grouped targets (&:) and their .FEATURES entry arrived in GNU Make 4.3
+ifeq ($(filter grouped-target,$(.FEATURES)),)
+$(error this Makefile needs GNU Make 4.3 or newer (grouped targets "&:"); this is make $(MAKE_VERSION))
 endif
 export SOURCE_DATE_EPOCH := 0
 export MPLBACKEND := Agg
@@ -51,7 +52,8 @@ READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
 LAUNCHER ?= batch
 
-.PHONY: all help test bench results figures tables report studies ablations readings digital clean venv lint
+.PHONY: all help test test-all bench results figures tables report studies ablations readings digital clean venv lint FORCE
+FORCE:
 
 all: results figures tables studies readings digital report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, the digital protocol, REPORT.md
 
@@ -62,9 +64,11 @@ venv: $(VENV)/.installed ## Create the virtual environment from requirements.loc
 
 # compat editable mode puts the project folder on sys.path: Hydra finds the project's launchers
 # (hydra_plugins/replication_launcher) by listing the hydra_plugins namespace, which the default mode hides
-$(VENV)/.installed: requirements.lock pyproject.toml
+$(VENV)/.installed: requirements.lock pyproject.toml $(if $(VENV_USABLE),,FORCE)
 	@[ -n "$(PYTHON)" ] && $(PYTHON) -c '$(SUPPORTED)' || { echo "error: make needs Python 3.11, 3.12 or 3.13 \
 	  (python3.11 ... on PATH, or PYTHON=/path/to/python); found: '$(PYTHON)'" >&2; exit 2; }
+	@echo "[make] building $(VENV) from requirements.lock (pip, about a minute)"
+	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -r requirements.lock
@@ -144,7 +148,10 @@ results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf 
 endef
 $(foreach s,$(STUDIES),$(eval $(call study_rule,$(s))))
 
-test: $(VENV)/.installed ## The test suite: theory, model, numerics, config checks, claims ledger
+test: $(VENV)/.installed ## The fast tests (about a minute): theory, model, numerics, config checks, claims ledger
+	$(PY) -m pytest -q -m "not slow"
+
+test-all: $(VENV)/.installed ## Every test, the slow ones too (what CI runs)
 	$(PY) -m pytest -q
 
 lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject.toml)

@@ -1,6 +1,7 @@
-"""Where things are: the repository root, the configuration folder, and what ``conf/`` declares that the
-readers of results need without composing it (the paths' speeds, the studies and their titles).  Reads
-YAML with PyYAML only: imports neither numba nor Hydra."""
+"""Where things are, and what ``conf/`` declares that the readers of results need without composing it:
+the controllers and paths that can run (one YAML file each, with its label and line style), the paths'
+speed levels, the studies and their titles.  Reads YAML with PyYAML only: imports
+neither numba nor Hydra."""
 
 from __future__ import annotations
 
@@ -14,24 +15,46 @@ CONF_DIR = ROOT / "conf"
 STUDY_DIR = CONF_DIR / "study"
 
 
+def _options(group: str) -> list[str]:
+    return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
+
+
+def controllers() -> list[str]:
+    """The controllers that can run: conf/controller/*.yaml."""
+    return _options("controller")
+
+
+def paths() -> list[str]:
+    """The paths that can run: conf/trajectory/*.yaml."""
+    return _options("trajectory")
+
+
+@cache
+def option(group: str, name: str) -> dict:
+    """conf/<group>/<name>.yaml as written (values and interpolation strings, not composed)."""
+    f = CONF_DIR / group / f"{name}.yaml"
+    if not f.is_file():
+        raise SystemExit(f"error: no {group} '{name}': {f} does not exist (options: {', '.join(_options(group))})")
+    return yaml.safe_load(f.read_text()) or {}
+
+
+def label(group: str, name: str) -> str:
+    """The ``label`` a controller or path declares (its name if it declares none)."""
+    return str(option(group, name).get("label", name))
+
+
 @cache
 def speeds(path: str) -> tuple[float, ...]:
-    """The paper's three speeds [m/s] of a path (speed_level 0, 1, 2), from conf/trajectory/<path>.yaml."""
-    return tuple(float(v) for v in yaml.safe_load((CONF_DIR / "trajectory" / f"{path}.yaml").read_text())["speeds"])
+    """The speed levels [m/s] of a path (speed_level 0, 1, ...), from conf/trajectory/<path>.yaml."""
+    return tuple(float(v) for v in option("trajectory", path)["speeds"])
 
 
 def studies() -> list[str]:
     """The ablation studies: every conf/study/*.yaml (sorted by name)."""
-    return sorted(p.stem for p in STUDY_DIR.glob("*.yaml"))
+    return _options("study")
 
 
 @cache
 def study_title(name: str) -> str:
     """The ``study_title`` a study file declares (its REPORT.md heading)."""
-    return str(yaml.safe_load((STUDY_DIR / f"{name}.yaml").read_text())["study_title"])
-
-
-@cache
-def base_config() -> dict:
-    """conf/config.yaml as written (values, not composed): the defaults of the base configuration."""
-    return yaml.safe_load((CONF_DIR / "config.yaml").read_text())
+    return str(option("study", name)["study_title"])

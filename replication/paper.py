@@ -1,44 +1,70 @@
-"""The paper's design: the strategies, paths, speeds and NESO settings of Tables 3-8, the tables' and
-figures' numbering, and labels.  Imports neither numba nor Hydra, so everything that only reads result
-files (figures, tables, claims, report, studies) depends on this module and the result files alone.
+"""The paper's design, read from its own Tables 3-8 (data/paper_tables.csv, the only place the paper's
+numbers live): the strategies in the column order of the tables, the paths in the order of Sections
+4.1-4.3, each path's speeds, the NESO settings, the metrics and the tables' numbers; and the numbering of
+Figures 4-18.  What Tables 3-8, Figures 4-18 and the claims ledger compare is this design; what can run
+is what conf/ declares (layout.py), so a controller or path added there changes none of them.
 
-Facts of the paper live here once (the strategies in the column order of Tables 3-8, the paths in the
-order of Sections 4.1-4.3, the kinds of figure per path in the order of Figures 4-8); the speeds are read
-from ``conf/trajectory/<path>.yaml`` (layout.speeds).
+Imports neither numba nor Hydra, so everything that only reads result files depends on this module and
+the result files alone.
 """
 
 from __future__ import annotations
 
-from .layout import ROOT, speeds
+import csv
+from functools import cache
 
-PAPER_TABLES = ROOT / "data" / "paper_tables.csv"  # the only place the paper's numbers live
+from .layout import ROOT, label
 
-# column order of Tables 3-8; a strategy's position is also its integer code in the compiled loop
-STRATEGIES = ("group2", "group1", "proposed")
-STRATEGY_LABEL = {"group2": "Group 2 (AITSMC)", "group1": "Group 1 (FTNFTSMC)", "proposed": "This Paper (PTNFTSMC)"}
-# Sections 4.1, 4.2, 4.3; a path's position is also its integer code in the compiled loop
-PATHS = ("circle", "eight", "square")
-PATH_LABEL = {"circle": "circular", "eight": "eight-shaped", "square": "right-angle"}
-NESO = (False, True)
-# Figures 4-8 (circle), 9-13 (eight), 14-18 (square): these kinds in this order (captions and drawing:
-# reporting/captions.py, reporting/figures.py)
-FIGURE_KINDS = ("paths_noneso", "paths_neso", "pose_errors", "velocity_errors", "control")
-FIRST_TABLE, FIRST_FIGURE = 3, 4
+PAPER_TABLES = ROOT / "data" / "paper_tables.csv"
 
 
-def table_number(path: str, neso: bool) -> int:
-    """Tables 3-5: the paths without NESO; Tables 6-8: with NESO."""
-    return FIRST_TABLE + PATHS.index(path) + len(PATHS) * NESO.index(neso)
+@cache
+def _rows() -> tuple[dict, ...]:
+    with PAPER_TABLES.open(newline="") as fh:
+        return tuple(csv.DictReader(fh))
 
 
-TABLES = {(p, n): table_number(p, n) for n in NESO for p in PATHS}
+def _unique(values) -> tuple:
+    return tuple(dict.fromkeys(values))
+
+
+def _by_table(rows) -> list[dict]:
+    return sorted(rows, key=lambda r: int(r["table"]))
+
+
+# the design, in the order the paper prints it
+STRATEGIES: tuple[str, ...] = _unique(r["strategy"] for r in _rows())  # column order of Tables 3-8
+PATHS: tuple[str, ...] = _unique(r["trajectory"] for r in _by_table(_rows()))  # Sections 4.1, 4.2, 4.3
+NESO: tuple[bool, ...] = tuple(sorted({r["neso"] == "true" for r in _rows()}))  # without, with
+METRICS: tuple[str, ...] = _unique(r["metric"] for r in _rows())  # RMS_xy, RMS_theta
+TABLES: dict[tuple[str, bool], int] = {(r["trajectory"], r["neso"] == "true"): int(r["table"]) for r in _rows()}
+
+
+@cache
+def speeds(path: str) -> tuple[float, ...]:
+    """The paper's speeds [m/s] of ``path``, slowest first."""
+    return tuple(sorted({float(r["speed"]) for r in _rows() if r["trajectory"] == path}))
 
 
 def cells() -> list[tuple[str, str, float, bool]]:
-    """The 54 (path, strategy, speed, neso) cells of Tables 3-8."""
+    """The (path, strategy, speed, neso) cells of Tables 3-8, in the tables' order."""
     return [(p, c, v, n) for p in PATHS for c in STRATEGIES for v in speeds(p) for n in NESO]
 
 
+def table_number(path: str, neso: bool) -> int:
+    return TABLES[path, neso]
+
+
+# cell-metrics compared per strategy: the table cells of one strategy times the metrics (18 x 2 = 36)
+N_CELL_METRICS = len(cells()) // len(STRATEGIES) * len(METRICS)
+
+STRATEGY_LABEL = {s: label("controller", s) for s in STRATEGIES}
+PATH_LABEL = {p: label("trajectory", p) for p in PATHS}
+
+# Figures 4-8 (circle), 9-13 (eight), 14-18 (square): these kinds in this order (captions and drawing:
+# reporting/captions.py, reporting/figures.py)
+FIGURE_KINDS = ("paths_noneso", "paths_neso", "pose_errors", "velocity_errors", "control")
+FIRST_FIGURE = 4
 FIGURES = {
     FIRST_FIGURE + len(FIGURE_KINDS) * i + j: (p, kind)
     for i, p in enumerate(PATHS)

@@ -88,9 +88,12 @@ def param(
     finite: bool = True,
     symbol: str | None = None,
     why: str = "",
+    label: str | None = None,
 ):
-    """A dataclass field with its unit and allowed range (for a list: the range of each element)."""
-    return field(default=default, metadata={"unit": unit, "range": Range(gt, ge, lt, le, finite, symbol, why)})
+    """A dataclass field with its unit and allowed range (for a list: the range of each element) and, for
+    the figures, its axis ``label`` (matplotlib mathtext; the key's name if none)."""
+    meta = {"unit": unit, "range": Range(gt, ge, lt, le, finite, symbol, why)}
+    return field(default=default, metadata=meta | ({"label": label} if label else {}))
 
 
 _hints = cache(typing.get_type_hints)
@@ -168,7 +171,9 @@ def build(cls, data: Mapping[str, Any], prefix: str):
         if name not in data:
             continue
         key = _join(prefix, name)
-        if f.metadata.get("block"):
+        if f.metadata.get("from_cfg"):
+            kwargs[name] = f.metadata["from_cfg"](data[name], key)
+        elif f.metadata.get("block"):
             kwargs[name] = build(type(_default(f)), data[name], key)
         else:
             kwargs[name] = check_value(cls, f, data[name], key)
@@ -185,6 +190,12 @@ def _join(prefix: str, name: str) -> str:
 def block(factory):
     """A field holding a nested parameter block."""
     return field(default_factory=factory, metadata={"block": True})
+
+
+def built(factory, from_cfg):
+    """A field holding a block whose class depends on the config (a controller's laws, a path): built by
+    ``from_cfg(mapping, key)``; ``factory`` gives the default."""
+    return field(default_factory=factory, metadata={"from_cfg": from_cfg})
 
 
 def to_dict(obj) -> dict:

@@ -4,7 +4,7 @@ Imports matplotlib only (no numba, no Hydra)."""
 
 from __future__ import annotations
 
-from .paper import STRATEGY_LABEL
+from . import layout
 
 WIDTH = 7.0  # in
 STYLE = {
@@ -24,13 +24,27 @@ STYLE = {
     "pdf.fonttype": 42,
     "svg.hashsalt": "replication",
 }
-# (label, colour, line style): distinct in colour and in greyscale
-LINES = {
-    "reference": ("reference", "black", (0, (1, 1))),
-    "group2": (STRATEGY_LABEL["group2"], "#9e9e9e", (0, (5, 2))),
-    "group1": (STRATEGY_LABEL["group1"], "#d95f02", (0, (6, 2, 1, 2))),
-    "proposed": (STRATEGY_LABEL["proposed"], "#1f3c88", "-"),
-}
+# Controllers without a ``style`` in their YAML take the first of these (colour, dashes) that no other
+# controller uses: distinct in colour and in greyscale from the paper's three.
+SPARE_STYLES = (("#1b9e77", (3, 1, 1, 1, 1, 1)), ("#e7298a", (1, 1)), ("#66a61e", (8, 2)), ("#a6761d", (2, 3)))
+
+
+def _linestyle(dashes) -> object:
+    return "-" if not dashes else (0, tuple(dashes))
+
+
+def _lines() -> dict[str, tuple[str, str, object]]:
+    """(label, colour, line style) of the reference and of every controller of conf/controller/."""
+    out = {"reference": ("reference", "black", (0, (1, 1)))}
+    declared = {c: layout.option("controller", c).get("style") for c in layout.controllers()}
+    spare = [s for s in SPARE_STYLES if s[0] not in {d["colour"] for d in declared.values() if d}]
+    for c, style in declared.items():
+        colour, dashes = (style["colour"], style.get("dashes", [])) if style else spare.pop(0)
+        out[c] = (layout.label("controller", c), colour, _linestyle(dashes))
+    return out
+
+
+LINES = _lines()
 
 
 def plot(ax, x, y, who: str, **kw):

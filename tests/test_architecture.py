@@ -11,7 +11,7 @@ import pytest
 
 from replication.make import imports_of, module_file, modules
 
-FOUNDATION = ("", "schema", "layout", "paper", "outputs", "style")
+FOUNDATION = ("", "schema", "layout", "paper", "outputs", "style", "registry")
 LAYERS = {"model": 1, "engine": 2, "running": 3, "analysis": 4, "reporting": 5}
 TOOLS = ("make", "bench", "__main__")
 # the modules that only read result files (the analysis modules that simulate are search, theory,

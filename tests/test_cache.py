@@ -12,12 +12,17 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
+pytestmark = pytest.mark.slow  # see pyproject.toml: make test leaves these out, make test-all (CI) runs them
+
 ROOT = Path(__file__).resolve().parent.parent
 # Group 2 on the circle at 1 m/s: with the sign of |S| flipped in the adaptive law the run diverges.
 SCRIPT = """
 from replication.engine.params import RunParams
 from replication.engine.simulation import SimulationDiverged, run_params
-p = RunParams.from_cfg({"controller": {"name": "group2"}, "speed": 1.0, "sim": {"laps": 0.05}})
+from replication.running.compose import compose_all
+p = RunParams.from_cfg(compose_all([["controller=group2", "speed=1.0", "sim.laps=0.05"]])[0])
 try:
     print("RMS_xy", repr(run_params(p).metrics["RMS_xy"]))
 except SimulationDiverged as exc:
@@ -30,6 +35,7 @@ MUTANT = "        dgam = (-abs(S) - gam) / k.k\n"
 def _copy(tmp: Path) -> Path:
     shutil.copytree(ROOT / "replication", tmp / "replication", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copytree(ROOT / "conf", tmp / "conf")
+    shutil.copytree(ROOT / "data", tmp / "data")
     return tmp / "replication"
 
 

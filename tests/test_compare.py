@@ -22,5 +22,12 @@ def test_compare_detects_a_changed_bit(compose_cfg, tmp_path):
     back = SimResult.load(tmp_path / "a" / "cell" / "result.npz")
     back.metrics["RMS_xy"] *= 1 + 1e-9
     back.save(tmp_path / "b" / "cell" / "result.npz")
-    n, bad, worst = compare(tmp_path / "a", tmp_path / "b")
-    assert bad == 1 and 0.5e-9 < worst < 2e-9
+    n, bad, worst, config = compare(tmp_path / "a", tmp_path / "b")
+    assert bad == 1 and 0.5e-9 < worst < 2e-9 and not config
+    # a changed config is listed by key, apart from the signals
+    back.metrics["RMS_xy"] /= 1 + 1e-9
+    back.config["sim"]["step"] = 5e-4
+    back.config["new_key"] = 1
+    back.save(tmp_path / "b" / "cell" / "result.npz")
+    n, bad, worst, config = compare(tmp_path / "a", tmp_path / "b")
+    assert bad == 0 and set(config) == {"~ sim.step", "- new_key"}, config

@@ -13,10 +13,11 @@ from replication.running.compose import Composer, experiment_overrides, hydra_co
 
 
 def _jobs():
+    """A sample of the table runs, and of every study's jobs (those are slow: two full composes each)."""
     sets = table_overrides()[::9]
     for s in studies():
         jobs = experiment_overrides(s, group="study")
-        sets += jobs[:: max(1, len(jobs) // 2)]
+        sets += [pytest.param(o, marks=pytest.mark.slow) for o in jobs[:: max(1, len(jobs) // 2)]]
     return sets
 
 
@@ -33,7 +34,7 @@ EXTRA = [
 ]
 
 
-@pytest.mark.parametrize("overrides", _jobs() + EXTRA, ids=lambda o: " ".join(o)[:80])
+@pytest.mark.parametrize("overrides", _jobs() + EXTRA, ids=lambda o: " ".join(o)[:80] if isinstance(o, list) else None)
 def test_fast_compose_equals_hydra(overrides):
     fast = Composer()
     for hydra_cfg in (False, True):

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from replication import layout
 from replication.engine.params import ConfigError, RunParams
 from replication.running.simulate import run
 
@@ -41,8 +42,8 @@ BAD = [
     ("plant.L_m=-1e-3", "plant.L_m", "> 0"),
     ("+plant.mass=3", "plant.mass", "allowed keys"),
     ("trajectory.name=spiral", "trajectory.name", "circle, eight, square"),
-    ("+trajectory.eight_speed=median", "trajectory.eight_speed", "mean, peak"),
-    ("controller.name=pid", "controller.name", "group2, group1, proposed"),
+    ("+trajectory.eight_speed=median", "trajectory.eight_speed", "allowed keys under 'trajectory'"),  # circle's
+    ("controller.name=pid", "controller.name", "group1, group2, proposed (conf/controller/)"),
     ("seed=-1", "seed", ">= 0"),
     ("mismatch.m_factor=0", "mismatch.m_factor", "0.1 <= factor <= 10"),
     ("sim.u_max=12", "sim.step", "electrical pole"),
@@ -61,7 +62,7 @@ BAD = [
     ("trajectory.initial_pose=[0,true,0]", "trajectory.initial_pose[1]", "must be a number"),
     ("trajectory.initial_pose=[0,abc,0]", "trajectory.initial_pose[1]", "must be a number"),
     ("trajectory.initial_pose=[0,[1,2],0]", "trajectory.initial_pose[1]", "must be a number"),
-    ("trajectory.speeds=[0.25,abc,1.0]", "trajectory.speeds[1]", "must be a number"),
+    ("trajectory.speeds=[0.25,abc,1.0]", "trajectory.speeds[1]", "must be a number > 0"),
     ("controller.dynamic.sat_layer=inf", "controller.dynamic.sat_layer", "finite"),
     ("controller.kinematic.b7=inf", "controller.kinematic.b7", "finite"),
     ("controller.dynamic.c4=inf", "controller.dynamic.c4", "finite"),
@@ -107,6 +108,11 @@ BAD_GROUP = [
     ("controller=group1", "controller.dynamic.c2=0.5", "controller.dynamic.c2", "c2 > 1"),
     ("controller=group2", "controller.dynamic.m_ratio=1.2", "controller.dynamic.m_ratio", "0 < m1/m2 < 1"),
     ("controller=group2", "controller.dynamic.surface=other", "controller.dynamic.surface", "printed, damped"),
+    ("trajectory=eight", "trajectory.eight_speed=median", "trajectory.eight_speed", "mean, peak"),
+    # a key of another path or law is refused, with or without +
+    ("trajectory=square", "+trajectory.radius=3", "trajectory.radius", "allowed keys under 'trajectory': name"),
+    ("controller=group1", "+controller.kinematic.k1=3", "controller.kinematic.k1", "allowed keys"),
+    ("controller=proposed", "controller.kinematic.law=classical", "controller.kinematic.T1", "allowed keys"),
 ]
 
 
@@ -117,23 +123,78 @@ def test_bad_baseline_input(compose_cfg, group, override, key, allowed):
     assert f"'{key}'" in str(info.value) and allowed in str(info.value), str(info.value)
 
 
-@pytest.mark.parametrize("controller", ["proposed", "group1", "group2"])
-@pytest.mark.parametrize("trajectory", ["circle", "eight", "square"])
-def test_yaml_defaults_match_dataclass_defaults(params_of, controller, trajectory):
-    """The YAML files and the dataclass defaults describe the same paper; a drift between them is a bug."""
-    from replication.engine.params import LAWS, STRATEGY_LAWS
+def _leaves(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in (d or {}).items():
+        key = f"{prefix}.{k}" if prefix else str(k)
+        out.update(_leaves(v, key) if isinstance(v, dict) else {key: v})
+    return out
 
-    kin, dyn = (LAWS[n] for n in STRATEGY_LAWS[controller])
+
+def _settings(group: str, name: str) -> dict:
+    """The values a conf/<group>/<name>.yaml sets itself (interpolations and the defaults list excluded)."""
+    doc = {k: v for k, v in layout.option(group, name).items() if k != "defaults"}
+    return {k: v for k, v in _leaves(doc).items() if "${" not in str(v)}
+
+
+YAML_FILES = [("controller", c) for c in layout.controllers()] + [("trajectory", p) for p in layout.paths()]
+YAML_FILES += [("plant", p) for p in layout._options("plant")]
+
+
+@pytest.mark.parametrize("group,name", YAML_FILES, ids=[f"{g}/{n}" for g, n in YAML_FILES])
+def test_conf_restates_no_default(compose_cfg, group, name):
+    """Each default lives once, in its dataclass field (Hydra gets it through running/compose.py
+    register_defaults): a value a YAML file of conf/ sets itself must differ from the field's default."""
+    from replication.engine.keys import field_of
+
+    cfg = compose_cfg(f"{group}={name}")
+    laws = (str(cfg.controller.kinematic.law), str(cfg.controller.dynamic.law))
+    restated = []
+    for key, value in _settings(group, name).items():
+        f = field_of(f"{group}.{key}", laws, str(cfg.trajectory.name))
+        if f is not None and f.init and value == (list(f.default) if isinstance(f.default, tuple) else f.default):
+            restated.append(f"{key} = {value!r}")
+    assert not restated, f"conf/{group}/{name}.yaml restates defaults of its dataclasses: {restated}"
+
+
+def test_base_config_restates_no_default():
+    import yaml
+
+    doc = yaml.safe_load((layout.CONF_DIR / "config.yaml").read_text())
+    doc = {k: v for k, v in doc.items() if k not in ("defaults", "hydra")}
+    settings = {k: v for k, v in _leaves(doc).items() if not (isinstance(v, str) and v.startswith("${"))}
+    from replication.engine.keys import field_of
+
+    restated = [k for k, v in settings.items() if (f := field_of(k)) is not None and v == f.default]
+    assert not restated, f"conf/config.yaml restates defaults of its dataclasses: {restated}"
+
+
+@pytest.mark.parametrize("controller", layout.controllers())
+@pytest.mark.parametrize("trajectory", layout.paths())
+def test_composed_defaults_are_the_dataclass_defaults(params_of, controller, trajectory):
+    """Under the default reading every composed run has the dataclasses' defaults, but for what its
+    controller's and path's YAML files set deliberately (conf/reading/default.yaml: the defaults)."""
+    from replication.engine.params import LAWS, ControllerParams
+    from replication.model.paths import PATHS
+
     p = params_of(f"controller={controller}", f"trajectory={trajectory}")
-    d = RunParams()
-    for block in ("plant", "mismatch", "observer", "disturbance", "command_filter", "sim"):
-        assert getattr(p, block) == getattr(d, block), block
-    assert p.controller.kinematic == kin(), controller
-    assert p.controller.dynamic == dyn(), controller
-    defaults = {f.name: f.default for f in dataclasses.fields(p.trajectory)}
-    yaml = dataclasses.asdict(p.trajectory)
-    for k in ("radius", "center_y", "amp_x", "amp_y", "side"):
-        assert yaml[k] == defaults[k], k
+    kin, dyn = type(p.controller.kinematic), type(p.controller.dynamic)
+    own = _settings("controller", controller)
+    pick = lambda cls, kind: cls(**{k.split(".")[1]: v for k, v in own.items() if k.startswith(kind + ".")})  # noqa: E731
+    path = PATHS[trajectory][0](
+        **{
+            k: tuple(v) if isinstance(v, list) else v
+            for k, v in _settings("trajectory", trajectory).items()
+            if k not in ("label", "speeds")
+        }
+    )
+    want = RunParams(
+        trajectory=path, controller=ControllerParams(controller, pick(kin, "kinematic"), pick(dyn, "dynamic"))
+    )
+    assert kin in LAWS.values() and dyn in LAWS.values()
+    for f in dataclasses.fields(RunParams):
+        if f.name != "speed":  # the speed comes from the path's speed levels
+            assert getattr(p, f.name) == getattr(want, f.name), (controller, trajectory, f.name)
 
 
 @pytest.mark.parametrize(
@@ -175,14 +236,17 @@ def test_same_seed_bit_identical_other_seed_differs(compose_cfg):
 
 
 def test_help_lists_every_key_with_its_range():
-    """--help (Hydra's help template) lists every config key of every block with its unit and allowed values."""
+    """--help (Hydra's help template) lists every config key of every block with its unit and allowed values,
+    the readings, out_dir and run_name, and each path's and controller's own keys under that path or
+    controller (discovered from conf/)."""
     import subprocess
     import sys
 
-    from replication.engine.params import LAWS, RunParams
+    from replication.engine.params import RunParams
+    from replication.running.compose import controller_laws
 
     out = subprocess.run(
-        [sys.executable, "-m", "replication.running.simulate", "--help"],
+        [sys.executable, "-m", "replication", "simulate", "--help"],
         capture_output=True,
         text=True,
         cwd=Path(__file__).resolve().parent.parent,
@@ -192,10 +256,32 @@ def test_help_lists_every_key_with_its_range():
         if f.metadata.get("block"):
             for g in dataclasses.fields(type(f.default_factory())):
                 assert f"{f.name}.{g.name} " in out, f"{f.name}.{g.name} missing from --help"
-    for cls in LAWS.values():
-        for g in dataclasses.fields(cls):
-            assert f".{g.name} " in out, g.name
-    assert "0 < eps < 1" in out and "one of proof, nonsingular" in out and "[m/s]" in out and "speed_level" in out
+    for key in [*layout.option("reading", "default"), "out_dir", "run_name", "speed_level"]:
+        assert f" {'reading.' + key if key in layout.option('reading', 'default') else key} " in out, key
+
+    def section(header: str) -> str:
+        start = out.index(header)
+        end = out.find("\ncontroller=", start + 1)
+        nxt = out.find("\ntrajectory=", start + 1)
+        ends = [e for e in (end, nxt) if e > 0]
+        return out[start : min(ends) if ends else len(out)]
+
+    from replication.model.paths import PATHS
+
+    for name in layout.paths():
+        block = section(f"trajectory={name} ")
+        for g in dataclasses.fields(PATHS[name][0]):
+            assert f"trajectory.{g.name} " in block, f"trajectory.{g.name} missing under trajectory={name}"
+    from replication.engine.params import LAWS
+
+    for name, (kin, dyn) in controller_laws().items():
+        block = section(f"controller={name} ")
+        for kind, law in (("kinematic", kin), ("dynamic", dyn)):
+            for g in dataclasses.fields(LAWS[law]):
+                if g.init:
+                    assert f"controller.{kind}.{g.name} " in block, f"controller.{kind}.{g.name} missing under {name}"
+    assert "trajectory.radius " not in section("trajectory=square "), "the circle's radius is listed for the square"
+    assert "0 < eps < 1" in out and "one of proof, nonsingular" in out and "[m/s]" in out
 
 
 def test_long_run_shows_its_progress():

@@ -14,6 +14,8 @@ import pytest
 
 from replication.engine.result import SimResult
 
+pytestmark = pytest.mark.slow  # see pyproject.toml: make test leaves these out, make test-all (CI) runs them
+
 ROOT = Path(__file__).resolve().parent.parent
 
 

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from replication.analysis.theory import ZETA_TOL, initial_errors, kinematic_run
+from replication.analysis.theory import T2_GRID, ZETA_TOL, initial_errors, kinematic_run
 from replication.model.gains import lemma1_settling_time, predefined_time_gains
 from replication.model.metrics import settle_time
 
@@ -38,7 +38,7 @@ def test_case_grid_spans_the_required_range():
         assert (CASES[:, j] > 0).any() and (CASES[:, j] < 0).any()
 
 
-@pytest.mark.parametrize("T2", [0.5, 1.0, 2.0, 4.0])
+@pytest.mark.parametrize("T2", T2_GRID)
 def test_zeta_settles_before_T2(params_of, T2):
     worst, worst_e = 0.0, None
     for e0 in CASES:

@@ -14,6 +14,8 @@ import pytest
 
 from replication.analysis.studies.common import collect
 
+pytestmark = pytest.mark.slow  # see pyproject.toml: make test leaves these out, make test-all (CI) runs them
+
 ROOT = Path(__file__).resolve().parent.parent
 SWEEP = ["+study=eps", "controller.kinematic.eps=0.3,0.5", "trajectory=circle,square", "sim.laps=0.02"]
 

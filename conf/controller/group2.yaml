@@ -1,16 +1,13 @@
-# Group 2: classical kinematic law + AITSMC (ref. [17] as printed in Section 4).
+# Group 2: classical kinematic law + AITSMC (ref. [17]); gains as printed in Section 4 (the laws'
+# defaults: model/kinematic.py ClassicalKinematicParams, model/sliding_mode.py AITSMCParams).
+defaults:
+  - /law/classical@kinematic
+  - /law/aitsmc@dynamic
+  - _self_
+
 name: group2
-kinematic:
-  kx: 10.0
-  ky: 10.0
-  ktheta: 7.0
+label: Group 2 (AITSMC)
+style: {colour: "#9e9e9e", dashes: [5, 2]}
 dynamic:
-  lambda1: 4.0
-  lambda2: 4.0
-  m_ratio: 0.7142857142857143   # m1/m2 = 5/7
-  alpha: 0.55
-  beta: 4.0
-  k: 0.05
-  gamma0: 0.0
   surface: ${reading.aitsmc_surface}   # D-AITSMC
   adaptive_law: ${reading.adaptive_law}   # D-ADAPT

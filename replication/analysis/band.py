@@ -9,6 +9,8 @@ from dataclasses import dataclass
 
 import pandas as pd
 
+from ..paper import STRATEGIES
+
 TIE = "tie"  # a claim whose deciding comparisons are all inside the tie band (neither holds nor fails)
 
 
@@ -60,10 +62,14 @@ CONVERGENCE_CSV = "results/convergence.csv"
 MONTECARLO_CSV = "results/ablations/montecarlo.csv"
 
 
-def default_band(step: float, dt: float) -> Band:
-    """The band of REPORT.md's ledgers for runs at integration step ``step`` recorded every ``dt`` [s]: from
-    CONVERGENCE_CSV and MONTECARLO_CSV (make builds both first)."""
-    return measured_band(pd.read_csv(CONVERGENCE_CSV), pd.read_csv(MONTECARLO_CSV), step, dt)
+def default_band(dt: float, step: float | None = None) -> Band:
+    """The band of REPORT.md's ledgers for runs recorded every ``dt`` [s] at integration step ``step``
+    (None: the default step, which the convergence study marks): from CONVERGENCE_CSV and MONTECARLO_CSV
+    (make builds both first)."""
+    conv = pd.read_csv(CONVERGENCE_CSV)
+    if step is None:
+        (step,) = conv.loc[conv.default, "step"].unique()
+    return measured_band(conv, pd.read_csv(MONTECARLO_CSV), float(step), dt)
 
 
 def measured_band(convergence: pd.DataFrame, montecarlo: pd.DataFrame | None, step: float, dt: float) -> Band:
@@ -73,7 +79,7 @@ def measured_band(convergence: pd.DataFrame, montecarlo: pd.DataFrame | None, st
     source = f"step error {100 * step_err:.2g} % at h = {step:g} s"
     seed = 0.0
     if montecarlo is not None and len(montecarlo):
-        ok = montecarlo[montecarlo.status == "ok"]
+        ok = montecarlo[(montecarlo.status == "ok") & montecarlo.strategy.isin(STRATEGIES)]  # the paper's cells
         g = ok.groupby(["trajectory", "strategy", "speed", "neso_on"])[["RMS_xy", "RMS_theta"]]
         seed = 2 * float((g.std() / g.mean()).max().max())
         source += f" + seed spread {100 * seed:.2g} % (2 sd over {ok.seed.nunique()} seeds)"

@@ -16,6 +16,7 @@ import sys
 
 import pandas as pd
 
+from ..engine.params import SimParams
 from ..engine.result import run_name
 from ..engine.simulation import SimulationDiverged
 from ..outputs import write_text
@@ -36,6 +37,7 @@ def study(steps: list[float], extra: list[str], workers: int = 2) -> pd.DataFram
                 {
                     "run": str(cfg.run_name),
                     "step": h,
+                    "default": h == SimParams().step,
                     "diverged": diverged,
                     **{k: math.nan if diverged else res.metrics[k] for k in ("RMS_xy", "RMS_theta")},
                 }

@@ -39,6 +39,7 @@ from ..engine.params import RunParams
 from ..engine.result import SimResult
 from ..layout import CONF_DIR
 from ..outputs import write_text
+from ..paper import N_CELL_METRICS as N
 from ..paper import STRATEGIES
 from ..running.batch import simulate_many
 from ..running.compose import cell_key, compose_all, table_overrides
@@ -92,7 +93,7 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         f"[readings] {len(FACTORS)} factors, {2 ** len(FACTORS)} readings, {len(runs)} distinct runs", file=sys.stderr
     )
     feats = simulate(cells_overrides, runs, workers)
-    band, P = default_band(float(cfgs[0].sim.step), float(cfgs[0].sim.record_dt)), paper_features()
+    band, P = default_band(float(cfgs[0].sim.record_dt), float(cfgs[0].sim.step)), paper_features()
     rows, tables = [], {}
     for bits in itertools.product((0, 1), repeat=len(FACTORS)):
         on = {i for i, b in enumerate(bits) if b}
@@ -141,7 +142,7 @@ def main(argv: list[str] | None = None) -> int:
         "results/readings_best_fit.csv", F[["trajectory", "strategy", "speed", "neso", *METRICS]].to_csv(index=False)
     )
     write_text(CONF_DIR / "reading" / "best_fit.yaml", best_fit_yaml(best))
-    print(f"best reading: {[n for n in NAMES if best[n]]}: agree {best.agree}/36, proposed best {best.best}/36")
+    print(f"best reading: {[n for n in NAMES if best[n]]}: agree {best.agree}/{N}, proposed best {best.best}/{N}")
     return 0
 
 

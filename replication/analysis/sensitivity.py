@@ -16,6 +16,7 @@ import pandas as pd
 
 from ..engine.result import SimResult
 from ..outputs import write_text
+from ..paper import STRATEGIES
 from ..running.batch import run_many
 from ..running.compose import cell_key, compose_all, table_overrides
 from .band import default_band
@@ -23,7 +24,7 @@ from .claims import ledger
 from .features import feature_table
 from .readings import FACTORS
 
-ALL = ("group2", "group1", "proposed")
+ALL = STRATEGIES
 # (deviation id, description, overrides, strategies they apply to, trajectories they apply to): the
 # defaults, each factor of the reading search alone (a reading key steers only the runs that use it, so
 # it applies to all), and the choices that are not binary readings
@@ -51,7 +52,7 @@ def evaluate(overrides: list[str], strategies, trajectory) -> pd.DataFrame:
     results = run_many(cfgs, keep_going=True)
     runs = {cell_key(c): (r if isinstance(r, SimResult) else None) for c, r in zip(cfgs, results)}
     sim = cfgs[0].sim  # the band at the step the runs used
-    return ledger(feature_table(runs), default_band(float(sim.step), float(sim.record_dt)))
+    return ledger(feature_table(runs), default_band(float(sim.record_dt), float(sim.step)))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -22,15 +22,16 @@ import sys
 import numba as nb
 import numpy as np
 
-from ..engine.params import PTNFTSMC, ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
+from ..engine.params import FTNFTSMC, PTNFTSMC, ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
 from ..engine.simulation import RK4_C2, RK4_C3, RK4_C4, interruptible_compilation, rk4_stage, rk4_update
 from ..model.gains import lemma1_settling_time
 from ..model.kinematic import pose_error, theorem1
 from ..model.metrics import settle_time
+from ..model.paths import reference, reference_at
 from ..model.plant import B_m_solve, B_m_times, g_m
 from ..model.sliding_mode import ftnftsmc, ptnftsmc
-from ..model.trajectory import reference
 from ..outputs import write_text
+from ..running.compose import study_grid
 
 KIN_STEP = 1e-3  # [s]
 VEL_STEP = 1e-4  # [s]
@@ -40,6 +41,9 @@ VEL_DE0 = (-10.0, -1.0, 0.0, 1e-2, 1.0, 10.0)
 K2_EY0 = (-10.0, -1.0, -0.1, -0.01, 0.01, 0.1, 1.0, 10.0)  # [m] initial e_y with e_x = e_theta = 0
 K2_TIME = 30.0  # [s]
 K2_TOL = 1e-2  # [m]
+# the predefined times tested: those the closed-loop study sweeps (conf/study/predefined_times.yaml)
+T2_GRID = tuple(float(v) for v in study_grid("predefined_times", "controller.kinematic.T2"))
+T3_GRID = tuple(float(v) for v in study_grid("predefined_times", "controller.dynamic.T3"))
 
 
 def initial_errors(n_random: int = 48, seed: int = 2025) -> np.ndarray:
@@ -55,7 +59,7 @@ def initial_errors(n_random: int = 48, seed: int = 2025) -> np.ndarray:
 
 def pose_for_error(e, kernel, t: float = 0.0) -> np.ndarray:
     """Robot pose q with R(theta)(q_ref(t) - q) = e: the inverse of eq. (14)."""
-    xr, yr, thr, _, _ = reference(t, kernel)
+    xr, yr, thr, _, _ = reference_at(t, kernel)
     th = thr - e[2]
     c, s = np.cos(th), np.sin(th)
     return np.array([xr - (c * e[0] - s * e[1]), yr - (s * e[0] + c * e[1]), th])
@@ -84,9 +88,11 @@ def _velocity_rhs(t, x, u, p, dx, out):
     if p.run.dynamic == PTNFTSMC:
         wv, Sv = ptnftsmc(ev, dev, p.ptnftsmc)
         ww, Sw = ptnftsmc(ew, dew, p.ptnftsmc)
-    else:
+    elif p.run.dynamic == FTNFTSMC:
         wv, Sv = ftnftsmc(ev, dev, p.ftnftsmc)
         ww, Sw = ftnftsmc(ew, dew, p.ftnftsmc)
+    else:
+        raise ValueError("the velocity loop has the PTNFTSMC or the FTNFTSMC law")
     gv, gw = g_m(x[0], x[1], x[2], x[3], p)
     u_r, u_l = B_m_solve(ddvc - gv + wv, ddwc - gw + ww, p)
     bv, bw = B_m_times(u_r, u_l, p)
@@ -102,8 +108,10 @@ KINEMATIC, VELOCITY = 0, 1  # which reduced loop _rk4_record integrates
 def _rhs(which, t, x, u, p, dx, out):
     if which == KINEMATIC:
         _kinematic_rhs(t, x, u, p, dx, out)
-    else:
+    elif which == VELOCITY:
         _velocity_rhs(t, x, u, p, dx, out)
+    else:
+        raise ValueError("unknown reduced loop")
 
 
 @nb.njit(cache=True)
@@ -180,7 +188,7 @@ def measure() -> tuple[list[dict], dict]:
     cases = initial_errors()
     rows, verdict = [], {}
     t2_ok = True
-    for T2 in (0.5, 1.0, 2.0, 4.0):
+    for T2 in T2_GRID:
         p = with_kinematic(T2=T2)
         ts = [(settle_time(r[:, 0], r[:, 4], ZETA_TOL), e) for e in cases for r in [kinematic_run(p, e, T2 + 3.0)]]
         worst, e = max(ts, key=lambda x: x[0])
@@ -221,7 +229,7 @@ def measure() -> tuple[list[dict], dict]:
         f"max(|e_x|, |e_theta|) > 1e-2 at t_zeta + T1 in {bad}/{len(cases)} cases (largest {max(left):.3g})",
     )
     t3_ok = True
-    for T3 in (0.25, 0.5, 1.0):
+    for T3 in T3_GRID:
         for reach in ("proof", "nonsingular"):
             p = with_dynamic(T3=T3, reaching=reach)
             res = reach_times(p, p.controller.dynamic.sat_layer, 2 * T3 + 3.0)

@@ -19,16 +19,18 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
+from ..layout import controllers
 from ..model.command_filter import CommandFilterParams
 from ..model.disturbance import DisturbanceParams
 from ..model.kinematic import ClassicalKinematicParams, Theorem1Params
 from ..model.observer import ObserverParams
+from ..model.paths import PATHS
+from ..model.paths import code as path_code
+from ..model.paths.circle import CircleParams
 from ..model.plant import PlantParams
 from ..model.sliding_mode import AITSMCParams, FTNFTSMCParams, PTNFTSMCParams
 from ..model.state import OUT_NAMES, STATE_NAMES
-from ..model.trajectory import TrajectoryParams
-from ..paper import STRATEGIES
-from ..schema import ConfigError, block, build, code, kernel_block, kernel_type, param, require, to_dict
+from ..schema import ConfigError, block, build, built, code, kernel_block, kernel_type, param, require, to_dict
 
 __all__ = ["ConfigError", "RunParams"]
 
@@ -41,8 +43,8 @@ class MismatchParams:
     values, so the difference enters the lumped disturbance F_m seen by the reduced model.
     """
 
-    m_factor: float = param(1.0, ge=0.1, le=10.0, symbol="factor")
-    I_factor: float = param(1.0, ge=0.1, le=10.0, symbol="factor")
+    m_factor: float = param(1.0, ge=0.1, le=10.0, symbol="factor", label="$m_{true}/m$")
+    I_factor: float = param(1.0, ge=0.1, le=10.0, symbol="factor", label="$I_{true}/I$")
 
 
 RECORD_LIMIT = 2e9  # [bytes] of recorded signals one run may allocate
@@ -70,28 +72,22 @@ def _resolve(cfg) -> dict:
 
 
 # -------------------------------------------------------------------------------------- controllers
-LAWS = {
-    "theorem1": Theorem1Params,
-    "classical": ClassicalKinematicParams,
-    "ptnftsmc": PTNFTSMCParams,
-    "ftnftsmc": FTNFTSMCParams,
-    "aitsmc": AITSMCParams,
-}
-STRATEGY_LAWS = {
-    "proposed": ("theorem1", "ptnftsmc"),
-    "group1": ("classical", "ftnftsmc"),
-    "group2": ("classical", "aitsmc"),
-}
-KINEMATIC_LAWS = ("theorem1", "classical")  # a law's position is its code in p.run.kinematic
-DYNAMIC_LAWS = ("ptnftsmc", "ftnftsmc", "aitsmc")  # ... and in p.run.dynamic
-assert set(STRATEGY_LAWS) == set(STRATEGIES) and set(KINEMATIC_LAWS + DYNAMIC_LAWS) == set(LAWS)
+# The laws, by kind; a law's position is its code in p.run.kinematic / p.run.dynamic, its name (its block's
+# ``law`` field) is what conf/controller/<name>.yaml selects.  A new law: its block and function beside the
+# others (model/), its class here and its branch in engine/simulation.control().
+KINEMATIC_LAWS = (Theorem1Params, ClassicalKinematicParams)
+DYNAMIC_LAWS = (PTNFTSMCParams, FTNFTSMCParams, AITSMCParams)
+LAWS = {cls.law: cls for cls in KINEMATIC_LAWS + DYNAMIC_LAWS}
+# the keys of conf/controller/<name>.yaml that are for the figures, not the simulation
+PRESENTATION = ("label", "style")
 
 
 @dataclass(frozen=True)
 class ControllerParams:
-    """A strategy (the name) with its kinematic and its dynamic law block (conf/controller/<name>.yaml)."""
+    """A controller (conf/controller/<name>.yaml): its name, its kinematic law block and its dynamic law
+    block, each selected by its ``law`` key."""
 
-    name: Literal[STRATEGIES] = "proposed"
+    name: str = "proposed"
     kinematic: Any = dataclasses.field(default_factory=Theorem1Params)
     dynamic: Any = dataclasses.field(default_factory=PTNFTSMCParams)
 
@@ -99,24 +95,45 @@ class ControllerParams:
     def from_cfg(cls, data: Mapping[str, Any], prefix: str = "controller") -> "ControllerParams":
         if not isinstance(data, Mapping):
             raise ConfigError(f"config key '{prefix}' must be a mapping, got {data!r}")
+        names = controllers()
         name = data.get("name")
-        require(name in STRATEGIES, f"{prefix}.name", name, f"must be one of {', '.join(STRATEGIES)}")
-        extra = sorted(set(data) - {"name", "kinematic", "dynamic"})
+        require(name in names, f"{prefix}.name", name, f"must be one of {', '.join(names)} (conf/controller/)")
+        extra = sorted(set(data) - {"name", "kinematic", "dynamic", *PRESENTATION})
         if extra:
             raise ConfigError(f"unknown config key '{prefix}.{extra[0]}'; allowed: name, kinematic, dynamic")
-        kin, dyn = (LAWS[n] for n in STRATEGY_LAWS[name])
-        return cls(
-            name,
-            build(kin, data.get("kinematic", {}), f"{prefix}.kinematic"),
-            build(dyn, data.get("dynamic", {}), f"{prefix}.dynamic"),
-        )
+        blocks = []
+        for kind, laws in (("kinematic", KINEMATIC_LAWS), ("dynamic", DYNAMIC_LAWS)):
+            block_cfg = data.get(kind, {})
+            if not isinstance(block_cfg, Mapping):
+                raise ConfigError(f"config key '{prefix}.{kind}' must be a mapping, got {block_cfg!r}")
+            block_cfg = dict(block_cfg)
+            allowed = [c.law for c in laws]
+            law = block_cfg.pop("law", None)
+            require(law in allowed, f"{prefix}.{kind}.law", law, f"must be one of {', '.join(allowed)}")
+            blocks.append(build(LAWS[law], block_cfg, f"{prefix}.{kind}"))
+        return cls(name, *blocks)
 
     def law(self, name: str):
-        """The block of law ``name`` (LAWS): this strategy's own, or the default block if inactive."""
+        """The block of law ``name`` (LAWS): this controller's own, or the default block if inactive."""
         for b in (self.kinematic, self.dynamic):
             if type(b) is LAWS[name]:
                 return b
         return LAWS[name]()
+
+
+def trajectory_from_cfg(data: Mapping[str, Any], prefix: str = "trajectory"):
+    """The path block of conf/trajectory/<name>.yaml: the registered path ``name``'s parameter class, built
+    from the keys besides ``label`` and ``speeds`` (the speed levels, used by composition only)."""
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"config key '{prefix}' must be a mapping, got {data!r}")
+    name = data.get("name")
+    require(name in PATHS, f"{prefix}.name", name, f"must be one of {', '.join(PATHS)}")
+    levels = data.get("speeds", [])
+    require(isinstance(levels, (list, tuple)), f"{prefix}.speeds", levels, "must be a list of speeds [m/s]")
+    for i, v in enumerate(levels):
+        ok = isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+        require(ok, f"{prefix}.speeds[{i}]", v, "must be a number > 0 (a speed level [m/s])")
+    return build(PATHS[name][0], {k: v for k, v in data.items() if k not in ("label", "speeds")}, prefix)
 
 
 @dataclass(frozen=True)
@@ -160,10 +177,14 @@ class DigitalParams:
 
 @dataclass(frozen=True)
 class SimParams:
-    step: float = param(1e-3, gt=0, le=0.01, unit="s")  # fixed RK4 step, chosen by the convergence study (D-STEP)
+    # fixed RK4 step, chosen by the convergence study (D-STEP)
+    step: float = param(1e-3, gt=0, le=0.01, unit="s", label="step $h$")
     laps: float = param(1.0, gt=0)  # run duration in laps of the reference (D-TSIM)
     record_dt: float = param(0.01, gt=0, unit="s")  # output sample period of the recorded signals
-    u_max: float = param(math.inf, gt=0, finite=False, unit="V", why="(.inf for no limit)")  # none in the paper
+    # armature-voltage limit; none in the paper
+    u_max: float = param(
+        math.inf, gt=0, finite=False, unit="V", why="(.inf for no limit)", label="voltage limit $u_{max}$"
+    )
     divergence_limit: float = param(1e6, gt=0)  # |state| above this stops the run as diverged
 
     def check(self, prefix: str) -> None:
@@ -181,8 +202,8 @@ class SimParams:
 class RunParams:
     plant: PlantParams = block(PlantParams)
     mismatch: MismatchParams = block(MismatchParams)
-    trajectory: TrajectoryParams = block(TrajectoryParams)
-    controller: ControllerParams = dataclasses.field(default_factory=ControllerParams)
+    trajectory: Any = built(CircleParams, trajectory_from_cfg)  # a registered path's block, chosen by name
+    controller: ControllerParams = built(ControllerParams, ControllerParams.from_cfg)
     observer: ObserverParams = block(ObserverParams)
     disturbance: DisturbanceParams = block(DisturbanceParams)
     command_filter: CommandFilterParams = block(CommandFilterParams)
@@ -212,11 +233,7 @@ class RunParams:
         """Validated parameters from a resolved config mapping (OmegaConf containers are converted)."""
         if not isinstance(cfg, dict):  # a DictConfig: resolve it (omegaconf is imported only if used)
             cfg = _resolve(cfg)
-        cfg = {k: v for k, v in cfg.items() if k not in cls.NOT_PARAMS}
-        controller = ControllerParams.from_cfg(cfg.pop("controller", {}))
-        params = dataclasses.replace(build(cls, cfg, ""), controller=controller)
-        params.check()  # again: build checked the cross-field rules with the default controller
-        return params
+        return build(cls, {k: v for k, v in cfg.items() if k not in cls.NOT_PARAMS}, "")
 
     def check(self, prefix: str = "") -> None:
         """Cross-block checks (run by build after each block checked itself)."""
@@ -329,14 +346,17 @@ class RunParams:
         return n * self.sim.step
 
     def kernel(self):
-        """The numeric view the compiled loop reads: one NamedTuple per block (inactive laws at their
-        defaults, so every strategy shares one kernel type and one compilation) and the run block."""
+        """The numeric view the compiled loop reads: one NamedTuple per block, every law and every
+        registered path among them (the inactive ones at their defaults, so every run shares one kernel
+        type and one compilation), and the run block with the codes of the active laws and path."""
         blocks = {n: kernel_block(getattr(self, n)) for n in BLOCKS}
         blocks.update({n: kernel_block(self.controller.law(n)) for n in LAWS})
-        kin, dyn = STRATEGY_LAWS[self.controller.name]
+        tr = self.trajectory
+        blocks.update({n: kernel_block(tr if type(tr) is cls else cls()) for n, (cls, _) in PATHS.items()})
         run = RunKernel(
-            kinematic=KINEMATIC_LAWS.index(kin),
-            dynamic=DYNAMIC_LAWS.index(dyn),
+            kinematic=KINEMATIC_LAWS.index(type(self.controller.kinematic)),
+            dynamic=DYNAMIC_LAWS.index(type(self.controller.dynamic)),
+            path=path_code(tr.name),
             neso=self.neso,
             speed=self.speed,
             rate=self.rate,
@@ -346,58 +366,22 @@ class RunParams:
         return Kernel(**blocks, run=run)
 
 
-def unit_of(key: str, strategy: str = "proposed") -> str:
-    """The unit of dotted config key ``key`` (controller.* of ``strategy``'s laws); '' if none or unknown."""
-    parts = key.split(".")
-    if parts[0] == "controller" and len(parts) == 3:
-        kin, dyn = STRATEGY_LAWS[strategy]
-        cls = LAWS[kin if parts[1] == "kinematic" else dyn]
-    else:
-        cls = RunParams
-        for part in parts[:-1]:
-            f = {f.name: f for f in dataclasses.fields(cls)}.get(part)
-            if f is None or not f.metadata.get("block"):
-                return ""
-            cls = type(f.default_factory())
-    f = {f.name: f for f in dataclasses.fields(cls)}.get(parts[-1])
-    return f.metadata.get("unit", "") if f else ""
-
-
-def help_text() -> str:
-    """The config keys with their defaults (the dataclasses'), units and allowed values."""
-    from ..schema import describe
-
-    lines = [
-        "== Parameters (key, default, unit, allowed) ==",
-        "Top level:",
-        f"  {'speed_level':34s} {'1':18s} {'':12s} 0, 1 or 2: which of trajectory.speeds sets speed",
-    ]
-    lines += describe(RunParams, "")
-    for f in dataclasses.fields(RunParams):
-        if f.metadata.get("block"):
-            lines.append(f"{f.name}:")
-            lines += describe(type(f.default_factory()), f.name)
-    for strategy, (kin, dyn) in STRATEGY_LAWS.items():
-        lines.append(f"controller={strategy} (controller.kinematic.*, controller.dynamic.*):")
-        lines += describe(LAWS[kin], "controller.kinematic") + describe(LAWS[dyn], "controller.dynamic")
-    return "\n".join(lines)
-
-
 # The kernel's types, generated from the dataclasses above (module attributes, so numba's cache can pickle them).
 BLOCKS = tuple(f.name for f in dataclasses.fields(RunParams) if f.metadata.get("block"))
-for _cls in [type(f.default_factory()) for f in dataclasses.fields(RunParams) if f.metadata.get("block")] + list(
-    LAWS.values()
-):
+for _cls in [type(f.default_factory()) for f in dataclasses.fields(RunParams) if f.metadata.get("block")]:
     kernel_type(_cls, globals())
-# run-level quantities: the strategy's kinematic and dynamic law (codes in KINEMATIC_LAWS, DYNAMIC_LAWS), NESO
-# feedforward, speed [m/s], reference rate [1/s], the true mass [kg] and inertia [kg m^2] of the simulated robot
-# (plant model x mismatch factor)
-RunKernel = namedtuple("RunKernel", "kinematic dynamic neso speed rate m_true I_true")
-Kernel = namedtuple("Kernel", [*BLOCKS, *LAWS, "run"])
+for _cls in [*LAWS.values(), *(c for c, _ in PATHS.values())]:
+    kernel_type(_cls, globals())
+# run-level quantities: the codes of the kinematic law, the dynamic law and the path, NESO feedforward,
+# speed [m/s], reference rate [1/s], the true mass [kg] and inertia [kg m^2] of the simulated robot (plant
+# model x mismatch factor)
+RunKernel = namedtuple("RunKernel", "kinematic dynamic path neso speed rate m_true I_true")
+Kernel = namedtuple("Kernel", [*BLOCKS, *LAWS, *PATHS, "run"])
 del _cls
 
-# integer codes of the choices the laws branch on (compile-time constants in numba)
-THEOREM1, CLASSICAL = (KINEMATIC_LAWS.index(n) for n in ("theorem1", "classical"))
-PTNFTSMC, FTNFTSMC, AITSMC = (DYNAMIC_LAWS.index(n) for n in ("ptnftsmc", "ftnftsmc", "aitsmc"))
-DVDT_NESO = code(DigitalParams, "dvdt_source", "neso")
-DVDT_DIFFERENCE = code(DigitalParams, "dvdt_source", "difference")
+# integer codes of the choices the loop branches on (compile-time constants in numba)
+THEOREM1, CLASSICAL = (KINEMATIC_LAWS.index(c) for c in (Theorem1Params, ClassicalKinematicParams))
+PTNFTSMC, FTNFTSMC, AITSMC = (DYNAMIC_LAWS.index(c) for c in (PTNFTSMCParams, FTNFTSMCParams, AITSMCParams))
+DVDT_MEASURED, DVDT_NESO, DVDT_DIFFERENCE = (
+    code(DigitalParams, "dvdt_source", s) for s in ("measured", "neso", "difference")
+)

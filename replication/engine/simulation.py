@@ -37,11 +37,11 @@ from ..model.disturbance import entry, noise_sequence
 from ..model.kinematic import classical, pose_error, theorem1
 from ..model.metrics import rms
 from ..model.observer import neso_rhs
+from ..model.paths import reference
 from ..model.plant import B_m_solve, B_m_times, acceleration, g_m, plant_rhs
 from ..model.sliding_mode import aitsmc, ftnftsmc, ptnftsmc
 from ..model.state import CTRL_END, CTRL_FIRST, N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
-from ..model.trajectory import reference
-from .params import DVDT_DIFFERENCE, DVDT_NESO, FTNFTSMC, PTNFTSMC, THEOREM1
+from .params import AITSMC, CLASSICAL, DVDT_DIFFERENCE, DVDT_MEASURED, DVDT_NESO, FTNFTSMC, PTNFTSMC, THEOREM1
 
 
 class SimulationDiverged(RuntimeError):
@@ -71,9 +71,11 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
     ex, ey, eth = pose_error(px, py, pth, xr, yr, thr)
     if p.run.kinematic == THEOREM1:
         vc, wc, zeta, dz = theorem1(ex, ey, eth, x[X.z], vr, wr, p.theorem1)
-    else:
+    elif p.run.kinematic == CLASSICAL:
         vc, wc = classical(ex, ey, eth, vr, wr, p.classical)
         zeta, dz = 0.0, 0.0
+    else:
+        raise ValueError("unknown kinematic law code")
     dx[X.z] = dz
     # command filter -> (V_c, dV_c, d2V_c) for the dynamic law
     wf = p.command_filter.omega
@@ -92,9 +94,11 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
     elif p.run.dynamic == FTNFTSMC:
         wv, Sv = ftnftsmc(ev, dev, p.ftnftsmc)
         ww, Sw = ftnftsmc(ew, dew, p.ftnftsmc)
-    else:
+    elif p.run.dynamic == AITSMC:
         wv, Sv, dx[X.ai_v], dx[X.gamma_v] = aitsmc(ev, dev, x[X.ai_v], x[X.gamma_v], p.aitsmc)
         ww, Sw, dx[X.ai_w], dx[X.gamma_w] = aitsmc(ew, dew, x[X.ai_w], x[X.gamma_w], p.aitsmc)
+    else:
+        raise ValueError("unknown dynamic law code")
     bv = ddv_c - gv + wv
     bw = ddw_c - gw + ww
     if p.run.neso:
@@ -187,6 +191,8 @@ def digital_update(t, x, u, noise, p, dxc, out):
         x[X.dv_f] += a * ((v - x[X.v_meas]) / Ts - x[X.dv_f])
         x[X.dw_f] += a * ((w - x[X.w_meas]) / Ts - x[X.dw_f])
         vdot, wdot = x[X.dv_f], x[X.dw_f]
+    elif d.dvdt_source != DVDT_MEASURED:  # measured: the plant's acceleration computed above
+        raise ValueError("unknown dV/dt source code")
     x[X.v_meas], x[X.w_meas] = v, w
     u_r, u_l = control(t, x, px, py, pth, v, w, vdot, wdot, (u[2], u[3], u[4], u[5], u[6]), p, dxc, out)
     for q in range(CTRL_FIRST, CTRL_END):

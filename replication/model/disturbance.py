@@ -79,5 +79,7 @@ def entry(f1, f2, p):
         return f1, f2, 0.0, 0.0
     if p.disturbance.entry == ENTRY_WHEEL_TORQUE:
         return f1 / p.plant.r, p.plant.R * f2 / p.plant.r, 0.0, 0.0
-    du_r, du_l = B_m_solve(f1, f2, p)
-    return 0.0, 0.0, du_r, du_l
+    if p.disturbance.entry == ENTRY_LUMPED:
+        du_r, du_l = B_m_solve(f1, f2, p)
+        return 0.0, 0.0, du_r, du_l
+    raise ValueError("unknown disturbance entry code")

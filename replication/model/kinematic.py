@@ -31,7 +31,7 @@ Classical law of Groups 1 and 2 (Section 4, Kanayama):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numba as nb
@@ -46,7 +46,8 @@ from .nonlinearities import sig_pair, switch
 class Theorem1Params:
     """Predefined-time kinematic law, eqs (16)-(17), Table 2; b1..b6 from Lemma 1 (gains.py)."""
 
-    eps: float = param(0.5, gt=0, lt=1, why=LEMMA1)
+    law: str = field(default="theorem1", init=False)  # its name in conf/controller/*.yaml
+    eps: float = param(0.5, gt=0, lt=1, why=LEMMA1, label="$\\varepsilon$")
     T1: float = param(2.0, gt=0, unit="s")
     T2: float = param(2.0, gt=0, unit="s")
     k1: float = param(4.0, gt=0)
@@ -67,13 +68,14 @@ class ClassicalKinematicParams:
     """Kanayama-type law of Groups 1 and 2 (Section 4): v_c = v_r cos e_th + kx e_x,
     omega_c = omega_r + v_r ky e_y + v_r k_theta sin e_th."""
 
+    law: str = field(default="classical", init=False)  # its name in conf/controller/*.yaml
     kx: float = param(10.0, gt=0)
     ky: float = param(10.0, gt=0)
     ktheta: float = param(7.0, gt=0)
 
 
-# integer code of the choice theorem1() branches on (a compile-time constant)
-VC_EXACT = code(Theorem1Params, "vc_form", "exact")
+# integer codes of the choice theorem1() branches on (compile-time constants)
+VC_EXACT, VC_PRINTED = (code(Theorem1Params, "vc_form", f) for f in ("exact", "printed"))
 
 
 @nb.njit(cache=True, inline="always")
@@ -101,8 +103,10 @@ def theorem1(ex, ey, eth, z, vr, wr, k):
     reach = k.b4 * zeta + k.b5 * z_lo + k.b6 * z_hi + k.b7 * switch(zeta, k.sign_layer)
     if k.vc_form == VC_EXACT:
         v_ff = vr * np.cos(eth) + w_c * ey
-    else:
+    elif k.vc_form == VC_PRINTED:
         v_ff = vr + wr * ey
+    else:
+        raise ValueError("unknown vc_form code")
     return v_ff + phi_x + reach, w_c, zeta, phi_x
 
 

@@ -33,7 +33,7 @@ from .nonlinearities import fal
 class ObserverParams:
     """NESO (24)-(25) with bandwidth gains (Remark 3, gains.py)."""
 
-    omega0: float = param(150.0, gt=0, unit="rad/s")  # bandwidth
+    omega0: float = param(150.0, gt=0, unit="rad/s", label="$\\omega_0$")  # bandwidth
     fal_alpha: float = param(0.5, gt=0, le=1)  # exponent of fal (Remark 3: "typically 0.5")
     fal_sigma: float = param(1.0, gt=0)  # linear interval; not given. 1 makes (27) exact for |x1~| <= 1 (D-FAL)
 

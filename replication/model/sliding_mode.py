@@ -36,7 +36,7 @@ AITSMC, Group 2 (ref. [17] as printed in Section 4; D-AITSMC, D-ADAPT):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numba as nb
@@ -50,7 +50,8 @@ from .nonlinearities import power, sig, sig_pair, switch
 class PTNFTSMCParams:
     """Theorem 2, eqs (35)-(40), Table 2; c1..c3 from Lemma 1 with T3 (gains.py)."""
 
-    eps: float = param(0.5, gt=0, lt=1, why=LEMMA1)
+    law: str = field(default="ptnftsmc", init=False)  # its name in conf/controller/*.yaml
+    eps: float = param(0.5, gt=0, lt=1, why=LEMMA1, label="$\\varepsilon$")
     T3: float = param(0.5, gt=0, unit="s")
     alpha: float = param(30.0, gt=0)
     beta: float = param(10.0, gt=0)
@@ -59,7 +60,8 @@ class PTNFTSMCParams:
         7.0 / 5.0, gt=0, lt=2, why="(the equivalent control (39) needs |de_V|^(2-q1), nonsingular only for q1 < 2)"
     )  # Table 2 (D-PQ)
     c4: float = param(0.01, ge=0)
-    sat_layer: float = param(0.05, ge=0, why="(0 = sign)")  # Remark 5 boundary layer for sign(S); not given (D-SAT)
+    # Remark 5 boundary layer for sign(S); not given (D-SAT)
+    sat_layer: float = param(0.05, ge=0, why="(0 = sign)", label="sat() layer $\\phi$")
     # proof: reaching terms inside (beta/q1)|de|^(1-q1)(...) as (43) needs; nonsingular: outside (D-REACH)
     reaching: Literal["proof", "nonsingular"] = "proof"
     edot_floor: float = param(1e-3, gt=0, unit="m/s^2")  # |de_V| floor in |de_V|^(1-q1) for reaching=proof (D-REACH)
@@ -72,6 +74,7 @@ class PTNFTSMCParams:
 class FTNFTSMCParams:
     """Group 1 dynamic law (ref. [36] as printed in Section 4)."""
 
+    law: str = field(default="ftnftsmc", init=False)  # its name in conf/controller/*.yaml
     lambda1: float = param(0.5, gt=0)
     lambda2: float = param(0.5, gt=0)
     gamma1: float = param(2.5, gt=0)
@@ -89,6 +92,7 @@ class FTNFTSMCParams:
 class AITSMCParams:
     """Group 2 dynamic law (ref. [17] as printed in Section 4)."""
 
+    law: str = field(default="aitsmc", init=False)  # its name in conf/controller/*.yaml
     lambda1: float = param(4.0, gt=0)
     lambda2: float = param(4.0, gt=0)
     m_ratio: float = param(5.0 / 7.0, gt=0, lt=1, symbol="m1/m2")
@@ -103,9 +107,9 @@ class AITSMCParams:
 
 
 # integer codes of the choices the laws branch on (compile-time constants)
-REACH_PROOF = code(PTNFTSMCParams, "reaching", "proof")
-AITSMC_DAMPED = code(AITSMCParams, "surface", "damped")
-ADAPT_LEAKY = code(AITSMCParams, "adaptive_law", "leaky")
+REACH_PROOF, REACH_NONSINGULAR = (code(PTNFTSMCParams, "reaching", r) for r in ("proof", "nonsingular"))
+AITSMC_DAMPED, AITSMC_PRINTED = (code(AITSMCParams, "surface", s) for s in ("damped", "printed"))
+ADAPT_LEAKY, ADAPT_INTEGRAL = (code(AITSMCParams, "adaptive_law", a) for a in ("leaky", "integral"))
 
 
 @nb.njit(cache=True, inline="always")
@@ -124,7 +128,9 @@ def ptnftsmc(e, de, k):
     if k.reaching == REACH_PROOF:  # (beta/q1) max(|de|, floor)^(1-q1) (...)
         g = (k.beta / k.q1) * (ade / pd if ade >= k.edot_floor else k.edot_floor_power)
         return g * (de * gain + rch), S
-    return (k.beta / k.q1) * (de * ade / pd if ade > 0.0 else 0.0) * gain + rch, S
+    if k.reaching == REACH_NONSINGULAR:
+        return (k.beta / k.q1) * (de * ade / pd if ade > 0.0 else 0.0) * gain + rch, S
+    raise ValueError("unknown reaching code")
 
 
 @nb.njit(cache=True, inline="always")
@@ -149,13 +155,17 @@ def aitsmc(e, de, zi, gam, k):
         S = de + k.lambda1 * e + zi
         dzi = ts
         w0 = k.lambda1 * de + ts
-    else:
+    elif k.surface == AITSMC_PRINTED:
         S = de + zi
         dzi = k.lambda1 * e + ts
         w0 = dzi
+    else:
+        raise ValueError("unknown AITSMC surface code")
     sgm = gam * sig(S, k.alpha) + k.beta * S
     if k.adaptive_law == ADAPT_LEAKY:
         dgam = (abs(S) - gam) / k.k
-    else:
+    elif k.adaptive_law == ADAPT_INTEGRAL:
         dgam = abs(S) / k.k
+    else:
+        raise ValueError("unknown adaptive law code")
     return w0 + sgm, S, dzi, dgam

@@ -29,9 +29,8 @@ from ..engine.result import (
     SimResult,  # noqa: E402
     load_cell,
 )
-from ..layout import speeds
 from ..outputs import save_figure  # noqa: E402
-from ..paper import FIGURES, STRATEGIES, figure_stem  # noqa: E402
+from ..paper import FIGURES, STRATEGIES, figure_stem, speeds  # noqa: E402
 from ..style import STYLE, WIDTH, plot, top_legend  # noqa: E402
 
 PANEL = "abcdef"

@@ -18,6 +18,7 @@ import pandas as pd
 
 from ..analysis.readings import FACTORS, NAMES
 from ..outputs import save_figure
+from ..paper import N_CELL_METRICS as N
 from ..style import STYLE, WIDTH
 
 RESPONSES = {"agree": "winner agrees with the paper", "best": "proposed strategy lowest"}
@@ -57,9 +58,9 @@ def draw(R: pd.DataFrame):
         ax.barh(pos, eff.to_numpy(), color=["#1f3c88" if v >= 0 else "#d95f02" for v in eff], height=0.6)
         ax.axvline(0, color="black", lw=0.6)
         ax.set_yticks(pos, labels())
-        ax.set_xlabel("main effect [cell-metrics of 36]")
+        ax.set_xlabel(f"main effect [cell-metrics of {N}]")
         ax.set_title(
-            f"({'ac'[row]}) {what}\ndefault reading {int(default[y])}/36; readings range {R[y].min()}-{R[y].max()}"
+            f"({'ac'[row]}) {what}\ndefault reading {int(default[y])}/{N}; readings range {R[y].min()}-{R[y].max()}"
         )
         ax.grid(axis="y", visible=False)
         M = interactions(R, y)
@@ -76,7 +77,7 @@ def draw(R: pd.DataFrame):
                     colour = "white" if abs(v) > lim / 2 else "black"
                     ax.text(j, i, f"{v:.0f}", ha="center", va="center", fontsize=5.5, color=colour)
         ax.set_title(f"({'bd'[row]}) two-way interactions: {what}")
-        fig.colorbar(im, ax=ax, shrink=0.8, label="interaction [cell-metrics of 36]")
+        fig.colorbar(im, ax=ax, shrink=0.8, label=f"interaction [cell-metrics of {N}]")
     fig.tight_layout()
     return fig
 

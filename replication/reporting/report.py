@@ -20,40 +20,16 @@ import numpy as np
 import pandas as pd
 
 from ..analysis.band import PAPER_BAND
-from ..analysis.claims import CLAIMS, EXPECTED, NOT_IN_TABLES
+from ..analysis.claims import CLAIMS, EXPECTED, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from ..analysis.readings import DECIDES, FACTORS, MATCH_RATIO, common, deciding, flipped, ranked, status
 from ..layout import studies, study_title
 from ..outputs import write_text
-from ..paper import FIGURES, PATH_LABEL, TABLES, figure_stem
+from ..paper import FIGURES, PATH_LABEL, STRATEGIES, STRATEGY_LABEL, TABLES, figure_stem
+from ..paper import N_CELL_METRICS as N
 from .captions import CAPTIONS
 
-THEORY_CLAIMS = [
-    (
-        "T2",
-        "Theorem 1, step 1",
-        "zeta converges to 0 before T2 from any initial error",
-        "tests/test_kinematic_theory.py::test_zeta_settles_before_T2",
-    ),
-    (
-        "T1",
-        "Theorem 1, step 2",
-        "on zeta = 0, e_x and e_theta converge to 0 before T1",
-        "tests/test_kinematic_theory.py::test_paper_claim_ex_etheta_zero_within_T1_after_zeta (strict xfail)",
-    ),
-    (
-        "T3",
-        "Theorem 2",
-        "S reaches the sliding surface (boundary layer) before T3",
-        "tests/test_sliding_mode_theory.py::test_S_reaches_layer_before_T3_proof_placement",
-    ),
-    ("NESO", "Section 3.2.1", "the NESO error system is Hurwitz and has a Lyapunov function", "tests/test_observer.py"),
-    (
-        "K2",
-        "Abstract; Section 1",
-        "the y-axis error term k2 atan(e_y) in omega_c removes the persisting e_y of laws without it",
-        "tests/test_kinematic_theory.py::test_k2_term_removes_persisting_ey",
-    ),
-]
+# the strategies as the report's prose names them (the proposed law is the paper's "This Paper")
+SHORT = {s: ("proposed" if s == "proposed" else STRATEGY_LABEL[s].split(" (")[0]) for s in STRATEGIES}
 
 
 def cell(text: str) -> str:
@@ -83,9 +59,9 @@ def ledger_block() -> str:
         "| id | source | claim | verdict | evidence (our numbers) | the paper's own Tables 3-8 | test |",
         "|---|---|---|---|---|---|---|",
     ]
-    for tid, src, text, test in THEORY_CLAIMS:
-        verdict, ev = theory[tid]
-        lines.append(f"| {tid} | {src} | {text} | **{verdict}** | {cell(ev)} | - | `{test}` |")
+    for c in THEORY_CLAIMS:
+        verdict, ev = theory[c.id]
+        lines.append(f"| {c.id} | {c.source} | {c.text} | **{verdict}** | {cell(ev)} | - | `{c.test}` |")
     for r in L.itertuples():
         flag = "" if r.verdict == EXPECTED[r.id][0] else " (differs from the ledger's expected verdict!)"
         paper = "-" if r.paper_verdict == NOT_IN_TABLES else f"{r.paper_verdict}: {cell(r.paper_evidence)}"
@@ -94,16 +70,21 @@ def ledger_block() -> str:
         lines.append(
             f"| {r.id} | {r.source} | {r.claim} | **{r.verdict}**{flag} | {cell(r.evidence)} | {paper} | `{r.test}` |"
         )
-    for c in study_claims():
-        row = [c["id"], c["source"], c["claim"], f"**{c['verdict']}**", cell(c["evidence"]), "-", f"`{c['test']}`"]
+    for c, r in study_claims():
+        row = [c.id, c.source, c.text, f"**{r['verdict']}**", cell(r["evidence"]), "-", f"`{c.test}`"]
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
 
-def study_claims() -> list[dict]:
-    """Ledger rows judged on a study (aggregate writes results/ablations/<study>_claim.json)."""
-    files = [Path(f"results/ablations/{s}_claim.json") for s in studies()]
-    return [json.loads(f.read_text()) for f in files if f.exists()]
+def study_claims() -> list[tuple]:
+    """(ledger row, its verdict and evidence) of every claim judged on a study (the study's aggregation
+    writes results/ablations/<study>_claim.json)."""
+    out = []
+    for c in STUDY_CLAIMS:
+        f = Path(f"results/ablations/{c.judged_by}_claim.json")
+        if f.exists():
+            out.append((c, json.loads(f.read_text())))
+    return out
 
 
 def _score(evidence: str) -> str:
@@ -176,18 +157,18 @@ def summary_block() -> str:
             f"| {c.id} | {c.text} | {cell(status(c.id, R, factors, r.verdict, r.paper_verdict))} | {r.paper_verdict} |"
         )
     theory = json.loads(Path("results/theory.json").read_text())
-    others = [(tid, text, theory[tid][0]) for tid, _, text, _ in THEORY_CLAIMS]
-    others += [(c["id"], c["claim"], c["verdict"]) for c in study_claims()]
+    others = [(c.id, c.text, theory[c.id][0]) for c in THEORY_CLAIMS]
+    others += [(c.id, c.text, r["verdict"]) for c, r in study_claims()]
     for cid, text, verdict in others:
         head = "replicated" if verdict == "holds" else "not replicated"
         lines.append(f"| {cid} | {text} | {head} (default reading; not part of the search) | - |")
     default = R[R.changes == 0].iloc[0]
     lines += [
         "",
-        f"Headline count (proposed strategy lowest, of 36 cell-metrics): default reading {default.best}"
+        f"Headline count (proposed strategy lowest, of {N} cell-metrics): default reading {default.best}"
         f"{f' (+{default.best_tied} tied)' if default.best_tied else ''}; over the {len(R)} readings of the search "
         f"{R.best.min()} to {R.best.max()} (median {R.best.median():.0f}); winners agree with the paper in "
-        f"{default.agree}/36 by default, {R.agree.min()} to {R.agree.max()} over the search.",
+        f"{default.agree}/{N} by default, {R.agree.min()} to {R.agree.max()} over the search.",
     ]
     return "\n".join(lines) + "\n"
 
@@ -205,34 +186,38 @@ def readings_block() -> str:
     top = ranked(R)
     lines += [
         "",
-        "The ten best-agreeing readings (agree: our lowest strategy is the paper's, of 36 cell-metrics; best: the "
+        f"The ten best-agreeing readings (agree: our lowest strategy is the paper's, of {N} cell-metrics; best: the "
         "proposed strategy lowest; med: median |log(ours / paper)| over the 108 cells and per strategy):",
         "",
-        "| rank | choices flipped from the defaults | agree | best | med | med Group 2 | med Group 1 | med proposed |",
-        "|---|---|---|---|---|---|---|---|",
+        "| rank | choices flipped from the defaults | agree | best | med | "
+        + " | ".join(f"med {SHORT[s]}" for s in STRATEGIES)
+        + " |",
+        "|---|---|---|---|---|" + "---|" * len(STRATEGIES),
     ]
     for i, (_, r) in enumerate(top.head(10).iterrows(), 1):
         lines.append(
             f"| {i} | {cell(flipped(r, factors))} | {r.agree}{f' (+{r.agree_tied})' if r.agree_tied else ''} | "
-            f"{r.best}{f' (+{r.best_tied})' if r.best_tied else ''} | {r.med_log:.3f} | {r.med_log_group2:.3f} | "
-            f"{r.med_log_group1:.3f} | {r.med_log_proposed:.3f} |"
+            f"{r.best}{f' (+{r.best_tied})' if r.best_tied else ''} | {r.med_log:.3f} | "
+            + " | ".join(f"{r[f'med_log_{s}']:.3f}" for s in STRATEGIES)
+            + " |"
         )
     default = R[R.changes == 0].iloc[0]
     tol = float(np.log(MATCH_RATIO))
-    both = R[(R.agree == 36) & (R.med_log <= tol)]
+    both = R[(R.agree == N) & (R.med_log <= tol)]
     closest = R.sort_values("med_log").iloc[0]
     diverged = int((R.C1 == "n/a").sum())
     lines += [
         "",
-        f"Default reading: agree {default.agree}/36, best {default.best}/36, median |log ratio| {default.med_log:.3f}. "
-        f"Does any reading reproduce both the paper's ranking (all 36 winners) and its magnitudes (median "
+        f"Default reading: agree {default.agree}/{N}, best {default.best}/{N}, "
+        f"median |log ratio| {default.med_log:.3f}. "
+        f"Does any reading reproduce both the paper's ranking (all {N} winners) and its magnitudes (median "
         f"|log ratio| <= log {MATCH_RATIO:g} = {tol:.3f})? **{'yes' if len(both) else 'no'}**"
         + (f" ({len(both)} readings)." if len(both) else ": ")
         + (
             ""
             if len(both)
-            else f"the most winners any reading matches is {R.agree.max()}/36; the closest magnitudes are "
-            f"{closest.med_log:.3f} ({cell(flipped(closest, factors))}, agree {closest.agree}/36)."
+            else f"the most winners any reading matches is {R.agree.max()}/{N}; the closest magnitudes are "
+            f"{closest.med_log:.3f} ({cell(flipped(closest, factors))}, agree {closest.agree}/{N})."
         ),
         f"{diverged} of the {len(R)} readings contain a diverged run (their claims are n/a and their cells do not "
         "count as agreements).",

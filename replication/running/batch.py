@@ -23,7 +23,7 @@ from ..engine.result import SimResult
 from ..engine.simulation import SimulationDiverged, compile_loop, run_params
 from ..outputs import require_writable
 from ..paper import STRATEGIES
-from .compose import compose_all, experiment_overrides
+from .compose import compose_all, table_overrides
 
 
 def run_many(
@@ -87,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
     if a.warm:
         warm()
         return 0
-    cfgs = compose_all(experiment_overrides(a.experiment, a.overrides))
+    cfgs = compose_all(table_overrides(a.overrides, a.experiment))
 
     def save(i, res):
         cfg = cfgs[i]

@@ -1,8 +1,8 @@
 """Hydra composition: the config folder, the resolvers the YAML uses, the job lists of experiments and
 studies (what ``python -m replication simulate -m +experiment=<name>`` would launch), and a fast compose.
 
-Resolvers (registered when this module is imported, which every entry point that composes does, the
-Hydra launchers' worker processes included):
+Resolvers and the parameters' defaults (registered when this module is imported, which every entry point
+that composes does, the Hydra launchers' worker processes included; register_defaults):
     ${pick:list,index}   element ``index`` of ``list`` (a path's speed by speed_level 0, 1, 2)
     ${plus:a,b}          a + b (a study's disturbance window end from its start)
     ${parameters_help:}  the parameter table of ``--help`` (params.help_text)
@@ -22,11 +22,14 @@ import pickle
 
 from hydra import compose, initialize_config_dir
 from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
+from hydra.core.config_store import ConfigStore
 from hydra.core.global_hydra import GlobalHydra
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from ..layout import CONF_DIR
+from ..layout import CONF_DIR, controllers, paths
+from ..layout import speeds as speeds_of
+from ..paper import cells as paper_cells
 
 
 def register_resolvers() -> None:
@@ -38,13 +41,39 @@ def register_resolvers() -> None:
         OmegaConf.register_new_resolver("parameters_help", _parameters_help)
 
 
-def _parameters_help() -> str:
-    from ..engine.params import help_text
+def register_defaults() -> None:
+    """The parameters' defaults as Hydra configs, from the dataclasses (each default lives once, in its
+    field): ``base`` (every block of RunParams but the controller and the path; conf/config.yaml starts
+    from it), ``law/<name>`` (a law block; conf/controller/*.yaml put two of them under kinematic and
+    dynamic) and ``path/<name>`` (a registered path's block; conf/trajectory/<name>.yaml starts from it)."""
+    from ..engine.params import LAWS, RunParams
+    from ..model.paths import PATHS
+    from ..schema import to_dict
 
-    return help_text()
+    cs = ConfigStore.instance()
+    base = {k: v for k, v in to_dict(RunParams()).items() if k not in ("controller", "trajectory")}
+    cs.store(name="base", node=base, provider="replication")
+    for name, cls in LAWS.items():
+        cs.store(group="law", name=name, node=to_dict(cls()), provider="replication")
+    for name, (cls, _) in PATHS.items():
+        cs.store(group="path", name=name, node=to_dict(cls()), provider="replication")
+
+
+def controller_laws() -> dict[str, tuple[str, str]]:
+    """{controller: (kinematic law, dynamic law)} of every conf/controller/*.yaml, as composed."""
+    cfgs = compose_all([[f"controller={c}"] for c in controllers()])
+    return {str(c.controller.name): (str(c.controller.kinematic.law), str(c.controller.dynamic.law)) for c in cfgs}
+
+
+def _parameters_help() -> str:
+    from ..engine.keys import help_text
+
+    speeds = {p: list(speeds_of(p)) for p in paths()}
+    return help_text(controller_laws(), speeds)
 
 
 register_resolvers()
+register_defaults()
 
 
 def hydra_compose(overrides: list[str], return_hydra_config: bool = False) -> DictConfig:
@@ -112,18 +141,29 @@ def experiment_overrides(
 ) -> list[list[str]]:
     """One override list per job of ``conf/<group>/<name>.yaml``: the product of its
     ``hydra.sweeper.params`` (what ``-m`` would launch), or the union of its ``experiment_runs``."""
+    runs, grid = _sweep(name, tuple(extra), group)
+    if runs:
+        return [o for sub in runs for o in experiment_overrides(sub, extra, group)]
+    keys = list(grid)
+    combos = itertools.product(*grid.values())
+    return [[f"+{group}={name}", *(f"{k}={v}" for k, v in zip(keys, vals)), *extra] for vals in combos]
+
+
+def study_grid(study: str, key: str) -> list[str]:
+    """The values conf/study/<study>.yaml sweeps ``key`` over (as override strings)."""
+    return _sweep(study, (), "study")[1][key]
+
+
+def _sweep(name: str, extra: tuple, group: str) -> tuple[list[str], dict[str, list[str]]]:
+    """(experiment_runs, {key: values of hydra.sweeper.params}) of conf/<group>/<name>.yaml."""
     GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
         cfg = compose("config", overrides=[f"+{group}={name}", *extra], return_hydra_config=True)
-        if "experiment_runs" not in cfg:
-            params = cfg.hydra.sweeper.params or {}
-            keys = list(params)
-            values = [sweep_values(k, str(params[k])) for k in keys]
+        runs = [str(s) for s in cfg.experiment_runs] if "experiment_runs" in cfg else []
+        params = {} if runs else (cfg.hydra.sweeper.params or {})
+        grid = {k: sweep_values(k, str(params[k])) for k in params}
     GlobalHydra.instance().clear()
-    if "experiment_runs" in cfg:
-        return [o for sub in cfg.experiment_runs for o in experiment_overrides(str(sub), extra, group)]
-    grid = itertools.product(*values)
-    return [[f"+{group}={name}", *(f"{k}={v}" for k, v in zip(keys, vals)), *extra] for vals in grid]
+    return runs, grid
 
 
 def sweep_values(key: str, spec: str) -> list[str]:
@@ -136,9 +176,13 @@ def sweep_values(key: str, spec: str) -> list[str]:
     return list(ov.sweep_string_iterator())
 
 
-def table_overrides(extra: list[str] | tuple[str, ...] = ()) -> list[list[str]]:
-    """The 54 runs of Tables 3-8 (Section 4.4 = the circle, eight and square experiments)."""
-    return experiment_overrides("rms", extra)
+def table_overrides(extra: list[str] | tuple[str, ...] = (), experiment: str = "rms") -> list[list[str]]:
+    """The runs of the cells of Tables 3-8 (paper.cells) among the jobs of ``experiment`` (rms: Section
+    4.4, the circle, eight and square experiments; all 54), in the experiment's order.  An experiment also
+    runs the controllers conf/ adds; the paper's tables compare its own design only."""
+    jobs = experiment_overrides(experiment, extra)
+    cells = set(paper_cells())
+    return [o for o, c in zip(jobs, compose_all(jobs)) if cell_key(c) in cells]
 
 
 def cell_key(cfg) -> tuple[str, str, float, bool]:

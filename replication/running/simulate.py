@@ -24,9 +24,10 @@ from omegaconf import DictConfig
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import SimResult
 from ..engine.simulation import SimulationDiverged, run_params
+from ..layout import CONF_DIR
 from ..outputs import require_writable
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
-from .sweep import write_failure, write_result
+from .sweep import swept_or_none, write_failure, write_result
 
 
 def run(cfg) -> SimResult:
@@ -35,7 +36,7 @@ def run(cfg) -> SimResult:
     return run_params(params, label=str(cfg.get("run_name", "")))
 
 
-@hydra.main(version_base="1.3", config_path="../../conf", config_name="config")
+@hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")
 def main(cfg: DictConfig) -> None:
     """One job (a single run, or a job of the joblib/submitit launchers); hydra/launcher=batch runs the
     same jobs through replication.sweep, which writes the same files."""
@@ -51,10 +52,10 @@ def main(cfg: DictConfig) -> None:
         if hc.mode != RunMode.MULTIRUN:  # one clean message, no traceback; exit 2: bad input, 1: diverged
             print(f"error: {exc}", file=sys.stderr)
             sys.exit(2 if isinstance(exc, ConfigError) else 1)
-        write_failure(out, exc, overrides)
+        write_failure(out, exc, overrides, swept_or_none(overrides, cfg))
         print(f"{cfg.get('run_name', '')}: FAILED ({type(exc).__name__}) {exc}")
         return
-    path = write_result(out, res, overrides)
+    path = write_result(out, res, overrides, swept_or_none(overrides, cfg))
     print(
         f"{cfg.run_name}: RMS_xy = {res.metrics['RMS_xy']:.5f} m, "
         f"RMS_theta = {res.metrics['RMS_theta']:.5f} rad -> {path}"

@@ -16,6 +16,7 @@ import threading
 import time
 from collections import Counter
 from dataclasses import dataclass
+from functools import cache
 from pathlib import Path
 
 from ..engine.params import ConfigError, RunParams
@@ -31,15 +32,74 @@ class Outcome:
     reason: str = ""
 
 
-def write_result(out: Path, res: SimResult, overrides: list[str]) -> Path:
-    """result.npz of one job (the job's overrides recorded in its config)."""
+def swept(overrides: list[str], cfg=None) -> dict:
+    """What a job's overrides set, as the aggregation of its study reads it (no override strings to parse
+    there): {key: {"value": the value as Hydra reads it, "default": the key's value without the overrides,
+    "unit", "label": from the parameter's declaration}} (default, unit and label where they exist; the
+    unit and label of a law's or path's key are those of the job's law or path, from its config ``cfg``)."""
+    from omegaconf import DictConfig
+
+    laws, path = ("theorem1", "ptnftsmc"), "circle"
+    if isinstance(cfg, DictConfig):
+        laws = (str(cfg.controller.kinematic.law), str(cfg.controller.dynamic.law))
+        path = str(cfg.trajectory.name)
+    return dict(e for o in overrides if (e := _swept_one(o, laws, path)) is not None)
+
+
+@cache
+def _swept_one(line: str, laws: tuple[str, str], path: str):
+    """(key, entry) of one override line (cached: a sweep repeats its lines); None for hydra.* and ~key."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from omegaconf import DictConfig, ListConfig, OmegaConf
+
+    from ..engine.keys import field_of
+
+    (o,) = OverridesParser.create().parse_overrides([line])
+    if o.is_hydra_override() or o.is_delete():
+        return None
+    key, v = o.key_or_group, o.value()
+    entry = {"value": OmegaConf.to_container(v) if isinstance(v, (DictConfig, ListConfig)) else v}
+    d = OmegaConf.select(_base(), key, default=None, throw_on_missing=False)
+    if d is not None and not isinstance(d, (DictConfig, ListConfig)):
+        entry["default"] = d
+    f = field_of(key, laws, path)
+    if f is not None:
+        entry.update(unit=f.metadata.get("unit", ""), label=f.metadata.get("label") or f.name)
+    return key, entry
+
+
+@cache
+def _base():
+    """The configuration without overrides (what a swept key's default is read from)."""
+    from .compose import compose_all
+
+    return compose_all([[]])[0]
+
+
+def write_result(out: Path, res: SimResult, overrides: list[str], values: dict) -> Path:
+    """result.npz of one job: the job's overrides and what they set (``swept``) recorded in its config."""
     res.config["overrides"] = list(overrides)
+    res.config["swept"] = values
     return res.save(Path(out) / "result.npz")
 
 
-def write_failure(out: Path, exc: BaseException, overrides: list[str]) -> Path:
-    """failed.json of one job: the error type, its message and the job's overrides."""
-    reason = {"status": "failed", "error": type(exc).__name__, "reason": str(exc), "overrides": list(overrides)}
+def swept_or_none(overrides: list[str], cfg=None) -> dict:
+    """swept(), or {} for overrides that do not even parse (the job's failure says why)."""
+    try:
+        return swept(overrides, cfg)
+    except Exception:
+        return {}
+
+
+def write_failure(out: Path, exc: BaseException, overrides: list[str], values: dict) -> Path:
+    """failed.json of one job: the error type, its message, the job's overrides and what they set."""
+    reason = {
+        "status": "failed",
+        "error": type(exc).__name__,
+        "reason": str(exc),
+        "overrides": list(overrides),
+        "swept": values,
+    }
     return write_text(Path(out) / "failed.json", json.dumps(reason, indent=1) + "\n")
 
 
@@ -92,21 +152,24 @@ def run_jobs(jobs: list[tuple[Path, object, list[str]]], workers: int = 2, progr
         try:
             if isinstance(cfg, BaseException):
                 raise cfg
-            valid.append((i, out, RunParams.from_cfg(cfg), str(cfg.get("run_name", "")), overrides))
+            values = swept_or_none(overrides, cfg)  # here, in the main thread (composition is not thread-safe)
+            valid.append((i, out, RunParams.from_cfg(cfg), str(cfg.get("run_name", "")), overrides, values))
         except (ConfigError, Exception) as exc:  # composition or validation: this job fails, the sweep goes on
-            write_failure(out, exc, overrides)
+            write_failure(
+                out, exc, overrides, swept_or_none(overrides, None if isinstance(cfg, BaseException) else cfg)
+            )
             outcomes[i] = Outcome(out, False, type(exc).__name__, str(exc))
             bar.update(False)
 
     lock = threading.Lock()
 
     def done(k: int, res) -> None:  # in the worker thread, as each run finishes
-        i, out, _, _, overrides = valid[k]
+        i, out, _, _, overrides, values = valid[k]
         if isinstance(res, SimulationDiverged):
-            write_failure(out, res, overrides)
+            write_failure(out, res, overrides, values)
             o = Outcome(out, False, type(res).__name__, str(res))
         else:
-            write_result(out, res, overrides)
+            write_result(out, res, overrides, values)
             o = Outcome(out, True)
         with lock:
             outcomes[i] = o

@@ -15,7 +15,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-import yaml  # noqa: E402
 from matplotlib.ticker import NullFormatter  # noqa: E402
 
 from ...engine.result import SimResult  # noqa: E402
@@ -36,19 +35,12 @@ class StudySummary:
     claim: dict | None = None  # a ledger row judged on this study: id, source, claim, verdict, evidence, test
 
 
-def _value(text: str):
-    """An override's value as Hydra reads it: numbers (inf included), booleans, strings; lists as text."""
-    v = yaml.safe_load(text)
-    if isinstance(v, str):
-        try:
-            return float(v)  # "inf", "1e-3": YAML 1.1 reads these as strings
-        except ValueError:
-            return v
-    return str(v) if isinstance(v, list) else v
+def _swept_values(swept: dict) -> dict:
+    """The job's swept values as table columns (lists as text, so that a column stays hashable)."""
+    return {k: (str(e["value"]) if isinstance(e["value"], list) else e["value"]) for k, e in swept.items()}
 
 
-def parse_overrides(overrides: list[str]) -> dict:
-    return {o.lstrip("+").split("=", 1)[0]: _value(o.split("=", 1)[1]) for o in overrides}
+S_TOL = 0.05  # |S| below which S has reached its surface: the default sat() boundary layer (T3's test too)
 
 
 def pt_features(res: SimResult) -> dict:
@@ -58,30 +50,39 @@ def pt_features(res: SimResult) -> dict:
     tz = settle_time(t, s["zeta"], 1e-3)
     after = t >= tz
     t_ex = settle_time(t[after], np.maximum(np.abs(s["e_x"][after]), np.abs(s["e_theta"][after])), 1e-2) - tz
-    t_S = max(settle_time(t, s["S_v"], 0.05), settle_time(t, s["S_w"], 0.05))
+    dyn, kin = res.config["controller"]["dynamic"], res.config["controller"]["kinematic"]
+    layer = S_TOL
+    t_S = max(settle_time(t, s["S_v"], layer), settle_time(t, s["S_w"], layer))
     # the same two settling times over the initial transient only (before the disturbance window and, on
     # the square, the first corner, as claims.features measures t_pos): corners re-excite zeta and S
     pre = initial_period(t, res.config)
-    t_S_pre = max(settle_time(t[pre], s["S_v"][pre], 0.05), settle_time(t[pre], s["S_w"][pre], 0.05))
+    t_S_pre = max(settle_time(t[pre], s["S_v"][pre], layer), settle_time(t[pre], s["S_w"][pre], layer))
     return {
         "t_zeta": tz,
         "t_ex_etheta_after_zeta": max(t_ex, 0.0),
         "t_S": t_S,
         "t_zeta_pre": settle_time(t[pre], s["zeta"][pre], 1e-3),
         "t_S_pre": t_S_pre,
+        "T1": kin["T1"],
+        "T2": kin["T2"],
+        "T3": dyn["T3"],
     }
 
 
 def collect(folder: Path) -> pd.DataFrame:
-    rows = []
+    """One row per job folder of a study: its swept values, status and features (failed: the reason);
+    ``df.attrs["swept"]`` holds each swept key's default, unit and label as the sweep recorded them."""
+    rows, keys = [], {}
     for job in sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        swept = {}
         if (job / "result.npz").exists():
             res = SimResult.load(job / "result.npz")
+            swept = res.config.get("swept", {})
             row = {
                 "job": job.name,
                 "status": "ok",
                 "reason": "",
-                **parse_overrides(res.config.get("overrides", [])),
+                **_swept_values(swept),
                 "trajectory_name": res.config["trajectory"]["name"],
                 "strategy": res.config["controller"]["name"],
                 "speed": res.config["speed"],
@@ -94,11 +95,12 @@ def collect(folder: Path) -> pd.DataFrame:
             row["u_total_variation"] = float(du)
         elif (job / "failed.json").exists():
             f = json.loads((job / "failed.json").read_text())
+            swept = f.get("swept", {})
             row = {
                 "job": job.name,
                 "status": "failed",
                 "reason": f"{f['error']}: {f['reason']}",
-                **parse_overrides(f["overrides"]),
+                **_swept_values(swept),
             }
             for key, col in (("controller", "strategy"), ("trajectory", "trajectory_name")):
                 if key in row:  # a swept strategy or path: the failed run is drawn where it belongs
@@ -106,36 +108,26 @@ def collect(folder: Path) -> pd.DataFrame:
         else:
             row = {"job": job.name, "status": "failed", "reason": "no result file (job did not finish)"}
         rows.append(row)
-    return pd.DataFrame(rows)
+        for k, e in swept.items():
+            keys.setdefault(k, {n: v for n, v in e.items() if n != "value"})
+    df = pd.DataFrame(rows)
+    df.attrs["swept"] = keys
+    return df
 
 
-SYMBOL = {  # axis names of the swept keys (the unit comes from the parameter's declaration)
-    "controller.kinematic.eps": "$\\varepsilon$",
-    "observer.omega0": "$\\omega_0$",
-    "controller.dynamic.sat_layer": "sat() layer $\\phi$",
-    "sim.step": "step $h$",
-    "sim.u_max": "voltage limit $u_{max}$",
-    "mismatch.m_factor": "$m_{true}/m$",
-    "mismatch.I_factor": "$I_{true}/I$",
-    "reading.edot_floor": "floor of $|\\dot e|$",
-}
 METRIC_LABEL = {"RMS_xy": "RMS$_{xy}$ [m]", "RMS_theta": r"RMS$_\theta$ [rad]"}
 
 
-def axis_label(key: str) -> str:
-    from ...engine.params import unit_of
+def axis_label(key: str, df: pd.DataFrame) -> str:
+    """The swept key's axis name with its unit, from its declaration (as the sweep recorded it)."""
+    e = df.attrs.get("swept", {}).get(key, {})
+    unit = e.get("unit", "")
+    return e.get("label", key.split(".")[-1]) + (f" [{unit}]" if unit else "")
 
-    unit = unit_of(key)
-    return SYMBOL.get(key, key.split(".")[-1]) + (f" [{unit}]" if unit else "")
 
-
-def default_of(key: str):
+def default_of(key: str, df: pd.DataFrame):
     """The swept key's default (the config without overrides), None if it has none."""
-    from omegaconf import OmegaConf
-
-    from ...running.compose import compose_all
-
-    return OmegaConf.select(compose_all([[]])[0], key, default=None)
+    return df.attrs.get("swept", {}).get(key, {}).get("default")
 
 
 def mark_failed(ax, xs, colour, label=None, row: int = 0, spacing: float = 0.045):
@@ -173,10 +165,10 @@ def lines(ax, df, x, y, by="strategy", logx=False):
     tested = sorted(v for v in df[x].dropna().unique() if np.isfinite(v))
     if 1 < len(tested) <= 8:
         ax.set_xticks(tested, [f"{v:g}" for v in tested])
-    d0 = default_of(x)
+    d0 = default_of(x, df)
     if isinstance(d0, (int, float)) and np.isfinite(d0):
         ax.axvline(d0, color="black", lw=0.6, ls=":", label="default")
-    ax.set_xlabel(axis_label(x))
+    ax.set_xlabel(axis_label(x, df))
     ax.set_ylabel(METRIC_LABEL.get(y, y))
 
 

@@ -83,12 +83,11 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     ]
     prop = ok[(ok.controller == "proposed") & (ok.sensing == "ideal") & (ok[um] == math.inf)]
     bounds = []
-    for col, bound, name in (
-        ("t_zeta_pre", 2.0, "T2 = 2 s (zeta below 1e-3 m)"),
-        ("t_S_pre", 0.5, "T3 = 0.5 s (S in its layer)"),
-    ):
+    for col, bound, what in (("t_zeta_pre", "T2", "zeta below 1e-3 m"), ("t_S_pre", "T3", "S in its layer")):
+        (value,) = prop[bound].unique()  # the study runs the law at its default bounds
+        name = f"{bound} = {value:g} s ({what})"
         for so, g in prop.groupby(src):
-            held = [r for r, gg in g.groupby("rate") if len(gg) == 3 and bool((gg[col] <= bound).all())]
+            held = [r for r, gg in g.groupby("rate") if len(gg) == 3 and bool((gg[col] <= gg[bound]).all())]
             bounds.append(
                 f"{name}, dV/dt {so}: "
                 + (", ".join(f"{r:g}" for r in sorted(held, reverse=True)) + " Hz" if held else "at no rate")

@@ -36,7 +36,9 @@ def summarize(df: pd.DataFrame) -> StudySummary:
                     & (df.strategy == c)
                 ]["disturbance.mean"].replace(0.0, 0.5)
                 label_failed = f"{LINES[c][0].split(' (')[0]}, NESO {'on' if neso else 'off'}: diverged"
-                mark_failed(a, bad, LINES[c][1], label_failed, row=STRATEGIES.index(c) + 3 * neso, spacing=0.04)
+                mark_failed(
+                    a, bad, LINES[c][1], label_failed, row=STRATEGIES.index(c) + len(STRATEGIES) * neso, spacing=0.04
+                )
         a.set_xscale("log")
         a.set_yscale("log")
         a.set_xticks([0.5, 5, 50, 500], ["0", "5", "50", "500"])
@@ -56,7 +58,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
             for (e, m, n) in g.index
             if m in (5.0, 500.0)
         )
-        + " (Group 2/Group 1/proposed). Failed (diverged) jobs: "
+        + f" ({'/'.join(STRATEGIES)}). Failed (diverged) jobs: "
         + (", ".join(f"{e} mean {m:g}: {k}" for (e, m), k in fails.items()) or "none")
         + "."
     )

@@ -66,12 +66,5 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         )
         + ". Squares and eights: see the table (the square's corner peaks dominate there)."
     )
-    claim = {
-        "id": "C16",
-        "source": "Abstract; 3.2.2",
-        "claim": "The proposed dynamic law overcomes the singularity problem (bounded control at de = 0)",
-        "verdict": "fails" if grows or steps_differ else "holds",
-        "evidence": evidence,
-        "test": "tests/test_singularity.py",
-    }
+    claim = {"id": "C16", "verdict": "fails" if grows or steps_differ else "holds", "evidence": evidence}
     return StudySummary(fig, text, claim=claim)

@@ -1,0 +1,62 @@
+"""What a dotted config key is: the parameter class and field that declare it (its unit, range and label),
+and the ``--help`` table of every key with its default, unit and allowed values."""
+
+from __future__ import annotations
+
+import dataclasses
+
+from ..model.paths import PATHS
+from .params import LAWS, RunParams
+
+
+def block_class(key: str, laws: tuple[str, str] = ("theorem1", "ptnftsmc"), path: str = "circle"):
+    """(class, field name) of dotted config key ``key``: controller.kinematic.* and controller.dynamic.* keys
+    of the law pair ``laws``, trajectory.* keys of ``path``, the other blocks' keys; (None, '') if unknown."""
+    parts = key.split(".")
+    if parts[0] == "controller" and len(parts) == 3 and parts[1] in ("kinematic", "dynamic"):
+        return LAWS.get(laws[parts[1] == "dynamic"]), parts[2]
+    if parts[0] == "trajectory" and len(parts) == 2:
+        return (PATHS[path][0] if path in PATHS else None), parts[1]
+    cls = RunParams
+    for part in parts[:-1]:
+        f = {f.name: f for f in dataclasses.fields(cls)}.get(part)
+        if f is None or not f.metadata.get("block"):
+            return None, ""
+        cls = type(f.default_factory())
+    return cls, parts[-1]
+
+
+def field_of(key: str, laws: tuple[str, str] = ("theorem1", "ptnftsmc"), path: str = "circle"):
+    """The dataclass field of dotted config key ``key`` (see block_class); None if it is not a parameter."""
+    cls, name = block_class(key, laws, path)
+    return {f.name: f for f in dataclasses.fields(cls)}.get(name) if cls else None
+
+
+def help_text(controller_laws: dict[str, tuple[str, str]], path_speeds: dict[str, list]) -> str:
+    """The config keys with their defaults (the dataclasses'), units and allowed values: the keys every run
+    has, the readings, then each path's and each controller's own keys under it (``controller_laws``:
+    controller -> (kinematic law, dynamic law); ``path_speeds``: path -> its speed levels)."""
+    from ..layout import option
+    from ..schema import describe
+
+    lines = [
+        "== Parameters (key, default, unit, allowed) ==",
+        "Top level:",
+        f"  {'speed_level':34s} {'1':18s} {'':12s} index into trajectory.speeds (the path's speed levels)",
+        f"  {'out_dir':34s} {'results/runs':18s} {'':12s} the root folder of the run folders",
+        f"  {'run_name':34s} {'<cell>':18s} {'':12s} the run's folder: <path>_<controller>_v<speed>_neso<on>",
+    ]
+    lines += describe(RunParams, "")
+    for f in dataclasses.fields(RunParams):
+        if f.metadata.get("block"):
+            lines.append(f"{f.name}:")
+            lines += describe(type(f.default_factory()), f.name)
+    lines.append("reading (the paper's open choices: conf/reading/default.yaml; reading=literal, best_fit, ...):")
+    lines += [f"  {'reading.' + k:34s} {str(v):18s}" for k, v in option("reading", "default").items()]
+    for name, speeds in path_speeds.items():
+        lines.append(f"trajectory={name} (trajectory.*; speed levels {speeds} m/s):")
+        lines += describe(PATHS[name][0], "trajectory") if name in PATHS else ["  (no path function registered)"]
+    for name, (kin, dyn) in controller_laws.items():
+        lines.append(f"controller={name} (laws {kin} + {dyn}: controller.kinematic.*, controller.dynamic.*):")
+        lines += describe(LAWS[kin], "controller.kinematic") + describe(LAWS[dyn], "controller.dynamic")
+    return "\n".join(lines)

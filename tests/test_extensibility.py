@@ -1,0 +1,169 @@
+"""A house you can extend: in a copy of the tree, a fourth controller composed from existing laws is one
+YAML file, and a new path is its YAML file plus one module with its parameter block and reference function.
+Both run and appear in --help; the paper's comparison (the table runs make builds, Tables 3-8, the claims
+ledger) is unchanged byte for byte, because it takes its design from data/paper_tables.csv."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+CONTROLLER = """\
+# Theorem 1's kinematic law with Group 1's dynamic law (no style: the figures pick a spare one)
+defaults:
+  - /law/theorem1@kinematic
+  - /law/ftnftsmc@dynamic
+  - _self_
+
+name: mine
+label: Theorem 1 + FTNFTSMC
+"""
+PATH_YAML = """\
+defaults:
+  - /path/sine@_here_
+  - _self_
+
+label: sine wave
+speeds: [0.25, 0.5]
+"""
+PATH_MODULE = '''"""A sine wave x = s t, y = amp sin(k x) along the x axis."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+
+from ...schema import param
+from .base import PathParams, register
+
+
+@dataclass(frozen=True)
+class SineParams(PathParams):
+    name: str = "sine"
+    amp: float = param(0.5, gt=0, unit="m")
+    wavenumber: float = param(1.0, gt=0, unit="1/m")
+    length: float = param(6.0, gt=0, unit="m")
+
+    def lap_time(self, speed: float) -> float:
+        return self.length / speed
+
+
+@register(SineParams)
+@nb.njit(cache=True, inline="always")
+def sine(t, p):
+    k, c = p.sine, p.run.speed
+    x = c * t
+    dy = k.amp * k.wavenumber * np.cos(k.wavenumber * x) * c
+    ddy = -k.amp * k.wavenumber**2 * np.sin(k.wavenumber * x) * c * c
+    v2 = c * c + dy * dy
+    return x, k.amp * np.sin(k.wavenumber * x), math.atan2(dy, c), math.sqrt(v2), c * ddy / v2
+'''
+
+
+def _tree(dst: Path) -> Path:
+    for d in ("replication", "conf", "data", "hydra_plugins"):
+        shutil.copytree(ROOT / d, dst / d, ignore=shutil.ignore_patterns("__pycache__"))
+    return dst
+
+
+def _py(tree: Path, *args, cwd: Path, check: bool = True) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=str(tree), REPLICATION_CACHE_DIR=str(tree.parent / "cache"))
+    done = subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True)
+    assert not check or done.returncode == 0, f"{args}: {done.stderr[-2000:]}"
+    return done
+
+
+@pytest.fixture(scope="module")
+def trees(tmp_path_factory):
+    """(original copy, extended copy, a work folder with the 54 table runs and the tie band's inputs)."""
+    tmp = tmp_path_factory.mktemp("extend")
+    base, ext, work = _tree(tmp / "base"), _tree(tmp / "ext"), tmp / "work"
+    (ext / "conf" / "controller" / "mine.yaml").write_text(CONTROLLER)
+    (ext / "conf" / "trajectory" / "sine.yaml").write_text(PATH_YAML)
+    (ext / "replication" / "model" / "paths" / "sine.py").write_text(PATH_MODULE)
+    _py(ROOT, "-m", "replication", "batch", f"out_dir={work / 'results' / 'runs'}", cwd=ROOT)
+    rng = np.random.default_rng(0)
+    pd.DataFrame({"step": 1e-3, "default": True, "rel_change_RMS_xy": [2e-3], "rel_change_RMS_theta": [1e-3]}).to_csv(
+        work / "results" / "convergence.csv", index=False
+    )
+    (work / "results" / "ablations").mkdir()
+    mc = pd.DataFrame(
+        [
+            {"status": "ok", "seed": s, "trajectory": "circle", "strategy": "proposed", "speed": 0.5, "neso_on": True}
+            | {"RMS_xy": 0.1 * (1 + 1e-3 * rng.standard_normal()), "RMS_theta": 0.2}
+            for s in range(5)
+        ]
+    )
+    mc.to_csv(work / "results" / "ablations" / "montecarlo.csv", index=False)
+    # the best-fit rows of the tables (any values: both trees read the same file)
+    rows = pd.read_csv(ROOT / "tables" / "all.csv")
+    wide = rows.pivot_table(index=["trajectory", "strategy", "speed", "neso"], columns="metric", values="ours")
+    wide.reset_index().to_csv(work / "best_fit.csv", index=False)
+    return base, ext, work
+
+
+def _make_lists(text: str) -> list[str]:
+    """The Make variables of the paper's comparison (not the source lists or the cache folder)."""
+    return [line for line in text.splitlines() if not line.startswith(("SRC_", "CACHE_DIR"))]
+
+
+@pytest.mark.slow
+def test_new_controller_and_path_run_and_are_listed(trees):
+    _, ext, work = trees
+    out = work / "ext_runs"
+    done = _py(
+        ext,
+        "-m",
+        "replication",
+        "simulate",
+        "controller=mine",
+        "trajectory=sine",
+        "speed_level=1",
+        "sim.laps=0.2",
+        f"out_dir={out}",
+        cwd=work,
+    )
+    assert "RMS_xy" in done.stdout, done.stdout
+    (f,) = out.glob("sine_mine_v0.5_nesoTrue_*/result.npz")
+    help_text = _py(ext, "-m", "replication", "simulate", "--help", cwd=work).stdout
+    assert "controller=mine (laws theorem1 + ftnftsmc" in help_text and "trajectory.wavenumber " in help_text
+    assert "trajectory=sine (trajectory.*; speed levels [0.25, 0.5] m/s)" in help_text
+
+
+@pytest.mark.slow
+def test_the_papers_comparison_is_unchanged(trees):
+    base, ext, work = trees
+    lists = [_make_lists(_py(t, "-m", "replication.make", cwd=work).stdout) for t in (base, ext)]
+    assert lists[0] == lists[1], "the Make lists of the paper's runs, figures and tables changed"
+    code = "from replication.running.compose import table_overrides; print(len(table_overrides()))"
+    assert _py(ext, "-c", code, cwd=work).stdout.strip() == "54"
+    outputs = {}
+    runs = work / "results" / "runs"
+    for name, t in (("base", base), ("ext", ext)):
+        _py(
+            t,
+            "-m",
+            "replication",
+            "tables",
+            f"--results={runs}",
+            f"--out={work / name / 'tables'}",
+            f"--best-fit={work / 'best_fit.csv'}",
+            cwd=work,
+        )
+        _py(t, "-m", "replication", "claims", f"--results={runs}", f"--out={work / name / 'claims.csv'}", cwd=work)
+        outputs[name] = {p.relative_to(work / name): p.read_bytes() for p in sorted((work / name).rglob("*.*"))}
+    assert len(outputs["base"]) > 10 and outputs["base"] == outputs["ext"], sorted(
+        str(k) for k in outputs["base"] if outputs["base"][k] != outputs["ext"].get(k)
+    )
