@@ -99,13 +99,21 @@ $(call fig,$(1)) &: $(RUNS_$(FIGURE_PATH_$(1))) $(SRC_reporting.figures)
 endef
 $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 
-ALL_CONF := $(BASE_CONF) $(wildcard conf/experiment/*.yaml conf/trajectory/*.yaml)
-# the tie band comes from the step study and the Monte Carlo seed spread
-results/claims.csv results/features.csv &: $(RESULTS) $(SRC_analysis.claims) results/convergence.csv results/ablations/montecarlo.csv
+# every configuration a run can read (the studies and launchers have their own rules; best_fit.yaml is an output)
+ALL_CONF := $(filter-out $(GENERATED_CONF) conf/study/% conf/hydra/%,$(wildcard conf/*.yaml conf/*/*.yaml conf/*/*/*.yaml))
+# The ledgers' tie bands, measured per reading: the step error against h/8 (the convergence study), the seed
+# spread (the Monte Carlo study and seed runs of the other readings); best_fit's after the search writes it.
+BANDS := results/bands.csv
+$(BANDS): $(SRC_analysis.errors) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+	$(PY) -m $(M).analysis.errors
+results/bands_best_fit.csv: $(SRC_analysis.errors) $(GENERATED_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+	$(PY) -m $(M).analysis.errors --readings best_fit --out $@
+results/claims.csv results/features.csv &: $(RESULTS) $(SRC_analysis.claims) $(BANDS)
 	$(PY) -m $(M).analysis.claims
 results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
 	$(PY) -m $(M).analysis.theory
-results/sensitivity.csv: $(SRC_analysis.sensitivity) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+# after the search (order only): most of its runs are the search's, found in the run store
+results/sensitivity.csv: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BANDS) | $(WARM) results/readings.csv
 	$(PY) -m $(M).analysis.sensitivity
 results/convergence.csv: $(SRC_analysis.convergence) $(ALL_CONF) | $(WARM)
 	$(PY) -m $(M).analysis.convergence
@@ -117,20 +125,20 @@ digital: $(DIGITAL)/claims.csv $(DIGITAL_TABLES) ## The 54 table runs with a 1 k
 $(DIGITAL)/.done: conf/reading/digital_1khz.yaml conf/sensing/qbot2.yaml $(ALL_CONF) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms reading=digital_1khz out_dir=$(DIGITAL)/runs
 	touch $@
-$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) results/convergence.csv results/ablations/montecarlo.csv
-	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv
+$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(BANDS)
+	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv --reading digital_1khz
 $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices: 1024 readings from 3,024 runs (~3 min on 2 cores)
 # conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
-$(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+$(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) $(BANDS) | $(WARM)
 	$(PY) -m $(M).analysis.search
 $(READINGS_FIG) &: results/readings.csv $(SRC_reporting.readings_plot)
 	$(PY) -m $(M).reporting.readings_plot
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES)
+REPORT.md: report/REPORT.src.md $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv
 	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)

@@ -16,8 +16,12 @@ defaults:
 speed_level: 1    # which of the path's speed levels (trajectory.speeds) to run: 0, 1 or 2
 speed: ${pick:${trajectory.speeds},${speed_level}}   # reference speed [m/s] (D-SPEED); may be set directly
 
-disturbance:      # Section 4.1 (D-DIST)
-  entry: ${reading.disturbance_entry}   # where the disturbance enters (the options: model/disturbance.py)
+disturbance:      # Section 4.1 (D-DIST): where it enters, when, and how often the noise is drawn
+  entry: ${reading.disturbance_entry}   # the options: model/disturbance.py
+  window: ${reading.disturbance_window}
+  t1: ${reading.disturbance_t1}
+  t2: ${reading.disturbance_t2}
+  sample_time: ${reading.disturbance_sample_time}
 command_filter:   # source of V_c, dV_c/dt, d2V_c/dt2 (D-VCDOT)
   start: ${reading.filter_start}   # D-INIT
 

@@ -15,18 +15,19 @@ CONF_DIR = ROOT / "conf"
 STUDY_DIR = CONF_DIR / "study"
 
 
-def _options(group: str) -> list[str]:
+def options(group: str) -> list[str]:
+    """The options of config group ``group``: conf/<group>/*.yaml."""
     return sorted(p.stem for p in (CONF_DIR / group).glob("*.yaml"))
 
 
 def controllers() -> list[str]:
     """The controllers that can run: conf/controller/*.yaml."""
-    return _options("controller")
+    return options("controller")
 
 
 def paths() -> list[str]:
     """The paths that can run: conf/trajectory/*.yaml."""
-    return _options("trajectory")
+    return options("trajectory")
 
 
 @cache
@@ -34,7 +35,7 @@ def option(group: str, name: str) -> dict:
     """conf/<group>/<name>.yaml as written (values and interpolation strings, not composed)."""
     f = CONF_DIR / group / f"{name}.yaml"
     if not f.is_file():
-        raise SystemExit(f"error: no {group} '{name}': {f} does not exist (options: {', '.join(_options(group))})")
+        raise SystemExit(f"error: no {group} '{name}': {f} does not exist (options: {', '.join(options(group))})")
     return yaml.safe_load(f.read_text()) or {}
 
 
@@ -51,7 +52,7 @@ def speeds(path: str) -> tuple[float, ...]:
 
 def studies() -> list[str]:
     """The ablation studies: every conf/study/*.yaml (sorted by name)."""
-    return _options("study")
+    return options("study")
 
 
 @cache

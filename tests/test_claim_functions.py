@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from replication.analysis.band import PAPER_BAND, Band
-from replication.analysis.claims import CLAIMS, NOT_IN_TABLES, judge
+from replication.analysis.claims import CLAIMS, NOT_IN_TABLES, judge, strictly, suspect_cells
 from replication.analysis.features import paper_features
 from replication.paper import cells
 
@@ -89,8 +89,12 @@ def test_verdicts_on_the_papers_own_tables():
     C5      fails: RMS_xy grows with speed in 14 of 18 series.
     C9      holds: Group 2 has the highest RMS_xy on the square at 0.6 m/s, with and without NESO.
     C10     holds: proposed / best baseline is smallest at the lowest speed on all three paths.
-    C14     fails: on the square NESO lowers the proposed RMS_xy by 5.1 % at 0.15 m/s (0.030856 -> 0.029278,
-            Tables 5, 8) but raises it at 0.6 m/s (0.11077 -> 0.11087): not larger at high speed."""
+    C14     holds as the sentence says it (most comparisons: 8 of the 15 go its way, 6 against, 1 tie) and fails by
+            the stricter reading (all 15): on the square NESO lowers the proposed RMS_xy by 5.1 % at 0.15 m/s
+            (0.030856 -> 0.029278, Tables 5, 8) but raises it at 0.6 m/s (0.11077 -> 0.11087).
+    C3 without the cells D-TABLES suspects (Group 1's cells printed identically with and without NESO:
+            circle 0.5 and 1.0 m/s, the square's three): holds, Group 1 lower with NESO in 7 of its 8 remaining
+            comparisons."""
     P = paper_features()
     assert len(P) == 54
     got = {cid: judge(BY_ID[cid], P, PAPER_BAND) for cid in ("C1", "C2", "C3", "C5", "C9", "C10", "C14")}
@@ -99,7 +103,20 @@ def test_verdicts_on_the_papers_own_tables():
     assert got["C3"][0] == "fails" and "group1 7/18 (10 tied)" in got["C3"][1], got["C3"]
     assert got["C5"] == ("fails", "RMS_xy increases with speed in 14/18 series")
     assert got["C9"][0] == "holds" and got["C10"][0] == "holds", got
-    assert got["C14"][0] == "fails" and "proposed 5.1/0.18/-0.09" in got["C14"][1], got["C14"]
+    assert got["C14"][0] == "holds" and "8/15 (1 tied)" in got["C14"][1], got["C14"]
+    strict = judge(strictly(BY_ID["C14"]), P, PAPER_BAND)
+    assert strict[0] == "fails" and "proposed 5.1/0.18/-0.09" in strict[1], strict
+    S = suspect_cells(P)
+    assert set(S.strategy) == {"group1"} and len(S) == 10, S
+    assert set(zip(S.trajectory, S.speed)) == {
+        ("circle", 0.5),
+        ("circle", 1.0),
+        ("square", 0.15),
+        ("square", 0.3),
+        ("square", 0.6),
+    }
+    clean = judge(BY_ID["C3"], P.drop(S.index), PAPER_BAND)
+    assert clean[0] == "holds" and "group1 7/8" in clean[1], clean
 
 
 BAND = Band(rel=0.005, dt=0.01, source="test")
@@ -202,3 +219,64 @@ def test_neso_estimates_C15():
     assert judge(BY_ID["C15"], bad)[0] == "fails" and "48/54" in judge(BY_ID["C15"], bad)[1]
     none = with_features(table(), neso_err=lambda p, s, v, n: float("nan"))
     assert verdict("C15", none) == "n/a"
+
+
+def features_table(value=lambda p, s, v, n, f: BASE[s] * (1 + v)):
+    """54 cells with every RMS-like feature = value(cell, feature) and the window features of a disturbance
+    that every strategy feels (in-window error twice the error before it)."""
+    feats = ("RMS_xy", "RMS_theta", "steady_xy", "steady_theta", "win_err", "win_theta", "pre_err")
+    return pd.DataFrame(
+        [
+            {"trajectory": p, "strategy": s, "speed": v, "neso": n, **{f: value(p, s, v, n, f) for f in feats}}
+            for p, s, v, n in cells()
+        ]
+    )
+
+
+@pytest.mark.parametrize("cid,feature", [("C17", "steady_xy"), ("C18", "win_theta")])
+def test_accuracy_claims_fail_on_one_cell_after_convergence_or_in_the_window(cid, feature):
+    assert judge(BY_ID[cid], features_table())[0] == "holds"
+    one = lambda p, s, v, n, f: 0.1 if (p, s, v, n, f) == ("circle", "group2", 0.5, True, feature) else BASE[s]  # noqa: E731
+    verdict_, evidence = judge(BY_ID[cid], features_table(one))
+    assert verdict_ == "fails" and "35/36" in evidence, evidence
+    # the whole-run claim does not see it: RMS untouched
+    assert judge(BY_ID["C1"], features_table(one))[0] == "holds"
+
+
+def test_accuracy_claims_use_their_own_familys_band():
+    """0.8 % apart: a tie within a band whose steady family carries 0.5 % per value, a win within 0.1 %."""
+    near = lambda p, s, v, n, f: (1.0 if s == "proposed" else 1.008) if f.startswith("steady") else BASE[s]  # noqa: E731
+    F = features_table(near)
+    wide = Band(rel=0.001, rel_of=(("steady", 0.005),))
+    assert judge(BY_ID["C17"], F, wide)[0] == "tie" and judge(BY_ID["C17"], F, Band(rel=0.001))[0] == "holds"
+
+
+def test_neso_window_claim_is_judged_only_where_the_disturbance_shows():
+    """The baselines' in-window error doubles without NESO and halves with it: holds on them; the proposed
+    law's does not rise at all: not judged, and said so (it is no evidence for the claim)."""
+
+    def v(p, s, speed, n, f):
+        if f == "win_err":
+            return 1.0 if s == "proposed" else (2.0 if not n else 0.6)
+        return 1.0
+
+    ok, evidence = BY_ID["C4"].evaluate(features_table(v))
+    assert ok is True and "not judged: proposed (disturbance visible in 0/9 runs" in evidence, evidence
+    worse = lambda p, s, speed, n, f: 2.0 if f == "win_err" and not n else (1.9 if f == "win_err" else 1.0)  # noqa: E731
+    ok, evidence = BY_ID["C4"].evaluate(features_table(worse))
+    assert ok is False and "not judged" not in evidence, evidence
+
+
+def test_sentence_and_strict_readings_can_differ():
+    """C14: NESO's gain larger at the top speed on every path and strategy (9 comparisons as claimed) but not
+    larger on the complex paths (6 against): the sentence (most comparisons) holds, the strict reading (all)
+    fails."""
+
+    def rms(p, s, v, n):
+        gain = 0.1 * v * (2.0 if p == "circle" else 1.0)  # larger at high speed; the circle gains the most
+        return 1.0 * (1 - gain) if n else 1.0
+
+    F = table(rms)
+    ok, evidence = BY_ID["C14"].evaluate(F)
+    assert ok is True and evidence.startswith("9/15"), evidence
+    assert judge(strictly(BY_ID["C14"]), F)[0] == "fails"

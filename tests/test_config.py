@@ -33,7 +33,7 @@ BAD = [
     ("speed=-0.5", "speed", "0 < speed"),
     ("speed=0", "speed", "0 < speed"),
     ("disturbance.t1=0.7", "disturbance.t2", "t1 (0.7) <= t2"),
-    ("disturbance.t2=1.5", "disturbance.t2", "<= 1"),
+    ("disturbance.t2=1.5", "disturbance.t2", "<= 1 (fraction of the run"),
     ("disturbance.variance=-0.1", "disturbance.variance", ">= 0"),
     ("disturbance.entry=torque", "disturbance.entry", "force, wheel_torque, lumped"),
     ("observer.omega0=0", "observer.omega0", "> 0"),
@@ -138,7 +138,7 @@ def _settings(group: str, name: str) -> dict:
 
 
 YAML_FILES = [("controller", c) for c in layout.controllers()] + [("trajectory", p) for p in layout.paths()]
-YAML_FILES += [("plant", p) for p in layout._options("plant")]
+YAML_FILES += [("plant", p) for p in layout.options("plant")]
 
 
 @pytest.mark.parametrize("group,name", YAML_FILES, ids=[f"{g}/{n}" for g, n in YAML_FILES])

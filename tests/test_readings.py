@@ -3,13 +3,14 @@ the scores on inputs with known answers, and the generated best-fit profile."""
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
 from replication.analysis.band import PAPER_BAND
 from replication.analysis.features import paper_features
-from replication.analysis.readings import FACTORS, NAMES, best_fit_yaml, score
+from replication.analysis.readings import FACTORS, NAMES, best_fit_yaml, choose, generalises, held_out, score
 from replication.analysis.search import distinct_runs, steering
 from replication.running.compose import cell_key, compose_all, table_overrides
 
@@ -25,6 +26,7 @@ EXPECTED_SCOPE = {
     "eight_peak": (None, "eight"),
     "filter_rest": (None, None),
     "dist_force": (None, None),
+    "window_seconds": (None, None),
 }
 
 
@@ -47,7 +49,7 @@ def test_each_choice_steers_exactly_the_runs_that_use_it(steer, factor):
 def test_distinct_runs_are_every_subset_of_each_cells_steering_factors(steer):
     assert len(distinct_runs(None, [(0, 2), (1,), ()])) == 4 + 2 + 1
     _, st = steer
-    assert len(distinct_runs(None, st)) == sum(2 ** len(s) for s in st) == 3024
+    assert len(distinct_runs(None, st)) == sum(2 ** len(s) for s in st) == 6048
 
 
 def test_score_of_the_papers_own_table_against_itself():
@@ -84,3 +86,40 @@ def test_best_fit_profile_sets_what_the_factor_sets(factor):
             assert {"/" + key[1:]: value} in doc["defaults"], (o, doc["defaults"])
         else:
             assert str(doc[key.removeprefix("reading.")]) == value, (o, doc)
+
+
+def test_the_best_fit_rule_weighs_magnitudes_not_proposed_wins():
+    """Three readings: A agrees on 30 winners with huge magnitude errors, B on 29 with 3 ties (could reach 32)
+    and small errors, C on 31 with no ties.  Candidates: a + t >= max a = 31: B (32) and C (31); among them the
+    smallest median |log|: B, although C agrees more and A is the defaults."""
+    agree = np.zeros((3, 36))
+    agree[0, :30] = 1
+    agree[1, :29], agree[1, 29:32] = 1, 0.5
+    agree[2, :31] = 1
+    logs = np.stack([np.full(108, 2.0), np.full(108, 0.1), np.full(108, 0.5)])
+    pick = choose(agree, logs, np.array([0, 2, 1]), log_tie=0.005)
+    assert pick == {"chosen": 1, "candidates": 2, "tied": 1}, pick
+    # a tie on magnitude is broken by the fewest changes from the defaults
+    logs[2] = 0.1 + 1e-3
+    pick = choose(agree, logs, np.array([0, 2, 1]), log_tie=0.005)
+    assert pick == {"chosen": 2, "candidates": 2, "tied": 2}, pick
+
+
+def test_held_out_scores_and_whether_the_choice_generalises():
+    """Reading 1 fits the circle and eight much better, reading 2 the square: chosen without the square,
+    reading 1 is scored on the square where it is worse than the defaults: it does not generalise."""
+    from replication.analysis.readings import CELL_METRICS, CELLS
+
+    agree = np.ones((3, 36))
+    logs = np.full((3, 108), 0.3)
+    sq = np.array([c[0] == "square" for c in CELLS])
+    logs[1, ~sq], logs[1, sq] = 0.05, 0.6
+    logs[2, sq] = 0.05
+    cv = held_out(agree, logs, np.array([0, 1, 1]), 0.005)
+    assert len(cv) == 5 and set(cv.test) >= {"circle", "eight", "square", "RMS_xy", "RMS_theta"}, cv
+    fold = cv[cv.test == "square"].iloc[0]
+    assert fold.chosen == 1 and fold.chosen_log == pytest.approx(0.6) and fold.default_log == pytest.approx(0.3)
+    assert fold.test_cell_metrics == sum(c[0] == "square" for c in CELL_METRICS) == 12
+    assert not generalises(cv)
+    better = cv.assign(chosen_log=0.01)
+    assert generalises(better)

@@ -13,3 +13,7 @@ eight_x0: 0.5               # D-EIGHT0  x of the figure-eight's initial pose [m]
 eight_speed: mean           # D-SPEED   trajectory.eight_speed: mean | peak
 filter_start: command       # D-INIT    command_filter.start: command (V_c^raw(0)) | rest
 disturbance_entry: lumped   # D-DIST    disturbance.entry: lumped | force | wheel_torque
+disturbance_window: fraction   # D-DIST   disturbance.window: fraction (of the run) | seconds
+disturbance_t1: 0.4         # D-DIST    disturbance.t1: window start (fraction, or [s])
+disturbance_t2: 0.6         # D-DIST    disturbance.t2: window end
+disturbance_sample_time: 0.1   # D-DIST disturbance.sample_time: the noise's hold [s] (Simulink's default 0.1)

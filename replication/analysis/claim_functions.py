@@ -1,32 +1,91 @@
 """The claim functions of the ledger: each takes a feature table F (features.py; our runs, or the paper's
 Tables 3-8 with RMS only) and a tie band, and returns (True / False / TIE / None, evidence).  Every
 comparison goes through ``band.cmp`` (a difference within the two values' errors is a tie, counted as
-such); a claim decided only by ties is a TIE.  claims.py registers them with the sentence each tests."""
+such); a claim decided only by ties is a TIE.  A value that is missing or NaN (a cell the table lacks, a
+window a run does not reach) is left out of the comparisons, never counted against the claim.  claims.py
+registers them with the sentence each tests.
+
+The functions read the table through ``Cells`` (dictionary lookups: the reading search judges every claim
+on thousands of tables); they accept a DataFrame too and wrap it.
+"""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pandas as pd
 
-from ..paper import PATHS, STRATEGIES, speeds
-from .band import EXACT, Band, _counts, _verdict
+from ..paper import PATHS, STRATEGIES
+from .band import EXACT, TIE, Band, _counts, _verdict
 from .features import IMPACT, NESO_TOL, POS_TOL
 
-
-def _cells(F: pd.DataFrame, neso=None):
-    d = F if neso is None else F[F.neso == neso]
-    return d.groupby(["trajectory", "speed", "neso"])
+BASELINES = tuple(s for s in STRATEGIES if s != "proposed")
 
 
-def _lowest(F: pd.DataFrame, neso: bool, band: Band):
+class Cells:
+    """A feature table for lookups: ``T(feature, path, strategy, speed, neso)`` (NaN for a missing cell; a
+    missing feature raises KeyError, which claims.judge reports as "not in the tables")."""
+
+    def __init__(self, F: pd.DataFrame):
+        rows = {(r["trajectory"], r["strategy"], float(r["speed"]), bool(r["neso"])): r for r in F.to_dict("records")}
+        self._index(rows, set(F.columns))
+
+    @classmethod
+    def of(cls, items) -> "Cells":
+        """From ((path, strategy, speed, neso), features) pairs without a DataFrame (the reading search)."""
+        T = cls.__new__(cls)
+        rows = {(p, s, float(v), bool(n)): f for (p, s, v, n), f in items}
+        T._index(rows, set().union(*(f.keys() for f in rows.values())))
+        return T
+
+    def _index(self, rows: dict, columns: set) -> None:
+        self.rows, self.columns = rows, columns
+        keys = rows.keys()
+        self.paths = [p for p in PATHS if any(k[0] == p for k in keys)]
+        self.speeds = {p: sorted({k[2] for k in keys if k[0] == p}) for p in self.paths}
+        self.neso = sorted({k[3] for k in keys})
+
+    def __call__(self, feature: str, path: str, strategy: str, speed: float, neso: bool) -> float:
+        if feature not in self.columns:
+            raise KeyError(feature)
+        r = self.rows.get((path, strategy, speed, neso))
+        return math.nan if r is None else float(r[feature])
+
+    def cells(self, neso=None, paths=None):
+        """(path, speed, neso) of every cell, NESO off and on (or only ``neso``), on ``paths`` (or all)."""
+        for p in paths or self.paths:
+            for v in self.speeds.get(p, []):
+                for n in self.neso if neso is None else [neso]:
+                    yield p, v, n
+
+    def best_other(self, feature, p, v, n, strategy="proposed", pick=min) -> float:
+        """The lowest (or with pick=max the highest) value of the other strategies in a cell (NaN if none)."""
+        vals = [x for s in STRATEGIES if s != strategy and not math.isnan(x := self(feature, p, s, v, n))]
+        return pick(vals) if vals else math.nan
+
+
+def cells_of(F) -> Cells:
+    return F if isinstance(F, Cells) else Cells(F)
+
+
+def _known(*xs) -> bool:
+    return not any(math.isnan(x) for x in xs)
+
+
+def _lowest(F, neso, band: Band, values=("RMS_xy", "RMS_theta"), what: str = "cell-metrics"):
+    """The proposed strategy's value lowest of the three in every cell (neso: False, True or None for both),
+    for each of ``values``, each compared within the band of its family."""
+    T = cells_of(F)
     n = wins = ties = 0
-    for _, g in _cells(F, neso):
-        g = g.set_index("strategy")
-        for m in ("RMS_xy", "RMS_theta"):
-            n += 1
-            c = band.cmp(g.loc["proposed", m], g[m].drop("proposed").min())
-            wins, ties = wins + (c < 0), ties + (c == 0)
-    return _verdict(wins, ties, n - wins - ties), f"proposed lowest in {_counts(wins, ties, n)} cell-metrics"
+    for p, v, ne in T.cells(neso):
+        for m in values:
+            a, b = T(m, p, "proposed", v, ne), T.best_other(m, p, v, ne)
+            if not _known(a, b):
+                continue
+            c = band.of(m).cmp(a, b)
+            n, wins, ties = n + 1, wins + (c < 0), ties + (c == 0)
+    return _verdict(wins, ties, n - wins - ties), f"proposed lowest in {_counts(wins, ties, n)} {what}"
 
 
 def c_lowest_without(F, band=EXACT):
@@ -37,15 +96,31 @@ def c_lowest_with(F, band=EXACT):
     return _lowest(F, True, band)
 
 
+def c_accuracy_steady(F, band=EXACT):
+    """4.1-4.3 "higher tracking accuracy", after the initial transient: the proposed strategy's position and
+    heading RMS after its own convergence, outside the disturbance window (features.steady_*), lowest of the
+    three in every cell, NESO off and on."""
+    return _lowest(F, None, band, ("steady_xy", "steady_theta"), "cell-metrics after convergence")
+
+
+def c_accuracy_window(F, band=EXACT):
+    """4.1 (the zoomed plots): inside the disturbance window the proposed strategy's position and heading RMS
+    lowest of the three in every cell, NESO off and on (cells whose run does not reach the window are left out)."""
+    return _lowest(F, None, band, ("win_err", "win_theta"), "cell-metrics inside the window")
+
+
 def c_neso_reduces(F, band=EXACT):
-    """Every strategy's RMS lower with NESO, beyond the band, in a majority of its 18 comparisons."""
+    """Every strategy's RMS lower with NESO, beyond the band, in a majority of its comparisons (a cell
+    missing on either side, as in the paper's tables without the D-TABLES cells, is left out)."""
+    T = cells_of(F)
     parts, ok = [], True
     for c in STRATEGIES:
-        d = F[F.strategy == c].pivot_table(
-            index=["trajectory", "speed"], columns="neso", values=["RMS_xy", "RMS_theta"]
-        )
-        on, off = d.xs(True, axis=1, level=1).to_numpy().ravel(), d.xs(False, axis=1, level=1).to_numpy().ravel()
-        cmp = [band.cmp(a, b) for a, b in zip(on, off)]
+        cmp = []
+        for p, v, _ in T.cells(False):
+            for m in ("RMS_xy", "RMS_theta"):
+                on, off = T(m, p, c, v, True), T(m, p, c, v, False)
+                if _known(on, off):
+                    cmp.append(band.cmp(on, off))
         lower, tied = cmp.count(-1), cmp.count(0)
         ok &= lower > len(cmp) / 2
         parts.append(f"{c} {_counts(lower, tied, len(cmp))}")
@@ -53,196 +128,251 @@ def c_neso_reduces(F, band=EXACT):
 
 
 def c_neso_window(F, band=EXACT):
-    """Where the disturbance measurably raises the error (without NESO, in-window > IMPACT x the
-    window before), NESO must cut the in-window error by >= 20 % in most runs of every strategy.
-    (Both thresholds are far outside the tie band.)"""
-    ok, parts = None, []  # None: the disturbance is visible in no run, so the claim cannot be judged
+    """Judged for each strategy on the runs where the disturbance measurably raises its error (without
+    NESO, in-window > IMPACT x the window before): NESO must cut the in-window error by >= 20 % in most of
+    them.  A strategy whose error the disturbance does not visibly raise is no evidence either way and is
+    listed as not judged, with what NESO does to its in-window error.  (Both thresholds are far outside the
+    tie band.)"""
+    T = cells_of(F)
+    ok, parts, unjudged = None, [], []  # None: the disturbance is visible in no run, so it cannot be judged
     for c in STRATEGIES:
-        d = F[F.strategy == c].pivot_table(index=["trajectory", "speed"], columns="neso", values=["win_err", "pre_err"])
-        hit = d[("win_err", False)] > IMPACT * d[("pre_err", False)]
-        cut = d[("win_err", True)] < 0.8 * d[("win_err", False)]
-        if hit.any():
-            ok = (ok is not False) and int((cut & hit).sum()) > hit.sum() / 2
-        parts.append(
-            f"{c}: disturbance visible in {int(hit.sum())}/9 runs, NESO cuts it >= 20 % in {int((cut & hit).sum())}"
-        )
-    return ok, "; ".join(parts)
+        runs = [(p, v) for p, v, _ in T.cells(False)]
+        off = [T("win_err", p, c, v, False) for p, v in runs]
+        on = [T("win_err", p, c, v, True) for p, v in runs]
+        hit = [w > IMPACT * T("pre_err", p, c, v, False) for (p, v), w in zip(runs, off)]
+        cut = [b < 0.8 * a for a, b in zip(off, on)]
+        n_hit, n_cut = sum(hit), sum(h and k for h, k in zip(hit, cut))
+        if n_hit:
+            ok = (ok is not False) and n_cut > n_hit / 2
+            parts.append(f"{c}: disturbance visible in {n_hit}/{len(runs)} runs, NESO cuts it >= 20 % in {n_cut}")
+        else:
+            change = [b / a - 1 for a, b in zip(off, on) if _known(a, b)]
+            effect = (
+                f"NESO changes its in-window error by {100 * min(change):+.2g} to {100 * max(change):+.2g} %"
+                if change
+                else "no in-window error to compare"
+            )
+            unjudged.append(f"{c} (disturbance visible in 0/{len(runs)} runs; {effect})")
+    return ok, "; ".join(parts) + ("; not judged: " + "; ".join(unjudged) if unjudged else "")
 
 
 def c_speed(F, band=EXACT):
+    T = cells_of(F)
     n = rising = tied = 0
-    for _, g in F.groupby(["trajectory", "strategy", "neso"]):
-        n += 1
-        x = g.sort_values("speed")["RMS_xy"].to_numpy()
-        steps = [band.cmp(b, a) for a, b in zip(x[:-1], x[1:])]
-        rising += all(c > 0 for c in steps)
-        tied += min(steps) == 0 and -1 not in steps
+    for p in T.paths:
+        for c in STRATEGIES:
+            for ne in T.neso:
+                x = [y for v in T.speeds[p] if not math.isnan(y := T("RMS_xy", p, c, v, ne))]
+                steps = [band.cmp(b, a) for a, b in zip(x[:-1], x[1:])]
+                if not steps:
+                    continue
+                n += 1
+                rising += all(s > 0 for s in steps)
+                tied += min(steps) == 0 and -1 not in steps
     return _verdict(
         rising, tied, n - rising - tied
     ), f"RMS_xy increases with speed in {_counts(rising, tied, n)} series"
 
 
-def c_fastest(F, band=EXACT):
-    n = first = second = tied = 0
-    for _, g in _cells(F):
+def c_fastest(F, band=EXACT, then_group1=("circle",)):
+    """As the paper says it: in every run the proposed strategy reaches POS_TOL first ("the fastest
+    convergence", 4.1-4.3), and on the paths of ``then_group1`` Group 1 second ("followed by Group 1": 4.1,
+    the circle).  c_fastest_every_path is the stricter reading, Group 1 second on every path."""
+    T = cells_of(F)
+    n = first = wins = tied = 0
+    for p, v, ne in T.cells():
+        t = {s: T("t_pos", p, s, v, ne) for s in STRATEGIES}
         n += 1
-        t = g.set_index("strategy")["t_pos"]
         c1 = band.cmp_time(t["proposed"], min(t["group1"], t["group2"]))
-        c2 = band.cmp_time(t["group1"], t["group2"])
+        c2 = band.cmp_time(t["group1"], t["group2"]) if p in then_group1 else -1
         first += c1 < 0
-        second += c1 < 0 and c2 < 0
+        wins += c1 < 0 and c2 < 0
         tied += c1 <= 0 and c2 <= 0 and 0 in (c1, c2)
+    which = ", ".join(then_group1)
     return (
-        _verdict(second, tied, n - second - tied),
-        f"proposed fastest to {POS_TOL} m in {first}/{n} runs, then Group 1 in {_counts(second, tied, n)}",
+        _verdict(wins, tied, n - wins - tied),
+        f"proposed fastest to {POS_TOL} m in {first}/{n} runs; as claimed (Group 1 second on the {which}) in "
+        f"{_counts(wins, tied, n)}",
     )
 
 
+def c_fastest_every_path(F, band=EXACT):
+    return c_fastest(F, band, then_group1=PATHS)
+
+
 def c_velocity_fastest(F, band=EXACT):
+    T = cells_of(F)
     n = k = tied = 0
-    for _, g in _cells(F):
+    for p, v, ne in T.cells():
         n += 1
-        t = g.set_index("strategy")["t_vel"]
-        c = band.cmp_time(t["proposed"], min(t["group1"], t["group2"]))
+        c = band.cmp_time(T("t_vel", p, "proposed", v, ne), T.best_other("t_vel", p, v, ne))
         k, tied = k + (c < 0), tied + (c == 0)
     return _verdict(k, tied, n - k - tied), f"proposed velocity errors settle first in {_counts(k, tied, n)} runs"
 
 
-def c_square_oscillation(F, band=EXACT):
-    d = F[F.trajectory == "square"]
+def _series(T: Cells, feature, path, strategy, neso) -> list[float]:
+    return [T(feature, path, strategy, v, neso) for v in T.speeds.get(path, [])]
+
+
+def _shown(T: Cells, feature, path, neso, fmt=".3f") -> str:
+    return "; ".join(f"{c} " + "/".join(f"{x:{fmt}}" for x in _series(T, feature, path, c, neso)) for c in STRATEGIES)
+
+
+def c_square_oscillation(F, band=EXACT, every_step=False):
+    """4.3: both baselines overshoot the new heading more than the proposed law at every speed, and more at
+    the highest speed than at the lowest (every_step: the stricter reading, more at each faster speed)."""
+    T = cells_of(F)
     wins = ties = n = 0
     parts = []
-    for neso in (False, True):
-        g = d[d.neso == neso].pivot_table(index="speed", columns="strategy", values="overshoot")
-        for base in ("group1", "group2"):
-            cmp = [band.cmp(b, p) for b, p in zip(g[base], g["proposed"])]  # baseline more than the proposed
-            cmp += [band.cmp(b, a) for a, b in zip(g[base].to_numpy()[:-1], g[base].to_numpy()[1:])]  # grows
+    for ne in (False, True):
+        prop = _series(T, "overshoot", "square", "proposed", ne)
+        for base in BASELINES:
+            x = _series(T, "overshoot", "square", base, ne)
+            cmp = [band.cmp(b, q) for b, q in zip(x, prop)]  # the baseline more than the proposed
+            steps = zip(x[:-1], x[1:]) if every_step else [(x[0], x[-1])]
+            cmp += [band.cmp(b, a) for a, b in steps]  # grows with speed
             n, wins, ties = n + len(cmp), wins + cmp.count(1), ties + cmp.count(0)
         parts.append(
-            f"NESO {'on' if neso else 'off'}: heading overshoot [rad] by speed "
-            + "; ".join(f"{c} " + "/".join(f"{x:.3f}" for x in g[c]) for c in STRATEGIES)
+            f"NESO {'on' if ne else 'off'}: heading overshoot [rad] by speed " + _shown(T, "overshoot", "square", ne)
         )
     return _verdict(wins, ties, n - wins - ties), f"{_counts(wins, ties, n)} comparisons as claimed | " + " | ".join(
         parts
     )
 
 
+def c_square_oscillation_every_step(F, band=EXACT):
+    return c_square_oscillation(F, band, every_step=True)
+
+
 def c_group2_square(F, band=EXACT):
-    d = F[(F.trajectory == "square") & (F.speed == max(speeds("square")))]
+    T = cells_of(F)
+    top = T.speeds["square"][-1]
     cmp, worst = [], []
-    for n in (False, True):
-        r = d[d.neso == n].set_index("strategy")["RMS_xy"]
-        worst.append(r.idxmax())
-        cmp.append(band.cmp(r["group2"], r.drop("group2").max()))
+    for ne in (False, True):
+        r = {s: T("RMS_xy", "square", s, top, ne) for s in STRATEGIES}
+        worst.append(max(r, key=r.get))
+        cmp.append(band.cmp(r["group2"], T.best_other("RMS_xy", "square", top, ne, "group2", max)))
     wins, ties = cmp.count(1), cmp.count(0)
     return _verdict(wins, ties, 2 - wins - ties), (
-        f"highest RMS_xy on the square at {max(speeds('square'))} m/s: {worst} (NESO off, on)"
+        f"highest RMS_xy on the square at {top} m/s: {worst} (NESO off, on)"
         + (f"; {ties} within the tie band" if ties else "")
     )
 
 
 def c_low_speed_advantage(F, band=EXACT):
     """proposed / best baseline RMS_xy (without NESO) smallest at the lowest speed on every path."""
+    T = cells_of(F)
     wins = ties = 0
     parts = []
-    d = F[F.neso == False]  # noqa: E712
-    for traj in PATHS:
-        g = d[d.trajectory == traj].pivot_table(index="speed", columns="strategy", values="RMS_xy")
-        r = [band.ratio(row["proposed"], min(row["group1"], row["group2"])) for _, row in g.iterrows()]
+    for p in T.paths:
+        r = [band.ratio(T("RMS_xy", p, "proposed", v, False), T.best_other("RMS_xy", p, v, False)) for v in T.speeds[p]]
         cmp = [band.cmp(r[0][0], x, r[0][1], e) for x, e in r[1:]]
         wins, ties = wins + all(c < 0 for c in cmp), ties + (0 in cmp and 1 not in cmp)
-        parts.append(f"{traj} " + "/".join(f"{x:.2f}" for x, _ in r))
-    n = len(PATHS)
+        parts.append(f"{p} " + "/".join(f"{x:.2f}" for x, _ in r))
+    n = len(T.paths)
     return _verdict(wins, ties, n - wins - ties), "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
 
 
 def c_group2_early_oscillation(F, band=EXACT):
     """Circle (4.1): Group 2 oscillates most in the early stage, more so at higher speed, and converges last."""
-    d = F[F.trajectory == "circle"]
+    T = cells_of(F)
     wins = ties = n = 0
-    parts = []
-    for neso in (False, True):
-        g = d[d.neso == neso].pivot_table(index="speed", columns="strategy", values=["osc_early", "t_pos"])
-        osc, tp = g["osc_early"], g["t_pos"]
-        cmp = [band.cmp(o["group2"], o.drop("group2").max()) for _, o in osc.iterrows()]  # most oscillation
-        cmp += [band.cmp(b, a) for a, b in zip(osc["group2"].to_numpy()[:-1], osc["group2"].to_numpy()[1:])]
-        cmp += [band.cmp_time(r["group2"], r.drop("group2").max()) for _, r in tp.iterrows()]  # converges last
+    speeds = T.speeds["circle"]
+    for ne in (False, True):
+        osc = _series(T, "osc_early", "circle", "group2", ne)
+        cmp = [band.cmp(o, T.best_other("osc_early", "circle", v, ne, "group2", max)) for v, o in zip(speeds, osc)]
+        cmp += [band.cmp(b, a) for a, b in zip(osc[:-1], osc[1:])]  # more at higher speed
+        cmp += [
+            band.cmp_time(T("t_pos", "circle", "group2", v, ne), T.best_other("t_pos", "circle", v, ne, "group2", max))
+            for v in speeds
+        ]  # converges last
         n, wins, ties = n + len(cmp), wins + cmp.count(1), ties + cmp.count(0)
-        if not neso:
-            parts.append(
-                "early heading back-and-forth [rad] by speed: "
-                + "; ".join(f"{c} " + "/".join(f"{x:.3f}" for x in osc[c]) for c in STRATEGIES)
-            )
-    return _verdict(wins, ties, n - wins - ties), f"{_counts(wins, ties, n)} comparisons as claimed | " + parts[0]
+    shown = "early heading back-and-forth [rad] by speed: " + _shown(T, "osc_early", "circle", False)
+    return _verdict(wins, ties, n - wins - ties), f"{_counts(wins, ties, n)} comparisons as claimed | " + shown
 
 
 def c_second_turn(F, band=EXACT):
     """Square (4.3): after the second right-angle turn Group 2's position error is the highest, at every speed."""
-    d = F[F.trajectory == "square"]
-    cmp = []
-    for _, g in d.groupby(["speed", "neso"]):
-        r = g.set_index("strategy")["turn2_err"]
-        cmp.append(band.cmp(r["group2"], r.drop("group2").max()))
+    T = cells_of(F)
+    cmp = [
+        band.cmp(T("turn2_err", p, "group2", v, ne), T.best_other("turn2_err", p, v, ne, "group2", max))
+        for p, v, ne in T.cells(paths=["square"])
+    ]
     wins, ties = cmp.count(1), cmp.count(0)
-    top = d[(d.speed == d.speed.max()) & ~d.neso].set_index("strategy")["turn2_err"]
+    top = T.speeds["square"][-1]
     return _verdict(wins, ties, len(cmp) - wins - ties), (
-        f"Group 2 highest after the second turn in {_counts(wins, ties, len(cmp))} runs; at {d.speed.max()} m/s "
-        "without NESO [m]: " + ", ".join(f"{c} {top[c]:.3f}" for c in STRATEGIES)
+        f"Group 2 highest after the second turn in {_counts(wins, ties, len(cmp))} runs; at {top} m/s "
+        "without NESO [m]: " + ", ".join(f"{c} {T('turn2_err', 'square', c, top, False):.3f}" for c in STRATEGIES)
     )
 
 
 def c_corner_response(F, band=EXACT):
     """Square (4.3, Fig. 18): at the corners the proposed law gives a larger control output and recovers sooner."""
-    d = F[F.trajectory == "square"]
+    T = cells_of(F)
     wins = ties = n = 0
-    for _, g in d.groupby(["speed", "neso"]):
-        r = g.set_index("strategy")
-        cmp = [band.cmp(r.loc["proposed", "u_corner"], r["u_corner"].drop("proposed").max()) * -1]  # larger
-        cmp += [band.cmp_time(r.loc["proposed", "t_recover"], r["t_recover"].drop("proposed").min())]  # sooner
+    for p, v, ne in T.cells(paths=["square"]):
+        cmp = [-band.cmp(T("u_corner", p, "proposed", v, ne), T.best_other("u_corner", p, v, ne, pick=max))]  # larger
+        cmp += [band.cmp_time(T("t_recover", p, "proposed", v, ne), T.best_other("t_recover", p, v, ne))]  # sooner
         n, wins, ties = n + 2, wins + cmp.count(-1), ties + cmp.count(0)
-    top = d[(d.speed == d.speed.max()) & ~d.neso].set_index("strategy")
+    top = T.speeds["square"][-1]
+    at = lambda f, c: T(f, "square", c, top, False)  # noqa: E731
     return _verdict(wins, ties, n - wins - ties), (
-        f"{_counts(wins, ties, n)} comparisons as claimed; at {d.speed.max()} m/s without NESO, corner peak |u| [V] "
-        + ", ".join(f"{c} {top.loc[c, 'u_corner']:.3g}" for c in STRATEGIES)
+        f"{_counts(wins, ties, n)} comparisons as claimed; at {top} m/s without NESO, corner peak |u| [V] "
+        + ", ".join(f"{c} {at('u_corner', c):.3g}" for c in STRATEGIES)
         + "; mean recovery [s] "
-        + ", ".join(f"{c} {top.loc[c, 't_recover']:.2f}" for c in STRATEGIES)
+        + ", ".join(f"{c} {at('t_recover', c):.2f}" for c in STRATEGIES)
     )
 
 
-def c_neso_where(F, band=EXACT):
-    """4.4: NESO's reduction of RMS_xy is larger at the highest speed than at the lowest (every path and
-    strategy) and larger on the eight and the square than on the circle (every strategy, mean over speeds)."""
+def _majority(wins: int, ties: int, losses: int):
+    """holds when most decided comparisons go the claim's way, fails when most go against it, else a tie."""
+    return True if wins > losses else (False if losses > wins else TIE)
+
+
+def c_neso_where(F, band=EXACT, every=False):
+    """4.4: NESO's reduction of RMS_xy larger at the highest speed than at the lowest (each path and strategy)
+    and larger on the eight and the square than on the circle (each strategy, mean over speeds): as the
+    sentence says it, in most of these comparisons (a majority of those decided); every=True: the stricter
+    reading, in all of them."""
+    T = cells_of(F)
     wins = ties = n = 0
     gain = {}
-    for (traj, c), g in F.groupby(["trajectory", "strategy"]):
-        d = g.pivot_table(index="speed", columns="neso", values="RMS_xy")
-        rs = [band.ratio(row[True], row[False]) for _, row in d.iterrows()]  # on / off and its error
-        gain[traj, c] = [(1 - r, e) for r, e in rs]
-        (lo, elo), (hi, ehi) = gain[traj, c][0], gain[traj, c][-1]
-        cm = band.cmp(hi, lo, ehi, elo)
-        n, wins, ties = n + 1, wins + (cm > 0), ties + (cm == 0)
+    for p in T.paths:
+        for c in STRATEGIES:
+            rs = [band.ratio(T("RMS_xy", p, c, v, True), T("RMS_xy", p, c, v, False)) for v in T.speeds[p]]
+            gain[p, c] = [(1 - r, e) for r, e in rs]  # on / off and its error
+            (lo, elo), (hi, ehi) = gain[p, c][0], gain[p, c][-1]
+            cm = band.cmp(hi, lo, ehi, elo)
+            n, wins, ties = n + 1, wins + (cm > 0), ties + (cm == 0)
     for c in STRATEGIES:
         circ = np.mean([x for x, _ in gain["circle", c]]), np.mean([e for _, e in gain["circle", c]])
-        for traj in ("eight", "square"):
-            m = np.mean([x for x, _ in gain[traj, c]]), np.mean([e for _, e in gain[traj, c]])
+        for p in ("eight", "square"):
+            m = np.mean([x for x, _ in gain[p, c]]), np.mean([e for _, e in gain[p, c]])
             cm = band.cmp(m[0], circ[0], m[1], circ[1])
             n, wins, ties = n + 1, wins + (cm > 0), ties + (cm == 0)
     shown = ", ".join(f"{c} " + "/".join(f"{100 * x:.2g}" for x, _ in gain["square", c]) for c in STRATEGIES)
-    return _verdict(wins, ties, n - wins - ties), (
+    verdict = _verdict(wins, ties, n - wins - ties) if every else _majority(wins, ties, n - wins - ties)
+    return verdict, (
         f"{_counts(wins, ties, n)} comparisons as claimed; NESO's RMS_xy reduction [%] on the square by speed: {shown}"
     )
+
+
+def c_neso_where_all(F, band=EXACT):
+    return c_neso_where(F, band, every=True)
 
 
 def c_neso_estimates(F, band=EXACT):
     """Section 3.2.1 in closed loop: inside the disturbance window NESO's x3^ follows F_m within NESO_TOL
     (relative RMS, the worse channel) in every run."""
-    e = F["neso_err"]
-    if e.isna().all():
+    T = cells_of(F)
+    e = {(p, s, v, ne): T("neso_err", p, s, v, ne) for p, v, ne in T.cells() for s in STRATEGIES}
+    known = {k: x for k, x in e.items() if not math.isnan(x)}
+    if not known:
         return None, "no disturbance inside the window"
-    ok = int((e < NESO_TOL).sum())
-    worst = F.loc[e.idxmax()]
-    where = f"{worst.trajectory} {worst.strategy} {worst.speed} m/s, NESO {'on' if worst.neso else 'off'}"
-    return bool(ok == e.notna().sum()), (
-        f"relative RMS error of x3^ below {NESO_TOL:g} in {ok}/{int(e.notna().sum())} runs; "
-        f"median {e.median():.3g}, worst {e.max():.3g} ({where})"
+    ok = sum(x < NESO_TOL for x in known.values())
+    (p, s, v, ne), worst = max(known.items(), key=lambda kv: kv[1])
+    return ok == len(known), (
+        f"relative RMS error of x3^ below {NESO_TOL:g} in {ok}/{len(known)} runs; "
+        f"median {np.median(list(known.values())):.3g}, worst {worst:.3g} "
+        f"({p} {s} {v} m/s, NESO {'on' if ne else 'off'})"
     )

@@ -15,32 +15,17 @@ answers.  sensitivity.py and search.py evaluate the same claims under the other 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pandas as pd
 
 from ..outputs import write_text
-from .band import EXACT, PAPER_BAND, TIE, Band, default_band
-from .claim_functions import (
-    c_corner_response,
-    c_fastest,
-    c_group2_early_oscillation,
-    c_group2_square,
-    c_low_speed_advantage,
-    c_lowest_with,
-    c_lowest_without,
-    c_neso_estimates,
-    c_neso_reduces,
-    c_neso_where,
-    c_neso_window,
-    c_second_turn,
-    c_speed,
-    c_square_oscillation,
-    c_velocity_fastest,
-)
+from . import claim_functions as cf
+from .band import EXACT, PAPER_BAND, TIE, Band, load_band
 from .features import feature_table, load_results, paper_features
 
 
@@ -57,6 +42,10 @@ class Claim:
     evaluate: Callable[[pd.DataFrame, Band], tuple[bool | str | None, str]] | None = None
     judged_by: str = "runs"
     test: str = ""
+    # a stricter reading than the sentence (shown beside the sentence's verdict, never instead of it)
+    strict: Callable[[pd.DataFrame, Band], tuple[bool | str | None, str]] | None = None
+    # judged on the paper's tables also without the cells D-TABLES suspects were never rerun with NESO
+    paper_clean: bool = False
 
     def __post_init__(self):
         if not self.test:  # the claims judged on our runs are verified by tests/test_claims.py
@@ -68,47 +57,72 @@ CLAIMS = [
         "C1",
         "Abstract; 4.4",
         "Without NESO the proposed strategy has the lowest RMS at all speeds and on all paths",
-        c_lowest_without,
+        cf.c_lowest_without,
     ),
-    Claim("C2", "4.4", "With NESO the proposed strategy still has the lowest RMS in all cases", c_lowest_with),
-    Claim("C3", "4.4", "Adding NESO generally decreases the errors of all strategies", c_neso_reduces),
-    Claim("C4", "4.1 (Fig. 6d-f)", "NESO significantly reduces the impact of the disturbance", c_neso_window),
-    Claim("C5", "4.1-4.4", "Tracking accuracy of all strategies decreases as the speed increases", c_speed),
+    Claim("C2", "4.4", "With NESO the proposed strategy still has the lowest RMS in all cases", cf.c_lowest_with),
+    Claim(
+        "C3", "4.4", "Adding NESO generally decreases the errors of all strategies", cf.c_neso_reduces, paper_clean=True
+    ),
+    Claim(
+        "C4",
+        "4.1 (Fig. 6d-f)",
+        "NESO significantly reduces the impact of the disturbance (judged per strategy, where the disturbance "
+        "visibly raises its error)",
+        cf.c_neso_window,
+    ),
+    Claim("C5", "4.1-4.4", "Tracking accuracy of all strategies decreases as the speed increases", cf.c_speed),
     Claim(
         "C6",
         "Abstract; 4.1-4.3",
-        "The proposed strategy converges to the trajectory fastest, followed by Group 1",
-        c_fastest,
+        "The proposed strategy converges to the trajectory fastest (on the circle followed by Group 1)",
+        cf.c_fastest,
+        strict=cf.c_fastest_every_path,
     ),
-    Claim("C7", "4.1 (Fig. 7)", "The proposed dynamic controller tracks the target speed fastest", c_velocity_fastest),
+    Claim(
+        "C7", "4.1 (Fig. 7)", "The proposed dynamic controller tracks the target speed fastest", cf.c_velocity_fastest
+    ),
     Claim(
         "C8",
         "4.3",
         "On the right-angle path both baselines oscillate, more so at higher speed; the proposed is more stable",
-        c_square_oscillation,
+        cf.c_square_oscillation,
+        strict=cf.c_square_oscillation_every_step,
     ),
-    Claim("C9", "4.3-4.4", "Group 2 deteriorates most on the right-angle path at high speed", c_group2_square),
-    Claim("C10", "4.4", "The proposed strategy's advantage is largest at low speed", c_low_speed_advantage),
+    Claim("C9", "4.3-4.4", "Group 2 deteriorates most on the right-angle path at high speed", cf.c_group2_square),
+    Claim("C10", "4.4", "The proposed strategy's advantage is largest at low speed", cf.c_low_speed_advantage),
     Claim(
         "C11",
         "4.1",
         "On the circle Group 2 oscillates most in the early stage, more at higher speed, and converges last",
-        c_group2_early_oscillation,
+        cf.c_group2_early_oscillation,
     ),
-    Claim("C12", "4.3", "Passing the second right-angle turn, Group 2 deteriorates further", c_second_turn),
+    Claim("C12", "4.3", "Passing the second right-angle turn, Group 2 deteriorates further", cf.c_second_turn),
     Claim(
         "C13",
         "4.3 (Fig. 18)",
         "At the right angles the proposed law gives a larger control output and a shorter response",
-        c_corner_response,
+        cf.c_corner_response,
     ),
     Claim(
         "C14",
         "4.4",
         "NESO's error reduction is largest at high speed and on the complex (eight, right-angle) paths",
-        c_neso_where,
+        cf.c_neso_where,
+        strict=cf.c_neso_where_all,
     ),
-    Claim("C15", "3.2.1", "In closed loop the NESO estimates the lumped disturbance F_m", c_neso_estimates),
+    Claim("C15", "3.2.1", "In closed loop the NESO estimates the lumped disturbance F_m", cf.c_neso_estimates),
+    Claim(
+        "C17",
+        "4.1-4.3 ('higher tracking accuracy')",
+        "After convergence, outside the disturbance window, the proposed strategy tracks most accurately",
+        cf.c_accuracy_steady,
+    ),
+    Claim(
+        "C18",
+        "4.1 (zoomed plots)",
+        "Inside the disturbance window the proposed strategy still tracks most accurately",
+        cf.c_accuracy_window,
+    ),
 ]
 
 # The claims of the proofs, judged by the theory checks (analysis/theory.py), and those judged on a study.
@@ -167,29 +181,45 @@ BY_ID = {c.id: c for c in LEDGER}
 EXPECTED = {
     "C1": (
         "fails",
-        "Group 2 has the lower RMS_xy on the circle and the eight at 1.0 m/s (circle 0.5 m/s: a tie), "
-        "Group 1 the lower RMS_theta on the eight at 1.0 m/s",
+        "the proposed law is lowest in 14 of the 18 NESO-off cell-metrics: Group 2 on the circle and the eight "
+        "at 1.0 m/s in RMS_xy, Group 1 on the eight at 1.0 m/s in RMS_theta (as in the paper's Tables 4, 7)",
     ),
     "C2": ("fails", "the same cells as C1: under the lumped disturbance NESO moves no RMS beyond the band"),
-    "C3": ("fails", "NESO's effect on RMS is inside the tie band for nearly every comparison (lumped reading)"),
-    "C4": ("holds", "inside the window NESO cuts the baselines' error where the disturbance shows"),
-    "C5": ("fails", "Group 2 on the square: RMS_xy at 0.3 m/s is below that at 0.15 m/s, with and without NESO"),
-    "C6": ("fails", "Group 2 reaches 0.05 m first in most runs; the proposed law only on about half of them"),
+    "C3": (
+        "fails",
+        "NESO's effect on whole-run RMS is inside the tie band in every comparison (lumped reading); the claim "
+        "needs strict decreases",
+    ),
+    "C4": (
+        "holds",
+        "NESO cuts the in-window error of Group 1 and Group 2 by more than 20 % wherever the disturbance shows; "
+        "the proposed law shows no disturbance and is not judged",
+    ),
+    "C5": ("fails", "two of the 18 series do not grow with speed (within the band)"),
+    "C6": ("fails", "the proposed law reaches 0.05 m first in fewer than half of the runs"),
     "C7": ("holds", "the predefined-time sliding surface settles e_V first in every run"),
-    "C8": ("fails", "Group 1's overshoot does not grow monotonically with speed"),
+    "C8": (
+        "holds",
+        "the sentence (top against lowest speed): both baselines overshoot more at 0.6 than at 0.15 m/s and the "
+        "proposed least; the stricter every-step test fails (Group 1 is not monotone)",
+    ),
     "C9": ("fails", "Group 1, not Group 2, has the highest RMS_xy on the square at 0.6 m/s"),
     "C10": ("holds", "proposed / best-baseline RMS ratio is smallest at the lowest speed on every path"),
     "C11": ("fails", "Group 2 swings most early on, but less at higher speed, and it does not converge last"),
-    "C12": (
+    "C12": ("fails", "after the second turn Group 1's error is the highest, Group 2's is never the highest"),
+    "C13": ("holds", "the proposed law's corner peaks are the largest and it recovers first"),
+    "C14": (
+        "tie",
+        "NESO's RMS reductions are inside the tie band in 13 of the 15 comparisons (lumped reading), so no "
+        "majority either way",
+    ),
+    "C15": ("holds", "x3^ follows F_m to within the NESO tolerance inside the window in every run"),
+    "C17": (
         "fails",
-        "after the second turn Group 1's error is the highest; Group 2 is between Group 1 and the proposed",
+        "after convergence the proposed law is lowest in only part of the cell-metrics: its whole-run lead comes "
+        "partly from the initial transient",
     ),
-    "C13": (
-        "holds",
-        "the proposed law's corner peaks are the largest (about 280 V, unsaturated) and it recovers first",
-    ),
-    "C14": ("fails", "NESO's RMS reduction is inside the tie band nearly everywhere under the lumped reading"),
-    "C15": ("holds", "x3^ follows F_m to within about 6-9 % RMS inside the window in every run"),
+    "C18": ("fails", "inside the window the proposed law is lowest in fewer than half of the cell-metrics"),
 }
 
 
@@ -200,25 +230,48 @@ def judge(claim: Claim, F: pd.DataFrame, band: Band = EXACT) -> tuple[str, str]:
     """(verdict, evidence) of one claim on a feature table: holds, fails, tie (every deciding comparison
     inside ``band``), n/a (cannot be judged, e.g. runs diverged), or NOT_IN_TABLES when the table lacks a
     feature the claim needs (the paper's tables hold RMS only)."""
-    if F[["RMS_xy", "RMS_theta"]].isna().any().any():
-        return "n/a", f"{int(F.RMS_xy.isna().sum())} runs diverged"
+    T = cf.cells_of(F)
+    diverged = sum(math.isnan(r["RMS_xy"]) or math.isnan(r["RMS_theta"]) for r in T.rows.values())
+    if diverged:
+        return "n/a", f"{diverged} runs diverged"
     try:
-        ok, evidence = claim.evaluate(F, band)
+        ok, evidence = claim.evaluate(T, band)
     except KeyError as exc:
         return NOT_IN_TABLES, f"needs {exc.args[0]}"
     return ({None: "n/a", TIE: TIE, True: "holds", False: "fails"}[ok]), evidence
 
 
+def strictly(claim: Claim) -> Claim:
+    """The claim judged by its stricter reading."""
+    return replace(claim, evaluate=claim.strict)
+
+
+def suspect_cells(P: pd.DataFrame) -> pd.DataFrame:
+    """The rows of the paper's feature table that D-TABLES suspects were never rerun with NESO: a strategy's
+    cells whose RMS_xy and RMS_theta the paper prints identically with and without NESO."""
+    key = ["trajectory", "strategy", "speed"]
+    w = P.pivot_table(index=key, columns="neso", values=["RMS_xy", "RMS_theta"])
+    same = (w[("RMS_xy", False)] == w[("RMS_xy", True)]) & (w[("RMS_theta", False)] == w[("RMS_theta", True)])
+    cells = set(same[same].index)
+    return P[[tuple(r) in cells for r in P[key].itertuples(index=False)]]
+
+
 def ledger(F: pd.DataFrame, band: Band = EXACT, paper: pd.DataFrame | None = None) -> pd.DataFrame:
-    """One row per claim: our verdict and evidence within ``band``; with ``paper`` (paper_features()) also
-    the verdict the same claim function gives on the paper's own Tables 3-8 (within PAPER_BAND)."""
+    """One row per claim: our verdict and evidence within ``band`` (and by the stricter reading where a claim
+    has one); with ``paper`` (paper_features()) also the verdict the same claim function gives on the
+    paper's own Tables 3-8 (within PAPER_BAND), with and without the cells D-TABLES suspects."""
     rows = []
+    clean = None if paper is None else paper.drop(suspect_cells(paper).index)
     for c in CLAIMS:
         verdict, evidence = judge(c, F, band)
         row = {"id": c.id, "source": c.source, "claim": c.text, "verdict": verdict, "evidence": evidence}
+        row["strict_verdict"], row["strict_evidence"] = judge(strictly(c), F, band) if c.strict else ("", "")
         row["band"] = band.describe()
         if paper is not None:
             row["paper_verdict"], row["paper_evidence"] = judge(c, paper, PAPER_BAND)
+            if c.paper_clean:
+                row["paper_verdict_clean"], row["paper_evidence_clean"] = judge(c, clean, PAPER_BAND)
+                row["suspect_rows"] = len(paper) - len(clean)
         row["test"] = c.test
         rows.append(row)
     return pd.DataFrame(rows)
@@ -228,11 +281,12 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", default="results/runs")
     ap.add_argument("--out", default="results/claims.csv")
+    ap.add_argument("--reading", default="default", help="whose measured band (results/bands.csv) to judge in")
     a = ap.parse_args(argv)
     runs = load_results(a.results)
     F = feature_table(runs)
     dt = {r.config["sim"]["record_dt"] for r in runs.values()}  # settling times carry one record interval
-    band = default_band(float(max(dt)))  # the step error of the default step, whatever step the runs used
+    band = load_band(a.reading, float(max(dt)))
     L = ledger(F, band, paper_features())
     write_text(a.out, L.to_csv(index=False))
     write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.6g"))

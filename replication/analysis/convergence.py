@@ -16,30 +16,34 @@ import sys
 
 import pandas as pd
 
-from ..engine.params import SimParams
+from ..engine.params import RunParams, SimParams
 from ..engine.result import run_name
-from ..engine.simulation import SimulationDiverged
 from ..outputs import write_text
 from ..paper import cells
-from ..running.batch import run_many
-from ..running.compose import compose_all, table_overrides
+from ..running.compose import cell_key, compose_all, table_overrides
+from .band import FAMILIES
+from .store import features_of
 
 TOLERANCE = 0.01
+# the values whose convergence the error bands need (band.FAMILIES)
+FEATURES = [f for fam in FAMILIES.values() for f in fam]
 
 
 def study(steps: list[float], extra: list[str], workers: int = 2) -> pd.DataFrame:
     rows = []
     for h in steps:
         cfgs = compose_all(table_overrides([f"sim.step={h!r}", *extra]))
-        for cfg, res in zip(cfgs, run_many(cfgs, workers, keep_going=True)):
-            diverged = isinstance(res, SimulationDiverged)
+        feats = features_of([RunParams.from_cfg(c) for c in cfgs], workers, f"convergence h = {h:g} s")
+        for cfg, f in zip(cfgs, feats):
+            diverged = math.isnan(f["RMS_xy"])
             rows.append(
                 {
                     "run": str(cfg.run_name),
+                    **dict(zip(("trajectory", "strategy", "speed", "neso"), cell_key(cfg))),
                     "step": h,
                     "default": h == SimParams().step,
                     "diverged": diverged,
-                    **{k: math.nan if diverged else res.metrics[k] for k in ("RMS_xy", "RMS_theta")},
+                    **{k: f.get(k, math.nan) for k in FEATURES},
                 }
             )
     # rows in the tables' cell order (the sweep's job order is Hydra's, alphabetical for glob(*))

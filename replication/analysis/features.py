@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from ..engine.result import SimResult, load_cell
-from ..model.metrics import settle_time
+from ..model.metrics import disturbance_window, interval_rms, settle_time
 from ..paper import PAPER_TABLES, PATHS, STRATEGIES, cells
 
 POS_TOL = 0.05  # [m]   position error that counts as "converged"
@@ -31,8 +31,11 @@ def features(res: SimResult) -> dict:
     osc_early     back-and-forth of the heading error over the same initial period: its total variation
                   minus its net change [rad] (0 for a monotone transient; Section 4.1's "oscillation in
                   the early control stages")
-    win_err, pre_err  RMS position error [m] inside the disturbance window and in an equally long
-                  window just before it
+    win_err, win_theta   RMS position [m] and heading [rad] error inside the disturbance window
+    pre_err       RMS position error [m] in an equally long window just before it
+    steady_xy, steady_theta  RMS position [m] and heading [rad] error after convergence: from the run's own
+                  t_pos (from the window's end if it never settled before the window) to the end, outside
+                  the window (the accuracy that whole-run RMS, dominated by the initial transient, hides)
     neso_err      NESO's relative RMS estimation error of F_m inside the window, the worse channel:
                   RMS(x3^ - F_m) / RMS(F_m) (the observer always runs, so with or without feedforward)
     u_peak        max |u_r|, |u_l| over the run [V]
@@ -41,28 +44,35 @@ def features(res: SimResult) -> dict:
     u_corner      max |u| within CORNER_WINDOW after each corner, the largest over the corners [V]
     t_recover     mean over the corners of the time until the position error stays below POS_TOL for
                   the rest of that side [s] (inf: never)
+    The interval RMS values come from the running integrals the integrator records (exact between records).
     """
     s, cfg = res.signals, res.config
     t = s["t"]
     T = t[-1]
-    t1, t2 = cfg["disturbance"]["t1"] * T, cfg["disturbance"]["t2"] * T
+    t1, t2 = disturbance_window(cfg["disturbance"], T)
     square = cfg["trajectory"]["name"] == "square"
     pre = initial_period(t, cfg)
     pos = np.hypot(s["e_x"], s["e_y"])
     win = (t >= t1) & (t < t2)
-    before = (t >= 2 * t1 - t2) & (t < t1)
-    rms = lambda m: float(np.sqrt(np.mean(pos[m] ** 2))) if m.any() else math.nan  # noqa: E731
+    xy = lambda *iv: interval_rms(t, s["int_e_xy2"], iv)  # noqa: E731
+    th = lambda *iv: interval_rms(t, s["int_e_th2"], iv)  # noqa: E731
     u = np.maximum(np.abs(s["u_r"]), np.abs(s["u_l"]))
     eth = s["e_theta"][pre]
+    t_pos = settle_time(t[pre], pos[pre], POS_TOL)
+    start = t_pos if math.isfinite(t_pos) else t2
+    steady = [(start, min(t1, T) if start < t1 else start), (max(start, t2), T)]
     out = {
         "RMS_xy": res.metrics["RMS_xy"],
         "RMS_theta": res.metrics["RMS_theta"],
-        "t_pos": settle_time(t[pre], pos[pre], POS_TOL),
+        "t_pos": t_pos,
         "t_vel": max(settle_time(t[pre], s["e_v"][pre], VEL_TOL), settle_time(t[pre], s["e_omega"][pre], VEL_TOL)),
         "overshoot": float(max(0.0, -s["e_theta"].min())),
         "osc_early": float(np.abs(np.diff(eth)).sum() - abs(eth[-1] - eth[0])) if len(eth) > 1 else math.nan,
-        "win_err": rms(win),
-        "pre_err": rms(before),
+        "win_err": xy((t1, t2)),
+        "win_theta": th((t1, t2)),
+        "pre_err": xy((2 * t1 - t2, t1)),
+        "steady_xy": xy(*steady),
+        "steady_theta": th(*steady),
         "neso_err": _neso_error(s, win),
         "u_peak": float(u.max()),
     }
@@ -74,7 +84,7 @@ def features(res: SimResult) -> dict:
 def initial_period(t: np.ndarray, cfg: dict) -> np.ndarray:
     """Mask of the initial transient of a run recorded at t [s]: before the disturbance window opens and,
     on the square, before the first corner (where the settling times of the ledger are measured)."""
-    end = cfg["disturbance"]["t1"] * t[-1]
+    end = disturbance_window(cfg["disturbance"], t[-1], when_off=True)[0]
     if cfg["trajectory"]["name"] == "square":
         end = min(end, cfg["trajectory"]["side"] / cfg["speed"])
     return t < end
@@ -109,12 +119,17 @@ def _corners(t, pos, u, side_time: float) -> dict:
 
 def feature_table(results: dict) -> pd.DataFrame:
     """results: {(trajectory, strategy, speed, neso): SimResult or None (diverged)} -> one row per run."""
-    rows = []
-    for (traj, ctrl, speed, neso), res in results.items():
-        f = features(res) if isinstance(res, SimResult) else {"RMS_xy": math.nan, "RMS_theta": math.nan}
-        rows.append({"trajectory": traj, "strategy": ctrl, "speed": speed, "neso": neso, **f})
-    # the catalog's cell order whatever order the runs came in (ties are then broken the same way)
-    return _cell_order(pd.DataFrame(rows))
+    return feature_frame([(k, features(r) if isinstance(r, SimResult) else None) for k, r in results.items()])
+
+
+def feature_frame(rows: list[tuple[tuple, dict | None]]) -> pd.DataFrame:
+    """[((trajectory, strategy, speed, neso), features or None for a diverged run)] -> one row per run, in the
+    tables' cell order whatever order the runs came in (ties are then broken the same way)."""
+    out = []
+    for (traj, ctrl, speed, neso), f in rows:
+        f = f if f is not None else {"RMS_xy": math.nan, "RMS_theta": math.nan}
+        out.append({"trajectory": traj, "strategy": ctrl, "speed": speed, "neso": neso, **f})
+    return _cell_order(pd.DataFrame(out))
 
 
 def _cell_order(F: pd.DataFrame) -> pd.DataFrame:

@@ -12,7 +12,7 @@ a factor that does not steer a cell alone does not steer it in combination eithe
 is one (cell, subset of its steering factors): 3,024 runs instead of 1024 x 54.  Each is simulated once and
 reduced to its features; the readings are assembled from them.
 
-Per reading (every comparison within the measured tie band, claims.default_band; the paper's values
+Per reading (every comparison within the measured tie band, band.load_band; the paper's values
 within claims.PAPER_BAND):
     best, best_tied      cell-metrics (of 36) where the proposed strategy is lowest / tied for lowest
     agree, agree_tied    cell-metrics where our lowest strategy is the paper's / the two tie sets overlap
@@ -28,24 +28,26 @@ cells each factor steers), results/readings_best_fit.csv (the
 from __future__ import annotations
 
 import argparse
+import functools
 import itertools
-import math
 import sys
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from ..engine.params import RunParams
-from ..engine.result import SimResult
 from ..layout import CONF_DIR
 from ..outputs import write_text
+from ..paper import METRICS, STRATEGIES
 from ..paper import N_CELL_METRICS as N
-from ..paper import STRATEGIES
-from ..running.batch import simulate_many
 from ..running.compose import cell_key, compose_all, table_overrides
-from .band import default_band
-from .features import features, paper_features
-from .readings import FACTORS, METRICS, NAMES, best_fit_yaml, best_reading, score
+from .band import BANDS_CSV, reading_band
+from .claim_functions import Cells, cells_of
+from .claims import CLAIMS, judge
+from .features import feature_frame, paper_features
+from .readings import FACTORS, NAMES, best_fit_yaml, cell_scores, choose, generalises, held_out, summary
+from .store import features_of
 
 
 def steering(cells_overrides: list[list[str]]) -> list[tuple[int, ...]]:
@@ -67,18 +69,11 @@ def distinct_runs(cells_overrides, steer) -> list[tuple[int, tuple[int, ...]]]:
     return runs
 
 
-def simulate(cells_overrides, runs, workers: int, chunk: int = 96) -> dict:
-    """{(cell index, active factors): features (diverged: RMS nan)}; signals are dropped chunk by chunk."""
-    out = {}
-    for i in range(0, len(runs), chunk):
-        part = runs[i : i + chunk]
-        sets = [cells_overrides[k] + [o for j in sub for o in FACTORS[j].overrides] for k, sub in part]
-        params = [RunParams.from_cfg(c) for c in compose_all(sets)]
-        results = simulate_many(params, [" ".join(s) for s in sets], workers, keep_going=True)
-        for key, res in zip(part, results):
-            out[key] = features(res) if isinstance(res, SimResult) else {m: math.nan for m in METRICS}
-        print(f"[readings] {min(i + chunk, len(runs))}/{len(runs)} runs", file=sys.stderr, flush=True)
-    return out
+def simulate(cells_overrides, runs, workers: int) -> dict:
+    """{(cell index, active factors): features (diverged: RMS nan)}, from the run store (store.py)."""
+    sets = [cells_overrides[k] + [o for j in sub for o in FACTORS[j].overrides] for k, sub in runs]
+    params = [RunParams.from_cfg(c) for c in compose_all(sets)]
+    return dict(zip(runs, features_of(params, workers, "readings")))
 
 
 def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
@@ -93,24 +88,27 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         f"[readings] {len(FACTORS)} factors, {2 ** len(FACTORS)} readings, {len(runs)} distinct runs", file=sys.stderr
     )
     feats = simulate(cells_overrides, runs, workers)
-    band, P = default_band(float(cfgs[0].sim.record_dt), float(cfgs[0].sim.step)), paper_features()
-    rows, tables = [], {}
-    for bits in itertools.product((0, 1), repeat=len(FACTORS)):
+    dt, bands, P = float(cfgs[0].sim.record_dt), pd.read_csv(BANDS_CSV), cells_of(paper_features())
+    band_of = functools.cache(lambda flips: reading_band(list(flips), dt, bands))
+    rows, A, B, L = [], [], [], []
+    for bits in itertools.product((0, 1), repeat=len(FACTORS)):  # the defaults first
         on = {i for i, b in enumerate(bits) if b}
-        F = pd.DataFrame(
-            [
-                {
-                    "trajectory": t,
-                    "strategy": s,
-                    "speed": v,
-                    "neso": n,
-                    **feats[(k, tuple(i for i in steer[k] if i in on))],
-                }
-                for k, (t, s, v, n) in enumerate(keys)
-            ]
-        )
-        tables[bits] = F
-        rows.append({**dict(zip(NAMES, bits)), "changes": len(on), **score(F, P, band)})
+        band = band_of(tuple(NAMES[i] for i in sorted(on)))
+        T = Cells.of([(key, feats[(k, tuple(i for i in steer[k] if i in on))]) for k, key in enumerate(keys)])
+        agree, best, logs = cell_scores(T, P, band)
+        A.append(agree), B.append(best), L.append(logs)
+        row = {**dict(zip(NAMES, bits)), "changes": len(on), **summary(agree, best, logs)}
+        rows.append(row | {c.id: judge(c, T, band)[0] for c in CLAIMS})
+    print(f"[readings] {len(rows)} readings scored", file=sys.stderr, flush=True)
+    R = pd.DataFrame(rows)
+    A, L, changes = np.array(A), np.array(L), R.changes.to_numpy()
+    log_tie = band_of(()).rel  # the defaults' relative error of an RMS value: its error of a log ratio
+    pick = choose(A, L, changes, log_tie)
+    cv = held_out(A, L, changes, log_tie)
+    cv = pd.concat([cv, pd.DataFrame([{"train": "all", "test": "-", **pick}])], ignore_index=True)
+    bits = tuple(int(R.loc[pick["chosen"], n]) for n in NAMES)
+    on = {i for i, b in enumerate(bits) if b}
+    best_fit = [(key, feats[(k, tuple(i for i in steer[k] if i in on))]) for k, key in enumerate(keys)]
     factors = pd.DataFrame(
         {
             "factor": f.name,
@@ -125,7 +123,8 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         }
         for i, f in enumerate(FACTORS)
     )
-    return pd.DataFrame(rows), tables, factors
+    cv["chosen_flips"] = [" ".join(n for n in NAMES if R.loc[int(c), n]) or "(defaults)" for c in cv.chosen]
+    return R, cv, best_fit, factors
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -133,16 +132,22 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="results/readings.csv")
     ap.add_argument("--workers", type=int, default=2)
     a = ap.parse_args(argv)
-    R, tables, factors = search(a.workers)
-    best = best_reading(R)
-    F = tables[tuple(int(best[n]) for n in NAMES)]
-    write_text(a.out, R.to_csv(index=False, float_format="%.6g"))
-    write_text(Path(a.out).with_name("readings_factors.csv"), factors.to_csv(index=False))
+    R, cv, best_fit, factors = search(a.workers)
+    out = Path(a.out)
+    write_text(out, R.to_csv(index=False, float_format="%.6g"))
+    write_text(out.with_name("readings_factors.csv"), factors.to_csv(index=False))
+    write_text(out.with_name("readings_cv.csv"), cv.to_csv(index=False, float_format="%.6g"))
+    F = feature_frame(best_fit)
     write_text(
-        "results/readings_best_fit.csv", F[["trajectory", "strategy", "speed", "neso", *METRICS]].to_csv(index=False)
+        out.with_name("readings_best_fit.csv"),
+        F[["trajectory", "strategy", "speed", "neso", *METRICS]].to_csv(index=False),
     )
+    best = R.loc[int(cv[cv.train == "all"].chosen.iloc[0])]
     write_text(CONF_DIR / "reading" / "best_fit.yaml", best_fit_yaml(best))
-    print(f"best reading: {[n for n in NAMES if best[n]]}: agree {best.agree}/{N}, proposed best {best.best}/{N}")
+    print(
+        f"best-fit reading: {[n for n in NAMES if best[n]]}: agree {best.agree}/{N}, median |log| {best.med_log:.3f}; "
+        f"generalises: {generalises(cv[cv.train != 'all'])}"
+    )
     return 0
 
 

@@ -3,8 +3,9 @@
     python -m replication sensitivity [--out results/sensitivity.csv]
 
 For each alternative reading (one deviation of REPORT.md at a time, everything else at its default) the
-54 table runs are simulated again and every claim of claims.py re-evaluated.  The result is the
-choice x claim -> verdict table of REPORT.md.
+54 table runs are simulated again (or taken from the run store, which the reading search fills with most
+of them) and every claim of claims.py re-evaluated within the variant's own measured band (errors.py,
+band.py).  The result is the choice x claim -> verdict table of REPORT.md.
 """
 
 from __future__ import annotations
@@ -14,15 +15,15 @@ import sys
 
 import pandas as pd
 
-from ..engine.result import SimResult
+from ..engine.params import RunParams
 from ..outputs import write_text
 from ..paper import STRATEGIES
-from ..running.batch import run_many
 from ..running.compose import cell_key, compose_all, table_overrides
-from .band import default_band
+from .band import load_band
 from .claims import ledger
-from .features import feature_table
+from .features import feature_frame
 from .readings import FACTORS
+from .store import features_of
 
 ALL = STRATEGIES
 # (deviation id, description, overrides, strategies they apply to, trajectories they apply to): the
@@ -34,6 +35,9 @@ VARIANTS = [
     ("D-DIST", "disturbance enters as wheel torques", ["disturbance.entry=wheel_torque"], ALL, None),
     ("D-DIST", "disturbance window [0.1, 0.3]", ["disturbance.t1=0.1", "disturbance.t2=0.3"], ALL, None),
     ("D-DIST", "no disturbance", ["disturbance.enabled=false"], ALL, None),
+    # the noise's sample time: in the search only if it moves a verdict (REPORT section 10.1 says whether)
+    ("D-DIST", "noise drawn at every step (not every 0.1 s)", ["+noise=step"], ALL, None),
+    ("D-DIST", "force entry, noise drawn at every step", ["reading.disturbance_entry=force", "+noise=step"], ALL, None),
     ("D-TSIM", "two laps", ["sim.laps=2"], ALL, None),
     ("D-SAT", "sign instead of sat (layer 0)", ["controller.dynamic.sat_layer=0.0"], ("proposed",), None),
     ("D-SAT", "wide sat layer 0.2", ["controller.dynamic.sat_layer=0.2"], ("proposed",), None),
@@ -42,17 +46,22 @@ VARIANTS = [
 ]
 
 
-def evaluate(overrides: list[str], strategies, trajectory) -> pd.DataFrame:
+def variant_sets(variant) -> list[list[str]]:
+    """The 54 table runs' override sets under one variant (its overrides on the runs it applies to)."""
+    _, _, overrides, strategies, trajectory = variant
     sets = []
     for o, cfg in zip(table_overrides(), compose_all(table_overrides())):
         traj, ctrl = cell_key(cfg)[:2]
         applies = ctrl in strategies and (trajectory is None or traj == trajectory)
         sets.append(o + (overrides if applies else []))
-    cfgs = compose_all(sets)
-    results = run_many(cfgs, keep_going=True)
-    runs = {cell_key(c): (r if isinstance(r, SimResult) else None) for c, r in zip(cfgs, results)}
-    sim = cfgs[0].sim  # the band at the step the runs used
-    return ledger(feature_table(runs), default_band(float(sim.record_dt), float(sim.step)))
+    return sets
+
+
+def evaluate(variant, band) -> pd.DataFrame:
+    """The ledger of the 54 table runs under one variant (runs from the run store, store.py)."""
+    cfgs = compose_all(variant_sets(variant))
+    feats = features_of([RunParams.from_cfg(c) for c in cfgs], label=f"sensitivity {variant[1]}")
+    return ledger(feature_frame([(cell_key(c), f) for c, f in zip(cfgs, feats)]), band)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -60,8 +69,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="results/sensitivity.csv")
     a = ap.parse_args(argv)
     rows = []
-    for dev, desc, overrides, strategies, traj in VARIANTS:
-        L = evaluate(overrides, strategies, traj)
+    dt = float(compose_all([[]])[0].sim.record_dt)
+    for v in VARIANTS:
+        dev, desc, overrides, _, _ = v
+        # each variant within its own measured band (errors.py measures one per variant)
+        L = evaluate(v, load_band(f"variant:{desc}" if overrides else "default", dt))
         for r in L.itertuples():
             rows.append(
                 {

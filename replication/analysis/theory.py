@@ -15,6 +15,7 @@ Reduced closed loops, integrated with the package's one RK4 step (simulation.rk4
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import itertools
 import json
 import sys
@@ -183,6 +184,40 @@ def with_dynamic(**kw) -> RunParams:
     return RunParams(controller=ControllerParams("proposed", Theorem1Params(), PTNFTSMCParams(**kw)))
 
 
+def t3_readings() -> list[dict]:
+    """T3 under every combination of the search's factors that change the proposed dynamic law (the
+    placement of the reaching terms, the exponents, the floor): holds when S reaches its layer before T3
+    from every start, for every T3 of T3_GRID."""
+    from ..running.compose import compose_all
+    from .readings import FACTORS
+
+    base = RunParams.from_cfg(compose_all([["controller=proposed"]])[0]).controller.dynamic
+    steer = [
+        f
+        for f in FACTORS
+        if RunParams.from_cfg(compose_all([["controller=proposed", *f.overrides]])[0]).controller.dynamic != base
+    ]
+    out = []
+    for bits in itertools.product((0, 1), repeat=len(steer)):
+        on = [f for f, b in zip(steer, bits) if b]
+        cfg = compose_all([["controller=proposed", *(o for f in on for o in f.overrides)]])[0]
+        law = RunParams.from_cfg(cfg).controller.dynamic
+        fields = {f.name: getattr(law, f.name) for f in dataclasses.fields(law) if f.init and f.name != "T3"}
+        worst = []
+        for T3 in T3_GRID:
+            p = with_dynamic(T3=T3, **fields)
+            worst.append(max(r[0] for r in reach_times(p, law.sat_layer, 2 * T3 + 3.0)) / T3)
+        out.append(
+            {
+                "flips": " ".join(f.name for f in on) or "(defaults)",
+                **{f.name: int(b) for f, b in zip(steer, bits)},
+                "verdict": "holds" if max(worst) <= 1 else "fails",
+                "worst_over_T3": max(worst),
+            }
+        )
+    return out
+
+
 def measure() -> tuple[list[dict], dict]:
     """Rows of the theory table and the verdicts of the four theory claims of the ledger."""
     cases = initial_errors()
@@ -251,6 +286,7 @@ def measure() -> tuple[list[dict], dict]:
         + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows if "proof" in r["bound"])
         + "; reaching = nonsingular exceeds T3",
     )
+    verdict["T3_readings"] = t3_readings()
     # K2 (abstract, introduction): without k2 atan(e_y) in omega_c, e_y persists once e_x, e_theta are 0
     left = {
         k2: [abs(kinematic_run(with_kinematic(k2=k2), (0.0, ey, 0.0), K2_TIME)[-1, 2]) for ey in K2_EY0]
@@ -294,7 +330,11 @@ def main(argv: list[str] | None = None) -> int:
     write_text(a.out + ".md", markdown(rows))
     write_text(a.out + ".json", json.dumps(verdict, indent=1, sort_keys=True) + "\n")
     print(markdown(rows))
-    for k, (v, ev) in verdict.items():
+    for k, v in verdict.items():
+        if k.endswith("_readings"):
+            print(f"{k}: " + "; ".join(f"{r['flips']} {r['verdict']}" for r in v))
+            continue
+        v, ev = v
         print(f"{k}: {v} -- {ev}")
     return 0
 

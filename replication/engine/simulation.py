@@ -270,6 +270,7 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sampl
             r = i // rec_every
             rec_state[r, :] = x
             rec_out[r, :] = out
+            rec_out[r, Y.int_e_xy2], rec_out[r, Y.int_e_th2] = sq_xy, sq_th
         if i == n_steps:
             break
         um = inputs(t + RK4_C2 * h, f1, f2, p)  # RK4_C3 == RK4_C2: one reference for both

@@ -25,12 +25,13 @@ import numba as nb
 import numpy as np
 
 from ..schema import code, param, require
+from .metrics import disturbance_window
 from .plant import B_m_solve
 
 
 @dataclass(frozen=True)
 class DisturbanceParams:
-    """f_i ~ N(mean, variance) on [t1, t2] (fractions of the run), held for ``sample_time`` (D-DIST)."""
+    """f_i ~ N(mean, variance) on [t1, t2) (fractions of the run, or seconds), held for ``sample_time`` (D-DIST)."""
 
     enabled: bool = True
     # force: F = f [N, N m]; wheel_torque: F = (f1 / r, R f2 / r) as F_m of (7); lumped: F_m = f
@@ -38,11 +39,22 @@ class DisturbanceParams:
     mean: float = param(5.0)
     variance: float = param(0.1, ge=0)
     sample_time: float = param(0.1, gt=0, unit="s")  # zero-order hold (Simulink Random Number block default)
-    t1: float = param(0.4, ge=0, le=1, why="(fraction of the run)")  # window start
-    t2: float = param(0.6, ge=0, le=1, why="(fraction of the run)")  # window end
+    # the window [t1, t2): fractions of the run (the same part of every run) or seconds (the same times, as a
+    # Simulink model with a fixed stop time would have them; a run shorter than t2 sees part of it or none)
+    window: Literal["fraction", "seconds"] = "fraction"
+    t1: float = param(0.4, ge=0, why="(fraction of the run, or [s] with window=seconds)")  # window start
+    t2: float = param(0.6, ge=0, why="(fraction of the run, or [s] with window=seconds)")  # window end
 
     def check(self, prefix: str) -> None:
-        require(self.t1 <= self.t2, f"{prefix}.t2", self.t2, f"must satisfy t1 ({self.t1}) <= t2 <= 1")
+        top = "1" if self.window == "fraction" else "inf"
+        for key, v in (("t1", self.t1), ("t2", self.t2)):
+            require(
+                self.window != "fraction" or v <= 1,
+                f"{prefix}.{key}",
+                v,
+                "must satisfy 0 <= value <= 1 (fraction of the run; disturbance.window=seconds for times)",
+            )
+        require(self.t1 <= self.t2, f"{prefix}.t2", self.t2, f"must satisfy t1 ({self.t1}) <= t2 <= {top}")
         require(
             self.t1 < self.t2 or not self.enabled,
             f"{prefix}.t2",
@@ -67,7 +79,8 @@ def noise_sequence(params, duration: float) -> np.ndarray:
     rng = np.random.default_rng(params.seed)
     f = d.mean + np.sqrt(d.variance) * rng.standard_normal((n, 2))
     t = np.arange(n) * d.sample_time
-    active = (t >= d.t1 * duration - 1e-12) & (t < d.t2 * duration - 1e-12) & d.enabled
+    t1, t2 = disturbance_window(d, duration)
+    active = (t >= t1 - 1e-12) & (t < t2 - 1e-12) & d.enabled
     f[~active] = 0.0
     return f
 

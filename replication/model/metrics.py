@@ -7,6 +7,8 @@ x_e^2 + y_e^2 is the same in the world and the robot frame (R of (14) is a rotat
 used; theta_e is the wrapped heading error.  The integrals are accumulated by the simulation at every
 integration step (trapezoid rule); ``rms_of_signal`` recomputes them from recorded samples.
 
+The disturbance window of a run and the RMS over parts of it (from the recorded running integrals).
+
 Settling time (one definition for the theory checks, the claims and the studies): the first recorded time
 after which |y| <= tol holds to the end of the record; 0 if it always holds, ``inf`` ("never") if the last
 sample is still outside.
@@ -36,3 +38,26 @@ def settle_time(t: np.ndarray, y: np.ndarray, tol: float) -> float:
     if above.size == 0:
         return 0.0
     return math.inf if above[-1] == y.size - 1 else float(t[above[-1] + 1])
+
+
+def disturbance_window(d, duration: float, when_off: bool = False) -> tuple[float, float]:
+    """[t1, t2) [s] of the disturbance block ``d`` (DisturbanceParams or its config mapping) in a run of
+    ``duration`` [s]: t1, t2 are fractions of the run (window = "fraction") or seconds (window = "seconds"),
+    clipped to the run; (0, 0) when the disturbance is off, unless ``when_off`` (where it would be)."""
+    get = d.get if hasattr(d, "get") else lambda k, default=None: getattr(d, k, default)
+    if not (get("enabled", True) or when_off):
+        return 0.0, 0.0
+    scale = duration if get("window", "fraction") == "fraction" else 1.0
+    return min(get("t1") * scale, duration), min(get("t2") * scale, duration)
+
+
+def interval_rms(t: np.ndarray, integral: np.ndarray, intervals) -> float:
+    """RMS over the union of disjoint intervals [a, b) from a recorded running integral Int e^2 dt sampled at
+    t (the integrator's int_e_*2 signals: exact between records, linear between samples); nan if empty."""
+    total = length = 0.0
+    for a, b in intervals:
+        a, b = max(a, t[0]), min(b, t[-1])
+        if b > a:
+            total += float(np.interp(b, t, integral) - np.interp(a, t, integral))
+            length += b - a
+    return math.sqrt(max(total, 0.0) / length) if length > 0 else math.nan

@@ -72,6 +72,10 @@ OUTPUT_LAYOUT = (
     ("F_m_w", "rad/s^3", "lumped disturbance of (7)"),
     ("dv", "m/s^2", "body acceleration"),
     ("domega", "rad/s^2", "body acceleration"),
+    # written by the integrator at each record: the RMS integrals of (44) accumulated at every step, so that
+    # the RMS over any interval is exact between records (metrics.interval_rms)
+    ("int_e_xy2", "m^2 s", "running Int (e_x^2 + e_y^2) dt"),
+    ("int_e_th2", "rad^2 s", "running Int e_theta^2 dt"),
 )
 STATE_NAMES = tuple(n for n, _, _ in STATE_LAYOUT)
 OUT_NAMES = tuple(n for n, _, _ in OUTPUT_LAYOUT)
