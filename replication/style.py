@@ -1,12 +1,39 @@
-"""One figure style for Figures 4-18 and the study figures: 7.0 in wide (double column), 8 pt sans-serif,
-no LaTeX; strategies differ by line style as well as colour, so the figures read in greyscale.
-Imports matplotlib only (no numba, no Hydra)."""
+"""The one visual language of every figure of the package (Figures 4-18, the study figures, the readings
+figure, one run's figure).  Every colour a figure module uses comes from here (tests/test_style.py fails on a
+colour literal in a figure module).  The rules:
+
+- a **strategy** is colour + line style together (``LINES``, from conf/controller/*.yaml ``style``), so a
+  figure reads in greyscale too; the reference is black dotted;
+- **any other factor** (path, NESO, a swept key, a signal of one run) is shown by marker (``MARKERS``,
+  ``FACTOR_MARKERS``), filled against hollow, grey level (``GREYS``) or panel, never by another colour;
+- **failures** (diverged, never settled) go to a strip above the axes, as ``FAILED`` crosses in the
+  strategy's colour, never into the data area;
+- **maps**: one diverging map (``DIVERGING``, centred on 1 for a ratio, on 0 for a difference) whose two
+  ends (``BETTER``, ``WORSE``) also colour signed bars; over-range cells get ``OVER``;
+- **marks that are not data**: the disturbance window (``WINDOW``), the numerical floor (``FLOOR_BAND``),
+  limit and default lines (``INK``, ``LIMIT``).
+
+7.0 in wide (double column), 8 pt sans-serif, no LaTeX.  Imports matplotlib only when a map is asked for
+(no numba, no Hydra)."""
 
 from __future__ import annotations
 
 from . import layout
 
 WIDTH = 7.0  # in
+INK = "black"  # text, reference, limit and default lines
+GREYS = ("black", "0.45", "0.7")  # grey levels of a non-strategy factor, darkest first
+MUTED = "0.45"  # secondary text and annotations
+WINDOW = dict(color="0.88", lw=0, zorder=0)  # the disturbance window (axvspan keywords)
+FLOOR_BAND = dict(facecolor="white", edgecolor="0.55", hatch="////", lw=0, zorder=0.5)  # below the numerical floor
+LIMIT = dict(color=INK, lw=0.6, ls=(0, (2, 2)))  # a limit line (+-12 V supply, 2x "stops tracking", bound = T)
+DEFAULT = dict(color=INK, lw=0.6, ls=":")  # the default value of a swept key
+FAILED = dict(marker="x", ms=5, mew=1.2, ls="")  # a failed run in a failure strip (colour: its strategy's)
+MARKERS = {"circle": "o", "eight": "s", "square": "^"}  # paths by marker
+FACTOR_MARKERS = ("o", "s", "^", "D", "v", "P")  # the levels of any other factor, in order
+DIVERGING = "PiYG_r"  # green = better (ratio < 1), pink = worse; shares no hue with LINES
+OVER = "#3b0a26"  # a cell beyond the map's range
+
 STYLE = {
     "font.family": "DejaVu Sans",
     "font.size": 8,
@@ -19,14 +46,18 @@ STYLE = {
     "axes.grid": True,
     "grid.linewidth": 0.3,
     "grid.alpha": 0.5,
+    # a line drawn without a colour is grey, never a colour that could read as a strategy
+    "axes.prop_cycle": __import__("cycler").cycler(color=list(GREYS)),
+    "image.cmap": DIVERGING,
+    "hatch.linewidth": 0.4,
     "savefig.bbox": "tight",
     "savefig.pad_inches": 0.02,
     "pdf.fonttype": 42,
     "svg.hashsalt": "replication",
 }
 # Controllers without a ``style`` in their YAML take the first of these (colour, dashes) that no other
-# controller uses: distinct in colour and in greyscale from the paper's three.
-SPARE_STYLES = (("#1b9e77", (3, 1, 1, 1, 1, 1)), ("#e7298a", (1, 1)), ("#66a61e", (8, 2)), ("#a6761d", (2, 3)))
+# controller uses: distinct in colour and in greyscale from the paper's three and from the diverging map.
+SPARE_STYLES = (("#7570b3", (3, 1, 1, 1, 1, 1)), ("#e6ab02", (1, 1)), ("#17becf", (8, 2)), ("#8c564b", (2, 3)))
 
 
 def _linestyle(dashes) -> object:
@@ -35,7 +66,7 @@ def _linestyle(dashes) -> object:
 
 def _lines() -> dict[str, tuple[str, str, object]]:
     """(label, colour, line style) of the reference and of every controller of conf/controller/."""
-    out = {"reference": ("reference", "black", (0, (1, 1)))}
+    out = {"reference": ("reference", INK, (0, (1, 1)))}
     declared = {c: layout.option("controller", c).get("style") for c in layout.controllers()}
     spare = [s for s in SPARE_STYLES if s[0] not in {d["colour"] for d in declared.values() if d}]
     for c, style in declared.items():
@@ -47,19 +78,77 @@ def _lines() -> dict[str, tuple[str, str, object]]:
 LINES = _lines()
 
 
+def colour(who: str) -> str:
+    """The colour of a strategy (or "reference")."""
+    return LINES[who][1]
+
+
+def name(who: str) -> str:
+    """A strategy's short name, as the legends use it ("Group 1", "This Paper")."""
+    return LINES[who][0].split(" (")[0]
+
+
+def palette() -> set[str]:
+    """Every colour this module hands out (the test of the visual language checks figures against it)."""
+    return {c for _, c, _ in LINES.values()} | set(GREYS) | {INK, MUTED, OVER, WINDOW["color"], FLOOR_BAND["edgecolor"]}
+
+
 def plot(ax, x, y, who: str, **kw):
     """A line in the style of ``who`` (a strategy or "reference")."""
-    label, colour, ls = LINES[who]
-    return ax.plot(x, y, color=colour, linestyle=ls, label=label, **kw)
+    label, c, ls = LINES[who]
+    kw.setdefault("label", label)
+    return ax.plot(x, y, color=c, linestyle=ls, **kw)
+
+
+def diverging(n: int = 256):
+    """The diverging colormap, with ``OVER`` for values above its range."""
+    import matplotlib
+
+    cmap = matplotlib.colormaps[DIVERGING].resampled(n).with_extremes(over=OVER)
+    return cmap
+
+
+def ends() -> tuple[str, str]:
+    """(BETTER, WORSE): the two ends of the diverging map as hex colours, for signed bars."""
+    from matplotlib.colors import to_hex
+
+    cmap = diverging()
+    return to_hex(cmap(0.15)), to_hex(cmap(0.85))
+
+
+def log_ratio_range(ratios, step: float = 0.5) -> float:
+    """Half-range L (in decades) of a map of log10(ratio) centred on 1: the largest |log10 r| of the data,
+    rounded up to ``step`` decades, so that the colours cover the data and 2x and 1/2x look alike."""
+    import math
+
+    import numpy as np
+
+    r = np.asarray(ratios, dtype=float)
+    r = r[np.isfinite(r) & (r > 0)]
+    top = float(np.abs(np.log10(r)).max()) if r.size else step
+    return max(step, math.ceil(top / step - 1e-9) * step)
 
 
 def top_legend(fig, ax, ncol: int = 3, **kw):
-    """The figure's legend above the panels: the entries of ``ax`` (one axes or several; each label once,
-    in the order first met, so an entry drawn in one panel only still appears)."""
+    """The figure's legend above the panels: the entries of ``ax`` (one axes or several; each label once, so
+    an entry drawn in one panel only still appears): the strategies and the reference first, in
+    the paper's order, then the other entries in the order first met."""
     entries = {}
     for a in ax if isinstance(ax, (list, tuple)) or hasattr(ax, "flat") else [ax]:
         for h, label in zip(*a.get_legend_handles_labels()):
-            entries.setdefault(label, h)
-    fig.legend(
-        entries.values(), entries.keys(), loc="lower center", ncol=ncol, frameon=False, bbox_to_anchor=(0.5, 1.0), **kw
+            if not label.startswith("_"):
+                entries.setdefault(label, h)
+    from .paper import STRATEGIES
+
+    first = [*STRATEGIES, *(k for k in LINES if k not in STRATEGIES and k != "reference"), "reference"]
+    rank = {LINES[k][0]: i for i, k in enumerate(first)}
+    order = sorted(entries, key=lambda label: rank.get(label, len(rank) + list(entries).index(label)))
+    return fig.legend(
+        [entries[k] for k in order],
+        order,
+        loc="lower center",
+        ncol=ncol,
+        frameon=False,
+        bbox_to_anchor=(0.5, 1.0),
+        **kw,
     )

@@ -1,0 +1,67 @@
+"""What Figures 4-18 and their captions share: the result files of one path (the table runs, and the same
+runs recorded at 1 kHz), the disturbance window, the panel letters and the shading of the window."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..engine.result import SimResult, load_cell
+from ..paper import STRATEGIES, speeds
+from ..style import WINDOW
+
+PANEL = "abcdefghijkl"
+RESULTS = "results/runs"
+HIRATE = "results/hirate_1khz/runs"  # the table runs recorded every 1 ms (make: the figures block)
+
+
+class Runs:
+    """Lazy loader of the table runner's result files of one path under ``root``."""
+
+    def __init__(self, root: str | Path, traj: str):
+        self.root, self.traj, self._cache = Path(root), traj, {}
+
+    def __call__(self, ctrl: str, speed: float, neso: bool) -> SimResult:
+        key = (ctrl, speed, neso)
+        if key not in self._cache:
+            self._cache[key] = load_cell(self.root, self.traj, ctrl, speed, neso)
+        return self._cache[key]
+
+    def speeds(self) -> tuple[float, ...]:
+        return speeds(self.traj)
+
+    def same_runs_as(self, other: Runs) -> Runs:
+        """self, once every run of it is checked to be ``other``'s run recorded at another rate: same
+        metrics (computed at every step, whatever the record) and same config but for the record interval."""
+        for c in STRATEGIES:
+            for v in self.speeds():
+                for neso in (False, True):
+                    a, b = self(c, v, neso), other(c, v, neso)
+                    ca, cb = ({**r.config, "sim": {**r.config["sim"], "record_dt": None}} for r in (a, b))
+                    if a.metrics != b.metrics or ca != cb:
+                        raise SystemExit(
+                            f"error: {self.root} holds another run than {other.root} for "
+                            f"{(self.traj, c, v, neso)}: rerun `make figures`"
+                        )
+        return self
+
+
+def window(r: SimResult) -> tuple[float, float] | None:
+    """The disturbance window [t1 T, t2 T) of a run [s] (None if the disturbance is off)."""
+    d, T = r.config["disturbance"], r["t"][-1]
+    return (d["t1"] * T, d["t2"] * T) if d["enabled"] and d["t2"] > d["t1"] else None
+
+
+def window_fractions(r: SimResult) -> tuple[float, float] | None:
+    """The disturbance window as fractions (t1, t2) of the run."""
+    d = r.config["disturbance"]
+    return (d["t1"], d["t2"]) if d["enabled"] and d["t2"] > d["t1"] else None
+
+
+def shade(ax, r: SimResult, label: bool = False) -> None:
+    w = window(r)
+    if w:
+        ax.axvspan(*w, **WINDOW, label="disturbance window" if label else None)
+
+
+def neso_text(neso: bool) -> str:
+    return "with NESO" if neso else "without NESO"

@@ -1,0 +1,115 @@
+"""Figures 4/5, 9/10, 14/15: the paths of the three strategies against the reference, at the three speeds.
+
+The start pose is a hollow circle with the heading as a short arrow beside it (not on the path: the first
+half metre, the proposed law's start-up reversal included, stays visible); an arrowhead on the reference
+gives the direction of travel.  Each zoom (ZOOMS) is centred on the reference point at a fraction of the
+run, sized from the data so that the lines separate (the farthest robot at about 1/ZOOM_FILL of the
+half-width), marked on the panel by a numbered square.  Lines are drawn widest first (Group 2 under Group 1
+under the proposed law), so that a path that coincides with another still shows.
+"""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Rectangle
+
+from ..paper import STRATEGIES
+from ..style import INK, WIDTH, plot, top_legend
+from .figbase import PANEL, Runs
+from .measure import distances
+
+# per path: (fraction of the run whose reference point is zoomed, inset box in axes fractions)
+ZOOMS = {
+    "circle": ((0.5, (0.33, 0.3, 0.34, 0.34)),),
+    "eight": ((0.45, (0.38, 0.64, 0.24, 0.34)),),
+    "square": ((0.25, (0.55, 0.2, 0.3, 0.3)), (0.5, (0.17, 0.2, 0.3, 0.3))),
+}
+ZOOM_FILL = 1.6  # half-width of a zoom / the largest distance of a robot from the zoomed reference point
+ZOOM_MIN = 0.005  # [m] smallest half-width (a robot on the reference)
+
+
+def nice_up(x: float) -> float:
+    """The smallest of 1, 2, 5 x 10^k at or above x."""
+    k = math.floor(math.log10(x))
+    return next(m * 10.0**k for m in (1, 2, 5, 10) if m * 10.0**k >= x * (1 - 1e-12))
+
+
+def zoom_half_width(runs: Runs, v: float, neso: bool, frac: float) -> float:
+    return nice_up(max(ZOOM_MIN, ZOOM_FILL * max(distances(runs, v, neso, frac).values())))
+
+
+def width_of(c: str) -> float:
+    """Line width of strategy c: widest first in drawing order, so coinciding paths all show."""
+    return 1.0 + 0.4 * (len(STRATEGIES) - 1 - STRATEGIES.index(c))
+
+
+def _draw(target, runs: Runs, v: float, neso: bool):
+    for c in STRATEGIES:
+        r = runs(c, v, neso)
+        plot(target, r["x"], r["y"], c, lw=width_of(c))
+    ref = runs(STRATEGIES[0], v, neso)
+    plot(target, ref["x_ref"], ref["y_ref"], "reference", lw=1.0, zorder=4)
+    return ref
+
+
+def _start(ax, ref) -> None:
+    x0, y0, th0 = ref["x"][0], ref["y"][0], ref["theta"][0]
+    size = float(max(np.ptp(ref["x_ref"]), np.ptp(ref["y_ref"])))
+    ax.plot(x0, y0, "o", ms=5, mfc="none", mec=INK, mew=0.8, zorder=6, label="start pose (arrow beside it: heading)")
+    # the heading arrow beside the start, on its right-hand side, so that it hides none of the paths
+    off, L = 0.05 * size, 0.1 * size
+    bx, by = x0 + off * np.sin(th0), y0 - off * np.cos(th0)
+    ax.annotate(
+        "",
+        xy=(bx + L * np.cos(th0), by + L * np.sin(th0)),
+        xytext=(bx, by),
+        arrowprops=dict(arrowstyle="-|>", color=INK, lw=0.8, mutation_scale=7),
+        zorder=6,
+    )
+    j, k = int(0.1 * ref["t"].size), int(0.1 * ref["t"].size) + 5  # direction of travel on the reference
+    ax.annotate(
+        "",
+        xy=(ref["x_ref"][k], ref["y_ref"][k]),
+        xytext=(ref["x_ref"][j], ref["y_ref"][j]),
+        arrowprops=dict(arrowstyle="-|>", color=INK, lw=0, mutation_scale=10),
+        zorder=6,
+    )
+
+
+def _zoom(ax, runs: Runs, v: float, neso: bool, number: int, frac: float, box) -> None:
+    ref = runs(STRATEGIES[0], v, neso)
+    i = int(frac * (ref["t"].size - 1))
+    cx, cy = ref["x_ref"][i], ref["y_ref"][i]
+    h = zoom_half_width(runs, v, neso, frac)
+    ax.add_patch(Rectangle((cx - h, cy - h), 2 * h, 2 * h, fill=False, ec=INK, lw=0.6, zorder=7))
+    ax.annotate(f"{number}", (cx + h, cy + h), xytext=(1, 1), textcoords="offset points", fontsize=6, zorder=7)
+    ins = ax.inset_axes(box)
+    ins.set_in_layout(False)
+    _draw(ins, runs, v, neso)
+    ins.plot(cx, cy, "+", ms=5, color=INK, mew=0.6, zorder=5)
+    ins.set_xlim(cx - h, cx + h)
+    ins.set_ylim(cy - h, cy + h)
+    ins.set_aspect("equal", adjustable="box")
+    ins.set_xticks([])
+    ins.set_yticks([])
+    ins.grid(False)
+    width = f"{200 * h:g} cm" if h < 0.5 else f"{2 * h:g} m"
+    ins.set_title(f"{number}: {width} wide", fontsize=5.5, pad=1.5)
+
+
+def paths(runs: Runs, neso: bool):
+    fig, axes = plt.subplots(1, 3, figsize=(WIDTH, 2.9), layout="constrained")
+    for ax, v, p in zip(axes, runs.speeds(), PANEL):
+        ref = _draw(ax, runs, v, neso)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(f"({p}) {v} m/s")
+        ax.set_xlabel("x [m]")
+        _start(ax, ref)
+        for number, (frac, box) in enumerate(ZOOMS[runs.traj], start=1):
+            _zoom(ax, runs, v, neso, number, frac, box)
+    axes[0].set_ylabel("y [m]")
+    top_legend(fig, axes[0], ncol=5)
+    return fig
