@@ -122,6 +122,26 @@ $(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis
 $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
+# ---- figures (issue 17): the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----
+# The voltage figures draw the 54 table runs recorded every 1 ms (the same runs: checked on loading); the
+# numerical floor of the error figures comes from the same runs at h/2 (replication/reporting/floors.py).
+FIG_HIRATE := results/hirate_1khz
+FIG_HALFSTEP := results/halfstep
+FIG_FLOORS := results/numerical_floor.json
+figures_of = $(foreach n,$(FIGURE_NUMBERS),$(if $(filter %_$(1),$(FIGURE_$(n))),$(call fig,$(n))))
+$(FIG_HIRATE)/.done: $(ALL_CONF) $(SRC_running.batch) | $(WARM)
+	$(PY) -m $(M).running.batch --experiment rms sim.record_dt=1e-3 out_dir=$(FIG_HIRATE)/runs
+	touch $@
+$(FIG_HALFSTEP)/.done: $(ALL_CONF) $(SRC_running.batch) | $(WARM)
+	$(PY) -m $(M).running.batch --experiment rms sim.step=5e-4 out_dir=$(FIG_HALFSTEP)/runs
+	touch $@
+$(FIG_FLOORS): $(RESULTS) $(FIG_HALFSTEP)/.done $(SRC_reporting.floors)
+	$(PY) -m $(M).reporting.floors
+$(call figures_of,control): $(FIG_HIRATE)/.done
+$(call figures_of,pose_errors) $(call figures_of,velocity_errors): $(FIG_FLOORS)
+REPORT.md: $(FIG_HIRATE)/.done $(FIG_FLOORS)
+# ---- end of the figures block ----
+
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices: 1024 readings from 3,024 runs (~3 min on 2 cores)
 # conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
 $(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)

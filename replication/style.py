@@ -11,7 +11,7 @@ colour literal in a figure module).  The rules:
 - **maps**: one diverging map (``DIVERGING``, centred on 1 for a ratio, on 0 for a difference) whose two
   ends (``BETTER``, ``WORSE``) also colour signed bars; over-range cells get ``OVER``;
 - **marks that are not data**: the disturbance window (``WINDOW``), the numerical floor (``FLOOR_BAND``),
-  limit and default lines (``INK``, ``LIMIT``).
+  limit and default lines (``LIMIT``, ``DEFAULT``), thin guides labelled where they are drawn (``GUIDE``).
 
 7.0 in wide (double column), 8 pt sans-serif, no LaTeX.  Imports matplotlib only when a map is asked for
 (no numba, no Hydra)."""
@@ -28,11 +28,14 @@ WINDOW = dict(color="0.88", lw=0, zorder=0)  # the disturbance window (axvspan k
 FLOOR_BAND = dict(facecolor="white", edgecolor="0.55", hatch="////", lw=0, zorder=0.5)  # below the numerical floor
 LIMIT = dict(color=INK, lw=0.6, ls=(0, (2, 2)))  # a limit line (+-12 V supply, 2x "stops tracking", bound = T)
 DEFAULT = dict(color=INK, lw=0.6, ls=":")  # the default value of a swept key
-FAILED = dict(marker="x", ms=5, mew=1.2, ls="")  # a failed run in a failure strip (colour: its strategy's)
+GUIDE = dict(color=MUTED, lw=0.5, ls="-", zorder=1)  # a guide that is not data (a reference slope), labelled in place
+FAILED = dict(marker="x", ms=4, mew=1.1, ls="")  # a failed run in a failure strip (colour: its strategy's)
 MARKERS = {"circle": "o", "eight": "s", "square": "^"}  # paths by marker
 FACTOR_MARKERS = ("o", "s", "^", "D", "v", "P")  # the levels of any other factor, in order
-DIVERGING = "PiYG_r"  # green = better (ratio < 1), pink = worse; shares no hue with LINES
+DIVERGING = "PiYG_r"  # low (better, a ratio < 1) to high (worse); shares no hue with LINES
+DIVERGING_WORDS = ("green", "pink")  # its low and high ends, as a caption names them
 OVER = "#3b0a26"  # a cell beyond the map's range
+ON_DARK = "white"  # text on a dark cell of a map
 
 STYLE = {
     "font.family": "DejaVu Sans",
@@ -90,7 +93,11 @@ def name(who: str) -> str:
 
 def palette() -> set[str]:
     """Every colour this module hands out (the test of the visual language checks figures against it)."""
-    return {c for _, c, _ in LINES.values()} | set(GREYS) | {INK, MUTED, OVER, WINDOW["color"], FLOOR_BAND["edgecolor"]}
+    return (
+        {c for _, c, _ in LINES.values()}
+        | set(GREYS)
+        | {INK, MUTED, OVER, ON_DARK, WINDOW["color"], FLOOR_BAND["edgecolor"]}
+    )
 
 
 def plot(ax, x, y, who: str, **kw):

@@ -1,5 +1,6 @@
 """Draw one run from its result file: path against the reference, pose errors, velocity errors and the
-armature voltages, the disturbance window shaded.  Reads the file only.
+armature voltages, the disturbance window shaded.  Reads the file only.  The run's strategy in its colour and
+line style (style.py); the signals of a panel by grey level.
 
     python -m replication plot_run results/runs/circle_proposed_v0.5_nesoTrue      # -> <folder>/run.{pdf,png}
     python -m replication plot_run path/to/result.npz --out /tmp/one_run
@@ -19,18 +20,21 @@ import matplotlib.pyplot as plt  # noqa: E402
 from ..engine.result import SimResult  # noqa: E402
 from ..model.state import UNITS  # noqa: E402
 from ..outputs import save_figure  # noqa: E402
-from ..style import LINES, STYLE, WIDTH  # noqa: E402
+from ..style import GREYS, INK, LINES, STYLE, WIDTH, WINDOW, plot  # noqa: E402
 
 
 def draw(res: SimResult):
     s, c = res.signals, res.config
     t = s["t"]
-    colour = LINES[c["controller"]["name"]][1] if c["controller"]["name"] in LINES else "C0"
+    who = c["controller"]["name"]
     fig, ax = plt.subplots(2, 2, figsize=(WIDTH, 4.8), layout="constrained")
     a = ax[0, 0]
-    a.plot(s["x_ref"], s["y_ref"], color="black", ls=(0, (1, 1)), label="reference")
-    a.plot(s["x"], s["y"], color=colour, label="robot")
-    a.plot(s["x"][0], s["y"][0], "o", color=colour, ms=4, label="start")
+    plot(a, s["x_ref"], s["y_ref"], "reference")
+    if who in LINES:
+        plot(a, s["x"], s["y"], who, label=f"robot ({LINES[who][0]})")
+    else:  # a controller this tree does not declare: no style of its own
+        a.plot(s["x"], s["y"], color=INK, label=f"robot ({who})")
+    a.plot(s["x"][0], s["y"][0], "o", mfc="none", color=INK, ms=4, label="start")
     a.set_aspect("equal", adjustable="datalim")
     a.set_xlabel("x [m]")
     a.set_ylabel("y [m]")
@@ -42,10 +46,10 @@ def draw(res: SimResult):
         (ax[1, 0], ("e_v", "e_omega"), "velocity error"),
         (ax[1, 1], ("u_r", "u_l"), "armature voltage"),
     ):
-        for n, ls in zip(names, ("-", "--", ":")):
-            a.plot(t, s[n], ls=ls, lw=0.9, label=f"{n} [{UNITS[n]}]")
+        for n, grey in zip(names, GREYS):
+            a.plot(t, s[n], color=grey, lw=0.9, label=f"{n} [{UNITS[n]}]")
         if window:
-            a.axvspan(*window, color="0.9", zorder=0, label="disturbance")
+            a.axvspan(*window, **WINDOW, label="disturbance")
         a.set_xlabel("t [s]")
         a.set_ylabel(ylabel)
         a.legend(frameon=False, fontsize=6)

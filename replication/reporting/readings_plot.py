@@ -19,7 +19,7 @@ import pandas as pd
 from ..analysis.readings import FACTORS, NAMES
 from ..outputs import save_figure
 from ..paper import N_CELL_METRICS as N
-from ..style import STYLE, WIDTH
+from ..style import INK, ON_DARK, STYLE, WIDTH, diverging, ends
 
 RESPONSES = {"agree": "winner agrees with the paper", "best": "proposed strategy lowest"}
 
@@ -38,25 +38,30 @@ def interactions(R: pd.DataFrame, y: str) -> pd.DataFrame:
 
 
 def labels() -> list[str]:
-    """Short factor names; the REPORT's table of factors says what each alternative is."""
-    return [f"{f.id} {f.name}" for f in FACTORS]
+    """Numbered factor names (the numbers label the columns of the interaction maps; two factors share the
+    tag D-REACH); the REPORT's table of factors says what each alternative is."""
+    return [f"{k} {f.id} {f.name}" for k, f in enumerate(FACTORS, start=1)]
 
 
 def draw(R: pd.DataFrame):
+    """Main effects as bars (the diverging map's ends: positive green, negative pink) and the two-way
+    interactions as a map centred on 0 in the same colours."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     plt.rcParams.update(STYLE)
-    fig, axes = plt.subplots(2, 2, figsize=(WIDTH, 6.4), gridspec_kw={"width_ratios": [1, 1.15]})
+    fig, axes = plt.subplots(2, 2, figsize=(WIDTH, 6.6), gridspec_kw={"width_ratios": [1, 1.2]}, layout="constrained")
     default = R[R.changes == 0].iloc[0]
+    worse, better = ends()[1], ends()[0]
+    cmap = diverging().reversed()  # positive (more cell-metrics) green, as BETTER in the ratio maps
     for row, (y, what) in enumerate(RESPONSES.items()):
         eff = main_effects(R, y)
         ax = axes[row, 0]
         pos = np.arange(len(NAMES))[::-1]
-        ax.barh(pos, eff.to_numpy(), color=["#1f3c88" if v >= 0 else "#d95f02" for v in eff], height=0.6)
-        ax.axvline(0, color="black", lw=0.6)
+        ax.barh(pos, eff.to_numpy(), color=[better if v >= 0 else worse for v in eff], height=0.6)
+        ax.axvline(0, color=INK, lw=0.6)
         ax.set_yticks(pos, labels())
         ax.set_xlabel(f"main effect [cell-metrics of {N}]")
         ax.set_title(
@@ -66,19 +71,19 @@ def draw(R: pd.DataFrame):
         M = interactions(R, y)
         lim = np.nanmax(np.abs(M.to_numpy())) or 1.0
         ax = axes[row, 1]
-        im = ax.imshow(M.to_numpy(), cmap="PuOr", vmin=-lim, vmax=lim)
-        ax.set_xticks(range(len(NAMES)), [f.id for f in FACTORS], rotation=90)
+        im = ax.imshow(M.to_numpy(), cmap=cmap, vmin=-lim, vmax=lim)
+        ax.set_xticks(range(len(NAMES)), [str(k) for k in range(1, len(NAMES) + 1)])
         ax.set_yticks(range(len(NAMES)), labels())
         ax.grid(False)
         for i in range(len(NAMES)):
             for j in range(i):
                 v = M.iloc[i, j]
                 if abs(v) >= 0.5:
-                    colour = "white" if abs(v) > lim / 2 else "black"
-                    ax.text(j, i, f"{v:.0f}", ha="center", va="center", fontsize=5.5, color=colour)
-        ax.set_title(f"({'bd'[row]}) two-way interactions: {what}")
+                    text = ON_DARK if abs(v) > lim / 2 else INK
+                    ax.text(j, i, f"{v:.0f}", ha="center", va="center", fontsize=5.5, color=text)
+        ax.set_xlabel("factor (number as in the rows)")
+        ax.set_title(f"({'bd'[row]}) two-way interactions")
         fig.colorbar(im, ax=ax, shrink=0.8, label=f"interaction [cell-metrics of {N}]")
-    fig.tight_layout()
     return fig
 
 

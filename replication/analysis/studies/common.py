@@ -1,6 +1,7 @@
 """What the study modules share: the job table of a study folder (``collect``), the closed-loop
-settling features of the predefined-time studies, and the plotting helpers of the study figures (lines by
-strategy with failed runs on the top edge, one panel per path)."""
+settling features of the predefined-time studies, what a study's ``summarize`` returns (figure, finding,
+caption) and the words its caption is built from (the fixed conditions, read from the table).  The drawing
+helpers are in plotting.py."""
 
 from __future__ import annotations
 
@@ -9,28 +10,25 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from matplotlib.ticker import NullFormatter  # noqa: E402
-
-from ...engine.result import SimResult  # noqa: E402
-from ...model.metrics import settle_time  # noqa: E402
-from ...paper import STRATEGIES  # noqa: E402
-from ...style import LINES, WIDTH, top_legend  # noqa: E402
-from ..features import features, initial_period  # noqa: E402
+from ...engine.result import SimResult
+from ...model.metrics import settle_time
+from ...paper import STRATEGIES
+from ...style import name
+from ..features import features, initial_period
 
 
 @dataclass
 class StudySummary:
-    """What a study's ``summarize`` returns: its figure, its finding (every count computed from the table)
-    and, for some studies, a per-cell summary table and a ledger row judged on the study."""
+    """What a study's ``summarize`` returns: its figure, its finding and its caption (what is plotted, the
+    fixed conditions and the finding; every number computed from the table) and, for some studies, a
+    per-cell summary table and a ledger row judged on the study."""
 
     figure: object
     finding: str
+    caption: str
     summary: pd.DataFrame | None = None
     claim: dict | None = None  # a ledger row judged on this study: id, source, claim, verdict, evidence, test
 
@@ -87,6 +85,9 @@ def collect(folder: Path) -> pd.DataFrame:
                 "strategy": res.config["controller"]["name"],
                 "speed": res.config["speed"],
                 "neso_on": res.config["neso"],
+                "h": res.config["sim"]["step"],  # fixed conditions a caption states
+                "entry": res.config["disturbance"]["entry"],
+                "window_length": round(res.config["disturbance"]["t2"] - res.config["disturbance"]["t1"], 12),
                 **features(res),
             }
             if "zeta" in res.signals and res.config["controller"]["name"] == "proposed":
@@ -115,83 +116,6 @@ def collect(folder: Path) -> pd.DataFrame:
     return df
 
 
-METRIC_LABEL = {"RMS_xy": "RMS$_{xy}$ [m]", "RMS_theta": r"RMS$_\theta$ [rad]"}
-
-
-def axis_label(key: str, df: pd.DataFrame) -> str:
-    """The swept key's axis name with its unit, from its declaration (as the sweep recorded it)."""
-    e = df.attrs.get("swept", {}).get(key, {})
-    unit = e.get("unit", "")
-    return e.get("label", key.split(".")[-1]) + (f" [{unit}]" if unit else "")
-
-
-def default_of(key: str, df: pd.DataFrame):
-    """The swept key's default (the config without overrides), None if it has none."""
-    return df.attrs.get("swept", {}).get(key, {}).get("default")
-
-
-def mark_failed(ax, xs, colour, label=None, row: int = 0, spacing: float = 0.045):
-    """Failed runs at x positions xs as crosses on the top edge of ax, series ``row`` drawn ``spacing``
-    (axes fraction) lower per row so that several series at one x stay apart."""
-    ax.plot(
-        xs,
-        np.full(len(xs), 1.0 - spacing * row),
-        ls="",
-        marker="x",
-        ms=5,
-        color=colour,
-        clip_on=False,
-        transform=ax.get_xaxis_transform(),
-        label=label,
-    )
-
-
-def lines(ax, df, x, y, by="strategy", logx=False):
-    """One line per strategy over the ok rows of df; failed runs as crosses on the top edge at their x;
-    the tested values as ticks; the default value dotted."""
-    ok = df[df.status == "ok"] if "status" in df else df
-    failed = df[df.status == "failed"] if "status" in df else df.iloc[:0]
-    for c in STRATEGIES:
-        d = ok[ok[by] == c].sort_values(x)
-        label, colour, ls = LINES[c]
-        if len(d):
-            ax.plot(d[x], d[y], color=colour, linestyle=ls, marker="o", ms=3, label=label)
-        bad = failed[failed[by] == c][x].dropna() if by in failed else []
-        if len(bad):
-            mark_failed(ax, bad, colour, f"{label.split(' (')[0]}: failed (diverged)")
-    if logx:
-        ax.set_xscale("log")
-        ax.xaxis.set_minor_formatter(NullFormatter())
-    tested = sorted(v for v in df[x].dropna().unique() if np.isfinite(v))
-    if 1 < len(tested) <= 8:
-        ax.set_xticks(tested, [f"{v:g}" for v in tested])
-    d0 = default_of(x, df)
-    if isinstance(d0, (int, float)) and np.isfinite(d0):
-        ax.axvline(d0, color="black", lw=0.6, ls=":", label="default")
-    ax.set_xlabel(axis_label(x, df))
-    ax.set_ylabel(METRIC_LABEL.get(y, y))
-
-
-def panels(n, height=2.3):
-    fig, axes = plt.subplots(1, n, figsize=(WIDTH, height), layout="constrained", squeeze=False)
-    return fig, axes[0]
-
-
-def by_param(df, param, label=None, logx=False, metric="RMS_xy", fixed=""):
-    """One panel per path; ``fixed`` (the study's fixed conditions) goes into the titles."""
-    trajs = sorted(df[df.status == "ok"].trajectory_name.unique())
-    fig, ax = panels(len(trajs))
-    for a, traj in zip(ax, trajs):
-        lines(a, df[df.trajectory_name == traj], param, metric, logx=logx)
-        a.set_title(traj)
-        if label:
-            a.set_xlabel(label)
-    top_legend(fig, list(ax), ncol=4)
-    if fixed:
-        fig.suptitle(f"fixed: {fixed}", fontsize=7, y=-0.02, va="top")
-    return fig
-
-
 FAILED_SHOWN = 10  # failed jobs listed in a study's REPORT section (all are in its CSV)
 
 
@@ -207,11 +131,33 @@ def of_each(sizes: pd.Series, noun: str = "") -> str:
     return f"of {lo} each" if lo == hi else f"of {lo}-{hi} each"
 
 
+def fixed_text(df: pd.DataFrame) -> str:
+    """The conditions every finished run of the study shares, as the caption states them: strategies,
+    speed per path, NESO, step and disturbance entry (the swept keys are not fixed, so they are left out)."""
+    ok = df[df.status == "ok"]
+    parts = []
+    strategies = [c for c in STRATEGIES if c in set(ok.strategy)]
+    parts.append(f"{name(strategies[0])} only" if len(strategies) == 1 else f"{'/'.join(name(c) for c in strategies)}")
+    if "speed" not in df.attrs.get("swept", {}):
+        speeds = ok.groupby("trajectory_name").speed.unique()
+        parts.append(", ".join(f"{p} {'/'.join(f'{v:g}' for v in sorted(s))} m/s" for p, s in speeds.items()))
+    neso = sorted(ok.neso_on.unique())
+    if len(neso) == 1:
+        parts.append("NESO on" if neso[0] else "NESO off")
+    if len(ok.h.unique()) == 1:
+        parts.append(f"h = {ok.h.iloc[0]:g} s")
+    if len(ok.entry.unique()) == 1:
+        parts.append(f"{ok.entry.iloc[0]} disturbance")
+    return "; ".join(parts)
+
+
 def generic_summary(df: pd.DataFrame) -> StudySummary:
     """A study without a module of its own: RMS_xy against its first swept numeric key, one panel per path."""
+    from .plotting import by_param
+
     swept = [c for c in df.columns if "." in c and pd.api.types.is_numeric_dtype(df[c])]
     key = swept[0]
-    fig = by_param(df, key, logx=bool((df[key] > 0).all() and df[key].max() / df[key].min() > 20))
+    fig, _ = by_param(df, key, logx=bool((df[key] > 0).all() and df[key].max() / df[key].min() > 20))
     ok = df[df.status == "ok"]
     best = ok.loc[ok.groupby(["trajectory_name", "strategy"]).RMS_xy.idxmin()]
     text = (
@@ -219,4 +165,13 @@ def generic_summary(df: pd.DataFrame) -> StudySummary:
         + ", ".join(f"{r.trajectory_name} {r.strategy} at {r[key]:g}" for _, r in best.iterrows())
         + f". {int((df.status == 'failed').sum())} jobs failed."
     )
-    return StudySummary(fig, text)
+    caption = (
+        f"RMS_xy against {key}, one panel per path, failed runs in the strip above each ({fixed_text(df)}). {text}"
+    )
+    return StudySummary(fig, text, caption)
+
+
+def failures_text(df: pd.DataFrame, what: str = "failed") -> str:
+    """'None of the 15 runs failed' or '6 of the 30 runs failed' (a sentence of its own)."""
+    n = int((df.status == "failed").sum())
+    return f"None of the {len(df)} runs {what}" if n == 0 else f"{n} of the {len(df)} runs {what}"

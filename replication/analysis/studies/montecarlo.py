@@ -8,18 +8,23 @@ import numpy as np
 import pandas as pd
 
 from ...paper import STRATEGIES
-from ...style import LINES, top_legend
-from .common import StudySummary, panels
+from ...style import INK, colour, name, top_legend
+from .common import StudySummary, fixed_text
+from .plotting import failure_strip, grid
+
+METRICS = {"RMS_xy": ("RMS$_{xy}$", "m"), "RMS_theta": (r"RMS$_\theta$", "rad")}
+NESO_MARKER = {False: "o", True: "s"}
+OFFSET = 0.14  # horizontal offset of the NESO-on points from the NESO-off ones (speed index units)
 
 
-def summarize(df: pd.DataFrame) -> StudySummary:
-    ok = df[df.status == "ok"]
+def cell_stats(ok: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for (traj, speed, neso), g in ok.groupby(["trajectory_name", "speed", "neso_on"]):
-        for m in ("RMS_xy", "RMS_theta"):
+        for m in METRICS:
             piv = g.pivot_table(index="seed", columns="strategy", values=m)
             winners = piv.idxmin(axis=1)
             stats = {c: (piv[c].mean(), 1.96 * piv[c].std(ddof=1) / math.sqrt(len(piv))) for c in STRATEGIES}
+            ranked = sorted(STRATEGIES, key=lambda c: stats[c][0])
             rows.append(
                 {
                     "trajectory": traj,
@@ -29,61 +34,92 @@ def summarize(df: pd.DataFrame) -> StudySummary:
                     "seeds": len(piv),
                     **{f"{c}_mean": stats[c][0] for c in STRATEGIES},
                     **{f"{c}_ci95": stats[c][1] for c in STRATEGIES},
+                    **{f"{c}_2sd": 2 * piv[c].std(ddof=1) for c in STRATEGIES},
                     "proposed_wins_share": float((winners == "proposed").mean()),
-                    "best_by_mean": min(STRATEGIES, key=lambda c: stats[c][0]),
+                    "best_by_mean": ranked[0],
+                    "second_by_mean": ranked[1],
+                    "gap": stats[ranked[1]][0] - stats[ranked[0]][0],
                 }
             )
-    S = pd.DataFrame(rows)
-    spread = ok.groupby(["trajectory_name", "speed", "neso_on", "strategy"])[["RMS_xy", "RMS_theta"]].std(ddof=1)
-    fig, ax = panels(3, height=2.5)
-    for a, traj in zip(ax, ("circle", "eight", "square")):
-        d = S[(S.trajectory == traj) & (S.metric == "RMS_xy")]
-        for neso, mk in ((False, "o"), (True, "s")):
-            dn = d[d.neso == neso].sort_values("speed")
-            means = dn[[f"{c}_mean" for c in STRATEGIES]].to_numpy()
-            srt = np.sort(means, axis=1)
-            x = np.arange(len(dn)) + (0.12 if neso else -0.12)
-            a.plot(
-                x,
-                srt[:, 1] - srt[:, 0],
-                ls="",
-                marker=mk,
-                ms=4,
-                color="black",
-                label=f"gap between the two best, NESO {'on' if neso else 'off'}",
-            )
-            for c in STRATEGIES:
-                sd = [2 * spread.loc[(traj, v, neso, c), "RMS_xy"] for v in dn.speed]
-                a.plot(
-                    x,
-                    np.maximum(sd, 1e-12),
-                    ls="",
-                    marker=mk,
-                    ms=3,
-                    mfc="none",
-                    color=LINES[c][1],
-                    label=f"{LINES[c][0].split(' (')[0]}: 2 sd over seeds" if not neso else None,
-                )
-        a.set_yscale("log")
-        a.set_xticks(range(3), [f"{v:g}" for v in sorted(d.speed.unique())])
-        a.set_xlabel("speed [m/s]")
-        a.set_title(f"{traj}: RMS$_{{xy}}$, 30 seeds per cell")
-    ax[0].set_ylabel("[m] (log)")
-    top_legend(fig, list(ax), ncol=3)
-    fig.suptitle(
-        "filled: the gap the ranking rests on; hollow: the seed spread (circles NESO off, squares NESO on)",
-        fontsize=7,
-        y=-0.02,
-        va="top",
-    )
+    return pd.DataFrame(rows)
+
+
+def summarize(df: pd.DataFrame) -> StudySummary:
+    ok = df[df.status == "ok"]
+    S = cell_stats(ok)
+    trajs = sorted(S.trajectory.unique())
+    fig, ax, strips = grid(len(METRICS), len(trajs), 5.2)
+    for i, (m, (label, unit)) in enumerate(METRICS.items()):
+        for j, traj in enumerate(trajs):
+            a, d = ax[i, j], S[(S.trajectory == traj) & (S.metric == m)]
+            speeds = sorted(d.speed.unique())
+            for neso in (False, True):
+                dn = d[d.neso == neso].sort_values("speed")
+                x = np.array([speeds.index(v) for v in dn.speed]) + (OFFSET if neso else -OFFSET)
+                for xi, r in zip(x, dn.itertuples()):  # the gap: left half the best's colour, right the second's
+                    a.plot(
+                        xi,
+                        r.gap,
+                        marker=NESO_MARKER[neso],
+                        ms=6,
+                        fillstyle="left",
+                        color=colour(r.best_by_mean),
+                        markerfacecoloralt=colour(r.second_by_mean),
+                        mec=INK,
+                        mew=0.5,
+                        ls="",
+                        label=f"gap between the two best means, NESO {'on' if neso else 'off'} (left half: best)",
+                    )
+                for c in STRATEGIES:
+                    a.plot(
+                        x,
+                        np.maximum(dn[f"{c}_2sd"], 1e-16),
+                        ls="",
+                        marker=NESO_MARKER[neso],
+                        ms=3,
+                        mfc="none",
+                        color=colour(c),
+                        label=f"{name(c)}: 2 sd over the seeds",
+                    )
+            a.set_yscale("log")
+            a.set_xticks(range(len(speeds)), [f"{v:g}" for v in speeds])
+            a.set_xlim(-0.5, len(speeds) - 0.5)
+            a.set_xlabel("speed [m/s]")
+            a.set_ylabel(f"{label} [{unit}]")
+            bad = df[(df.status == "failed") & (df.trajectory_name == traj)] if "trajectory_name" in df else df.iloc[:0]
+            failure_strip(strips[i, j], {c: list(bad[bad.strategy == c].speed_level) for c in STRATEGIES}, first=j == 0)
+            strips[i, j].set_title(f"{traj}: {label}")
+    top_legend(fig, list(ax.flat), ncol=2)
     seeds = int(S.seeds.min()) if len(S) else 0
     stable = int((S.proposed_wins_share.isin([0.0, 1.0])).sum())
     best = int((S.best_by_mean == "proposed").sum())
-    ci = max(float(S[[f"{c}_ci95" for c in STRATEGIES]].max().max()), 0.0) if len(S) else float("nan")
+    ci = float(S[[f"{c}_ci95" for c in STRATEGIES]].max().max())
+    spread = {m: S[S.metric == m][[f"{c}_2sd" for c in STRATEGIES]].to_numpy() for m in METRICS}
+    gaps = {m: S[S.metric == m].gap for m in METRICS}
     text = (
         f"{seeds} seeds per cell, {len(ok)} runs ({int((df.status == 'failed').sum())} failed). The proposed "
         f"strategy has the lowest mean in {best}/{len(S)} cell-metrics; in {stable}/{len(S)} the winner is the same "
         f"for every seed; the largest 95 % half-interval is {ci:.2e} (m or rad). The ranking of Tables 3-8 "
         f"{'survives' if stable == len(S) else 'does not fully survive'} the disturbance noise."
     )
-    return StudySummary(fig, text, S)
+    detail = "; ".join(
+        f"{m}: seed spread (2 sd) {spread[m].min():.1e} to {spread[m].max():.1e} {METRICS[m][1]}, gap between the two "
+        f"best {gaps[m].min():.1e} to {gaps[m].max():.1e} {METRICS[m][1]}"
+        for m in METRICS
+    )
+    all_spread = np.concatenate([v.ravel() for v in spread.values()])
+    all_gaps = np.concatenate([g.to_numpy() for g in gaps.values()])
+
+    def below(of_spread, of_gap) -> float:
+        return float(np.log10(of_gap(all_gaps) / of_spread(all_spread)))
+
+    caption = (
+        "The gap between the two lowest mean RMS values of each cell of Tables 3-8 (large split markers: left half "
+        "the best strategy's colour, right half the second's) against each strategy's spread over the seeds (2 sd, "
+        "hollow), RMS_xy (top) and RMS_theta (bottom), one panel per path; circles NESO off, squares NESO on; failed "
+        f"runs in the strip above each panel ({fixed_text(df)}). {text} {detail}: the largest seed spread lies "
+        f"{below(np.max, np.min):.1f} decades below the smallest gap, the median one {below(np.median, np.median):.1f} "
+        f"decades below the median gap, so under the {'/'.join(sorted(ok.entry.unique()))} reading the seed barely "
+        "moves the RMS values and the study can show little beyond that"
+    )
+    return StudySummary(fig, text, caption, S)

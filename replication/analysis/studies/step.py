@@ -1,24 +1,83 @@
-"""Integration step: RMS against h; unstable steps as failed jobs."""
+"""Integration step: how RMS_xy converges as h falls (log-log), unstable steps as failed jobs."""
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 
-from .common import StudySummary, by_param
+from ...paper import STRATEGIES
+from ...style import GUIDE, MUTED, name, plot, top_legend
+from .common import StudySummary, fixed_text
+from .plotting import axis_label, default_of, failure_strip, grid
+
+KEY = "sim.step"
+ORDERS = (1, 4)  # reference slopes drawn: first order and RK4's fourth
 
 
 def summarize(df: pd.DataFrame) -> StudySummary:
-    fig = by_param(df, "sim.step", logx=True, fixed="top speed, NESO on")
-    failed = df[df.status == "failed"]
-    text = (
-        f"{len(failed)} of {len(df)} jobs failed (listed with their reason in the table); "
-        + (
-            "; ".join(
-                f"{r['controller'] if 'controller' in r else '?'} {r.get('trajectory', '')} at h = {r['sim.step']:g}"
-                for _, r in failed.iterrows()
+    """|RMS_xy(h) - RMS_xy(h_min)| against h on log-log axes, one panel per path; the slope between the two
+    smallest steps above h_min is the observed order."""
+    trajs = sorted(df.trajectory_name.dropna().unique())
+    fig, ax, strips = grid(1, len(trajs), 2.7)
+    ok = df[df.status == "ok"]
+    hmin = ok[KEY].min()
+    rms = ok.pivot_table(index=[KEY], columns=["trajectory_name", "strategy"], values="RMS_xy")
+    change = (rms - rms.loc[hmin]).abs().drop(index=hmin)
+    orders, zero = {}, []
+    for j, traj in enumerate(trajs):
+        a, d = ax[0, j], df[df.trajectory_name == traj]
+        for c in STRATEGIES:
+            diff = change[(traj, c)].dropna()
+            zero += [(traj, c, h) for h in diff.index[diff == 0]]
+            diff = diff[diff > 0]
+            plot(a, diff.index, diff.to_numpy(), c, marker="o", ms=3)
+            if len(diff) >= 2:
+                h0, h1 = diff.index[:2]
+                orders[traj, c] = float(np.log(diff[h1] / diff[h0]) / np.log(h1 / h0))
+        hs = np.array(sorted(v for v in d[KEY].unique() if v > hmin))
+        top = float(change[traj].max().max())
+        for p in ORDERS:
+            guide = top * (hs / hs.max()) ** p
+            a.plot(hs, guide, **GUIDE)
+            a.annotate(
+                f"slope {p}",
+                (hs[0], guide[0]),
+                xytext=(2, 0),
+                textcoords="offset points",
+                fontsize=5.5,
+                color=MUTED,
+                va="bottom",
             )
+        a.set_xscale("log")
+        a.set_yscale("log")
+        a.set_xticks(hs, [f"{v:g}" for v in hs])
+        a.minorticks_off()
+        a.set_xlabel(axis_label(KEY, df))
+        failed = d[d.status == "failed"]
+        failure_strip(strips[0, j], {c: list(failed[failed.strategy == c][KEY]) for c in STRATEGIES}, first=j == 0)
+        strips[0, j].set_title(traj)
+    ax[0, 0].set_ylabel(f"|RMS$_{{xy}}$(h) - RMS$_{{xy}}$({hmin:g} s)| [m]")
+    top_legend(fig, list(ax.flat) + list(strips.flat), ncol=4)
+    failed = df[df.status == "failed"]
+    h0 = default_of(KEY, df)
+    at_default = float((change.loc[h0] / rms.loc[hmin]).max())
+    text = (
+        f"{len(failed)} of {len(df)} jobs failed (diverged): "
+        + (
+            "; ".join(f"{name(r.strategy)} {r.trajectory_name} at h = {r[KEY]:g} s" for _, r in failed.iterrows())
             or "none"
         )
-        + "."
+        + ". Observed order between the two smallest steps above the finest: "
+        + "; ".join(
+            f"{traj} " + ", ".join(f"{name(c)} {orders[traj, c]:.1f}" for c in STRATEGIES if (traj, c) in orders)
+            for traj in trajs
+        )
+        + (f" ({len(zero)} changes exactly zero, not drawn)" if zero else "")
+        + f". At the default h = {h0:g} s every RMS_xy is within {100 * at_default:.2g} % of its value at {hmin:g} s."
     )
-    return StudySummary(fig, text)
+    caption = (
+        f"Convergence of RMS_xy with the integration step: |RMS_xy(h) - RMS_xy(h = {hmin:g} s)| against h on "
+        f"log-log axes, one panel per path; thin grey lines: slopes {' and '.join(str(p) for p in ORDERS)}; the strip "
+        f"above each panel for runs that diverged ({fixed_text(df)}). {text}"
+    )
+    return StudySummary(fig, text, caption)

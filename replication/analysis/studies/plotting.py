@@ -1,0 +1,130 @@
+"""How the study figures draw (the visual language of style.py): panels, each with a failure strip above it
+where the runs that diverged (or never settled) are crosses in their strategy's colour, one row per
+strategy, the count beside a cross that stands for several runs; lines by strategy; the tested values as
+ticks; the default dotted."""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator  # noqa: E402
+
+from ...paper import STRATEGIES  # noqa: E402
+from ...style import DEFAULT, FAILED, MUTED, WIDTH, colour, name, plot, top_legend  # noqa: E402
+
+METRIC_LABEL = {"RMS_xy": "RMS$_{xy}$ [m]", "RMS_theta": r"RMS$_\theta$ [rad]"}
+
+
+def axis_label(key: str, df: pd.DataFrame) -> str:
+    """The swept key's axis name with its unit, from its declaration (as the sweep recorded it)."""
+    e = df.attrs.get("swept", {}).get(key, {})
+    unit = e.get("unit", "")
+    return e.get("label", key.split(".")[-1]) + (f" [{unit}]" if unit else "")
+
+
+def default_of(key: str, df: pd.DataFrame):
+    """The swept key's default (the config without overrides), None if it has none."""
+    return df.attrs.get("swept", {}).get(key, {}).get("default")
+
+
+STRIP = 0.2  # height of a failure strip relative to its panel
+
+
+def readable_log(ax, axis: str = "y") -> None:
+    """Labelled ticks on a log axis that spans less than two decades (1, 2, 5 x 10^k, plain numbers), so that
+    a narrow range still reads; wider ranges keep matplotlib's decades."""
+    lo, hi = ax.get_ylim() if axis == "y" else ax.get_xlim()
+    if hi / lo < 100:
+        which = ax.yaxis if axis == "y" else ax.xaxis
+        which.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        which.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+        which.set_minor_formatter(NullFormatter())
+
+
+def grid(nrows: int, ncols: int, height: float, sharey: bool = False, **kw):
+    """(figure, panels[nrows, ncols], strips[nrows, ncols]): every panel with its failure strip above it,
+    sharing its x axis."""
+    fig = plt.figure(figsize=(WIDTH, height), layout="constrained")
+    gs = fig.add_gridspec(2 * nrows, ncols, height_ratios=[STRIP, 1] * nrows, **kw)
+    axes = np.empty((nrows, ncols), dtype=object)
+    strips = np.empty((nrows, ncols), dtype=object)
+    for i in range(nrows):
+        for j in range(ncols):
+            share = axes[i, 0] if sharey and j else None
+            axes[i, j] = fig.add_subplot(gs[2 * i + 1, j], sharey=share)
+            strips[i, j] = fig.add_subplot(gs[2 * i, j], sharex=axes[i, j])
+    return fig, axes, strips
+
+
+def failure_strip(strip, failed: dict[str, list], what: str = "diverged", first: bool = True, rows=None) -> None:
+    """Crosses at the x of each failed run, in the strip's row of its strategy (``rows``: the study's
+    strategies, default the paper's three); a number beside a cross that stands for more than one run;
+    "none <what>" when the panel has none."""
+    rows = list(rows or STRATEGIES)
+    for k, c in enumerate(rows):
+        xs = pd.Series(failed.get(c, []), dtype=float)
+        if not len(xs):
+            continue
+        counts = xs.value_counts().sort_index()
+        strip.plot(counts.index, np.full(len(counts), k), color=colour(c), **FAILED, label=f"{name(c)}: {what}")
+        for x, n in counts.items():
+            if n > 1:
+                strip.annotate(
+                    f"{n}", (x, k), xytext=(3.5, 0), textcoords="offset points", fontsize=5, va="center", color=MUTED
+                )
+    if not any(len(v) for v in failed.values()):
+        strip.text(
+            0.5, 0.5, f"none {what}", transform=strip.transAxes, ha="center", va="center", fontsize=5.5, color=MUTED
+        )
+    strip.set_ylim(-0.7, len(rows) - 0.3)
+    strip.yaxis.set_major_locator(NullLocator())
+    strip.tick_params(axis="x", which="both", labelbottom=False, length=0)
+    strip.grid(False)
+    for side in ("top", "right", "left", "bottom"):
+        strip.spines[side].set_color(MUTED)
+        strip.spines[side].set_linewidth(0.4)
+    if first:
+        strip.set_ylabel(what, rotation=0, ha="right", va="center", fontsize=6, color=MUTED)
+
+
+def lines(ax, strip, df, x, y, by="strategy", logx=False, first=True):
+    """One line per strategy over the ok rows of df; failed runs in the strip at their x; the tested values
+    as ticks; the default value dotted."""
+    ok = df[df.status == "ok"] if "status" in df else df
+    failed = df[df.status == "failed"] if "status" in df else df.iloc[:0]
+    for c in STRATEGIES:
+        d = ok[ok[by] == c].sort_values(x)
+        if len(d):
+            plot(ax, d[x], d[y], c, marker="o", ms=3)
+    bad = {c: list(failed[failed[by] == c][x].dropna()) for c in STRATEGIES} if by in failed else {}
+    present = [c for c in STRATEGIES if c in set(df[by].dropna())]
+    failure_strip(strip, bad, first=first, rows=present)
+    if logx:
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+    tested = sorted(v for v in df[x].dropna().unique() if np.isfinite(v))
+    if 1 < len(tested) <= 8:
+        ax.set_xticks(tested, [f"{v:g}" for v in tested])
+    d0 = default_of(x, df)
+    if isinstance(d0, (int, float)) and np.isfinite(d0):
+        ax.axvline(d0, **DEFAULT, label="default")
+    ax.set_xlabel(axis_label(x, df))
+    ax.set_ylabel(METRIC_LABEL.get(y, y))
+
+
+def by_param(df, param, label=None, logx=False, metric="RMS_xy", height=2.6):
+    """(figure, panels): one panel per path (a failure strip above each), ``metric`` against ``param`` by
+    strategy."""
+    trajs = sorted(df.trajectory_name.dropna().unique())
+    fig, ax, strips = grid(1, len(trajs), height)
+    for j, traj in enumerate(trajs):
+        lines(ax[0, j], strips[0, j], df[df.trajectory_name == traj], param, metric, logx=logx, first=j == 0)
+        strips[0, j].set_title(traj)
+        if label:
+            ax[0, j].set_xlabel(label)
+    top_legend(fig, list(ax.flat) + list(strips.flat), ncol=4)
+    return fig, ax[0]
