@@ -29,6 +29,7 @@ ZOOMS = {
 }
 ZOOM_FILL = 1.6  # half-width of a zoom / the largest distance of a robot from the zoomed reference point
 ZOOM_MIN = 0.005  # [m] smallest half-width (a robot on the reference)
+MARK = 0.03  # a zoom narrower than this share of the path's width is marked by a square of fixed size
 
 
 def nice_up(x: float) -> float:
@@ -84,8 +85,11 @@ def _zoom(ax, runs: Runs, v: float, neso: bool, number: int, frac: float, box) -
     i = int(frac * (ref["t"].size - 1))
     cx, cy = ref["x_ref"][i], ref["y_ref"][i]
     h = zoom_half_width(runs, v, neso, frac)
-    ax.add_patch(Rectangle((cx - h, cy - h), 2 * h, 2 * h, fill=False, ec=INK, lw=0.6, zorder=7))
-    ax.annotate(f"{number}", (cx + h, cy + h), xytext=(1, 1), textcoords="offset points", fontsize=6, zorder=7)
+    if 2 * h >= MARK * float(np.ptp(ref["x_ref"])):
+        ax.add_patch(Rectangle((cx - h, cy - h), 2 * h, 2 * h, fill=False, ec=INK, lw=0.6, zorder=7))
+    else:  # too small to see at the panel's scale: a square of fixed size marks where it is
+        ax.plot(cx, cy, marker="s", ms=5, mfc="none", mec=INK, mew=0.6, ls="", zorder=7)
+    ax.annotate(f"{number}", (cx, cy), xytext=(4, 4), textcoords="offset points", fontsize=6, zorder=7)
     ins = ax.inset_axes(box)
     ins.set_in_layout(False)
     _draw(ins, runs, v, neso)

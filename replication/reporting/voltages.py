@@ -11,9 +11,11 @@ tables' record.  Paths whose reference has corners: (k) the spike at a corner, (
 
 from __future__ import annotations
 
+import math
+
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
 
 from ..paper import STRATEGIES
 from ..style import FACTOR_MARKERS, INK, LIMIT, WIDTH, colour, plot, top_legend
@@ -37,6 +39,16 @@ def envelope(t, u, k: int = BIN):
     ts = np.column_stack([tb[rows, first], tb[rows, second]]).ravel()
     us = np.column_stack([ub[rows, first], ub[rows, second]]).ravel()
     return np.append(ts, t[n:]), np.append(us, u[n:])
+
+
+def round_ticks(lo: float, hi: float) -> list[float]:
+    """At least two ticks inside [lo, hi] on a log axis: the decades, else 1-3 steps, else 1-2-5, else the ends."""
+    decades = range(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
+    for subs in ((1,), (1, 3), (1, 2, 5)):
+        ticks = [m * 10.0**k for k in decades for m in subs if lo <= m * 10.0**k <= hi]
+        if len(ticks) >= 2:
+            return ticks
+    return [float(f"{lo:.2g}"), float(f"{hi:.2g}")]
 
 
 def axis_limit(rs: dict, name: str) -> float:
@@ -109,7 +121,7 @@ def _oscillation_panels(axes, runs: Runs, runs_lo: Runs):
     fa.set_ylabel("frequency [Hz]")
     pa.set_ylabel("peak-to-peak [V]")
     ea.set_xscale("log")
-    ea.xaxis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+    ea.xaxis.set_major_locator(FixedLocator(round_ticks(*ea.get_xlim())))
     ea.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
     ea.xaxis.set_minor_formatter(NullFormatter())
     ea.set_xlabel("median $|e_y|$ in the window [m]")

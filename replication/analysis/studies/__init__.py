@@ -1,7 +1,8 @@
 """The ablation studies (conf/study/<name>.yaml), one module each: ``<name>.py`` defines
-``summarize(df) -> StudySummary``, its figure and its finding (every count computed from the table), from
-the study's job table (common.collect).  A study without its own module gets the generic summary below
-(RMS_xy against the first swept key, by strategy and path).
+``summarize(df) -> StudySummary``: its figure and its caption (what is plotted, the fixed conditions and the
+finding, every number computed from the table), from the study's job table (common.collect), drawn with
+plotting.py in the visual language of style.py.  A study without its own module gets the generic summary
+(common.generic_summary: RMS_xy against the first swept key, by strategy and path).
 
     python -m replication aggregate STUDY     # table, figure and REPORT.md section (aggregate.py)
 

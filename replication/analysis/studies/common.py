@@ -22,12 +22,11 @@ from ..features import features, initial_period
 
 @dataclass
 class StudySummary:
-    """What a study's ``summarize`` returns: its figure, its finding and its caption (what is plotted, the
-    fixed conditions and the finding; every number computed from the table) and, for some studies, a
-    per-cell summary table and a ledger row judged on the study."""
+    """What a study's ``summarize`` returns: its figure and its caption (what is plotted, the fixed
+    conditions and the finding; every number computed from the table) and, for some studies, a per-cell
+    summary table and a ledger row judged on the study."""
 
     figure: object
-    finding: str
     caption: str
     summary: pd.DataFrame | None = None
     claim: dict | None = None  # a ledger row judged on this study: id, source, claim, verdict, evidence, test
@@ -166,9 +165,10 @@ def generic_summary(df: pd.DataFrame) -> StudySummary:
         + f". {int((df.status == 'failed').sum())} jobs failed."
     )
     caption = (
-        f"RMS_xy against {key}, one panel per path, failed runs in the strip above each ({fixed_text(df)}). {text}"
+        f"RMS_xy against {key}, one panel per path, failed runs in the strip above each ({fixed_text(df)}). "
+        f"Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)
 
 
 def failures_text(df: pd.DataFrame, what: str = "failed") -> str:

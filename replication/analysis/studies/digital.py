@@ -99,6 +99,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         "reference runs), against the sample rate (log-log); rows: sensing (ideal, Qbot 2 encoders and pose noise) x "
         "voltage limit, columns: the source of dV/dt; a rate is drawn only where every path finished, the runs that "
         f"diverged are in the strip above each panel; dashed: {DEGRADE:g}x, where a strategy stops tracking "
-        f"({fixed_text(df)}). {text}"
+        f"({fixed_text(df)}). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)

@@ -76,6 +76,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         f"RMS_xy against the mean of the disturbance (log axes; 0 drawn at {ZERO_AT:g}) for both entry readings "
         f"(rows) without and with NESO (columns); strategies by colour and line, the window's start by marker "
         f"({', '.join(f'{t:g} T' for t in windows)}, each {span_of(df)} T long); diverged runs in the strip above "
-        f"each panel, the number beside a cross counting the windows ({fixed_text(df)}). {text}"
+        f"each panel, the number beside a cross counting the windows ({fixed_text(df)}). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)

@@ -7,7 +7,7 @@ from matplotlib.ticker import NullFormatter
 
 from ...style import DEFAULT, FACTOR_MARKERS, colour, name, plot, top_legend
 from .common import StudySummary, fixed_text
-from .plotting import default_of, failure_strip, grid
+from .plotting import default_of, failure_strip, grid, readable_log
 
 FLOOR, STEP, REACH, EXPO = "reading.edot_floor", "sim.step", "reading.reaching", "exponents"
 EXPONENTS = {"table2": "Table 2 p1, q1", "remark4": "Remark 4 p1, q1"}
@@ -47,6 +47,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
             )
             strips[i, j].set_title(f"{PATH}: reaching = {reach}")
         ax[0, j].set_yscale("log")
+        readable_log(ax[0, j])
     top_legend(fig, list(ax.flat), ncol=3)
     u = ok.pivot_table(index=[REACH, EXPO, STEP], columns=FLOOR, values="u_peak")
     default = u.loc[("proof", "table2", steps[0])]
@@ -77,6 +78,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         f"The floor of |de| in the reaching terms (D-REACH; dotted: the default) on the {PATH}: peak |u| over the run "
         f"(top, log) and RMS_xy (bottom) of {name('proposed')}, one column per placement of the reaching terms, the "
         f"exponent set by marker, the step filled ({steps[0]:g} s) or hollow ({steps[-1]:g} s); jobs the config check "
-        f"rejects (gain x step >= 1) in the strip above each panel ({fixed_text(df)}). {text}"
+        f"rejects (gain x step >= 1) in the strip above each panel ({fixed_text(df)}). Finding: {text}"
     )
-    return StudySummary(fig, text, caption, claim=claim)
+    return StudySummary(fig, caption, claim=claim)

@@ -23,6 +23,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     text = f"Lowest RMS_xy at epsilon = {'; '.join(parts)} (Table 2: {d0:g}). {failures_text(df, 'diverged')}."
     caption = (
         f"RMS_xy against epsilon of Lemma 1 (one epsilon for Theorems 1 and 2; dotted: Table 2's {d0:g}), one panel "
-        f"per path, the strip above each for runs that diverged ({fixed_text(df)}). {text}"
+        f"per path, the strip above each for runs that diverged ({fixed_text(df)}). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)

@@ -85,6 +85,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         "with the nominal model, for each true/model ratio of mass (x) and inertia (y); one panel per strategy; "
         f"diverging colours centred on 1x ({DIVERGING_WORDS[0]}: better, {DIVERGING_WORDS[1]}: worse) spanning "
         f"10^-{L:g} to 10^{L:g}, which covers every cell (largest {top:.3g}x); hatched: cells with diverged runs, "
-        f"their count written ({fixed_text(df)}). {text}"
+        f"their count written ({fixed_text(df)}). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)

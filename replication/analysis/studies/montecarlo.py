@@ -85,7 +85,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
             a.set_xticks(range(len(speeds)), [f"{v:g}" for v in speeds])
             a.set_xlim(-0.5, len(speeds) - 0.5)
             a.set_xlabel("speed [m/s]")
-            a.set_ylabel(f"{label} [{unit}]")
+            a.set_ylabel(f"{label}: gap, 2 sd [{unit}]")
             bad = df[(df.status == "failed") & (df.trajectory_name == traj)] if "trajectory_name" in df else df.iloc[:0]
             failure_strip(strips[i, j], {c: list(bad[bad.strategy == c].speed_level) for c in STRATEGIES}, first=j == 0)
             strips[i, j].set_title(f"{traj}: {label}")
@@ -117,9 +117,10 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         "The gap between the two lowest mean RMS values of each cell of Tables 3-8 (large split markers: left half "
         "the best strategy's colour, right half the second's) against each strategy's spread over the seeds (2 sd, "
         "hollow), RMS_xy (top) and RMS_theta (bottom), one panel per path; circles NESO off, squares NESO on; failed "
-        f"runs in the strip above each panel ({fixed_text(df)}). {text} {detail}: the largest seed spread lies "
+        f"runs in the strip above each panel ({fixed_text(df)}). Finding: {text} {detail}: the largest seed spread "
+        "lies "
         f"{below(np.max, np.min):.1f} decades below the smallest gap, the median one {below(np.median, np.median):.1f} "
         f"decades below the median gap, so under the {'/'.join(sorted(ok.entry.unique()))} reading the seed barely "
         "moves the RMS values and the study can show little beyond that"
     )
-    return StudySummary(fig, text, caption, S)
+    return StudySummary(fig, caption, S)

@@ -31,6 +31,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     )
     caption = (
         f"RMS_xy against the NESO bandwidth omega0 (log axis; dotted: the default {default_of(KEY, df):g} rad/s), one "
-        f"panel per path, the strip above each for runs that diverged ({fixed_text(df)}). {text}"
+        f"panel per path, the strip above each for runs that diverged ({fixed_text(df)}). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)

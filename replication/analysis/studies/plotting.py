@@ -60,10 +60,13 @@ def grid(nrows: int, ncols: int, height: float, sharey: bool = False, **kw):
     return fig, axes, strips
 
 
+NONE = {"diverged": "none diverged", "never settled": "every run settled", "rejected": "none rejected"}
+
+
 def failure_strip(strip, failed: dict[str, list], what: str = "diverged", first: bool = True, rows=None) -> None:
     """Crosses at the x of each failed run, in the strip's row of its strategy (``rows``: the study's
     strategies, default the paper's three); a number beside a cross that stands for more than one run;
-    "none <what>" when the panel has none."""
+    NONE[what] when the panel has none."""
     rows = list(rows or STRATEGIES)
     for k, c in enumerate(rows):
         xs = pd.Series(failed.get(c, []), dtype=float)
@@ -77,9 +80,8 @@ def failure_strip(strip, failed: dict[str, list], what: str = "diverged", first:
                     f"{n}", (x, k), xytext=(3.5, 0), textcoords="offset points", fontsize=5, va="center", color=MUTED
                 )
     if not any(len(v) for v in failed.values()):
-        strip.text(
-            0.5, 0.5, f"none {what}", transform=strip.transAxes, ha="center", va="center", fontsize=5.5, color=MUTED
-        )
+        empty = NONE.get(what, f"none {what}")
+        strip.text(0.5, 0.5, empty, transform=strip.transAxes, ha="center", va="center", fontsize=5.5, color=MUTED)
     strip.set_ylim(-0.7, len(rows) - 0.3)
     strip.yaxis.set_major_locator(NullLocator())
     strip.tick_params(axis="x", which="both", labelbottom=False, length=0)

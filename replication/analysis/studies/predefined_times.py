@@ -97,6 +97,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         "against T2, e_x and e_theta after zeta against T1, S against T3 (each point a run; initial poses by marker, "
         "offset sideways; dashed: settling = bound, below it the bound holds); runs that never settled within the "
         f"run ({n_never} settling times over the three panels) in the strip above ({fixed_text(df)}; "
-        f"{math.prod(len(ok[b].unique()) for _, b, _, _ in PANELS)} combinations of T1, T2, T3). {text}"
+        f"{math.prod(len(ok[b].unique()) for _, b, _, _ in PANELS)} combinations of T1, T2, T3). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)

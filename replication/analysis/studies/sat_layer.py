@@ -48,6 +48,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         f"The sat() boundary layer of Remark 5 (0: sgn as printed; dotted: the default): RMS_xy (left) and the "
         f"total variation of u_r over the run (right), paths by marker, the strip above each panel for runs that "
         f"diverged ({fixed_text(df)}; c4 raised above Table 2's value so that the switching term matters, see "
-        f"conf/study/sat_layer.yaml). {text}"
+        f"conf/study/sat_layer.yaml). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)

@@ -44,6 +44,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     )
     caption = (
         f"RMS_xy against the armature-voltage limit u_max (log axis; 'none': no limit, the paper's runs), one panel "
-        f"per path, the strip above each for runs that diverged ({fixed_text(df)}). {text}"
+        f"per path, the strip above each for runs that diverged ({fixed_text(df)}). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)

@@ -78,6 +78,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     caption = (
         f"Convergence of RMS_xy with the integration step: |RMS_xy(h) - RMS_xy(h = {hmin:g} s)| against h on "
         f"log-log axes, one panel per path; thin grey lines: slopes {' and '.join(str(p) for p in ORDERS)}; the strip "
-        f"above each panel for runs that diverged ({fixed_text(df)}). {text}"
+        f"above each panel for runs that diverged ({fixed_text(df)}). Finding: {text}"
     )
-    return StudySummary(fig, text, caption)
+    return StudySummary(fig, caption)
