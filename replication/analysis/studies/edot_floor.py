@@ -58,12 +58,12 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     grows = default[smallest] > 1.2 * default.iloc[-1]
     steps_differ = abs(default[smallest] / fine[smallest] - 1) > 0.1
     evidence = (
-        f"reaching = proof with Table 2's exponents (the default): {PATH} peak |u| "
+        f"reaching = proof with Table 2's q1 = 1.4 (the default): {PATH} peak |u| "
         + ", ".join(f"{v:.3g} V at floor {k:g}" for k, v in default.dropna().items())
         + f" (h = {steps[0]:g} s); at floor {smallest:g} it is {fine[smallest]:.3g} V with h = {steps[-1]:g} s "
         "(step-dependent); floors rejected by the step check: "
         + "; ".join(f"h = {h:g} s: {', '.join(f'{x:g}' for x in v)}" for h, v in rejected.items())
-        + f". Nonsingular placement or Remark 4's q1: peak |u| changes by at most {100 * max(flat.values()):.2g} % "
+        + f". Nonsingular placement or Remark 4's q1 = 0.5: peak |u| changes by at most {100 * max(flat.values()):.2g} % "
         "over the floors"
     )
     rms = ok[(ok[REACH] == "proof") & (ok[EXPO] == "table2") & (ok[STEP] == steps[0])].set_index(FLOOR).RMS_xy
