@@ -136,4 +136,5 @@ def test_log_ticks_are_round_and_at_least_two():
 
     assert round_ticks(8e-4, 0.07) == [1e-3, 1e-2]
     assert round_ticks(0.0018, 0.025) == [0.003, 0.01]
-    assert round_ticks(0.011, 0.031) == [0.011, 0.031]  # no round value twice: the ends
+    ticks = round_ticks(0.011, 0.031)  # no round value twice: two values inside the range
+    assert len(ticks) == 2 and all(0.011 < t < 0.031 for t in ticks)

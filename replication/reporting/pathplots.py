@@ -25,7 +25,7 @@ from .measure import distances
 ZOOMS = {
     "circle": ((0.5, (0.33, 0.3, 0.34, 0.34)),),
     "eight": ((0.45, (0.38, 0.64, 0.24, 0.34)),),
-    "square": ((0.25, (0.55, 0.2, 0.3, 0.3)), (0.5, (0.17, 0.2, 0.3, 0.3))),
+    "square": ((0.25, (0.52, 0.2, 0.29, 0.29)), (0.5, (0.18, 0.2, 0.29, 0.29))),
 }
 ZOOM_FILL = 1.6  # half-width of a zoom / the largest distance of a robot from the zoomed reference point
 ZOOM_MIN = 0.005  # [m] smallest half-width (a robot on the reference)

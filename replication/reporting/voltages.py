@@ -42,13 +42,14 @@ def envelope(t, u, k: int = BIN):
 
 
 def round_ticks(lo: float, hi: float) -> list[float]:
-    """At least two ticks inside [lo, hi] on a log axis: the decades, else 1-3 steps, else 1-2-5, else the ends."""
+    """At least two ticks inside [lo, hi] on a log axis: the decades, else 1-3 steps, else 1-2-5, else two
+    values a third of the way in from either end."""
     decades = range(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
     for subs in ((1,), (1, 3), (1, 2, 5)):
         ticks = [m * 10.0**k for k in decades for m in subs if lo <= m * 10.0**k <= hi]
         if len(ticks) >= 2:
             return ticks
-    return [float(f"{lo:.2g}"), float(f"{hi:.2g}")]
+    return [float(f"{v:.2g}") for v in np.geomspace(lo, hi, 4)[1:3]]
 
 
 def axis_limit(rs: dict, name: str) -> float:

@@ -63,8 +63,8 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         + f" (h = {steps[0]:g} s); at floor {smallest:g} it is {fine[smallest]:.3g} V with h = {steps[-1]:g} s "
         "(step-dependent); floors rejected by the step check: "
         + "; ".join(f"h = {h:g} s: {', '.join(f'{x:g}' for x in v)}" for h, v in rejected.items())
-        + f". Nonsingular placement or Remark 4's q1 = 0.5: peak |u| changes by at most {100 * max(flat.values()):.2g} % "
-        "over the floors"
+        + f". Nonsingular placement or Remark 4's q1 = 0.5: peak |u| changes by at most "
+        f"{100 * max(flat.values()):.2g} % over the floors"
     )
     rms = ok[(ok[REACH] == "proof") & (ok[EXPO] == "table2") & (ok[STEP] == steps[0])].set_index(FLOOR).RMS_xy
     text = (
