@@ -47,7 +47,7 @@ fig = figures/$(FIGURE_$(1)).pdf figures/$(FIGURE_$(1)).png
 FIGURES := $(foreach n,$(FIGURE_NUMBERS),$(call fig,$(n)))
 TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/table$(n).$(e))) tables/all.csv
 ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv results/convergence.csv
-READINGS := results/readings.csv results/readings_factors.csv results/readings_best_fit.csv $(GENERATED_CONF)
+READINGS := results/readings.csv results/readings_factors.csv results/readings_cv.csv results/readings_best_fit.csv $(GENERATED_CONF)
 READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
 LAUNCHER ?= batch
@@ -89,7 +89,7 @@ endef
 $(foreach p,$(PATHS),$(eval $(call results_rule,$(p))))
 
 tables: $(TABLES) ## Tables 3-8: paper, ours, ratio (CSV, Markdown, LaTeX)
-$(TABLES) &: $(RESULTS) data/paper_tables.csv results/readings_best_fit.csv $(SRC_reporting.tables)
+$(TABLES) &: $(RESULTS) data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables
 
 figures: $(FIGURES) ## Figures 4-18 (PDF and PNG)
@@ -113,7 +113,7 @@ results/claims.csv results/features.csv &: $(RESULTS) $(SRC_analysis.claims) $(B
 results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
 	$(PY) -m $(M).analysis.theory
 # after the search (order only): most of its runs are the search's, found in the run store
-results/sensitivity.csv: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BANDS) | $(WARM) results/readings.csv
+results/sensitivity.csv results/sensitivity_features.csv &: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BANDS) | $(WARM) results/readings.csv
 	$(PY) -m $(M).analysis.sensitivity
 results/convergence.csv: $(SRC_analysis.convergence) $(ALL_CONF) | $(WARM)
 	$(PY) -m $(M).analysis.convergence
@@ -127,7 +127,7 @@ $(DIGITAL)/.done: conf/reading/digital_1khz.yaml conf/sensing/qbot2.yaml $(ALL_C
 	touch $@
 $(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(BANDS)
 	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv --reading digital_1khz
-$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv $(SRC_reporting.tables)
+$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
 # ---- figures (issue 17): the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----

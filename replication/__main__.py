@@ -13,7 +13,7 @@ import ast
 import importlib
 import sys
 
-from .make import PKG, module_file, modules
+from .imports import PKG, module_file, modules
 
 
 def commands() -> dict[str, str]:

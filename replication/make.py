@@ -7,80 +7,12 @@ source files (found from its import statements).
 
 from __future__ import annotations
 
-import ast
 import sys
-from pathlib import Path
 
 from .engine.result import run_name
-from .layout import ROOT, studies
+from .imports import module_file, modules, sources
+from .layout import studies
 from .paper import FIGURES, NESO, PATHS, STRATEGIES, TABLES, figure_stem, speeds
-
-PKG = ROOT / "replication"
-
-
-def module_file(module: str) -> Path | None:
-    """replication/<a>/<b>.py or replication/<a>/<b>/__init__.py of dotted ``module`` (relative to the
-    package, '' for the package itself); None if it is not a module of the package."""
-    base = PKG.joinpath(*module.split(".")) if module else PKG
-    for f in (base.with_suffix(".py"), base / "__init__.py"):
-        if f.is_file():
-            return f
-    return None
-
-
-def imports_of(module: str) -> set[str]:
-    """The package's modules that ``module`` imports directly (relative and absolute imports alike)."""
-    f = module_file(module)
-    if f is None:
-        return set()
-    package = module if f.name == "__init__.py" else module.rpartition(".")[0]
-    found = set()
-    for node in ast.walk(ast.parse(f.read_text())):
-        if isinstance(node, ast.ImportFrom):
-            if node.level:
-                parts = package.split(".") if package else []
-                parts = parts[: len(parts) - (node.level - 1)]
-                base = ".".join([*parts, *([node.module] if node.module else [])])
-            elif node.module and (node.module == "replication" or node.module.startswith("replication.")):
-                base = node.module.removeprefix("replication").lstrip(".")
-            else:
-                continue
-            found.add(base)
-            found |= {f"{base}.{a.name}".lstrip(".") for a in node.names}
-        elif isinstance(node, ast.Import):
-            found |= {
-                a.name.removeprefix("replication").lstrip(".") for a in node.names if a.name.startswith("replication")
-            }
-    return {m for m in found if module_file(m) is not None and m != module}
-
-
-def parents(module: str) -> list[str]:
-    """The packages whose __init__ runs when ``module`` is imported ('' is replication itself)."""
-    parts = module.split(".") if module else []
-    return [".".join(parts[:i]) for i in range(len(parts))]
-
-
-def sources(module: str) -> list[str]:
-    """The source files that importing ``replication.<module>`` runs, transitively (itself and the packages
-    it sits in included): what a Make rule running that module depends on."""
-    todo, seen = [module], set()
-    while todo:
-        m = todo.pop()
-        if m in seen:
-            continue
-        seen.add(m)
-        todo += [*imports_of(m), *parents(m)]
-    return sorted(str(module_file(m).relative_to(ROOT)) for m in seen)
-
-
-def modules() -> list[str]:
-    """Every module of the package, dotted relative to it ('analysis.claims'; packages by their name)."""
-    out = []
-    for f in sorted(PKG.rglob("*.py")):
-        rel = f.relative_to(PKG).with_suffix("")
-        parts = rel.parts[:-1] if rel.name == "__init__" else rel.parts
-        out.append(".".join(parts))
-    return out
 
 
 def make_variables() -> str:

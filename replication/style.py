@@ -11,7 +11,12 @@ colour literal in a figure module).  The rules:
 - **maps**: one diverging map (``DIVERGING``, centred on 1 for a ratio, on 0 for a difference) whose two
   ends (``BETTER``, ``WORSE``) also colour signed bars; over-range cells get ``OVER``;
 - **marks that are not data**: the disturbance window (``WINDOW``), the numerical floor (``FLOOR_BAND``),
-  limit and default lines (``LIMIT``, ``DEFAULT``), thin guides labelled where they are drawn (``GUIDE``).
+  limit and default lines (``LIMIT``, ``DEFAULT``), thin guides labelled where they are drawn (``GUIDE``),
+  the +-20 % band around the paper's values (``TOLERANCE``), a cell whose winner is not the paper's
+  (``MISMATCH``);
+- **verdicts** (the scorecard, the sensitivity map): the diverging map's two ends, light (holds: its
+  "better" end, fails: its "worse" end), a share of readings on the map between them, ties and claims not
+  judged in greys (``verdict_colour``).
 
 7.0 in wide (double column), 8 pt sans-serif, no LaTeX.  Imports matplotlib only when a map is asked for
 (no numba, no Hydra)."""
@@ -35,6 +40,9 @@ FACTOR_MARKERS = ("o", "s", "^", "D", "v", "P")  # the levels of any other facto
 DIVERGING = "PiYG_r"  # low (better, a ratio < 1) to high (worse); shares no hue with LINES
 DIVERGING_WORDS = ("green", "pink")  # its low and high ends, as a caption names them
 OVER = "#3b0a26"  # a cell beyond the map's range
+TOLERANCE = dict(color="0.9", lw=0, zorder=0)  # the +-20 % band around the paper's values (axhspan keywords)
+MISMATCH = dict(marker="x", ms=4, mew=1.0, ls="", color=INK)  # a cell-metric whose lowest strategy is not the paper's
+TIE_GREY, UNJUDGED = "0.82", "0.96"  # a tie; n/a or not in the tables
 ON_DARK = "white"  # text on a dark cell of a map
 
 STYLE = {
@@ -96,7 +104,8 @@ def palette() -> set[str]:
     return (
         {c for _, c, _ in LINES.values()}
         | set(GREYS)
-        | {INK, MUTED, OVER, ON_DARK, WINDOW["color"], FLOOR_BAND["edgecolor"]}
+        | {INK, MUTED, OVER, ON_DARK, WINDOW["color"], FLOOR_BAND["edgecolor"], TOLERANCE["color"]}
+        | {TIE_GREY, UNJUDGED}
     )
 
 
@@ -159,3 +168,14 @@ def top_legend(fig, ax, ncol: int = 3, **kw):
         bbox_to_anchor=(0.5, 1.0),
         **kw,
     )
+
+
+def verdict_colour(verdict: str | float) -> str:
+    """The fill of a verdict: "holds" and "fails" the diverging map's light ends, a share of readings (0..1)
+    where a claim holds the map between them, "tie" and anything not judged in greys."""
+    from matplotlib.colors import to_hex
+
+    share = {"holds": 1.0, "fails": 0.0}.get(verdict, verdict) if isinstance(verdict, str) else verdict
+    if isinstance(share, str):
+        return TIE_GREY if share == "tie" else UNJUDGED
+    return to_hex(diverging()(0.3 + 0.4 * (1 - float(share))))

@@ -9,9 +9,9 @@ import sys
 
 import pytest
 
-from replication.make import imports_of, module_file, modules
+from replication.imports import imports_of, module_file, modules
 
-FOUNDATION = ("", "schema", "layout", "paper", "outputs", "style", "registry")
+FOUNDATION = ("", "schema", "layout", "paper", "outputs", "style", "registry", "imports")
 LAYERS = {"model": 1, "engine": 2, "running": 3, "analysis": 4, "reporting": 5}
 TOOLS = ("make", "bench", "__main__")
 # the modules that only read result files (the analysis modules that simulate are search, theory,

@@ -101,3 +101,18 @@ def test_the_measured_band_covers_every_table_cells_step_error():
         rel = ((base[list(cols)] - fine[list(cols)]).abs() / fine[list(cols)].abs()).to_numpy()
         uncovered = int((rel > out[fam]["step_err"] * (1 + 1e-12)).sum())
         assert out[fam]["step_cells"] == 54 and uncovered == 0, (fam, out[fam], np.nanmax(rel))
+
+
+def test_a_seed_is_one_field_of_the_runs_parameters():
+    """errors.steered_seed_runs replaces RunParams.seed instead of composing ``seed=<s>``: the same
+    parameters, for every table cell and a reading fragment on top."""
+    import dataclasses
+
+    from replication.engine.params import RunParams
+    from replication.running.compose import compose_all, table_overrides
+
+    for extra in ([], ["+window=seconds"]):
+        plain = [RunParams.from_cfg(c) for c in compose_all(table_overrides(extra))]
+        seeded = [RunParams.from_cfg(c) for c in compose_all(table_overrides([*extra, "seed=3"]))]
+        for p, q in zip(plain, seeded):
+            assert dataclasses.replace(p, seed=3) == q, f"{extra}: seed=3 changes more than RunParams.seed"

@@ -11,7 +11,8 @@ import yaml
 from replication.analysis.band import PAPER_BAND
 from replication.analysis.features import paper_features
 from replication.analysis.readings import FACTORS, NAMES, best_fit_yaml, choose, generalises, held_out, score
-from replication.analysis.search import distinct_runs, steering
+from replication.analysis.search import combine, distinct_runs, steering
+from replication.engine.params import RunParams
 from replication.running.compose import cell_key, compose_all, table_overrides
 
 # Derived from the laws, not from the code: what each choice can touch.
@@ -33,12 +34,13 @@ EXPECTED_SCOPE = {
 @pytest.fixture(scope="module")
 def steer():
     sets = table_overrides()
-    return [cell_key(c) for c in compose_all(sets)], steering(sets)
+    base, changes = steering(sets)
+    return [cell_key(c) for c in compose_all(sets)], [tuple(sorted(c)) for c in changes], base, changes
 
 
 @pytest.mark.parametrize("factor", NAMES)
 def test_each_choice_steers_exactly_the_runs_that_use_it(steer, factor):
-    keys, st = steer
+    keys, st, _, _ = steer
     i = NAMES.index(factor)
     strategy, path = EXPECTED_SCOPE[factor]
     want = {k for k in keys if (strategy is None or k[1] == strategy) and (path is None or k[0] == path)}
@@ -48,8 +50,32 @@ def test_each_choice_steers_exactly_the_runs_that_use_it(steer, factor):
 
 def test_distinct_runs_are_every_subset_of_each_cells_steering_factors(steer):
     assert len(distinct_runs(None, [(0, 2), (1,), ()])) == 4 + 2 + 1
-    _, st = steer
+    st = steer[1]
     assert len(distinct_runs(None, st)) == sum(2 ** len(s) for s in st) == 6048
+
+
+def test_combined_parameters_are_the_composed_ones(steer):
+    """The search puts each flipped factor's changed fields into the cell's parameters instead of composing
+    every combination through Hydra: for every cell, all its steering factors at once and every second
+    subset of them, the two agree."""
+    keys, st, base, changes = steer
+    sets, want = [], []
+    for k, (o, s) in enumerate(zip(table_overrides(), st)):
+        for sub in distinct_runs(None, [s])[:: max(1, 2 ** len(s) // 4)] + [(0, s)]:
+            sets.append(o + [x for j in sub[1] for x in FACTORS[j].overrides])
+            want.append((k, sub[1]))
+    composed = [RunParams.from_cfg(c) for c in compose_all(sets)]
+    for (k, sub), p in zip(want, composed):
+        got = combine(base[k], [changes[k][j] for j in sub])
+        assert got == p, f"{keys[k]} with {[NAMES[j] for j in sub]}: combined parameters differ from composed"
+
+
+def test_combining_two_changes_of_one_field_is_refused(steer):
+    _, st, base, changes = steer
+    k = next(i for i, s in enumerate(st) if s)
+    d = changes[k][st[k][0]]
+    with pytest.raises(ValueError, match="two factors"):
+        combine(base[k], [d, d])
 
 
 def test_score_of_the_papers_own_table_against_itself():

@@ -21,6 +21,7 @@ measured alone (band.reading_band); a combination of factors is not measured as 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import sys
 
@@ -83,23 +84,27 @@ def seed_spread(rows: pd.DataFrame) -> dict[str, tuple[float, int]]:
     return out
 
 
+def _rows_of(keys: list[tuple], params: list[RunParams], label: str) -> pd.DataFrame:
+    feats = features_of(params, label=label)
+    return pd.DataFrame([dict(zip(KEY, k), seed=p.seed, step=p.sim.step, **f) for k, p, f in zip(keys, params, feats)])
+
+
 def _runs(sets: list[list[str]], label: str) -> pd.DataFrame:
     """Rows (KEY..., seed, step, features) of the composed override sets, from the run store."""
     cfgs = compose_all(sets)
-    params = [RunParams.from_cfg(c) for c in cfgs]
-    feats = features_of(params, label=label)
-    return pd.DataFrame(
-        [dict(zip(KEY, cell_key(c)), seed=p.seed, step=p.sim.step, **f) for c, p, f in zip(cfgs, params, feats)]
-    )
+    return _rows_of([cell_key(c) for c in cfgs], [RunParams.from_cfg(c) for c in cfgs], label)
 
 
 def steered_seed_runs(sets: list[list[str]], label: str) -> pd.DataFrame:
     """Seed runs (seeds SEEDS) of every cell a reading (its 54 override sets) changes; a cell it leaves
-    alone has the default reading's spread."""
+    alone has the default reading's spread.  The seed is one field of the run's parameters (RunParams.seed;
+    tests/test_bands.py checks that replacing it is composing ``seed=<s>``)."""
     base = {cell_key(c): RunParams.from_cfg(c) for c in compose_all(table_overrides())}
-    steered = [o for o, c in zip(sets, compose_all(sets)) if RunParams.from_cfg(c) != base[cell_key(c)]]
-    runs = [[*o, f"seed={s}"] for o in steered for s in SEEDS]
-    return _runs(runs, label) if runs else pd.DataFrame(columns=[*KEY, "seed", "step"])
+    steered = [(k, p) for c in compose_all(sets) if (p := RunParams.from_cfg(c)) != base[(k := cell_key(c))]]
+    runs = [(k, dataclasses.replace(p, seed=s)) for k, p in steered for s in SEEDS]
+    if not runs:
+        return pd.DataFrame(columns=[*KEY, "seed", "step"])
+    return _rows_of([k for k, _ in runs], [p for _, p in runs], label)
 
 
 def _rows(reading: str, step: dict, seed: dict, h: float) -> list[dict]:

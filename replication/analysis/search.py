@@ -3,31 +3,30 @@
     python -m replication search [--out results/readings.csv] [--workers 2]
 
 Design.  Each factor of ``FACTORS`` flips one choice of conf/reading/default.yaml to its alternative
-(REPORT.md section 3 names them D-...).  All 2^10 = 1024 readings are evaluated (a full factorial: every
-main effect and interaction is estimable).  A choice steers only the runs whose law or path has the field
-it interpolates into (the AITSMC choices only Group 2, the exponents only the proposed law, the eight's
-start only eight runs); which factors steer which table cell is *discovered* by composing the cell with
-each factor alone and comparing the validated parameters.  Since each reading key feeds distinct fields,
-a factor that does not steer a cell alone does not steer it in combination either, so every distinct run
-is one (cell, subset of its steering factors): 3,024 runs instead of 1024 x 54.  Each is simulated once and
-reduced to its features; the readings are assembled from them.
+(REPORT.md section 3 names them D-...).  All 2^n readings of the n factors are evaluated (a full factorial:
+every main effect and interaction is estimable).  A choice steers only the runs whose law or path has the
+field it interpolates into (the AITSMC choices only Group 2, the exponents only the proposed law, the
+eight's start only eight runs); which factors steer which table cell is *discovered* by composing the cell
+with each factor alone and comparing the validated parameters.  Since each reading key feeds distinct
+fields, a factor that does not steer a cell alone does not steer it in combination either, and a
+combination's parameters are the cell's with each factor's changed fields put in (combine(); a field two
+factors change is an error; tests/test_readings.py composes a sample of combinations through Hydra and
+compares).  Every distinct run is one (cell, subset of its steering factors), simulated once (or taken
+from the run store) and reduced to its features; the readings are assembled from them.
 
-Per reading (every comparison within the measured tie band, band.load_band; the paper's values
-within claims.PAPER_BAND):
-    best, best_tied      cell-metrics (of 36) where the proposed strategy is lowest / tied for lowest
-    agree, agree_tied    cell-metrics where our lowest strategy is the paper's / the two tie sets overlap
-    med_log, med_log_<s> median |log(ours / paper)| over the 108 cells and per strategy (36 each)
-    C1 ... C10           the claims ledger's verdicts
+Per reading the figures of merit of readings.py and every claim's verdict, each within the band of the
+factors it flips (band.reading_band).  The best-fit reading is chosen by readings.choose, a rule fixed
+before the search was looked at, and cross-validated by readings.held_out.
 Writes results/readings.csv (one row per reading, factor columns 0/1), results/readings_factors.csv (the
-cells each factor steers), results/readings_best_fit.csv (the
-54 RMS pairs of the best-agreeing reading) and conf/reading/best_fit.yaml (that reading, selectable as
-``reading=best_fit``).  Best = most agreements, then most proposed wins, then the smallest median
-|log ratio|, then the fewest changes from the defaults.
+cells each factor steers), results/readings_cv.csv (the rule's folds and its choice on all cells),
+results/readings_best_fit.csv (the 54 RMS pairs of the chosen reading) and conf/reading/best_fit.yaml
+(that reading, selectable as ``reading=best_fit``).
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import functools
 import itertools
 import sys
@@ -50,14 +49,57 @@ from .readings import FACTORS, NAMES, best_fit_yaml, cell_scores, choose, genera
 from .store import features_of
 
 
-def steering(cells_overrides: list[list[str]]) -> list[tuple[int, ...]]:
-    """For each cell, the indices of the factors that change its validated parameters."""
-    base = [RunParams.from_cfg(c) for c in compose_all(cells_overrides)]
-    out = []
-    for o, b in zip(cells_overrides, base):
-        alone = compose_all([o + list(f.overrides) for f in FACTORS])
-        out.append(tuple(i for i, c in enumerate(alone) if RunParams.from_cfg(c) != b))
+def diff(a, b) -> dict:
+    """The fields in which dataclass ``b`` differs from ``a`` (same type): {name: nested diff of a block of
+    the same type, or the new value}."""
+    out = {}
+    for f in dataclasses.fields(a):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if x != y:
+            same = dataclasses.is_dataclass(x) and type(x) is type(y)
+            out[f.name] = diff(x, y) if same else _Value(y)
     return out
+
+
+@dataclasses.dataclass(frozen=True)
+class _Value:
+    value: object
+
+
+def _merge(d: dict, e: dict, where: str = "") -> dict:
+    out = dict(d)
+    for k, v in e.items():
+        if k not in out:
+            out[k] = v
+        elif isinstance(v, dict) and isinstance(out[k], dict):
+            out[k] = _merge(out[k], v, f"{where}{k}.")
+        else:
+            raise ValueError(f"two factors of the search change {where}{k}: compose the reading instead")
+    return out
+
+
+def _apply(a, d: dict):
+    return dataclasses.replace(
+        a, **{k: _apply(getattr(a, k), v) if isinstance(v, dict) else v.value for k, v in d.items()}
+    )
+
+
+def combine(base, diffs: list[dict]):
+    """``base`` (a frozen parameter dataclass) with every diff of ``diffs`` put in (diff())."""
+    merged = {}
+    for d in diffs:
+        merged = _merge(merged, d)
+    return _apply(base, merged)
+
+
+def steering(cells_overrides: list[list[str]]) -> tuple[list, list[dict[int, dict]]]:
+    """For each cell, its validated parameters and {index of a factor that changes them: the change}."""
+    base = [RunParams.from_cfg(c) for c in compose_all(cells_overrides)]
+    changes = []
+    for o, b in zip(cells_overrides, base):
+        alone = [RunParams.from_cfg(c) for c in compose_all([o + list(f.overrides) for f in FACTORS])]
+        changes.append({i: diff(b, p) for i, p in enumerate(alone) if p != b})
+    return base, changes
 
 
 def distinct_runs(cells_overrides, steer) -> list[tuple[int, tuple[int, ...]]]:
@@ -69,10 +111,9 @@ def distinct_runs(cells_overrides, steer) -> list[tuple[int, tuple[int, ...]]]:
     return runs
 
 
-def simulate(cells_overrides, runs, workers: int) -> dict:
+def simulate(base, changes, runs, workers: int) -> dict:
     """{(cell index, active factors): features (diverged: RMS nan)}, from the run store (store.py)."""
-    sets = [cells_overrides[k] + [o for j in sub for o in FACTORS[j].overrides] for k, sub in runs]
-    params = [RunParams.from_cfg(c) for c in compose_all(sets)]
+    params = [combine(base[k], [changes[k][j] for j in sub]) for k, sub in runs]
     return dict(zip(runs, features_of(params, workers, "readings")))
 
 
@@ -82,12 +123,13 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
     cells_overrides = table_overrides()
     cfgs = compose_all(cells_overrides)
     keys = [cell_key(c) for c in cfgs]
-    steer = steering(cells_overrides)
+    base, changes = steering(cells_overrides)
+    steer = [tuple(sorted(c)) for c in changes]
     runs = distinct_runs(cells_overrides, steer)
     print(
         f"[readings] {len(FACTORS)} factors, {2 ** len(FACTORS)} readings, {len(runs)} distinct runs", file=sys.stderr
     )
-    feats = simulate(cells_overrides, runs, workers)
+    feats = simulate(base, changes, runs, workers)
     dt, bands, P = float(cfgs[0].sim.record_dt), pd.read_csv(BANDS_CSV), cells_of(paper_features())
     band_of = functools.cache(lambda flips: reading_band(list(flips), dt, bands))
     rows, A, B, L = [], [], [], []

@@ -1,6 +1,6 @@
 """Sensitivity of the claims ledger to the choices the paper leaves open.
 
-    python -m replication sensitivity [--out results/sensitivity.csv]
+    python -m replication sensitivity [--out results/sensitivity.csv]   # + results/sensitivity_features.csv
 
 For each alternative reading (one deviation of REPORT.md at a time, everything else at its default) the
 54 table runs are simulated again (or taken from the run store, which the reading search fills with most
@@ -57,23 +57,25 @@ def variant_sets(variant) -> list[list[str]]:
     return sets
 
 
-def evaluate(variant, band) -> pd.DataFrame:
-    """The ledger of the 54 table runs under one variant (runs from the run store, store.py)."""
+def evaluate(variant, band) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The features and the ledger of the 54 table runs under one variant (runs from the run store, store.py)."""
     cfgs = compose_all(variant_sets(variant))
     feats = features_of([RunParams.from_cfg(c) for c in cfgs], label=f"sensitivity {variant[1]}")
-    return ledger(feature_frame([(cell_key(c), f) for c, f in zip(cfgs, feats)]), band)
+    F = feature_frame([(cell_key(c), f) for c, f in zip(cfgs, feats)])
+    return F, ledger(F, band)
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="results/sensitivity.csv")
     a = ap.parse_args(argv)
-    rows = []
+    rows, frames = [], []
     dt = float(compose_all([[]])[0].sim.record_dt)
     for v in VARIANTS:
         dev, desc, overrides, _, _ = v
         # each variant within its own measured band (errors.py measures one per variant)
-        L = evaluate(v, load_band(f"variant:{desc}" if overrides else "default", dt))
+        F, L = evaluate(v, load_band(f"variant:{desc}" if overrides else "default", dt))
+        frames.append(F.assign(deviation=dev, choice=desc))
         for r in L.itertuples():
             rows.append(
                 {
@@ -87,6 +89,9 @@ def main(argv: list[str] | None = None) -> int:
             )
         print(f"{dev:9s} {desc:40s} " + " ".join(f"{r.id}:{r.verdict}" for r in L.itertuples()), flush=True)
     write_text(a.out, pd.DataFrame(rows).to_csv(index=False))
+    # the runs' features under each variant (REPORT.md's measured effects of the deviations, section 5)
+    features_out = a.out.removesuffix(".csv") + "_features.csv"
+    write_text(features_out, pd.concat(frames, ignore_index=True).to_csv(index=False, float_format="%.6g"))
     return 0
 
 

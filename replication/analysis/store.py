@@ -1,8 +1,10 @@
 """Every run simulated once across the analyses: the per-run features (features.py) of a run, stored by a
-hash of its resolved parameters under results/store/<source hash>/, so that the reading search, the
+hash of its resolved parameters under results/store/<sources hash>/, so that the reading search, the
 sensitivity table, the error bands and the convergence study share the runs they have in common (the
-default reading's 54 cells, each factor's runs alone, ...).  A change of any source file starts a new
-store, as it starts a new compilation cache (replication/__init__.py): stored features are never stale.
+default reading's 54 cells, each factor's runs alone, ...).  The folder is named by a hash of every source
+file this module imports, transitively (imports.sources_hash: the laws, the integrator, the features, the
+runner): a change to any of them starts a new store, so stored features are never stale, while an edit of
+the claims, the readings or the report reuses every stored run.
 
 A run that diverged is stored as such; its features are NaN (claims.judge counts the reading's claims
 n/a).  Each entry is written atomically, so parallel Make recipes may share the store (at worst both
@@ -11,15 +13,16 @@ simulate a run neither had stored yet).
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import math
 import sys
 from pathlib import Path
 
-from .. import source_hash
 from ..engine.params import RunParams
 from ..engine.result import SimResult
+from ..imports import sources_hash
 from ..outputs import write_text
 from ..running.batch import simulate_many
 from ..schema import to_dict
@@ -34,8 +37,9 @@ def key(params: RunParams) -> str:
     return hashlib.sha256(json.dumps(to_dict(params), sort_keys=True).encode()).hexdigest()[:16]
 
 
+@functools.cache
 def folder() -> Path:
-    return ROOT / source_hash()
+    return ROOT / sources_hash(__name__.removeprefix("replication."))
 
 
 def features_of(params: list[RunParams], workers: int = 2, label: str = "store", chunk: int = 96) -> list[dict]:

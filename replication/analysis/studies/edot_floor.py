@@ -14,6 +14,19 @@ EXPONENTS = {"table2": "Table 2 p1, q1", "remark4": "Remark 4 p1, q1"}
 PATH = "circle"  # the path drawn (the table has all three)
 
 
+GROWS, STEP_DEPENDS = 1.2, 0.1  # peak |u| grows by 20 % from the largest to the smallest floor / moves 10 % with h
+
+
+def singular(u: pd.DataFrame, reach: str, ex: str, steps: list) -> bool:
+    """The control is not bounded independently of the floor (C16 fails) under one reading: its peak |u| at the
+    smallest floor the default step accepts exceeds GROWS x that at the largest floor, or moves by more than
+    STEP_DEPENDS when the step is refined (u: peak |u| by (placement, exponents, step) x floor)."""
+    coarse = u.loc[(reach, ex, steps[0])].dropna()
+    fine = u.loc[(reach, ex, steps[-1])]
+    smallest = coarse.index[0]
+    return bool(coarse[smallest] > GROWS * coarse.iloc[-1] or abs(coarse[smallest] / fine[smallest] - 1) > STEP_DEPENDS)
+
+
 def summarize(df: pd.DataFrame) -> StudySummary:
     """Peak |u| (top) and RMS_xy (bottom) of the proposed strategy against the floor, on the circle: one
     column per placement of the reaching terms, the exponent set by marker, the step filled (default) or
@@ -55,8 +68,12 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     flat = {k: float(r.max() / r.min() - 1) for k, r in u.iterrows() if k[0] == "nonsingular" or k[1] == "remark4"}
     rejected = failed.groupby(STEP)[FLOOR].apply(lambda x: sorted(set(x))).to_dict()
     smallest = default.dropna().index[0]  # the smallest floor the default step accepts
-    grows = default[smallest] > 1.2 * default.iloc[-1]
-    steps_differ = abs(default[smallest] / fine[smallest] - 1) > 0.1
+    readings = [
+        {"reaching": reach, "exponents": ex, "verdict": "fails" if singular(u, reach, ex, steps) else "holds"}
+        for reach in placements
+        for ex in EXPONENTS
+        if (reach, ex, steps[0]) in u.index
+    ]
     evidence = (
         f"reaching = proof with Table 2's q1 = 1.4 (the default): {PATH} peak |u| "
         + ", ".join(f"{v:.3g} V at floor {k:g}" for k, v in default.dropna().items())
@@ -73,7 +90,12 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         + ", ".join(f"{v:.5f} m at {k:g}" for k, v in rms.sort_index().items())
         + ". Squares and eights: see the table (the square's corner peaks dominate there)."
     )
-    claim = {"id": "C16", "verdict": "fails" if grows or steps_differ else "holds", "evidence": evidence}
+    claim = {
+        "id": "C16",
+        "verdict": next(r["verdict"] for r in readings if (r["reaching"], r["exponents"]) == ("proof", "table2")),
+        "evidence": evidence,
+        "readings": readings,
+    }
     caption = (
         f"The floor of |de| in the reaching terms (D-REACH; dotted: the default) on the {PATH}: peak |u| over the run "
         f"(top, log) and RMS_xy (bottom) of {name('proposed')}, one column per placement of the reaching terms, the "

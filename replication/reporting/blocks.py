@@ -1,0 +1,353 @@
+"""The generated blocks of REPORT.md's body and appendices, each a function of result files (report.py
+assembles them; answer.py holds the opening's).  Nothing here simulates."""
+
+from __future__ import annotations
+
+import csv
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..analysis.band import FAMILIES, PAPER_BAND
+from ..analysis.claims import CLAIMS, EXPECTED, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
+from ..analysis.readings import DECIDES, FACTORS, MATCH_RATIO, common, deciding, flipped, ranked
+from ..layout import studies, study_title
+from ..paper import FIGURES, STRATEGIES, STRATEGY_LABEL, TABLES, figure_stem
+from ..paper import N_CELL_METRICS as N
+from .captions import caption
+
+# the strategies as the report's prose names them (the proposed law is the paper's "This Paper")
+SHORT = {s: ("proposed" if s == "proposed" else STRATEGY_LABEL[s].split(" (")[0]) for s in STRATEGIES}
+DEVIATIONS = Path("report/deviations.csv")  # the hand-written deviations (REPORT.md section 3)
+FAILED_TABLE = "\n| failed job |"  # where a study's summary lists its failed jobs (moved to the appendix)
+
+
+def cell(text: str) -> str:
+    """Text safe inside a Markdown table cell."""
+    return str(text).replace("|", "\\|")
+
+
+def pct(x: float, digits: int = 2) -> str:
+    return f"{100 * x:.{digits}g} %"
+
+
+def tables_block() -> str:
+    return "\n".join(Path(f"tables/table{n}.md").read_text() for n in sorted(TABLES.values()))
+
+
+def figures_block() -> str:
+    return "\n".join(
+        f"**Figure {n}.** {caption(n)}. ([PDF](figures/{figure_stem(n)}.pdf))\n\n"
+        f"![Figure {n}](figures/{figure_stem(n)}.png)\n"
+        for n in sorted(FIGURES)
+    )
+
+
+def _scorecard() -> pd.DataFrame:
+    return pd.read_csv("results/scorecard.csv", keep_default_na=False).set_index("id")
+
+
+def ledger_block() -> str:
+    """The compact ledger: one row per claim, its verdicts and status; the evidence is appendix A's."""
+    S, L = _scorecard(), pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
+    lines = [
+        "| id | source | claim | ours (default) | stricter reading | readings where it holds | paper's tables "
+        "(without suspect cells) | status | test |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for c in (*THEORY_CLAIMS, *CLAIMS, *STUDY_CLAIMS):
+        if c.id not in S.index:
+            continue
+        r = S.loc[c.id]
+        strict = L.loc[c.id, "strict_verdict"] if c.id in L.index and L.loc[c.id, "strict_verdict"] else "-"
+        flag = "" if c.id not in EXPECTED or r.default == EXPECTED[c.id][0] else " (not the expected verdict!)"
+        across = f"{r.readings_holds}/{r.readings_judged}" if r.readings_judged > 1 else "-"
+        paper = "-" if r.paper in ("-", NOT_IN_TABLES) else r.paper
+        if r.paper_clean not in ("", "-"):
+            paper += f" ({r.paper_clean})"
+        status = r.status + (f": {r.deciding}" if r.status == "depends on reading" and r.deciding else "")
+        row = [c.id, c.source, c.text, f"**{r.default}**{flag}", strict, across, paper, cell(status), f"`{c.test}`"]
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def evidence_block() -> str:
+    """Appendix A: every claim's evidence, our numbers and the paper's tables'."""
+    L = pd.read_csv("results/claims.csv", keep_default_na=False)
+    theory = json.loads(Path("results/theory.json").read_text())
+    lines = ["| id | evidence (our numbers, default reading) | the paper's own Tables 3-8 |", "|---|---|---|"]
+    lines += [f"| {c.id} | {cell(theory[c.id][1])} | - |" for c in THEORY_CLAIMS]
+    for r in L.itertuples():
+        ev = cell(r.evidence) + (f" Stricter reading: {cell(r.strict_evidence)}" if r.strict_verdict else "")
+        paper = "-" if r.paper_verdict == NOT_IN_TABLES else f"{r.paper_verdict}: {cell(r.paper_evidence)}"
+        if getattr(r, "paper_verdict_clean", ""):
+            paper += (
+                f"; without the {r.suspect_rows} suspect rows: {r.paper_verdict_clean}: {cell(r.paper_evidence_clean)}"
+            )
+        lines.append(f"| {r.id} | {ev} | {paper} |")
+    for c in STUDY_CLAIMS:
+        f = Path(f"results/ablations/{c.judged_by}_claim.json")
+        if f.exists():
+            lines.append(f"| {c.id} | {cell(json.loads(f.read_text())['evidence'])} | - |")
+    return "\n".join(lines) + "\n"
+
+
+def _score(evidence: str) -> str:
+    m = re.search(r"\d+/\d+", str(evidence))
+    return f" {m.group(0)}" if m else ""
+
+
+def sensitivity_block() -> str:
+    """Appendix B: the one-at-a-time table behind the sensitivity map."""
+    S = pd.read_csv("results/sensitivity.csv", keep_default_na=False)
+    ids = [c.id for c in CLAIMS]
+    lines = ["| deviation | choice | " + " | ".join(ids) + " |", "|---|---|" + "---|" * len(ids)]
+    for (dev, choice), g in S.groupby(["deviation", "choice"], sort=False):
+        g = g.set_index("claim")
+        cells = []
+        for i in ids:
+            v = g.loc[i, "verdict"]
+            base = S[(S.choice == "defaults") & (S.claim == i)].verdict.iloc[0]
+            mark = "**" if (v != base and choice != "defaults") else ""
+            cells.append(f"{mark}{v}{_score(g.loc[i, 'evidence']) if i in ('C1', 'C2') else ''}{mark}")
+        lines.append(f"| {dev} | {cell(choice)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _variants() -> tuple[pd.DataFrame, pd.DataFrame]:
+    S = pd.read_csv("results/sensitivity.csv", keep_default_na=False)
+    V = pd.read_csv("results/sensitivity_features.csv")
+    return S, V
+
+
+def _effect(S: pd.DataFrame, V: pd.DataFrame, choice: str) -> str:
+    """A variant's measured effect: the verdicts it changes and the proposed law's RMS_xy against the
+    defaults' (median and range of the ratio over its 18 runs)."""
+    key = ["trajectory", "strategy", "speed", "neso"]
+    base = S[S.choice == "defaults"].set_index("claim").verdict
+    mine = S[S.choice == choice].set_index("claim").verdict
+    changed = [f"{c} {base[c]} -> {v}" for c, v in mine.items() if v != base[c]]
+    d = V[V.choice == "defaults"].set_index(key).RMS_xy
+    v = V[V.choice == choice].set_index(key).RMS_xy
+    r = (v / d).xs("proposed", level="strategy").dropna()
+    rms = f"proposed RMS_xy x{r.median():.3g} ({r.min():.3g}-{r.max():.3g})" if len(r) else "runs diverged"
+    n_div = int(v.isna().sum())
+    return (
+        f"{choice}: {rms}"
+        + (f", {n_div} runs diverged" if n_div else "")
+        + ("; verdicts: " + ", ".join(changed) if changed else "; no verdict changes")
+    )
+
+
+def deviations_block() -> str:
+    """Section 3: the hand-written deviations (report/deviations.csv) and, for those the sensitivity study
+    varies, the measured effect of the other reading."""
+    S, V = _variants()
+    rows = list(csv.DictReader(DEVIATIONS.open()))
+    head = [*rows[0].keys(), "measured effect of the other reading (sensitivity study, section 9)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        choices = list(dict.fromkeys(S[S.deviation == r["id"]].choice))
+        effect = "<br>".join(cell(_effect(S, V, ch)) for ch in choices) or "-"
+        lines.append("| " + " | ".join(cell(v) for v in r.values()) + f" | {effect} |")
+    return "\n".join(lines) + "\n"
+
+
+def disturbance_block() -> str:
+    """Section 5: the 54 runs under each reading of the disturbance (D-DIST variants of the sensitivity
+    study): proposed lowest (of the cell-metrics), NESO lowering RMS (of the comparisons), diverged runs."""
+    S, V = _variants()
+    lines = [
+        "| reading | proposed lowest (of the cell-metrics) | NESO lowers RMS (comparisons) | diverged runs |",
+        "|---|---|---|---|",
+    ]
+    for ch in ["defaults", *dict.fromkeys(S[S.deviation == "D-DIST"].choice)]:
+        g = S[S.choice == ch].set_index("claim")
+        f = V[V.choice == ch]
+        div = int(f.RMS_xy.isna().sum())
+        c3 = re.findall(r"(\d+)/(\d+)", str(g.loc["C3", "evidence"]))
+        neso = f"{sum(int(a) for a, _ in c3)}/{sum(int(b) for _, b in c3)}" if c3 else "-"
+        best = [re.search(r"\d+/\d+( \(\d+ tied\))?", str(g.loc[c, "evidence"])) for c in ("C1", "C2")]
+        shown = ", ".join(b.group(0) for b in best if b) or "-"
+        lines.append(f"| {cell(ch)} | {shown} (without, with NESO) | {neso} | {div} |")
+    return "\n".join(lines) + "\n"
+
+
+def bands_block() -> str:
+    """Section 4: the measured errors of the named readings and the spread of those of the sample."""
+    B = pd.read_csv("results/bands.csv")
+    fam = {"RMS": "whole-run RMS", "steady": "RMS after convergence", "window": "RMS in the window"}
+    lines = [
+        "| reading | values | step h [s] | step error vs h/8 (cells) | measured order | seed spread, 2 sd (seeds) "
+        "| band |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    named = B[~B.reading.str.contains(":")]
+    for r in named.itertuples():
+        lines.append(
+            f"| {r.reading} | {fam[r.family]} | {r.step:g} | {pct(r.step_err)} ({r.step_cells}) | {r.order:.2f} | "
+            f"{pct(r.seed_err)} ({r.seeds}) | +-{pct(r.step_err + r.seed_err)} |"
+        )
+    sample = B[B.reading.str.contains(":")]
+    for f in FAMILIES:
+        g = sample[sample.family == f]
+        total = g.step_err + g.seed_err
+        lines.append(
+            f"| {len(g)} factors and variants (band.reading_band) | {fam[f]} | - | - | - | "
+            f"{pct(g.seed_err.min())} to {pct(g.seed_err.max())} | +-{pct(total.min())} to +-{pct(total.max())} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def convergence_block() -> str:
+    df = pd.read_csv("results/convergence.csv")
+    steps = sorted(df.step.unique(), reverse=True)
+    lines = ["| h [s] | h/2 [s] | worst relative RMS change | run |", "|---|---|---|---|"]
+    for a, b in zip(steps[:-1], steps[1:]):
+        d = df[df.step == a].set_index("run")
+        worst = d[["rel_change_RMS_xy", "rel_change_RMS_theta"]].max(axis=1)
+        diverged = df[df.step.isin([a, b]) & df.diverged].run.tolist()
+        if diverged:
+            lines.append(f"| {a:g} | {b:g} | diverged | {', '.join(sorted(set(diverged)))} |")
+        else:
+            lines.append(f"| {a:g} | {b:g} | {100 * worst.max():.3f} % | {worst.idxmax()} |")
+    return "\n".join(lines) + "\n"
+
+
+def _study_parts(study: str) -> tuple[str, str]:
+    """(body, failed-job table) of a study's summary."""
+    md = Path(f"results/ablations/{study}.md")
+    text = md.read_text() if md.exists() else "Not run in this build: `make ablations`.\n"
+    body, _, failed = text.partition(FAILED_TABLE)
+    return body.rstrip() + "\n", (FAILED_TABLE.lstrip("\n") + failed) if failed else ""
+
+
+def ablations_block() -> str:
+    out = []
+    for study in studies():
+        body = _study_parts(study)[0]
+        out.append(
+            f"### {study_title(study)}\n\n`conf/study/{study}.yaml`; `python -m replication simulate -m +study={study} "
+            f"hydra/launcher=local`.\n\n{body}"
+        )
+    return "\n".join(out)
+
+
+def failures_block() -> str:
+    """Appendix: the failed jobs of every study (the full reasons are rows of results/ablations/<study>.csv)."""
+    out = [f"### {study_title(s)}\n\n{failed}" for s in studies() if (failed := _study_parts(s)[1])]
+    return "\n".join(out) or "No study job failed.\n"
+
+
+def _readings():
+    R = pd.read_csv("results/readings.csv", keep_default_na=False)
+    return R, FACTORS, pd.read_csv("results/readings_factors.csv", keep_default_na=False)
+
+
+def factors_block() -> str:
+    """Section 9: the factors of the search and the cells each steers."""
+    _, _, F = _readings()
+    lines = [
+        "| factor | deviation | alternative (default: conf/reading/default.yaml) | cells | strategies | paths |",
+        "|---|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r.factor} | {r.deviation} | {cell(r.alternative)} | {r.cells} | {r.strategies} | {r.paths} |"
+        for r in F.itertuples()
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def readings_block() -> str:
+    """Appendix C: the top of the rule's ranking and which choices decide each claim."""
+    R, factors, _ = _readings()
+    lines = [
+        f"The first ten readings in the rule's order (agree: our lowest strategy is the paper's, of {N} cell-metrics; "
+        "best: the proposed strategy lowest; med: median |log(ours / paper)| over the 108 cells and per strategy):",
+        "",
+        "| rank | choices flipped from the defaults | agree | best | med | "
+        + " | ".join(f"med {SHORT[s]}" for s in STRATEGIES)
+        + " |",
+        "|---|---|---|---|---|" + "---|" * len(STRATEGIES),
+    ]
+    for i, (_, r) in enumerate(ranked(R).head(10).iterrows(), 1):
+        lines.append(
+            f"| {i} | {cell(flipped(r, factors))} | {r.agree}{f' (+{r.agree_tied})' if r.agree_tied else ''} | "
+            f"{r.best}{f' (+{r.best_tied})' if r.best_tied else ''} | {r.med_log:.3f} | "
+            + " | ".join(f"{r[f'med_log_{s}']:.3f}" for s in STRATEGIES)
+            + " |"
+        )
+    tol = float(np.log(MATCH_RATIO))
+    both = R[(R.agree == N) & (R.med_log <= tol)]
+    closest = R.sort_values("med_log").iloc[0]
+    diverged = int((R.C1 == "n/a").sum())
+    lines += [
+        "",
+        f"Does any reading reproduce both the paper's ranking (all {N} winners) and its magnitudes (median "
+        f"|log ratio| <= log {MATCH_RATIO:g} = {tol:.3f})? **{'yes' if len(both) else 'no'}**"
+        + (f" ({len(both)} readings)." if len(both) else ": ")
+        + (
+            ""
+            if len(both)
+            else f"the most winners any reading matches is {R.agree.max()}/{N}; the closest magnitudes are "
+            f"{closest.med_log:.3f} ({cell(flipped(closest, factors))}, agree {closest.agree}/{N})."
+        ),
+        f"{diverged} of the {len(R)} readings contain a diverged run (their claims are n/a and their cells do not "
+        "count as agreements).",
+        "",
+        "Which choices decide each claim (the change of the share of readings in which the claim holds when one "
+        f"choice is flipped, listed from {100 * DECIDES:.0f} percentage points):",
+        "",
+        "| claim | verdicts over the readings | deciding choices | set alike in every reading where it holds |",
+        "|---|---|---|---|",
+    ]
+    for c in CLAIMS:
+        counts = R[c.id].value_counts()
+        shown = ", ".join(f"{v} {n}" for v, n in counts.items())
+        dec = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(R, factors, c.id)) or "none"
+        lines.append(f"| {c.id} | {shown} | {cell(dec)} | {cell(common(R, factors, c.id))} |")
+    return "\n".join(lines) + "\n"
+
+
+def digital_block() -> str:
+    """The ledger of the 54 runs under reading=digital_1khz beside the continuous default's."""
+    L = pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
+    D = pd.read_csv("results/digital_1khz/claims.csv", keep_default_na=False).set_index("id")
+    F = pd.read_csv("results/features.csv")
+    G = pd.read_csv("results/digital_1khz/features.csv")
+    key = ["trajectory", "strategy", "speed", "neso"]
+    m = F.merge(G, on=key, suffixes=("", "_d"))
+    lines = [
+        "| id | claim | continuous (default) | digital: 1 kHz, Qbot 2 sensing, +-12 V, 1 ms lag | evidence (digital) |",
+        "|---|---|---|---|---|",
+    ]
+    for c in CLAIMS:
+        changed = " (changed)" if D.loc[c.id, "verdict"] != L.loc[c.id, "verdict"] else ""
+        lines.append(
+            f"| {c.id} | {c.text} | {L.loc[c.id, 'verdict']} | **{D.loc[c.id, 'verdict']}**{changed} | "
+            f"{cell(D.loc[c.id, 'evidence'])} |"
+        )
+    ratio = ", ".join(
+        f"{s} {np.median(g.RMS_xy_d / g.RMS_xy):.2f} (range {(g.RMS_xy_d / g.RMS_xy).min():.2f}-"
+        f"{(g.RMS_xy_d / g.RMS_xy).max():.2f})"
+        for s, g in m.groupby("strategy", sort=False)
+    )
+    links = ", ".join(f"[Table {n}](tables/digital_1khz/table{n}.md)" for n in sorted(TABLES.values()))
+    lines += ["", f"RMS_xy digital / continuous over the 18 runs of each strategy, median: {ratio}. Tables: {links}."]
+    return "\n".join(lines) + "\n"
+
+
+def theory_block() -> str:
+    """Section 6: the bounds' table and T3 over the readings that change it."""
+    theory = json.loads(Path("results/theory.json").read_text())
+    t3 = "; ".join(
+        f"{r['flips']}: {r['verdict']} (worst / T3 = {r['worst_over_T3']:.3g})" for r in theory["T3_readings"]
+    )
+    return Path("results/theory.md").read_text().rstrip() + f"\n\nT3 over the readings that change it: {t3}.\n"
+
+
+def paper_band_text() -> str:
+    return PAPER_BAND.describe()
