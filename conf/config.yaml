@@ -32,7 +32,7 @@ hydra:
     dir: ${out_dir}
   sweep:
     dir: ${out_dir}
-    subdir: ${run_name}_${hydra:job.override_dirname}
+    subdir: ${short:${run_name}_${hydra:job.override_dirname}}   # names over 200 bytes end in a hash
   output_subdir: null
   job:
     chdir: false

@@ -4,7 +4,7 @@
 hydra:
   sweep:
     dir: results/ablations/${hydra.runtime.choices.study}
-    subdir: ${hydra:job.override_dirname}
+    subdir: ${short:${hydra:job.override_dirname}}
   job:
     config:
       override_dirname:

@@ -21,14 +21,22 @@ defines it only, so ``closed_loop`` (engine/simulation.py) would keep an edited 
 compiled in.  The cache therefore lives in a folder named by a hash of every source file of this package:
 any edit gives a new folder and a fresh compilation, for make, the tests and direct ``python -m`` runs
 alike.  The root is ``$REPLICATION_CACHE_DIR`` (default ``.numba_cache/`` beside the package, or
-``~/.cache/replication`` if that is not writable); it overrides ``NUMBA_CACHE_DIR``.
+``~/.cache/replication`` if that is not writable); it overrides ``NUMBA_CACHE_DIR``.  numba is told to use
+that folder only (``NUMBA_CACHE_LOCATOR_CLASSES``): when it cannot write there it would fall back to the
+in-tree ``__pycache__``, keyed on file timestamps, and run an edited law's stale code.  If the folder
+cannot be created or written, the run compiles into a private temporary folder removed at exit (no
+persistent cache; ``CACHE_PROBLEM`` says why, and the runners print it); if not even that can be written,
+the program stops with one line.
 """
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 
 _PKG = Path(__file__).resolve().parent
@@ -52,8 +60,34 @@ def cache_dir() -> Path:
     return Path(root) / source_hash()
 
 
+CACHE_PROBLEM: str | None = None  # why cache_dir() cannot be used (then the cache is a temporary folder)
+
+
+def _unwritable(folder: Path) -> str | None:
+    """None if ``folder`` can be created and written (as numba checks it: a temporary file), else why not."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=folder).close()
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    return None
+
+
 def _use_cache_dir() -> None:
-    os.environ["NUMBA_CACHE_DIR"] = str(cache_dir())
+    global CACHE_PROBLEM
+    folder = cache_dir()
+    CACHE_PROBLEM = _unwritable(folder)
+    if CACHE_PROBLEM is not None:
+        try:
+            folder = Path(tempfile.mkdtemp(prefix=f"replication-uncached-{folder.name}-"))
+        except OSError as exc:
+            raise SystemExit(
+                f"error: the compilation cache {folder} cannot be written ({CACHE_PROBLEM}), nor a temporary "
+                f"folder ({exc.strerror or exc}): set REPLICATION_CACHE_DIR to a writable folder"
+            ) from None
+        atexit.register(shutil.rmtree, folder, True)
+    os.environ["NUMBA_CACHE_DIR"] = str(folder)
+    os.environ["NUMBA_CACHE_LOCATOR_CLASSES"] = "UserProvidedCacheLocator"
     if "numba" in sys.modules:  # numba read its config at import: make it read the folder again
         from numba.core import config
 

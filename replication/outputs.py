@@ -27,16 +27,21 @@ def atomic_write(path: str | os.PathLike, write: Callable[[Path], None]) -> Path
 
 
 def require_writable(folder: str | os.PathLike, key: str = "out_dir") -> Path:
-    """The folder, created if missing; ConfigError naming ``key`` if it cannot be a writable directory."""
+    """The folder, created if missing; ConfigError naming ``key`` if it is empty (it would be the working
+    folder) or cannot be a writable directory (with the system's reason, e.g. a name too long)."""
     from .schema import ConfigError
 
+    if not str(folder).strip():
+        raise ConfigError(f"config key '{key}' is empty: name a folder, e.g. {key}=results/mine")
     folder = Path(folder)
     try:
         folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        pass
-    if not (folder.is_dir() and os.access(folder, os.W_OK)):
-        raise ConfigError(f"config key '{key}' = '{folder}' is not a writable folder")
+        usable = folder.is_dir() and os.access(folder, os.W_OK)
+        reason = "" if usable else ": it cannot be written"
+    except OSError as exc:
+        usable, reason = False, f": {exc.strerror or exc}"
+    if not usable:
+        raise ConfigError(f"config key '{key}' = '{folder}' is not a writable folder{reason}")
     return folder
 
 

@@ -13,6 +13,7 @@ They run the closed-loop jobs of replication.simulate, not an arbitrary task fun
 """
 
 import logging
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -68,27 +69,50 @@ class ReplicationLauncher(Launcher):
         self.config, self.hydra_context = config, hydra_context
 
     def _jobs(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
-        """(folder, config or its composition error, overrides) per job, with Hydra's folder naming."""
+        """(sweep folder, (folder, config or its composition error, overrides) per job as they are
+        composed), with Hydra's folder naming; refused in one line if the launcher's settings or the sweep
+        folder are not usable."""
         from hydra._internal.config_loader_impl import get_overrides_dirname
         from hydra.core.override_parser.overrides_parser import OverridesParser
 
-        from replication.running.sweep import compose_jobs
+        from replication.outputs import require_writable
+        from replication.running.compose import short_name
+        from replication.running.errors import refuse
+        from replication.running.sweep import compose_jobs, shared_folder
+        from replication.schema import ConfigError
 
         assert self.config is not None
+        for key in ("workers", "chunk_size"):
+            if key in self.params and not (isinstance(self.params[key], int) and self.params[key] >= 1):
+                refuse(
+                    f"config key 'hydra.launcher.{key}' = {self.params[key]!r} is not allowed: must be an integer >= 1"
+                )
         hc = self.config.hydra
-        sweep_dir = Path(str(hc.sweep.dir))
-        sweep_dir.mkdir(parents=True, exist_ok=True)
+        try:
+            sweep_dir = require_writable(str(hc.sweep.dir), "hydra.sweep.dir")
+        except ConfigError as exc:
+            refuse(str(exc))
         raw_subdir = OmegaConf.to_container(hc.sweep, resolve=False)["subdir"]
         od = hc.job.config.override_dirname
         parser = OverridesParser.create()
-        index = {tuple(o): initial_job_idx + i for i, o in enumerate(job_overrides)}
+        jobs = [list(o) for o in job_overrides]
+        index = {tuple(o): initial_job_idx + i for i, o in enumerate(jobs)}
+        if len(jobs) > 10_000:
+            print(f"[batch] naming the folders of {len(jobs):,} jobs (about {len(jobs) / 2500:.0f} s)", file=sys.stderr)
+        dirnames = {  # Hydra's override_dirname of each job (of its task overrides, as Hydra names them)
+            tuple(o): get_overrides_dirname(
+                [p for p in parser.parse_overrides(o) if not p.is_hydra_override()],
+                list(od.exclude_keys),
+                od.item_sep,
+                od.kv_sep,
+            )
+            for o in jobs
+        }
 
         def out_of(cfg, overrides) -> Path:
-            name = get_overrides_dirname(
-                parser.parse_overrides(list(overrides)), list(od.exclude_keys), od.item_sep, od.kv_sep
-            )
+            name = dirnames[tuple(overrides)]
             if isinstance(cfg, BaseException):
-                return sweep_dir / (name or f"job{index[tuple(overrides)]}")
+                return sweep_dir / short_name(name or f"job{index[tuple(overrides)]}")
             with open_dict(cfg):  # resolve hydra.sweep.subdir for this job as Hydra would
                 cfg["hydra"] = {
                     "job": {"override_dirname": name, "num": index[tuple(overrides)]},
@@ -98,43 +122,45 @@ class ReplicationLauncher(Launcher):
                 del cfg["hydra"]
             return sweep_dir / sub
 
-        jobs = compose_jobs([list(o) for o in job_overrides], out_of)
-        seen: dict[Path, list[str]] = {}
-        for out, _, o in jobs:  # two jobs, one folder: one result would silently replace the other
-            if out in seen:
-                raise SystemExit(
-                    f"jobs {' '.join(seen[out])!r} and {' '.join(o)!r} would both write to {out}; "
-                    "make hydra.sweep.subdir unique, e.g. hydra.sweep.subdir='${hydra:job.override_dirname}'"
-                )
-            seen[out] = o
-        return sweep_dir, jobs
+        # Two jobs, one folder: stopped before the first job runs.  Folders named by override_dirname differ
+        # when it differs (checked here at once); other namings are resolved job by job first.
+        if "override_dirname" in str(raw_subdir):
+            seen: dict[str, list[str]] = {}
+            for o in jobs:
+                if (name := dirnames[tuple(o)]) in seen:
+                    refuse(shared_folder(seen[name], o, sweep_dir / short_name(name)))
+                seen[name] = o
+        else:
+            for _ in compose_jobs(jobs, out_of):
+                pass
+        return sweep_dir, compose_jobs(jobs, out_of)
 
-    def _returns(self, jobs) -> list[JobReturn]:
+    def _returns(self, outcomes) -> list[JobReturn]:
+        """What Hydra's sweeper expects back: one completed JobReturn per job (the configs are not kept)."""
         assert self.config is not None
         return [
             JobReturn(
-                overrides=list(o),
-                cfg=c if isinstance(c, DictConfig) else None,
-                working_dir=str(out),
+                overrides=list(o.overrides),
+                working_dir=str(o.out),
                 task_name=str(self.config.hydra.job.name),
                 status=JobStatus.COMPLETED,
                 _return_value=None,
             )
-            for out, c, o in jobs
+            for o in outcomes
         ]
 
 
 FAILED_JOBS_EXIT = 3  # exit status of a sweep in which some jobs failed (each has its failed.json)
 
 
-def _finish(outcomes, sweep_dir, returns):
+def _finish(launcher: ReplicationLauncher, outcomes, sweep_dir) -> list[JobReturn]:
     """Print the sweep's summary; exit with status 3 if any job failed (0 otherwise)."""
     from replication.running.sweep import summary
 
     print(summary(outcomes, sweep_dir), flush=True)
     if any(not o.ok for o in outcomes):
         raise SystemExit(FAILED_JOBS_EXIT)
-    return returns
+    return launcher._returns(outcomes)
 
 
 class BatchLauncher(ReplicationLauncher):
@@ -142,9 +168,10 @@ class BatchLauncher(ReplicationLauncher):
         from replication.running.sweep import run_jobs
 
         sweep_dir, jobs = self._jobs(job_overrides, initial_job_idx)
-        log.info(f"batch launcher: {len(jobs)} jobs in this process on {self.params['workers']} threads -> {sweep_dir}")
-        outcomes = run_jobs(jobs, int(self.params["workers"]), bool(self.params["progress"]))
-        return _finish(outcomes, sweep_dir, self._returns(jobs))
+        n = len(job_overrides)
+        log.info(f"batch launcher: {n} jobs in this process on {self.params['workers']} threads -> {sweep_dir}")
+        outcomes = run_jobs(jobs, n, int(self.params["workers"]), bool(self.params["progress"]))
+        return _finish(self, outcomes, sweep_dir)
 
 
 class BatchSlurmLauncher(ReplicationLauncher):
@@ -170,9 +197,9 @@ class BatchSlurmLauncher(ReplicationLauncher):
                 slurm_setup=list(p["setup"]),
             )
         ex.update_parameters(**{k: v for k, v in kw.items() if v is not None})
-        log.info(f"batch_slurm launcher: {len(jobs)} jobs in {len(chunks)} array tasks of <= {n} -> {sweep_dir}")
+        log.info(f"batch_slurm launcher: {len(specs)} jobs in {len(chunks)} array tasks of <= {n} -> {sweep_dir}")
         tasks = ex.map_array(run_chunk, chunks, [int(p["workers"])] * len(chunks))
         outcomes = []
         for task, chunk in zip(tasks, chunks):
-            outcomes += [Outcome(Path(f), ok, err) for (f, _), (ok, err) in zip(chunk, task.result())]
-        return _finish(outcomes, sweep_dir, self._returns(jobs))
+            outcomes += [Outcome(Path(f), ok, err, overrides=o) for (f, o), (ok, err) in zip(chunk, task.result())]
+        return _finish(self, outcomes, sweep_dir)

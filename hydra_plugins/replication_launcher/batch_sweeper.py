@@ -3,7 +3,9 @@ check of every job.  The basic sweeper composes each job once before launching i
 two minutes for the Monte Carlo study's 1,620 jobs) and aborts the whole sweep at the first job that does
 not compose.  Here the check uses the fast composer of replication/compose.py, and with the project's
 launchers (hydra/launcher=batch, batch_slurm) it is left to them: each job is composed there, and a job
-that does not compose becomes that job's failed.json while the others run."""
+that does not compose becomes that job's failed.json while the others run.  Before the first job,
+replication.running.sweep.plan_sweep checks the sweep (one study per sweep, a usable folder, at most
+``max_jobs`` jobs unless asked for) and gives a study run with overrides of its own its own folder."""
 
 from dataclasses import dataclass
 from typing import Optional
@@ -17,12 +19,27 @@ class BatchSweeperConf:
     _target_: str = "hydra_plugins.replication_launcher.batch_sweeper.BatchSweeper"
     max_batch_size: Optional[int] = None  # noqa: UP045  (Hydra's plugin scan needs runtime annotations)
     params: Optional[dict] = None  # noqa: UP045
+    max_jobs: int = 10_000  # more jobs (hours, GBs) run only when asked for: the refusal gives count and disk need
 
 
 ConfigStore.instance().store(group="hydra/sweeper", name="batch", node=BatchSweeperConf, provider="replication")
 
 
 class BatchSweeper(BasicSweeper):
+    def __init__(self, max_batch_size, params=None, max_jobs: int = BatchSweeperConf.max_jobs):
+        super().__init__(max_batch_size, params)
+        self.max_jobs = max_jobs
+
+    def sweep(self, arguments: list[str]):
+        from hydra.core.override_parser.overrides_parser import OverridesParser
+
+        from replication.running.sweep import plan_sweep
+
+        assert self.config is not None and self.hydra_context is not None
+        parser = OverridesParser.create(config_loader=self.hydra_context.config_loader)
+        every = parser.parse_overrides([*self._parse_config(), *arguments])
+        return super().sweep(plan_sweep(self.config, list(arguments), every, int(self.max_jobs)))
+
     def validate_batch_is_legal(self, batch) -> None:
         from hydra_plugins.replication_launcher.batch_launcher import ReplicationLauncher
         from replication.running.compose import compose_all

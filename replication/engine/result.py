@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import json
 import os
+import zipfile
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cache, cached_property
 from pathlib import Path
 
 import numpy as np
@@ -63,10 +64,27 @@ class SimResult:
         return atomic_write(path, write)
 
     @classmethod
-    def load(cls, path: str | os.PathLike) -> "SimResult":
-        with np.load(path, allow_pickle=False) as z:
-            signals = {k: z[k] for k in z.files if not k.startswith("__")}
-            return cls(signals, json.loads(str(z["__metrics__"])), json.loads(str(z["__config__"])))
+    def load(cls, path: str | os.PathLike, rebuild: str = "rerun the run or sweep that wrote it") -> "SimResult":
+        """Read a result file; one that is not a complete result (truncated, not a zip, keys missing) stops
+        with one line naming it (UnreadableResult)."""
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                signals = {k: z[k] for k in z.files if not k.startswith("__")}
+                return cls(signals, json.loads(str(z["__metrics__"])), json.loads(str(z["__config__"])))
+        except FileNotFoundError:
+            raise
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+            raise UnreadableResult(path, exc, rebuild) from None
+
+
+class UnreadableResult(SystemExit):
+    """A result file that cannot be read: one line naming it and what to do (the readers' command stops)."""
+
+    def __init__(self, path, exc: BaseException, rebuild: str):
+        self.path = Path(path)
+        super().__init__(
+            f"error: {path} is not a complete result file ({type(exc).__name__}: {exc}): delete it and {rebuild}"
+        )
 
 
 # ------------------------------------------------------------------ the table runner's result files
@@ -79,19 +97,91 @@ def run_file(root: str | Path, path: str, strategy: str, speed: float, neso: boo
     return Path(root) / run_name(path, strategy, speed, neso) / "result.npz"
 
 
+TABLE_RECORD = "table"  # config key of a table cell's record: {"reading": {...}, "overrides": [...]}
+REBUILD = "run `make results` (or the `python -m replication batch` command that wrote its folder)"
+
+
+def table_root() -> Path:
+    """The folder of the default reading's table cells: conf/config.yaml's ``out_dir`` (from the working
+    folder, as the table runner resolves it)."""
+    import yaml
+
+    from ..layout import CONF_DIR
+
+    return Path(yaml.safe_load((CONF_DIR / "config.yaml").read_text())["out_dir"])
+
+
+def default_record() -> dict:
+    """What a cell of the default table root records: the default reading, no overrides."""
+    from ..layout import option
+
+    return {"reading": {k: v for k, v in option("reading", "default").items() if k != "defaults"}, "overrides": []}
+
+
+def difference(got: dict, want: dict) -> str:
+    """The keys in which two table records differ, as ``reading.<key> = <value> (<want>: <value>)``."""
+    out = []
+    for k in sorted(set(got.get("reading", {})) | set(want.get("reading", {}))):
+        a, b = got.get("reading", {}).get(k), want.get("reading", {}).get(k)
+        if a != b:
+            out.append(f"reading.{k} = {a!r} (not {b!r})")
+    if got.get("overrides") != want.get("overrides"):
+        out.append(
+            f"overrides {' '.join(got.get('overrides') or []) or 'none'} (not {' '.join(want.get('overrides') or []) or 'none'})"
+        )
+    return ", ".join(out)
+
+
+@cache
+def _root_record(root: str) -> tuple[Path, dict] | None:
+    """(a file, the record) shared by every table cell in ``root``; a root whose cells were made with
+    different readings or overrides stops with a message naming two of them and the difference."""
+    first = None
+    for f in sorted(Path(root).glob("*/result.npz")):
+        with np.load(f, allow_pickle=False) as z:
+            rec = json.loads(str(z["__config__"])).get(TABLE_RECORD)
+        if rec is None:
+            continue
+        if first is None:
+            first = (f, rec)
+        elif rec != first[1]:
+            raise SystemExit(
+                f"error: {f} and {first[0]} are table cells of one folder made with different configurations "
+                f"({difference(rec, first[1])}); a table reads one configuration: rerun the table runner into "
+                "an empty out_dir"
+            )
+    return first
+
+
 def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bool):
-    """The table runner's result of one cell, checked: written by replication.batch (no sweep overrides)
-    for this very cell; anything else stops with a message naming the file."""
+    """The table runner's result of one cell, checked: written by replication.batch for this very cell (not
+    by a sweep), in ``results/runs`` with the default reading and no override, elsewhere with the same
+    configuration as every other cell of its folder; anything else stops with a message naming the file."""
     f = run_file(root, path, strategy, speed, neso)
     if not f.exists():
-        raise SystemExit(f"error: {f} is missing: run `make results` (or python -m replication batch)")
-    res = SimResult.load(f)
+        raise SystemExit(f"error: {f} is missing: {REBUILD}")
+    res = SimResult.load(f, rebuild=REBUILD)
     c = res.config
     got = (c["trajectory"]["name"], c["controller"]["name"], float(c["speed"]), bool(c["neso"]))
-    if got != (path, strategy, float(speed), bool(neso)) or "overrides" in c:
-        raise SystemExit(
-            f"error: {f} is not the table runner's result for cell {(path, strategy, speed, neso)} "
-            f"(it holds {got}{', written by a sweep' if 'overrides' in c else ''}): "
-            "rerun `make results` after removing it"
+    if got != (path, strategy, float(speed), bool(neso)) or "overrides" in c or TABLE_RECORD not in c:
+        why = (
+            "written by a sweep"
+            if "overrides" in c
+            else f"it holds {got}"
+            if TABLE_RECORD in c
+            else "it has no record of the table runner's reading and overrides"
         )
+        raise SystemExit(
+            f"error: {f} is not the table runner's result for cell {(path, strategy, speed, neso)} ({why}): "
+            f"delete it and {REBUILD}"
+        )
+    if Path(root).resolve() == table_root().resolve():
+        want = default_record()
+        if c[TABLE_RECORD] != want:
+            raise SystemExit(
+                f"error: {f} was made with {difference(c[TABLE_RECORD], want)}; the cells of {root} are the "
+                f"default reading's (the rows 'ours (default)'): delete it and {REBUILD}"
+            )
+    else:
+        _root_record(str(Path(root).resolve()))
     return res

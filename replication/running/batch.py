@@ -2,12 +2,13 @@
 
     python -m replication batch                       # the 54 table runs -> results/runs/<run_name>/result.npz
     python -m replication batch --experiment circle   # the 18 runs of conf/experiment/circle.yaml
-    python -m replication batch --workers 2 sim.step=1e-4
+    python -m replication batch --experiment rms reading=literal out_dir=results/literal
 
 One process compiles the loop once and runs the jobs on threads (the compiled loop releases the GIL),
 which is what makes the full replication take seconds.  Every config is composed and validated
-before the first simulation starts.  ``python -m replication simulate -m ...`` (Hydra multirun) runs
-the same jobs one process per job and writes the same files.
+before the first simulation starts.  Only the default configuration writes the table cells of
+``results/runs`` (what Tables 3-8 and Figures 4-18 read): overrides need an ``out_dir`` of their own, and
+each cell records the reading and the overrides it was made with (engine/result.py load_cell checks them).
 """
 
 from __future__ import annotations
@@ -15,15 +16,172 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import threading
+import time
+from collections import Counter
+from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from ..engine.params import ConfigError, RunParams
-from ..engine.result import SimResult
+from ..engine.result import TABLE_RECORD, SimResult, table_root
 from ..engine.simulation import SimulationDiverged, compile_loop, run_params
 from ..outputs import require_writable
 from ..paper import STRATEGIES
-from .compose import compose_all, table_overrides
+from .compose import compose_all, experiment_overrides, table_overrides
+from .errors import CONFIG_ERRORS, explained, one_line, refuse
+
+HEARTBEAT_S = 10.0  # a long batch or sweep says how far it is at least this often
+
+
+class Progress:
+    """How far a batch is: one status line on a terminal; otherwise a line per tenth (``tenths``) and, while
+    nothing finishes, a line every HEARTBEAT_S seconds (a heartbeat thread, while used as a context)."""
+
+    def __init__(self, total: int, enabled: bool = True, stream=sys.stderr, unit: str = "jobs", tenths: bool = True):
+        self.total, self.enabled, self.stream = total, enabled and total > 0, stream
+        self.unit, self.tenths = unit, tenths
+        self.done = self.failed = 0
+        self.t0 = self._last = time.perf_counter()
+        self._tty = getattr(stream, "isatty", lambda: False)()
+        self._tenth = 0
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+
+    def __enter__(self) -> Progress:
+        if self.enabled:
+            threading.Thread(target=self._heartbeat, daemon=True).start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self._stop.set()
+
+    def _heartbeat(self) -> None:
+        while not self._stop.wait(min(1.0, HEARTBEAT_S)):
+            with self._lock:
+                if time.perf_counter() - self._last >= HEARTBEAT_S and self.done < self.total:
+                    self._write()
+
+    def update(self, ok: bool) -> None:
+        with self._lock:
+            self.done += 1
+            self.failed += not ok
+            if not self.enabled:
+                return
+            now = time.perf_counter()
+            tenth = 10 * self.done // self.total
+            if self.tenths and (
+                (self._tty and now - self._last > 0.2)
+                or self.done == self.total
+                or (not self._tty and tenth > self._tenth)
+            ):
+                self._tenth = tenth
+                self._write()
+
+    def _write(self) -> None:
+        self._last = now = time.perf_counter()
+        el = now - self.t0
+        eta = f"{el / self.done * (self.total - self.done):.0f} s to go" if self.done else "first ones running"
+        end = "\n" if (self.done == self.total or not self._tty or not self.tenths) else ""
+        self.stream.write(
+            f"\r[batch] {self.done}/{self.total} {self.unit}, {self.failed} failed, {el:.1f} s elapsed, {eta}{end}"
+        )
+        self.stream.flush()
+
+
+def compile_first(params: RunParams) -> None:
+    """compile_loop, in the main thread, announced when it compiles rather than loads (about a minute, once
+    per source tree) and when the cache folder could not be used."""
+    from .. import CACHE_PROBLEM, cache_dir
+    from ..engine.simulation import integrate
+
+    if not integrate.signatures:
+        folder = Path(os.environ.get("NUMBA_CACHE_DIR", cache_dir()))
+        if CACHE_PROBLEM:
+            print(
+                f"[compile] the compilation cache {cache_dir()} cannot be written ({CACHE_PROBLEM}): compiling "
+                "without a persistent cache (about a minute, every run); set REPLICATION_CACHE_DIR to a "
+                "writable folder",
+                file=sys.stderr,
+                flush=True,
+            )
+        elif not any(folder.rglob("simulation.integrate-*.nbi")):
+            print(
+                f"[compile] compiling the closed loop for this source tree (about a minute, once; cached in {folder})",
+                file=sys.stderr,
+                flush=True,
+            )
+    compile_loop(params)
+
+
+def stream(
+    tasks: Iterable[tuple[RunParams, str, object]],
+    workers: int = 2,
+    keep_going: bool = False,
+    on_result: Callable[[object, SimResult | SimulationDiverged], None] | None = None,
+) -> None:
+    """Simulate (params, label, context) tasks on ``workers`` threads as ``tasks`` yields them (in this
+    thread: a generator may compose and validate its jobs as it goes), ``on_result(context, result)`` in the
+    worker thread as each finishes.  At most two tasks per thread wait, so memory stays flat at any number
+    of tasks and Ctrl-C stops after the running ones (the files they write are complete).  Without
+    ``keep_going`` the first divergence stops the batch and is raised; with it, it is the result."""
+    workers = max(1, workers)
+    slots = threading.Semaphore(2 * workers)
+    failure: list[BaseException] = []
+
+    def one(params, label, context):
+        try:
+            try:
+                res = run_params(params, label)
+            except SimulationDiverged as exc:
+                if not keep_going:
+                    raise
+                res = exc
+            if on_result is not None:
+                on_result(context, res)
+        except BaseException as exc:  # re-raised in the main thread
+            failure.append(exc)
+        finally:
+            slots.release()
+
+    pool = ThreadPoolExecutor(max_workers=workers)
+    try:
+        for n, (params, label, context) in enumerate(tasks):
+            if n == 0:
+                compile_first(params)  # here, in the main thread, where Ctrl-C can stop the compilation
+            slots.acquire()
+            if failure:
+                break
+            pool.submit(one, params, label, context)
+    except BaseException:  # Ctrl-C: the running runs finish their files, no new run starts
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
+    if failure:
+        raise failure[0]
+
+
+def simulate_many(
+    params: list[RunParams], labels: list[str], workers: int = 2, keep_going: bool = False, on_result=None
+) -> list[SimResult | SimulationDiverged]:
+    """Simulate validated parameters on ``workers`` threads (stream); the results in order.
+
+    With ``keep_going`` a diverged run is returned as its SimulationDiverged instead of raising.
+    ``on_result(i, result)`` is called in the worker thread as each run finishes (batch.main saves it
+    there, so an interrupted batch keeps what it finished).  A batch running over HEARTBEAT_S seconds
+    says how far it is."""
+    results: list = [None] * len(params)
+    bar = Progress(len(params), unit="runs", tenths=False)
+
+    def done(i, res):
+        results[i] = res
+        if on_result is not None:
+            on_result(i, res)
+        bar.update(not isinstance(res, SimulationDiverged))
+
+    with bar:
+        stream(((p, lab, i) for i, (p, lab) in enumerate(zip(params, labels))), workers, keep_going, done)
+    return results
 
 
 def run_many(
@@ -34,43 +192,53 @@ def run_many(
     return simulate_many(params, [str(c.run_name) for c in cfgs], workers, keep_going, on_result)
 
 
-def simulate_many(
-    params: list[RunParams], labels: list[str], workers: int = 2, keep_going: bool = False, on_result=None
-) -> list[SimResult | SimulationDiverged]:
-    """Simulate validated parameters on ``workers`` threads (the compiled loop releases the GIL).
-
-    With ``keep_going`` a diverged run is returned as its SimulationDiverged instead of raising.
-    ``on_result(i, result)`` is called in the worker thread as each run finishes (batch.main saves it
-    there, so an interrupted batch keeps what it finished; the sweeps write their job's files there).
-    """
-
-    def one(i):
-        try:
-            res = run_params(params[i], labels[i])
-        except SimulationDiverged as exc:
-            if not keep_going:
-                raise
-            res = exc
-        if on_result is not None:
-            on_result(i, res)
-        return res
-
-    if params:
-        compile_loop(params[0])  # here, in the main thread, where Ctrl-C can stop the compilation
-    pool = ThreadPoolExecutor(max_workers=max(1, workers))
-    try:
-        results = list(pool.map(one, range(len(params))))
-    except BaseException:  # Ctrl-C or a divergence: the running runs finish their files, no new run starts
-        pool.shutdown(wait=True, cancel_futures=True)
-        raise
-    pool.shutdown()
-    return results
-
-
 def warm() -> None:
     """Compile the closed loop once, so that parallel Make recipes only read the numba cache (the proofs'
     reduced loops of analysis/theory.py are compiled by the one recipe that runs them)."""
     run_many(compose_all([[f"controller={c}", "sim.laps=0.002"] for c in STRATEGIES]), workers=1)
+
+
+def configuration_changes(overrides: list[str]) -> list[str]:
+    """The overrides that change what is simulated: all but out_dir (where the files go)."""
+    return [o for o in overrides if o.split("=", 1)[0].lstrip("+~") != "out_dir"]
+
+
+def table_configs(overrides: list[str], experiment: str) -> list:
+    """The composed table runs of ``experiment`` with ``overrides``, refused in one line (exit 2) if they do
+    not compose, if overrides other than out_dir would write into the default reading's cells, or if the
+    overrides make two runs of one cell."""
+    try:
+        cfgs = compose_all(table_overrides(overrides, experiment))
+    except CONFIG_ERRORS as exc:
+        try:
+            jobs = experiment_overrides(experiment, overrides)
+        except CONFIG_ERRORS:
+            refuse(one_line(exc))
+        for job in jobs:  # which run does not compose, for the message
+            try:
+                compose_all([job])
+            except CONFIG_ERRORS as err:
+                refuse(f"{explained(err, job)} (in the table run {' '.join(job)})")
+        refuse(one_line(exc))
+    changes = configuration_changes(overrides)
+    for out in sorted({str(c.out_dir) for c in cfgs}):
+        if changes and Path(out).resolve() == table_root().resolve():
+            refuse(
+                f"the overrides {' '.join(changes)} change the table runs, and {out} holds the default "
+                "reading's table cells (Tables 3-8, Figures 4-18): add out_dir=<another folder>, e.g. "
+                "out_dir=results/mine"
+            )
+        try:
+            require_writable(out)
+        except ConfigError as exc:
+            refuse(str(exc))
+    twice = [name for name, n in Counter(str(c.run_name) for c in cfgs).items() if n > 1]
+    if twice:
+        refuse(
+            f"with {' '.join(changes)} {len(twice)} table cells get two runs each (e.g. {twice[0]}): the table "
+            "runner runs each cell once; sweep them with `python -m replication simulate -m ...` instead"
+        )
+    return cfgs
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -82,21 +250,28 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="only compile (fill the numba cache) with one short run of every loop, then exit",
     )
-    ap.add_argument("overrides", nargs="*", help="Hydra overrides applied to every run")
+    ap.add_argument("overrides", nargs="*", help="Hydra overrides applied to every run (then out_dir=... is needed)")
     a = ap.parse_args(argv)
     if a.warm:
         warm()
         return 0
-    cfgs = compose_all(table_overrides(a.overrides, a.experiment))
+    if a.workers < 1:
+        refuse(f"--workers = {a.workers} is not allowed: must be an integer >= 1")
+    cfgs = table_configs(a.overrides, a.experiment)
+    from omegaconf import OmegaConf
+
+    record = {
+        "reading": OmegaConf.to_container(cfgs[0].reading, resolve=True) if cfgs else {},
+        "overrides": configuration_changes(a.overrides),
+    }
 
     def save(i, res):
         cfg = cfgs[i]
+        res.config[TABLE_RECORD] = record
         res.save(Path(cfg.out_dir) / cfg.run_name / "result.npz")
         print(f"{cfg.run_name:40s} RMS_xy = {res.metrics['RMS_xy']:.5f}  RMS_theta = {res.metrics['RMS_theta']:.5f}")
 
     try:
-        for out in {str(c.out_dir) for c in cfgs}:  # before any simulation: can the results be written?
-            require_writable(out)
         run_many(cfgs, a.workers, on_result=save)
     except (ConfigError, SimulationDiverged) as exc:  # every config is validated before the first run
         print(f"error: {exc}", file=sys.stderr)

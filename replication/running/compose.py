@@ -5,6 +5,7 @@ Resolvers and the parameters' defaults (registered when this module is imported,
 that composes does, the Hydra launchers' worker processes included; register_defaults):
     ${pick:list,index}   element ``index`` of ``list`` (a path's speed by speed_level 0, 1, 2)
     ${plus:a,b}          a + b (a study's disturbance window end from its start)
+    ${short:name}        a job folder's name, shortened to its start and a hash when too long (short_name)
     ${parameters_help:}  the parameter table of ``--help`` (params.help_text)
 
 Fast compose.  A Hydra compose costs about 0.1 s, almost all of it in building the defaults list and
@@ -17,6 +18,7 @@ tests/test_compose.py checks the result against Hydra's compose for every experi
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 import pickle
 
@@ -37,8 +39,23 @@ def register_resolvers() -> None:
         OmegaConf.register_new_resolver("pick", lambda seq, i: seq[int(i)])
     if not OmegaConf.has_resolver("plus"):
         OmegaConf.register_new_resolver("plus", lambda a, b: float(a) + float(b))
+    if not OmegaConf.has_resolver("short"):
+        OmegaConf.register_new_resolver("short", short_name)
     if not OmegaConf.has_resolver("parameters_help"):  # hydra.help.template (python -m replication simulate --help)
         OmegaConf.register_new_resolver("parameters_help", _parameters_help)
+
+
+NAME_BYTES = 200  # file systems allow 255 bytes per folder name; a longer job name ends in a hash
+
+
+def short_name(name: str) -> str:
+    """``name`` if it fits a folder name, else its first characters, "~" and a hash of the whole name (the
+    job's full overrides are in its result file)."""
+    raw = str(name).encode()
+    if len(raw) <= NAME_BYTES:
+        return str(name)
+    head = raw[: NAME_BYTES - 17].decode(errors="ignore")
+    return f"{head}~{hashlib.sha256(raw).hexdigest()[:16]}"
 
 
 def register_defaults() -> None:
@@ -95,6 +112,8 @@ class Composer:
         self._parsed: dict[str, object] = {}  # override line -> Override (sweeps repeat most lines)
 
     def _parse(self, line: str):
+        if len(self._parsed) > 10_000:  # a sweep of many distinct values (seed=range(...)) repeats none
+            self._parsed.clear()
         if line not in self._parsed:
             self._parsed[line] = self._parser.parse_overrides([line])[0]
         return self._parsed[line]

@@ -1,21 +1,23 @@
 """A sweep's jobs in one process: what ``hydra/launcher=batch`` (and ``batch_slurm`` per array task) runs.
 
-Each job is (output folder, overrides).  Every job is composed (the fast composer of compose.py) and
-validated first, in the main thread; a job whose composition or validation fails gets its
-``failed.json`` at once.  The valid ones run on ``workers`` threads (the compiled loop releases the GIL);
-each writes, as soon as it finishes, exactly what a job of the joblib launcher writes
+Each job is (output folder, overrides).  The jobs are composed (the fast composer of compose.py) and
+validated one after the other in the main thread while the threads simulate the earlier ones, so memory
+stays flat and Ctrl-C stops within a run at any number of jobs; a job whose composition or validation
+fails gets its ``failed.json`` at once.  The valid ones run on ``workers`` threads (the compiled loop
+releases the GIL); each writes, as soon as it finishes, exactly what a job of the joblib launcher writes
 (``simulate.main``): ``result.npz`` with the job's overrides in its config, or ``failed.json`` with the
-reason.  A progress line is shown while it runs and a summary at the end.
+reason, replacing that job's earlier outcome (nothing is deleted up front, so an interrupted rerun keeps
+every earlier result).  A progress line is shown while it runs and a summary at the end.
 """
 
 from __future__ import annotations
 
 import json
-import sys
+import math
 import threading
-import time
 from collections import Counter
-from dataclasses import dataclass
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
@@ -30,6 +32,7 @@ class Outcome:
     ok: bool
     error: str = ""
     reason: str = ""
+    overrides: list[str] = field(default_factory=list)
 
 
 def swept(overrides: list[str], cfg=None) -> dict:
@@ -77,10 +80,13 @@ def _base():
 
 
 def write_result(out: Path, res: SimResult, overrides: list[str], values: dict) -> Path:
-    """result.npz of one job: the job's overrides and what they set (``swept``) recorded in its config."""
+    """result.npz of one job: the job's overrides and what they set (``swept``) recorded in its config.
+    It replaces an earlier result atomically; an earlier failed.json goes only once it is in place."""
     res.config["overrides"] = list(overrides)
     res.config["swept"] = values
-    return res.save(Path(out) / "result.npz")
+    path = res.save(Path(out) / "result.npz")
+    (Path(out) / "failed.json").unlink(missing_ok=True)
+    return path
 
 
 def swept_or_none(overrides: list[str], cfg=None) -> dict:
@@ -92,7 +98,8 @@ def swept_or_none(overrides: list[str], cfg=None) -> dict:
 
 
 def write_failure(out: Path, exc: BaseException, overrides: list[str], values: dict) -> Path:
-    """failed.json of one job: the error type, its message, the job's overrides and what they set."""
+    """failed.json of one job: the error type, its message, the job's overrides and what they set.  An
+    earlier result of the job goes first (a kill in between leaves a job without outcome, never a stale one)."""
     reason = {
         "status": "failed",
         "error": type(exc).__name__,
@@ -100,83 +107,66 @@ def write_failure(out: Path, exc: BaseException, overrides: list[str], values: d
         "overrides": list(overrides),
         "swept": values,
     }
+    (Path(out) / "result.npz").unlink(missing_ok=True)
     return write_text(Path(out) / "failed.json", json.dumps(reason, indent=1) + "\n")
 
 
-def _clear(out: Path) -> None:
-    """A job folder holds one outcome: remove the other's file from an earlier run."""
-    for name in ("result.npz", "failed.json"):
-        (out / name).unlink(missing_ok=True)
+def result_bytes(params: RunParams) -> int:
+    """About how large the result file of a run is: every recorded signal in float64, plus its config."""
+    from ..model.state import N_OUT, N_STATE
+
+    records = int(params.duration / params.sim.record_dt) + 1
+    return records * (1 + N_STATE + N_OUT) * 8 + 20_000
 
 
-class Progress:
-    """One status line on a terminal, a line per tenth otherwise."""
-
-    def __init__(self, total: int, enabled: bool = True, stream=sys.stderr):
-        self.total, self.enabled, self.stream = total, enabled and total > 0, stream
-        self.done = self.failed = 0
-        self.t0 = self._last = time.perf_counter()
-        self._tty = getattr(stream, "isatty", lambda: False)()
-        self._tenth = 0
-
-    def update(self, ok: bool) -> None:
-        self.done += 1
-        self.failed += not ok
-        if not self.enabled:
-            return
-        now = time.perf_counter()
-        tenth = 10 * self.done // self.total
-        if (self._tty and now - self._last > 0.2) or self.done == self.total or (not self._tty and tenth > self._tenth):
-            self._last, self._tenth = now, tenth
-            el = now - self.t0
-            eta = el / self.done * (self.total - self.done)
-            end = "\n" if (self.done == self.total or not self._tty) else ""
-            self.stream.write(
-                f"\r[batch] {self.done}/{self.total} jobs, {self.failed} failed, {el:.1f} s"
-                f" elapsed, {eta:.0f} s to go{end}"
-            )
-            self.stream.flush()
-
-
-def run_jobs(jobs: list[tuple[Path, object, list[str]]], workers: int = 2, progress: bool = True) -> list[Outcome]:
-    """Run jobs (output folder, composed config or the exception its composition raised, overrides)."""
+def run_jobs(
+    jobs: Iterable[tuple[Path, object, list[str]]], total: int, workers: int = 2, progress: bool = True
+) -> list[Outcome]:
+    """Run jobs (output folder, composed config or the exception its composition raised, overrides) as
+    ``jobs`` yields them: each is validated in this thread (a job that does not compose or validate gets
+    its failed.json at once), simulated on ``workers`` threads and written as soon as it finishes.  A
+    rerun deletes nothing up front: each job's files are replaced when that job is done."""
     from ..engine.simulation import SimulationDiverged
-    from .batch import simulate_many
+    from .batch import Progress, stream
+    from .errors import one_line
 
-    outcomes: list[Outcome | None] = [None] * len(jobs)
-    bar = Progress(len(jobs), progress)
-    valid = []
-    for i, (out, cfg, overrides) in enumerate(jobs):
-        out = Path(out)
-        _clear(out)
-        try:
-            if isinstance(cfg, BaseException):
-                raise cfg
-            values = swept_or_none(overrides, cfg)  # here, in the main thread (composition is not thread-safe)
-            valid.append((i, out, RunParams.from_cfg(cfg), str(cfg.get("run_name", "")), overrides, values))
-        except (ConfigError, Exception) as exc:  # composition or validation: this job fails, the sweep goes on
-            write_failure(
-                out, exc, overrides, swept_or_none(overrides, None if isinstance(cfg, BaseException) else cfg)
-            )
-            outcomes[i] = Outcome(out, False, type(exc).__name__, str(exc))
-            bar.update(False)
+    outcomes: dict[int, Outcome] = {}  # by job index: the outcomes in the jobs' order
+    bar = Progress(total, progress)
+
+    def tasks():
+        for i, (out, cfg, overrides) in enumerate(jobs):
+            out = Path(out)
+            try:
+                if isinstance(cfg, BaseException):
+                    raise cfg
+                values = swept_or_none(overrides, cfg)  # here, in the main thread (composition is not thread-safe)
+                params = RunParams.from_cfg(cfg)
+            except Exception as exc:  # composition or validation: this job fails, the sweep goes on
+                write_failure(
+                    out, exc, overrides, swept_or_none(overrides, None if isinstance(cfg, BaseException) else cfg)
+                )
+                outcomes[i] = Outcome(out, False, type(exc).__name__, one_line(exc), overrides)
+                bar.update(False)
+                continue
+            yield params, str(cfg.get("run_name", "")), (i, out, overrides, values)
 
     lock = threading.Lock()
 
-    def done(k: int, res) -> None:  # in the worker thread, as each run finishes
-        i, out, _, _, overrides, values = valid[k]
+    def done(context, res) -> None:  # in the worker thread, as each run finishes
+        i, out, overrides, values = context
         if isinstance(res, SimulationDiverged):
             write_failure(out, res, overrides, values)
-            o = Outcome(out, False, type(res).__name__, str(res))
+            o = Outcome(out, False, type(res).__name__, str(res), overrides)
         else:
             write_result(out, res, overrides, values)
-            o = Outcome(out, True)
+            o = Outcome(out, True, overrides=overrides)
         with lock:
             outcomes[i] = o
-            bar.update(o.ok)
+        bar.update(o.ok)
 
-    simulate_many([v[2] for v in valid], [v[3] for v in valid], workers, keep_going=True, on_result=done)
-    return outcomes  # type: ignore[return-value]
+    with bar:
+        stream(tasks(), workers, keep_going=True, on_result=done)
+    return [outcomes[i] for i in sorted(outcomes)]
 
 
 def summary(outcomes: list[Outcome], where: str | Path) -> str:
@@ -191,25 +181,114 @@ def summary(outcomes: list[Outcome], where: str | Path) -> str:
     return "\n".join(lines)
 
 
-def compose_jobs(job_overrides: list[list[str]], out_of) -> list[tuple[Path, object, list[str]]]:
-    """(folder, config or composition error, task overrides) per job; ``out_of(cfg, overrides)`` names
-    the folder (given the exception instead of a config, a name from the overrides alone).  A job that
-    does not compose, or whose folder name does not resolve, keeps its exception: it becomes failed.json."""
+def shared_folder(a: list[str], b: list[str], out: Path) -> str:
+    """The message of two jobs that would write to one folder (one result would replace the other)."""
+    return (
+        f"jobs {' '.join(a)!r} and {' '.join(b)!r} would both write to {out}; make hydra.sweep.subdir unique, "
+        "e.g. hydra.sweep.subdir='${hydra:job.override_dirname}'"
+    )
+
+
+def compose_jobs(job_overrides: Iterable[list[str]], out_of) -> Iterator[tuple[Path, object, list[str]]]:
+    """(folder, config or composition error, task overrides) per job, one job at a time; ``out_of(cfg,
+    overrides)`` names the folder (given the exception instead of a config, a name from the overrides
+    alone).  A job that does not compose, or whose folder name does not resolve, keeps its exception: it
+    becomes failed.json.  Two jobs that would share a folder stop the sweep before the second one runs."""
     from .compose import compose_all
 
-    jobs = []
+    seen: dict[Path, list[str]] = {}
     for overrides in job_overrides:
         try:
             cfg = compose_all([list(overrides)])[0]
             out = out_of(cfg, overrides)
         except Exception as exc:  # Hydra's and OmegaConf's errors have no common base class
             cfg, out = exc, out_of(exc, overrides)
-        jobs.append((out, cfg, [o for o in overrides if not o.startswith(("hydra.", "hydra/"))]))
-    return jobs
+        if out in seen:  # one result would silently replace the other
+            raise ConfigError(shared_folder(seen[out], overrides, out))
+        seen[out] = list(overrides)
+        yield out, cfg, [o for o in overrides if not o.startswith(("hydra.", "hydra/"))]
 
 
 def run_chunk(specs: list[tuple[str, list[str]]], workers: int = 1) -> list[tuple[bool, str]]:
     """One array task of ``hydra/launcher=batch_slurm``: jobs given as (folder, overrides); (ok, error) each."""
     folders = {tuple(o): Path(f) for f, o in specs}
     jobs = compose_jobs([o for _, o in specs], lambda cfg, o: folders[tuple(o)])
-    return [(o.ok, o.error) for o in run_jobs(jobs, workers, progress=False)]
+    return [(o.ok, o.error) for o in run_jobs(jobs, len(specs), workers, progress=False)]
+
+
+OWN_SWEEP_GROUPS = ("study", "experiment")  # config groups whose options carry their own sweep
+
+
+def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> list[str]:
+    """The checks of a sweep before its first job, and the arguments to launch it with.
+
+    ``config`` is the sweep's composed config, ``arguments`` the command line's overrides, ``overrides``
+    every sweep parameter parsed (the study's and the command line's).  Refused in one line (exit 2): a
+    sweep over studies or experiments (each carries its own sweep), an empty or unwritable sweep folder,
+    out_dir disagreeing with hydra.sweep.dir, more than ``max_jobs`` jobs (the count and the disk they
+    need are printed).  A study run with overrides of its own goes to its own folder, named by them
+    (``results/ablations/<study>+<overrides>``), never into the folder that make reads."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from omegaconf import open_dict
+
+    from ..outputs import require_writable
+    from .compose import short_name
+    from .errors import refuse
+
+    given = OverridesParser.create().parse_overrides(list(arguments))
+    for o in given:
+        if o.key_or_group in OWN_SWEEP_GROUPS and o.is_sweep_override():
+            refuse(
+                f"{o.input_line}: one {o.key_or_group} per sweep (each carries its own sweep); run "
+                + " and ".join(f"`-m +{o.key_or_group}={v}`" for v in o.sweep_string_iterator())
+                + (" one after the other (make studies runs them all)" if o.key_or_group == "study" else "")
+            )
+    hc = config.hydra
+    explicit_dir = any(line.split("=", 1)[0] == "hydra.sweep.dir" for line in hc.overrides.hydra)
+    study = hc.runtime.choices.get("study")
+    own = [o for o in given if o.key_or_group != "study"]
+    launch = list(arguments)
+    if study is not None and any(o.key_or_group == "out_dir" for o in own):
+        refuse(
+            f"a study's jobs go to hydra.sweep.dir ({hc.sweep.dir}), not out_dir: set hydra.sweep.dir=<folder> instead"
+        )
+    if study is not None and own and not explicit_dir:
+        name = "+".join(sorted(o.input_line for o in own)).replace("/", "_").replace("'", "")
+        folder = f"{hc.sweep.dir}+{short_name(name)}"
+        with open_dict(config):
+            hc.sweep.dir = folder
+        launch.append(f"hydra.sweep.dir='{folder}'")  # every job's config too (Hydra's launchers compose per job)
+    out_dir = [o for o in own if o.key_or_group == "out_dir"]
+    if explicit_dir and out_dir and str(out_dir[0].value()) != str(hc.sweep.dir):
+        refuse(f"out_dir = {out_dir[0].value()!r} and hydra.sweep.dir = {hc.sweep.dir!r} disagree: give only one")
+    try:
+        if not str(config.get("out_dir") or "").strip():
+            require_writable("", "out_dir")  # its message: the key is empty
+        require_writable(str(hc.sweep.dir), "hydra.sweep.dir")
+    except ConfigError as exc:
+        refuse(str(exc))
+    values = {}  # key -> its values, the last override of a key winning (as Hydra's basic sweeper does)
+    for o in overrides:
+        key = o.get_key_element()
+        values[key] = [f"{key}={v}" for v in o.sweep_string_iterator()] if o.is_sweep_override() else [o.input_line]
+    n = math.prod(len(v) for v in values.values())
+    if n > max_jobs:
+        refuse(
+            f"this sweep has {n:,} jobs, more than hydra.sweeper.max_jobs = {max_jobs:,}; "
+            + _disk([v[0] for v in values.values()], n)
+        )
+    return launch
+
+
+def _disk(first: list[str], n: int) -> str:
+    """What the result files of ``n`` jobs like the sweep's ``first`` need on disk, and how to go on."""
+    from .compose import compose_all
+
+    try:
+        params = RunParams.from_cfg(compose_all([first])[0])
+        size = result_bytes(params)
+        need = f"their result files need about {n * size / 1e9:,.1f} GB ({size / 1e6:.2f} MB per job at "
+        need += f"sim.record_dt = {params.sim.record_dt:g} s)"
+    except Exception:  # the first job does not compose: its size is unknown, the count is not
+        need = "their result files' size is unknown (the first job does not compose)"
+    return f"{need}; to run it, add hydra.sweeper.max_jobs={n}"

@@ -1,0 +1,80 @@
+"""Bad input, in one line: the exit status and message of every configuration error, Hydra's own included.
+
+Exit status 2 is bad input (README); Hydra reports its errors over several lines and exits 1, which the
+README reserves for a diverged run.  ``one_line`` turns Hydra's and OmegaConf's messages into one line,
+``refuse`` prints a line and exits 2, and ``explained`` gives a key that the chosen controller or path does
+not have the same message whether it was set with ``+`` or without.
+"""
+
+from __future__ import annotations
+
+import re
+import sys
+from typing import NoReturn
+
+from hydra.errors import HydraException, OverrideParseException
+from omegaconf.errors import OmegaConfBaseException
+
+from ..schema import ConfigError
+
+CONFIG_ERRORS = (HydraException, OmegaConfBaseException, ConfigError)
+BAD_INPUT = 2  # exit status of bad input, before any simulation
+
+
+def refuse(message: str) -> NoReturn:
+    """``error: <message>`` on one line of stderr, exit status 2."""
+    print(f"error: {' '.join(str(message).split())}", file=sys.stderr, flush=True)
+    raise SystemExit(BAD_INPUT)
+
+
+def one_line(exc: BaseException) -> str:
+    """The message of a configuration error on one line: Hydra's option lists joined, its config search
+    path, caret lines and grammar links dropped, an OmegaConf cause's first line kept."""
+    lines, options, where = [], [], None
+    for raw in str(exc).splitlines():
+        line = raw.strip()
+        if line.startswith("Config search path"):
+            break
+        if not line or set(line) <= {"^"} or line.startswith("See https://"):
+            continue
+        if m := re.match(r"Available options in '(.*)':", line):
+            where = m.group(1)
+        elif where is not None and raw.startswith("\t"):
+            options.append(line)
+        else:
+            lines.append(line)
+    text = "; ".join(line.rstrip(".") for line in lines)
+    if where is not None:
+        text += f"; options of {where}: {', '.join(options)}"
+    if isinstance(exc, OverrideParseException):
+        text = f"cannot parse the command line ({text}); quote a value that holds other characters, e.g. key='value'"
+    cause = exc.__cause__
+    if isinstance(cause, OmegaConfBaseException) and str(cause).strip():
+        text += f" ({str(cause).strip().splitlines()[0]})"
+    return text
+
+
+def unknown_key(exc: BaseException) -> str | None:
+    """The key of a 'not in struct' composition error (a key the composed config does not have), or None."""
+    cause = exc.__cause__
+    m = re.search(r"full_key: (\S+)", str(cause)) if "not in struct" in str(cause) else None
+    return m.group(1) if m else None
+
+
+def explained(exc: BaseException, overrides: list[str]) -> str:
+    """One line for a composition error of ``overrides``; a key the config does not have gets the message
+    of the parameter check (``+key=value`` composes, and the check names the keys that are allowed)."""
+    from .compose import compose_all
+
+    key = unknown_key(exc)
+    if key is not None:
+        from ..engine.params import RunParams
+
+        plus = [f"+{o}" if o.split("=", 1)[0] == key else o for o in overrides]
+        try:
+            RunParams.from_cfg(compose_all([plus])[0])
+        except ConfigError as err:
+            return str(err)
+        except CONFIG_ERRORS:  # the retry does not compose either: Hydra's own words
+            pass
+    return one_line(exc)
