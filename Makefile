@@ -3,7 +3,6 @@
 # The lists (strategies, paths, speeds, run files, figures, studies, each rule's sources) are not typed
 # here: `python -m replication.make` writes them to .build/targets.mk from the package and conf/.
 SHELL := /bin/bash
-.DELETE_ON_ERROR:
 # A supported interpreter (3.11-3.13: Hydra 1.3.8 and the pinned numba); PYTHON=... chooses another.
 PYTHON ?= $(firstword $(foreach v,3.11 3.12 3.13,$(shell command -v python$(v) 2>/dev/null)))
 VENV := .venv
@@ -51,6 +50,15 @@ READINGS := results/readings.csv results/readings_factors.csv results/readings_b
 READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
 LAUNCHER ?= batch
+ABL_OUT := $(foreach s,$(STUDIES),results/ablations/$(s).md results/ablations/$(s).csv figures/ablations/$(s).pdf figures/ablations/$(s).png)
+DIGITAL := results/digital_1khz
+DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/digital_1khz/table$(n).$(e))) tables/digital_1khz/all.csv
+# No target is ever deleted, neither when its recipe fails nor on Ctrl-C: most are committed, and every
+# recipe writes its files under a temporary name and renames them when complete (replication/outputs.py;
+# stamps are touched last), so a failed or interrupted recipe leaves the previous complete file in place,
+# and a target older than its sources reruns.  Hence no .DELETE_ON_ERROR, and every target is .PRECIOUS.
+.PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
+  $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv
 
 .PHONY: all help test test-all bench results figures tables report studies ablations readings digital clean venv lint FORCE
 FORCE:
@@ -70,12 +78,16 @@ $(VENV)/.installed: requirements.lock pyproject.toml $(if $(VENV_USABLE),,FORCE)
 	@echo "[make] building $(VENV) from requirements.lock (pip, about a minute)"
 	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
+	@echo "[make] pip: upgrading pip (a few seconds)"
 	$(PY) -m pip install --quiet --upgrade pip
+	@echo "[make] pip: installing the pinned packages of requirements.lock (numba, hydra, matplotlib, ...; about 40 s)"
 	$(PY) -m pip install --quiet -r requirements.lock
+	@echo "[make] pip: installing this package into $(VENV) in editable mode (a few seconds)"
 	$(PY) -m pip install --quiet --no-deps -e . --config-settings editable_mode=compat
 	touch $@
 
 $(WARM): | $(VENV)/.installed
+	@echo "[make] compiling the closed loop for this source tree (about a minute once, a few seconds from the cache)"
 	$(PY) -m $(M).running.batch --warm
 	@mkdir -p $(@D) && touch $@
 
@@ -108,11 +120,10 @@ results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
 results/sensitivity.csv: $(SRC_analysis.sensitivity) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
 	$(PY) -m $(M).analysis.sensitivity
 results/convergence.csv: $(SRC_analysis.convergence) $(ALL_CONF) | $(WARM)
+	@echo "[make] the step convergence study: the 54 table runs at 5 steps (about 85 s on 2 cores)"
 	$(PY) -m $(M).analysis.convergence
 
 # the paper's 54 runs under the embedded setting of conf/reading/digital_1khz.yaml (REPORT section 12)
-DIGITAL := results/digital_1khz
-DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/digital_1khz/table$(n).$(e))) tables/digital_1khz/all.csv
 digital: $(DIGITAL)/claims.csv $(DIGITAL_TABLES) ## The 54 table runs with a 1 kHz controller, Qbot 2 sensing, +-12 V (reading=digital_1khz)
 $(DIGITAL)/.done: conf/reading/digital_1khz.yaml conf/sensing/qbot2.yaml $(ALL_CONF) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms reading=digital_1khz out_dir=$(DIGITAL)/runs
@@ -125,6 +136,7 @@ $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_bes
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices: 1024 readings from 3,024 runs (~3 min on 2 cores)
 # conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
 $(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+	@echo "[make] the reading search: 3,024 runs (about a minute), then scoring the 1024 readings (2-4 min, no output meanwhile)"
 	$(PY) -m $(M).analysis.search
 $(READINGS_FIG) &: results/readings.csv $(SRC_reporting.readings_plot)
 	$(PY) -m $(M).reporting.readings_plot
@@ -137,11 +149,14 @@ studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablat
 ablations: studies report ## The studies and the REPORT.md sections they fill (LAUNCHER=batch|local|batch_slurm|slurm)
 
 # One multirun per study (LAUNCHER=batch: in this process on both cores; local: joblib; batch_slurm or
-# slurm on a cluster).
+# slurm on a cluster), into a fresh folder that replaces the study's folder only when the sweep is complete:
+# an interrupted rerun leaves the previous complete study in place, and no job of an older definition stays.
 define study_rule
 results/ablations/$(1)/.done: conf/study/$(1).yaml conf/study_defaults.yaml $(wildcard conf/hydra/launcher/$(LAUNCHER).yaml) $(ALL_CONF) $(SRC_running.simulate) | $(WARM)
-	rm -rf results/ablations/$(1)
-	time $(PY) -m $(M).running.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER) || [ $$$$? -eq 3 ]  # 3: some jobs failed, by design
+	rm -rf results/ablations/.$(1).new
+	time $(PY) -m $(M).running.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER) hydra.sweep.dir=results/ablations/.$(1).new \
+	  || [ $$$$? -eq 3 ]  # 3: some jobs failed, by design
+	rm -rf results/ablations/$(1) && mv results/ablations/.$(1).new results/ablations/$(1)
 	touch $$@
 results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf figures/ablations/$(1).png &: results/ablations/$(1)/.done $(SRC_study_$(1))
 	$(PY) -m $(M).analysis.studies.aggregate $(1)

@@ -110,7 +110,9 @@ def test_failed_job_is_listed_with_its_reason(tmp_path):
 
 
 def test_study_sweep_lands_in_its_own_folder(tmp_path):
-    """Without any folder override a study writes to results/ablations/<study>/<overrides>/ (no timestamps)."""
+    """Without any folder override a study writes to results/ablations/<study>/<overrides>/ (no timestamps);
+    with overrides of its own (here all three) to results/ablations/<study>+<overrides>/, never into the
+    folder that make's aggregation reads (issue 19)."""
     cmd = [
         sys.executable,
         "-m",
@@ -122,5 +124,7 @@ def test_study_sweep_lands_in_its_own_folder(tmp_path):
         "sim.laps=0.01",
     ]
     subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=tmp_path)
-    job = tmp_path / "results" / "ablations" / "eps" / "controller.kinematic.eps=0.5,sim.laps=0.01,trajectory=circle"
+    own = tmp_path / "results" / "ablations" / "eps+controller.kinematic.eps=0.5+sim.laps=0.01+trajectory=circle"
+    job = own / "controller.kinematic.eps=0.5,sim.laps=0.01,trajectory=circle"
     assert (job / "result.npz").exists(), sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*"))[:20]
+    assert not (tmp_path / "results" / "ablations" / "eps").exists(), "the run wrote into make's study folder"

@@ -79,3 +79,52 @@ def test_edited_law_is_recompiled_not_loaded_from_cache(tmp_path):
     assert len(list((tmp_path / "cache").iterdir())) == 2, "the edited sources did not get their own cache folder"
     law.write_text(text)  # back to the original sources: the first folder is reused, the old result returns
     assert _run(tmp_path) == first
+
+
+CLI = ["-m", "replication", "simulate", "controller=group2", "speed=1.0", "sim.laps=0.05", "out_dir=out"]
+
+
+def _cli(tmp: Path, cache: Path) -> subprocess.CompletedProcess:
+    (tmp / "tmpdir").mkdir(exist_ok=True)
+    env = dict(os.environ, PYTHONPATH=str(tmp), REPLICATION_CACHE_DIR=str(cache), TMPDIR=str(tmp / "tmpdir"))
+    return subprocess.run([sys.executable, *CLI], env=env, cwd=tmp, capture_output=True, text=True)
+
+
+def test_an_unusable_cache_folder_never_falls_back_to_numba_s_in_tree_cache(tmp_path):
+    """With REPLICATION_CACHE_DIR impossible to create (a path under a file), numba would cache in the
+    package's __pycache__, keyed on file timestamps: an edited law would then run the old code (issue 19:
+    RMS_xy 0.04442 after an edit of sig_pair, the old code's number).  The run must say that it compiles
+    without a persistent cache, write nothing into the tree, and give the edited law's numbers."""
+    pkg = _copy(tmp_path)
+    (tmp_path / "not_a_folder").write_text("")
+    cache = tmp_path / "not_a_folder" / "cache"
+    first = _cli(tmp_path, cache)
+    assert first.returncode == 0 and "RMS_xy" in first.stdout, first.stderr[-2000:]
+    assert "cannot be written" in first.stderr and "REPLICATION_CACHE_DIR" in first.stderr, first.stderr
+    in_tree = sorted(str(p.relative_to(tmp_path)) for p in pkg.rglob("*.nb[ic]"))
+    assert not in_tree, f"numba cached into the source tree: {in_tree[:5]}"
+    law = pkg / "model" / "sliding_mode.py"
+    text = law.read_text()
+    assert text.count(LAW) == 1, "the adaptive law's line moved; update LAW in this test"
+    law.write_text(text.replace(LAW, MUTANT))
+    second = _cli(tmp_path, cache)
+    assert second.returncode == 1 and "diverged" in second.stderr, (first.stdout, second.stdout, second.stderr[-500:])
+    assert not list(pkg.rglob("*.nb[ic]"))
+    assert not list((tmp_path / "tmpdir").iterdir()), "the temporary cache folder was not removed at exit"
+
+
+def test_the_first_compilation_says_so(tmp_path, capsys, monkeypatch):
+    """A run that compiles (about a minute, once per source tree) says so before it starts; one that loads
+    the compiled loop from the cache does not."""
+    from replication.engine import simulation
+    from replication.running import batch
+
+    monkeypatch.setattr(simulation, "integrate", type("Uncompiled", (), {"signatures": []})())
+    monkeypatch.setattr(batch, "compile_loop", lambda params: None)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    batch.compile_first(None)
+    assert "[compile] compiling the closed loop" in capsys.readouterr().err
+    (tmp_path / "x").mkdir()
+    (tmp_path / "x" / "simulation.integrate-233.py311.nbi").write_text("")
+    batch.compile_first(None)
+    assert capsys.readouterr().err == ""

@@ -118,3 +118,37 @@ def test_compilation_guard_gives_sigint_its_default_action_only_while_compiling(
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
     with interruptible_compilation(fresh):  # compiled now: Ctrl-C raises KeyboardInterrupt as usual
         assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_a_killed_rerun_of_a_sweep_keeps_every_earlier_result(tmp_path):
+    """A rerun replaces each job's result when that job finishes and deletes nothing up front: SIGKILL
+    shortly after the rerun's first job has finished leaves every job with a complete result file (issue
+    19: the sweep used to clear every job's result.npz before running any)."""
+    cmd = [
+        sys.executable,
+        "-m",
+        "replication.running.simulate",
+        "-m",
+        "seed=range(0,24)",
+        "sim.laps=0.5",
+        f"hydra.sweep.dir={tmp_path}",
+    ]
+    subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True)
+    files = sorted(tmp_path.glob("*/result.npz"))
+    assert len(files) == 24
+    before = {f: f.stat().st_mtime_ns for f in files}
+    p = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    t0 = time.time()
+    while time.time() - t0 < 120 and p.poll() is None:
+        now = {f: f.stat().st_mtime_ns if f.exists() else None for f in files}
+        if any(v != before[f] for f, v in now.items()):  # a job of the rerun has finished (or a file went)
+            break
+        time.sleep(0.01)
+    p.kill()  # SIGKILL: no handler, no clean-up
+    p.wait(timeout=30)
+    replaced = [f for f in files if f.exists() and f.stat().st_mtime_ns != before[f]]
+    assert len(replaced) < 24, "the rerun finished before the kill: the test killed nothing"
+    missing = [f.parent.name for f in files if not f.exists()]
+    assert not missing, f"the killed rerun lost {len(missing)} of 24 earlier results: {missing[:3]}"
+    for f in files:
+        SimResult.load(f)

@@ -9,6 +9,23 @@ from ..model.paths import PATHS
 from .params import LAWS, RunParams
 
 
+# What disturbance.mean and disturbance.variance are under each disturbance.entry (model/disturbance.py):
+# the same numbers are a force, wheel torques, or a jerk-level term of the reduced model (7).
+ENTRY_MEANING = {
+    "force": "f1 [N], f2 [N m]: the generalised force on the robot, eq. (5)",
+    "wheel_torque": "f1, f2 [N m]: sums and differences of the wheel torques (the printed F_m of (7))",
+    "lumped": "f1 [m/s^3], f2 [rad/s^3]: added to d2V/dt2 of the reduced model (7), the jerk level",
+}
+BLOCK_NOTES = {
+    "disturbance": [
+        "  (mean and variance are those of f = (f1, f2), drawn every sample_time inside [t1, t2]; what f is",
+        "   depends on disturbance.entry, which the reading sets (reading.disturbance_entry, default lumped):",
+        *(f"     {entry:13s} {meaning}" for entry, meaning in ENTRY_MEANING.items()),
+        "   so under lumped a mean of 5 is a small push; for a force of 5 N set disturbance.entry=force)",
+    ]
+}
+
+
 def block_class(key: str, laws: tuple[str, str] = ("theorem1", "ptnftsmc"), path: str = "circle"):
     """(class, field name) of dotted config key ``key``: controller.kinematic.* and controller.dynamic.* keys
     of the law pair ``laws``, trajectory.* keys of ``path``, the other blocks' keys; (None, '') if unknown."""
@@ -50,7 +67,7 @@ def help_text(controller_laws: dict[str, tuple[str, str]], path_speeds: dict[str
     for f in dataclasses.fields(RunParams):
         if f.metadata.get("block"):
             lines.append(f"{f.name}:")
-            lines += describe(type(f.default_factory()), f.name)
+            lines += describe(type(f.default_factory()), f.name) + BLOCK_NOTES.get(f.name, [])
     lines.append("reading (the paper's open choices: conf/reading/default.yaml; reading=literal, best_fit, ...):")
     lines += [f"  {'reading.' + k:34s} {str(v):18s}" for k, v in option("reading", "default").items()]
     for name, speeds in path_speeds.items():

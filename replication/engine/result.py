@@ -119,16 +119,15 @@ def default_record() -> dict:
 
 
 def difference(got: dict, want: dict) -> str:
-    """The keys in which two table records differ, as ``reading.<key> = <value> (<want>: <value>)``."""
+    """How two table records differ: ``reading.<key> = <value> (not <value>)``, the overrides."""
     out = []
     for k in sorted(set(got.get("reading", {})) | set(want.get("reading", {}))):
         a, b = got.get("reading", {}).get(k), want.get("reading", {}).get(k)
         if a != b:
             out.append(f"reading.{k} = {a!r} (not {b!r})")
-    if got.get("overrides") != want.get("overrides"):
-        out.append(
-            f"overrides {' '.join(got.get('overrides') or []) or 'none'} (not {' '.join(want.get('overrides') or []) or 'none'})"
-        )
+    spell = lambda rec: " ".join(rec.get("overrides") or []) or "none"
+    if spell(got) != spell(want):
+        out.append(f"overrides {spell(got)} (not {spell(want)})")
     return ", ".join(out)
 
 

@@ -25,6 +25,7 @@ from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, open_dict
 
+from ..engine.keys import ENTRY_MEANING
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import SimResult
 from ..engine.simulation import SimulationDiverged, run_params
@@ -50,9 +51,9 @@ def entry_note(params: RunParams) -> str:
     if not d.enabled or d.entry != "lumped":
         return ""
     return (
-        f"note: disturbance.entry = lumped: f ~ N({d.mean:g}, {d.variance:g}) is added to d2V/dt2 of the reduced "
-        "model (7), at the jerk level [m/s^3, rad/s^3] (through the voltages, u + B_m^-1 f); for a force on "
-        "the robot [N, N m] set disturbance.entry=force (wheel_torque: wheel torques [N m])"
+        f"note: disturbance.entry = lumped: f ~ N({d.mean:g}, {d.variance:g}) is {ENTRY_MEANING['lumped']} "
+        "(it enters through the voltages, u + B_m^-1 f); for a force on the robot set disturbance.entry=force "
+        f"({ENTRY_MEANING['force']})"
     )
 
 

@@ -1,0 +1,130 @@
+"""Only the default configuration writes the table cells of results/runs, and a table cell records the
+reading and the overrides it was made with; the readers of table cells refuse a cell of results/runs that
+is not the default reading's, and a folder whose cells were made with different configurations, naming the
+file and the difference (issue 19: `batch --experiment circle reading=literal` replaced the 18 circle
+cells and `make tables` printed the literal reading's numbers as "ours (default)")."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from replication.engine.result import TABLE_RECORD, SimResult, default_record, load_cell, run_file
+
+ROOT = Path(__file__).resolve().parent.parent
+CELL = ("circle", "proposed", 0.5, True)
+
+
+def _batch(*args: str, cwd: Path) -> subprocess.CompletedProcess:
+    """``python -m replication batch`` of this tree, from the folder ``cwd`` (its out_dir's base)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    cmd = [sys.executable, "-m", "replication", "batch", *args]
+    return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=env, timeout=600)
+
+
+def _refused(done: subprocess.CompletedProcess, *fragments: str) -> None:
+    err = done.stderr.strip()
+    assert done.returncode == 2, (done.returncode, err[-1500:])
+    assert "Traceback" not in err and len(err.splitlines()) == 1, err[-1500:]
+    for f in fragments:
+        assert f in err, (f, err)
+
+
+def test_the_table_runner_with_overrides_does_not_write_the_default_cells(tmp_path):
+    """Run from tmp_path, the default out_dir results/runs is tmp_path/results/runs: nothing may land there."""
+    _refused(_batch("--experiment", "circle", "reading=literal", "sim.laps=0.01", cwd=tmp_path), "out_dir=")
+    assert not (tmp_path / "results").exists() or not list((tmp_path / "results").rglob("result.npz"))
+
+
+@pytest.mark.parametrize(
+    "overrides,fragments",
+    [
+        (["controller.kinematic.T2=3"], ["controller.kinematic.T2", "allowed keys", "controller=group1"]),
+        (["neso=true"], ["two runs", "circle_group1_v0.25_nesoTrue"]),
+        (["seed=é"], ["cannot parse"]),
+        (["out_dir="], ["'out_dir' is empty"]),
+    ],
+    ids=["key-of-another-law", "one-cell-twice", "grammar", "empty-out_dir"],
+)
+def test_bad_input_to_the_table_runner_is_one_line_and_exit_2(tmp_path, overrides, fragments):
+    out = [] if any(o.startswith("out_dir=") for o in overrides) else [f"out_dir={tmp_path / 'x'}"]
+    _refused(_batch("--experiment", "circle", *overrides, *out, cwd=tmp_path), *fragments)
+    assert not list(tmp_path.rglob("result.npz"))
+
+
+def _cell(root: Path, record: dict | None, cell=CELL) -> Path:
+    path, strategy, speed, neso = cell
+    config = {"trajectory": {"name": path}, "controller": {"name": strategy}, "speed": speed, "neso": neso}
+    if record is not None:
+        config[TABLE_RECORD] = record
+    return SimResult({"t": np.zeros(3)}, {"RMS_xy": 1.0}, config).save(run_file(root, *cell))
+
+
+def test_a_default_cell_is_read(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    _cell(Path("results/runs"), default_record())
+    assert load_cell("results/runs", *CELL).metrics["RMS_xy"] == 1.0
+
+
+@pytest.mark.parametrize(
+    "change,named",
+    [
+        ({"reading": {"vc_form": "printed"}, "overrides": ["reading=literal"]}, "reading.vc_form = 'printed'"),
+        ({"overrides": ["sim.step=5e-4"]}, "overrides sim.step=5e-4"),
+        (None, "no record of the table runner's reading"),
+    ],
+    ids=["literal-reading", "an-override", "no-record"],
+)
+def test_a_cell_of_results_runs_not_made_with_the_default_reading_is_refused(tmp_path, monkeypatch, change, named):
+    monkeypatch.chdir(tmp_path)
+    record = None
+    if change is not None:
+        record = default_record()
+        record = {"reading": {**record["reading"], **change.get("reading", {})}, "overrides": change["overrides"]}
+    f = _cell(Path("results/runs"), record)
+    with pytest.raises(SystemExit) as info:
+        load_cell("results/runs", *CELL)
+    msg = str(info.value)
+    assert str(f) in msg and named in msg and "make results" in msg, msg
+
+
+def test_a_folder_of_cells_made_with_different_configurations_is_refused(tmp_path):
+    """Another folder (the digital protocol's, a user's reading) holds one configuration: any, but one."""
+    literal = {**default_record(), "overrides": ["reading=literal"]}
+    _cell(tmp_path, literal)
+    assert load_cell(tmp_path, *CELL).metrics["RMS_xy"] == 1.0
+    other = ("eight", "proposed", 0.5, True)
+    _cell(tmp_path / "mixed", literal)
+    _cell(tmp_path / "mixed", {**default_record(), "overrides": ["reading=digital_1khz"]}, other)
+    with pytest.raises(SystemExit) as info:
+        load_cell(tmp_path / "mixed", *CELL)
+    assert "different configurations" in str(info.value) and "reading=digital_1khz" in str(info.value)
+
+
+def test_a_truncated_result_file_is_named_in_one_line(tmp_path):
+    f = _cell(tmp_path, default_record())
+    f.write_bytes(f.read_bytes()[:100])
+    with pytest.raises(SystemExit) as info:
+        load_cell(tmp_path, *CELL)
+    msg = str(info.value)
+    assert str(f) in msg and "make results" in msg and "\n" not in msg, msg
+    with pytest.raises(SystemExit) as info:
+        SimResult.load(f)
+    assert str(f) in str(info.value) and "delete it" in str(info.value)
+
+
+@pytest.mark.slow
+def test_the_table_runner_records_the_reading_and_overrides_of_each_cell(tmp_path):
+    done = _batch("--experiment", "circle", "reading=literal", "sim.laps=0.01", f"out_dir={tmp_path}", cwd=ROOT)
+    assert done.returncode == 0, done.stderr[-2000:]
+    files = sorted(tmp_path.glob("*/result.npz"))
+    assert len(files) == 18
+    rec = SimResult.load(files[0]).config[TABLE_RECORD]
+    assert rec["overrides"] == ["reading=literal", "sim.laps=0.01"]
+    assert rec["reading"]["vc_form"] == "printed" and rec["reading"]["aitsmc_surface"] == "printed"
+    assert load_cell(tmp_path, *CELL).config[TABLE_RECORD] == rec
