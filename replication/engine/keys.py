@@ -8,7 +8,6 @@ import dataclasses
 from ..model.paths import PATHS
 from .params import LAWS, RunParams
 
-
 # What disturbance.mean and disturbance.variance are under each disturbance.entry (model/disturbance.py):
 # the same numbers are a force, wheel torques, or a jerk-level term of the reduced model (7).
 ENTRY_MEANING = {
