@@ -38,7 +38,8 @@ class Progress:
     """How far a batch is: one status line on a terminal; otherwise a line per tenth (``tenths``) and, while
     nothing finishes, a line every HEARTBEAT_S seconds (a heartbeat thread, while used as a context)."""
 
-    def __init__(self, total: int, enabled: bool = True, stream=sys.stderr, unit: str = "jobs", tenths: bool = True):
+    def __init__(self, total: int, enabled: bool = True, stream=None, unit: str = "jobs", tenths: bool = True):
+        stream = sys.stderr if stream is None else stream  # at run time: the stderr of the moment
         self.total, self.enabled, self.stream = total, enabled and total > 0, stream
         self.unit, self.tenths = unit, tenths
         self.done = self.failed = 0

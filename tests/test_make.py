@@ -1,0 +1,81 @@
+"""make never deletes a committed file (issue 19: with .DELETE_ON_ERROR a truncated result file made make
+delete the tracked figures and tables, and a Ctrl-C during the reading search deleted the tracked
+conf/reading/best_fit.yaml).  In a copy of the tree: the 54 table runs, every target marked up to date,
+one result file truncated; make of the figures fails with one line naming the file and how to rebuild it,
+and every tracked file is still there.  Every target is .PRECIOUS (kept on Ctrl-C too)."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+import replication
+
+pytestmark = pytest.mark.slow  # see pyproject.toml: make test leaves these out, make test-all (CI) runs them
+
+ROOT = Path(__file__).resolve().parent.parent
+CORRUPT = "results/runs/square_proposed_v0.6_nesoTrue/result.npz"
+
+
+def _tree(tmp: Path) -> list[str]:
+    """Copy the tree's files (tracked and new, not ignored), with their times, and link its .venv."""
+    out = subprocess.run(
+        ["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
+        cwd=ROOT,
+        capture_output=True,
+        check=True,
+    ).stdout.decode()
+    files = [f for f in out.split("\0") if f and (ROOT / f).is_file()]
+    for f in files:
+        (tmp / f).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / f, tmp / f)
+    (tmp / ".venv").symlink_to(ROOT / ".venv")
+    tracked = subprocess.run(["git", "ls-files", "-z"], cwd=ROOT, capture_output=True, check=True).stdout.decode()
+    return [f for f in tracked.split("\0") if f and (ROOT / f).is_file()]
+
+
+def _make(tmp: Path, *args: str) -> subprocess.CompletedProcess:
+    env = dict(os.environ, REPLICATION_CACHE_DIR=str(replication.cache_dir().parent))
+    return subprocess.run(["make", *args], cwd=tmp, env=env, capture_output=True, text=True, timeout=900)
+
+
+def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(tmp_path):
+    tracked = _tree(tmp_path)
+    env = dict(os.environ, REPLICATION_CACHE_DIR=str(replication.cache_dir().parent))
+    subprocess.run(
+        [".venv/bin/python", "-m", "replication", "batch"], cwd=tmp_path, env=env, check=True, capture_output=True
+    )
+    touched = _make(tmp_path, "-t", "figures")  # every target of the figures up to date, none rebuilt
+    assert touched.returncode == 0, touched.stderr[-2000:]
+    f = tmp_path / CORRUPT
+    f.write_bytes(f.read_bytes()[:1000])  # now newer than the square's figures: make redraws them
+    done = _make(tmp_path, "figures")
+    assert done.returncode != 0, done.stdout[-2000:]
+    python_lines = [line for line in done.stderr.splitlines() if not line.startswith("make")]
+    assert "Traceback" not in done.stderr and len(python_lines) == 1, done.stderr[-3000:]
+    assert CORRUPT in python_lines[0] and "make results" in python_lines[0], python_lines
+    missing = [t for t in tracked if not (tmp_path / t).exists()]
+    assert not missing, f"make deleted {len(missing)} committed files: {missing[:5]}"
+
+
+def test_every_target_is_precious_and_none_is_deleted_on_error(tmp_path):
+    """make's database: no .DELETE_ON_ERROR, and every committed file that a rule makes is .PRECIOUS."""
+    tracked = set(_tree(tmp_path))
+    db = _make(tmp_path, "-pq", "all").stdout
+    assert not re.search(r"^\.DELETE_ON_ERROR:", db, re.M), "make deletes the targets of failed recipes"
+    precious = set()
+    for line in re.findall(r"^\.PRECIOUS: (.*)$", db, re.M):
+        precious |= set(line.split())
+    lines = db.splitlines()
+    targets = {  # files with a rule (make's database marks the others "# Not a target:")
+        m.group(1)
+        for prev, line in zip(lines, lines[1:])
+        if (m := re.match(r"([^\s#%:.][^\s:=]*):(?!=)", line)) and m.group(1) in tracked and prev != "# Not a target:"
+    }
+    assert len(targets) > 50, sorted(targets)[:10]
+    assert targets <= precious, f"committed targets make may delete on Ctrl-C: {sorted(targets - precious)[:10]}"

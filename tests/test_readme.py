@@ -1,0 +1,37 @@
+"""The README for a newcomer (issue 19): how to run Python (activate .venv or prefix) said once and every
+command written the same way; the sweep example runs each path at its own speeds; a user's sweep is
+tabulated with summarize; the result type is imported from the package, with its units."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+README = (ROOT / "README.md").read_text()
+
+
+def test_activate_or_prefix_is_said_once_and_used_consistently():
+    assert "source .venv/bin/activate" in README
+    assert README.count(".venv/bin/python") == 1, "the README mixes .venv/bin/python and python"
+    commands = re.findall(r"[(`]*([^\s(`]*python) -m replication", README)
+    assert commands and set(commands) == {"python"}, set(commands)
+
+
+def test_the_sweep_example_uses_each_path_s_speed_levels():
+    sweeps = [line for line in README.splitlines() if "trajectory=circle,eight,square" in line]
+    assert sweeps and all("speed=" not in line for line in sweeps), sweeps
+    assert "speed_level=0,1,2" in README
+
+
+def test_a_user_s_sweep_is_tabulated_in_one_command():
+    assert re.search(r"python -m replication summarize results/t2 --plot RMS_xy controller\.kinematic\.T2", README)
+    assert "controller.kinematic.T2=" in README
+
+
+def test_the_result_type_and_its_units_are_documented_and_importable():
+    assert "from replication import SimResult" in README and 'df.attrs["units"]' in README
+    from replication import SimResult
+    from replication.engine.result import SimResult as Direct
+
+    assert SimResult is Direct
