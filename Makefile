@@ -87,7 +87,6 @@ $(VENV)/.installed: requirements.lock pyproject.toml $(if $(VENV_USABLE),,FORCE)
 	touch $@
 
 $(WARM): | $(VENV)/.installed
-	@echo "[make] compiling the closed loop for this source tree (about a minute once, a few seconds from the cache)"
 	$(PY) -m $(M).running.batch --warm
 	@mkdir -p $(@D) && touch $@
 

@@ -4,6 +4,7 @@ reason instead of dropping them."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -123,7 +124,8 @@ def test_study_sweep_lands_in_its_own_folder(tmp_path):
         "trajectory=circle",
         "sim.laps=0.01",
     ]
-    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=tmp_path)
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}  # this tree's package, run from another folder
+    subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=tmp_path, env=env)
     own = tmp_path / "results" / "ablations" / "eps+controller.kinematic.eps=0.5+sim.laps=0.01+trajectory=circle"
     job = own / "controller.kinematic.eps=0.5,sim.laps=0.01,trajectory=circle"
     assert (job / "result.npz").exists(), sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*"))[:20]

@@ -100,16 +100,15 @@ def test_an_unusable_cache_folder_never_falls_back_to_numba_s_in_tree_cache(tmp_
     cache = tmp_path / "not_a_folder" / "cache"
     first = _cli(tmp_path, cache)
     assert first.returncode == 0 and "RMS_xy" in first.stdout, first.stderr[-2000:]
-    assert "cannot be written" in first.stderr and "REPLICATION_CACHE_DIR" in first.stderr, first.stderr
-    in_tree = sorted(str(p.relative_to(tmp_path)) for p in pkg.rglob("*.nb[ic]"))
-    assert not in_tree, f"numba cached into the source tree: {in_tree[:5]}"
     law = pkg / "model" / "sliding_mode.py"
     text = law.read_text()
     assert text.count(LAW) == 1, "the adaptive law's line moved; update LAW in this test"
     law.write_text(text.replace(LAW, MUTANT))
     second = _cli(tmp_path, cache)
     assert second.returncode == 1 and "diverged" in second.stderr, (first.stdout, second.stdout, second.stderr[-500:])
-    assert not list(pkg.rglob("*.nb[ic]"))
+    in_tree = sorted(str(p.relative_to(tmp_path)) for p in pkg.rglob("*.nb[ic]"))
+    assert not in_tree, f"numba cached into the source tree: {in_tree[:5]}"
+    assert "cannot be written" in first.stderr and "REPLICATION_CACHE_DIR" in first.stderr, first.stderr
     assert not list((tmp_path / "tmpdir").iterdir()), "the temporary cache folder was not removed at exit"
 
 

@@ -1,7 +1,7 @@
 """Progress where make and the runners were silent (issue 19): a long batch or sweep says how far it is
 at least every HEARTBEAT_S seconds even while no job finishes, the first compilation says so
-(test_cache.py), and the Makefile's long recipes (pip's steps, the compilation, the convergence study,
-the reading search) announce what they do and about how long."""
+(test_cache.py: the compilation recipe is silent otherwise), and the Makefile's long recipes (pip's steps,
+the convergence study, the reading search) announce what they do and about how long."""
 
 from __future__ import annotations
 
@@ -60,6 +60,6 @@ def test_every_pip_step_of_the_venv_is_announced():
 
 
 def test_the_long_recipes_say_what_they_do_and_about_how_long():
-    for header in (r"\$\(WARM\):", r"results/convergence\.csv:", r"\$\(READINGS\) &:"):
+    for header in (r"results/convergence\.csv:", r"\$\(READINGS\) &:"):
         first = _recipe(header)[0]
         assert first.startswith('@echo "[make]') and re.search(r"(about|min|s\))", first), (header, first)

@@ -20,6 +20,8 @@ import numpy as np
 
 from ..model.state import UNITS
 
+UNREADABLE = (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile)  # a truncated or foreign file
+
 
 @dataclass
 class SimResult:
@@ -73,7 +75,7 @@ class SimResult:
                 return cls(signals, json.loads(str(z["__metrics__"])), json.loads(str(z["__config__"])))
         except FileNotFoundError:
             raise
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        except UNREADABLE as exc:
             raise UnreadableResult(path, exc, rebuild) from None
 
 
@@ -81,7 +83,6 @@ class UnreadableResult(SystemExit):
     """A result file that cannot be read: one line naming it and what to do (the readers' command stops)."""
 
     def __init__(self, path, exc: BaseException, rebuild: str):
-        self.path = Path(path)
         super().__init__(
             f"error: {path} is not a complete result file ({type(exc).__name__}: {exc}): delete it and {rebuild}"
         )
@@ -132,13 +133,16 @@ def difference(got: dict, want: dict) -> str:
 
 
 @cache
-def _root_record(root: str) -> tuple[Path, dict] | None:
-    """(a file, the record) shared by every table cell in ``root``; a root whose cells were made with
-    different readings or overrides stops with a message naming two of them and the difference."""
+def _one_configuration(root: str) -> None:
+    """Stop, naming two of them and the difference, if the table cells in ``root`` were made with different
+    readings or overrides (once per folder: only the configs are read)."""
     first = None
     for f in sorted(Path(root).glob("*/result.npz")):
-        with np.load(f, allow_pickle=False) as z:
-            rec = json.loads(str(z["__config__"])).get(TABLE_RECORD)
+        try:
+            with np.load(f, allow_pickle=False) as z:
+                rec = json.loads(str(z["__config__"])).get(TABLE_RECORD)
+        except UNREADABLE as exc:
+            raise UnreadableResult(f, exc, REBUILD) from None
         if rec is None:
             continue
         if first is None:
@@ -149,7 +153,6 @@ def _root_record(root: str) -> tuple[Path, dict] | None:
                 f"({difference(rec, first[1])}); a table reads one configuration: rerun the table runner into "
                 "an empty out_dir"
             )
-    return first
 
 
 def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bool):
@@ -182,5 +185,5 @@ def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bo
                 f"default reading's (the rows 'ours (default)'): delete it and {REBUILD}"
             )
     else:
-        _root_record(str(Path(root).resolve()))
+        _one_configuration(str(Path(root).resolve()))
     return res

@@ -23,6 +23,8 @@ from collections.abc import Callable, Iterable
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from omegaconf import OmegaConf
+
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import TABLE_RECORD, SimResult, table_root
 from ..engine.simulation import SimulationDiverged, compile_loop, run_params
@@ -259,16 +261,11 @@ def main(argv: list[str] | None = None) -> int:
     if a.workers < 1:
         refuse(f"--workers = {a.workers} is not allowed: must be an integer >= 1")
     cfgs = table_configs(a.overrides, a.experiment)
-    from omegaconf import OmegaConf
-
-    record = {
-        "reading": OmegaConf.to_container(cfgs[0].reading, resolve=True) if cfgs else {},
-        "overrides": configuration_changes(a.overrides),
-    }
+    changes = configuration_changes(a.overrides)
 
     def save(i, res):
         cfg = cfgs[i]
-        res.config[TABLE_RECORD] = record
+        res.config[TABLE_RECORD] = {"reading": OmegaConf.to_container(cfg.reading, resolve=True), "overrides": changes}
         res.save(Path(cfg.out_dir) / cfg.run_name / "result.npz")
         print(f"{cfg.run_name:40s} RMS_xy = {res.metrics['RMS_xy']:.5f}  RMS_theta = {res.metrics['RMS_theta']:.5f}")
 

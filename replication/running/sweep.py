@@ -18,7 +18,7 @@ import threading
 from collections import Counter
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
-from functools import cache
+from functools import cache, lru_cache
 from pathlib import Path
 
 from ..engine.params import ConfigError, RunParams
@@ -49,7 +49,7 @@ def swept(overrides: list[str], cfg=None) -> dict:
     return dict(e for o in overrides if (e := _swept_one(o, laws, path)) is not None)
 
 
-@cache
+@lru_cache(maxsize=10_000)  # bounded: a sweep of many distinct values (seed=range(...)) repeats none
 def _swept_one(line: str, laws: tuple[str, str], path: str):
     """(key, entry) of one override line (cached: a sweep repeats its lines); None for hydra.* and ~key."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
