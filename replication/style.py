@@ -43,6 +43,7 @@ OVER = "#3b0a26"  # a cell beyond the map's range
 TOLERANCE = dict(color="0.9", lw=0, zorder=0)  # the +-20 % band around the paper's values (axhspan keywords)
 MISMATCH = dict(marker="x", ms=4, mew=1.0, ls="", color=INK)  # a cell-metric whose lowest strategy is not the paper's
 TIE_GREY, UNJUDGED = "0.82", "0.96"  # a tie; n/a or not in the tables
+CELL_GAP = "white"  # the gap between the cells of a grid of verdicts
 ON_DARK = "white"  # text on a dark cell of a map
 
 STYLE = {
@@ -105,7 +106,7 @@ def palette() -> set[str]:
         {c for _, c, _ in LINES.values()}
         | set(GREYS)
         | {INK, MUTED, OVER, ON_DARK, WINDOW["color"], FLOOR_BAND["edgecolor"], TOLERANCE["color"]}
-        | {TIE_GREY, UNJUDGED}
+        | {TIE_GREY, UNJUDGED, CELL_GAP}
     )
 
 
