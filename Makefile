@@ -49,6 +49,8 @@ ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv resul
 READINGS := results/readings.csv results/readings_factors.csv results/readings_cv.csv results/readings_best_fit.csv $(GENERATED_CONF)
 READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
+VERDICT := results/scorecard.csv results/accuracy.csv
+VERDICT_FIGS := $(foreach k,cells claims sensitivity,$(foreach e,pdf png,figures/verdict_$(k).$(e)))
 LAUNCHER ?= batch
 ABL_OUT := $(foreach s,$(STUDIES),results/ablations/$(s).md results/ablations/$(s).csv figures/ablations/$(s).pdf figures/ablations/$(s).png)
 DIGITAL := results/digital_1khz
@@ -58,7 +60,8 @@ DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/dig
 # stamps are touched last), so a failed or interrupted recipe leaves the previous complete file in place,
 # and a target older than its sources reruns.  Hence no .DELETE_ON_ERROR, and every target is .PRECIOUS.
 .PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
-  $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv
+  $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv \
+  $(VERDICT) $(VERDICT_FIGS) $(BANDS) results/bands_best_fit.csv results/sensitivity_features.csv
 
 .PHONY: all help test test-all bench results figures tables report studies ablations readings digital clean venv lint FORCE
 FORCE:
@@ -168,8 +171,14 @@ $(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) $(BANDS) | $(WARM)
 $(READINGS_FIG) &: results/readings.csv $(SRC_reporting.readings_plot)
 	$(PY) -m $(M).reporting.readings_plot
 
+# the answer: every ledger row across the readings and the paper's tables, the accuracy split, the glance figures
+$(VERDICT) &: $(SRC_analysis.scorecard) results/claims.csv results/features.csv $(READINGS) results/theory.json $(DIGITAL)/claims.csv $(ABL_MD) $(BANDS)
+	$(PY) -m $(M).analysis.scorecard
+$(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(READINGS) results/sensitivity.csv $(BANDS)
+	$(PY) -m $(M).reporting.verdict
+
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv
+REPORT.md: report/REPORT.src.md report/deviations.csv $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
 	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)

@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..engine.result import SimResult, load_cell
+from ..model.metrics import disturbance_window
 from ..paper import STRATEGIES, speeds
 from ..style import WINDOW
 
@@ -36,7 +37,14 @@ class Runs:
             for v in self.speeds():
                 for neso in (False, True):
                     a, b = self(c, v, neso), other(c, v, neso)
-                    ca, cb = ({**r.config, "sim": {**r.config["sim"], "record_dt": None}} for r in (a, b))
+                    # the record interval, and the override that set it (the runner records its overrides)
+                    ca, cb = (
+                        {
+                            **{k: v for k, v in r.config.items() if k != "table"},
+                            "sim": {**r.config["sim"], "record_dt": None},
+                        }
+                        for r in (a, b)
+                    )
                     if a.metrics != b.metrics or ca != cb:
                         raise SystemExit(
                             f"error: {self.root} holds another run than {other.root} for "
@@ -46,15 +54,16 @@ class Runs:
 
 
 def window(r: SimResult) -> tuple[float, float] | None:
-    """The disturbance window [t1 T, t2 T) of a run [s] (None if the disturbance is off)."""
-    d, T = r.config["disturbance"], r["t"][-1]
-    return (d["t1"] * T, d["t2"] * T) if d["enabled"] and d["t2"] > d["t1"] else None
+    """The disturbance window [t1, t2) of a run [s] (None if the disturbance is off), as the run used it
+    (model.metrics.disturbance_window: fractions of the run or seconds)."""
+    t1, t2 = disturbance_window(r.config["disturbance"], float(r["t"][-1]))
+    return (t1, t2) if t2 > t1 else None
 
 
 def window_fractions(r: SimResult) -> tuple[float, float] | None:
     """The disturbance window as fractions (t1, t2) of the run."""
-    d = r.config["disturbance"]
-    return (d["t1"], d["t2"]) if d["enabled"] and d["t2"] > d["t1"] else None
+    w, T = window(r), float(r["t"][-1])
+    return (w[0] / T, w[1] / T) if w else None
 
 
 def shade(ax, r: SimResult, label: bool = False) -> None:

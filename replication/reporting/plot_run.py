@@ -18,6 +18,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from ..engine.result import SimResult  # noqa: E402
+from ..model.metrics import disturbance_window  # noqa: E402
 from ..model.state import UNITS  # noqa: E402
 from ..outputs import save_figure  # noqa: E402
 from ..style import GREYS, INK, LINES, STYLE, WIDTH, WINDOW, plot  # noqa: E402
@@ -40,7 +41,8 @@ def draw(res: SimResult):
     a.set_ylabel("y [m]")
     a.legend(frameon=False, fontsize=6)
     d = c["disturbance"]
-    window = (d["t1"] * t[-1], d["t2"] * t[-1]) if d["enabled"] and d["t2"] > d["t1"] else None
+    w = disturbance_window(d, float(t[-1]))
+    window = w if w[1] > w[0] else None
     for a, names, ylabel in (
         (ax[0, 1], ("e_x", "e_y", "e_theta"), "pose error"),
         (ax[1, 0], ("e_v", "e_omega"), "velocity error"),

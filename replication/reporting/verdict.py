@@ -115,7 +115,8 @@ def _grid(ax, cells: list[list[tuple[str, object]]], rows: list[str], columns: l
     """A grid of coloured cells: ``cells[i][j]`` = (text, verdict or share for the colour)."""
     for i, row in enumerate(cells):
         for j, (text, what) in enumerate(row):
-            ax.add_patch(Rectangle((j, i), 1, 1, facecolor=style.verdict_colour(what), edgecolor=style.CELL_GAP, lw=1.0))
+            fill = style.verdict_colour(what)
+            ax.add_patch(Rectangle((j, i), 1, 1, facecolor=fill, edgecolor=style.CELL_GAP, lw=1.0))
             ax.text(j + 0.5, i + 0.5, text, ha="center", va="center", fontsize=6.5, color=style.INK)
             if framed is not None and framed[i][j]:
                 ax.add_patch(Rectangle((j + 0.04, i + 0.08), 0.92, 0.84, fill=False, edgecolor=style.INK, lw=1.0))
