@@ -46,6 +46,7 @@ def test_step_error_is_the_measured_difference_from_h_over_8(order):
         assert out[fam]["step_err"] == pytest.approx(want, rel=1e-9), (order, fam)
         assert out[fam]["order"] == pytest.approx(order, abs=1e-6), (order, fam)
         assert out[fam]["step_cells"] == 4
+        assert out[fam]["step_cell"] == "circle proposed 0.4 m/s NESO on", (order, fam)
 
 
 def test_seed_spread_is_twice_the_largest_relative_sd():
@@ -65,8 +66,9 @@ def test_seed_spread_is_twice_the_largest_relative_sd():
             )
     out = seed_spread(pd.DataFrame(rows))
     for fam in FAMILIES:
-        spread, seeds = out[fam]
+        spread, seeds, where = out[fam]
         assert seeds == 50 and 2 * 0.02 * 0.75 < spread < 2 * 0.02 * 1.25, (fam, spread)
+        assert where == "eight group1 1 m/s NESO off", (fam, where)  # the cell whose sd is 0.02
 
 
 def test_band_carries_each_familys_error():

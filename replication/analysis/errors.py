@@ -7,10 +7,11 @@ values (band.FAMILIES: the whole-run RMS, the RMS after convergence, the RMS in 
               measured difference from a converged reference step (the default reading: all 54 cells from
               the convergence study's ladder; a reading with its own step, the digital one: a sample of
               cells); the other readings carry the default's (they share its step and integrator)
+    step_cell the cell where it is largest (path strategy speed NESO)
     order     the median convergence order log2(|F(h) - F(h/2)| / |F(h/2) - F(h/4)|) where the ladder has it
     seed_err  twice the largest relative standard deviation over seeds of a cell: the default reading from the
               Monte Carlo study (30 seeds), the others from seeds SEEDS of every cell the reading changes
-              (a cell it leaves alone has the default's spread)
+              (a cell it leaves alone has the default's spread); seed_cell: where it is largest
 
     python -m replication errors [--readings default sample | best_fit] [--out results/bands.csv]
 
@@ -50,7 +51,7 @@ def named_readings() -> list[str]:
 
 
 def step_error(ladder: pd.DataFrame, step: float) -> dict[str, dict]:
-    """{family: {step_err, order, step_cells}} from rows (KEY..., step, features) of runs at steps
+    """{family: {step_err, step_cell, order, step_cells}} from rows (KEY..., step, features) of runs at steps
     step, step/2, ..., step/REFINEMENT: the largest relative difference from step/REFINEMENT over the cells
     and the family's values, and the median order from the first three steps."""
     out = {}
@@ -59,28 +60,37 @@ def step_error(ladder: pd.DataFrame, step: float) -> dict[str, dict]:
     base = at[min(at, key=lambda h: abs(h - step))]
     halves = [at[min(at, key=lambda h: abs(h - step / 2**k))] for k in (0, 1, 2)]
     for fam, cols in FAMILIES.items():
-        err = ((base[list(cols)] - ref[list(cols)]).abs() / ref[list(cols)].abs()).to_numpy()
+        rel = (base[list(cols)] - ref[list(cols)]).abs() / ref[list(cols)].abs()
+        err = rel.to_numpy()
         d1 = (halves[0][list(cols)] - halves[1][list(cols)]).abs().to_numpy()
         d2 = (halves[1][list(cols)] - halves[2][list(cols)]).abs().to_numpy()
         with np.errstate(divide="ignore", invalid="ignore"):
             order = np.log2(d1 / d2)
         out[fam] = {
             "step_err": float(np.nanmax(err)),
+            "step_cell": _cell_name(rel.max(axis=1).idxmax()),
             "order": float(np.nanmedian(order[np.isfinite(order)])) if np.isfinite(order).any() else math.nan,
             "step_cells": int(len(base)),
         }
     return out
 
 
-def seed_spread(rows: pd.DataFrame) -> dict[str, tuple[float, int]]:
-    """{family: (2 x the largest relative sd over seeds of a cell, number of seeds)} of rows (KEY..., seed,
-    features)."""
+def _cell_name(key: tuple) -> str:
+    path, strategy, speed, neso = key
+    return f"{path} {strategy} {speed:g} m/s NESO {'on' if neso else 'off'}"
+
+
+def seed_spread(rows: pd.DataFrame) -> dict[str, tuple[float, int, str]]:
+    """{family: (2 x the largest relative sd over seeds of a cell, number of seeds, that cell)} of rows
+    (KEY..., seed, features)."""
     g = rows.groupby(KEY)
     seeds = int(rows.seed.nunique())
     out = {}
     for fam, cols in FAMILIES.items():
-        rel = (g[list(cols)].std(ddof=1) / g[list(cols)].mean().abs()).to_numpy()
-        out[fam] = (2 * float(np.nanmax(rel)) if np.isfinite(rel).any() else 0.0, seeds)
+        rel = g[list(cols)].std(ddof=1) / g[list(cols)].mean().abs()
+        worst = rel.max(axis=1)
+        finite = np.isfinite(worst.to_numpy()).any()
+        out[fam] = (2 * float(worst.max()) if finite else 0.0, seeds, _cell_name(worst.idxmax()) if finite else "-")
     return out
 
 
@@ -117,6 +127,7 @@ def _rows(reading: str, step: dict, seed: dict, h: float) -> list[dict]:
             **step[fam],
             "seed_err": seed[fam][0],
             "seeds": seed[fam][1],
+            "seed_cell": seed[fam][2],
         }
         for fam in FAMILIES
     ]
@@ -150,7 +161,8 @@ def bands(readings: list[str]) -> pd.DataFrame:
         runs = steered_seed_runs(rs, f"bands {r}")
         seed = default_seed if runs.empty else seed_spread(runs)
         # the cells the reading leaves alone keep the default's spread
-        seed = {f: (max(seed[f][0], default_seed[f][0]), min(seed[f][1], default_seed[f][1])) for f in FAMILIES}
+        wide = {f: max(seed[f], default_seed[f], key=lambda t: t[0]) for f in FAMILIES}
+        seed = {f: (wide[f][0], min(seed[f][1], default_seed[f][1]), wide[f][2]) for f in FAMILIES}
         h = float(runs.step.iloc[0]) if len(runs) else h0
         step = default_step
         if not math.isclose(h, h0):  # its own step and integrator (the digital reading): its own step error

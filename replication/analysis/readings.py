@@ -172,6 +172,12 @@ def held_out(agree, logs, changes, log_tie: float) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def load_cv(path: str = "results/readings_cv.csv") -> pd.DataFrame:
+    """The search's cross-validation folds and its choice on all cells (the "all" row, whose held-out columns
+    are empty), numbers as numbers."""
+    return pd.read_csv(path).fillna({"chosen_flips": ""})
+
+
 def generalises(cv: pd.DataFrame) -> bool:
     """The chosen reading generalises when in every fold its held-out median |log ratio| is below both the
     defaults' and the median reading's, and its held-out agreement is at least the defaults'."""

@@ -8,7 +8,7 @@ from collections import Counter
 
 import pandas as pd
 
-from ..analysis.readings import FACTORS, deciding, generalises
+from ..analysis.readings import FACTORS, deciding, generalises, load_cv
 from ..analysis.scorecard import SPLIT, STATUSES
 from ..paper import N_CELL_METRICS as N
 from ..paper import STRATEGIES
@@ -33,7 +33,7 @@ CV_COLUMNS = {
 def _load():
     S = pd.read_csv("results/scorecard.csv", keep_default_na=False)
     R = pd.read_csv("results/readings.csv", keep_default_na=False)
-    cv = pd.read_csv("results/readings_cv.csv", keep_default_na=False)
+    cv = load_cv()
     A = pd.read_csv("results/accuracy.csv")
     return S, R, cv, A
 

@@ -31,7 +31,9 @@ def cell(text: str) -> str:
 
 
 def pct(x: float, digits: int = 2) -> str:
-    return f"{100 * x:.{digits}g} %"
+    """100 x in per cent with ``digits`` significant digits, never in exponent notation."""
+    v = 100 * x
+    return f"{v:.0f} %" if abs(v) >= 10**digits else f"{v:.{digits}g} %"
 
 
 def tables_block() -> str:
@@ -142,17 +144,32 @@ def _effect(S: pd.DataFrame, V: pd.DataFrame, choice: str) -> str:
     )
 
 
-def deviations_block() -> str:
-    """Section 3: the hand-written deviations (report/deviations.csv) and, for those the sensitivity study
-    varies, the measured effect of the other reading."""
+def _deviation_rows() -> list[tuple[dict, str]]:
+    """(hand-written row of report/deviations.csv, measured effect of the other reading) per deviation."""
     S, V = _variants()
-    rows = list(csv.DictReader(DEVIATIONS.open()))
-    head = [*rows[0].keys(), "measured effect of the other reading (sensitivity study, section 9)"]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for r in rows:
+    out = []
+    for r in csv.DictReader(DEVIATIONS.open()):
         choices = list(dict.fromkeys(S[S.deviation == r["id"]].choice))
-        effect = "<br>".join(cell(_effect(S, V, ch)) for ch in choices) or "-"
-        lines.append("| " + " | ".join(cell(v) for v in r.values()) + f" | {effect} |")
+        out.append((r, "<br>".join(cell(_effect(S, V, ch)) for ch in choices) or "-"))
+    return out
+
+
+def deviations_block() -> str:
+    """Section 3, compact: each deviation's reading and the measured effect of the other (appendix H: in full)."""
+    lines = [
+        "| id | our reading (config) | measured effect of the other reading (sensitivity study, section 9) |",
+        "|---|---|---|",
+    ]
+    lines += [f"| {r['id']} | {cell(r['our reading (config)'])} | {effect} |" for r, effect in _deviation_rows()]
+    return "\n".join(lines) + "\n"
+
+
+def deviations_full_block() -> str:
+    """Appendix H: the hand-written deviations (report/deviations.csv) with the measured effect."""
+    rows = _deviation_rows()
+    head = [*rows[0][0].keys(), "measured effect of the other reading (sensitivity study, section 9)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    lines += ["| " + " | ".join(cell(v) for v in r.values()) + f" | {effect} |" for r, effect in rows]
     return "\n".join(lines) + "\n"
 
 
@@ -225,7 +242,25 @@ def _study_parts(study: str) -> tuple[str, str]:
     return body.rstrip() + "\n", (FAILED_TABLE.lstrip("\n") + failed) if failed else ""
 
 
+def _jobs_line(body: str) -> str:
+    m = re.search(r"Jobs: (\d+) \((\d+) failed\)", body)
+    return f"{m.group(1)} ({m.group(2)} failed)" if m else "-"
+
+
 def ablations_block() -> str:
+    """Section 10, compact: one row per study (appendix I: each study's figure, caption and finding)."""
+    lines = ["| study | config | jobs (failed) | figure |", "|---|---|---|---|"]
+    for study in studies():
+        body = _study_parts(study)[0]
+        lines.append(
+            f"| {cell(study_title(study))} | `conf/study/{study}.yaml` | {_jobs_line(body)} | "
+            f"[PNG](figures/ablations/{study}.png), [PDF](figures/ablations/{study}.pdf) |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def studies_full_block() -> str:
+    """Appendix I: every study's summary (figure, caption with its finding), without the failed jobs."""
     out = []
     for study in studies():
         body = _study_parts(study)[0]
@@ -312,31 +347,52 @@ def readings_block() -> str:
     return "\n".join(lines) + "\n"
 
 
-def digital_block() -> str:
-    """The ledger of the 54 runs under reading=digital_1khz beside the continuous default's."""
+def _digital():
     L = pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
     D = pd.read_csv("results/digital_1khz/claims.csv", keep_default_na=False).set_index("id")
+    return L, D
+
+
+def digital_block() -> str:
+    """Section 11: the ledger's verdicts under reading=digital_1khz beside the continuous default's
+    (appendix J: the digital evidence)."""
+    L, D = _digital()
     F = pd.read_csv("results/features.csv")
     G = pd.read_csv("results/digital_1khz/features.csv")
     key = ["trajectory", "strategy", "speed", "neso"]
     m = F.merge(G, on=key, suffixes=("", "_d"))
+    changed = [c.id for c in CLAIMS if D.loc[c.id, "verdict"] != L.loc[c.id, "verdict"]]
     lines = [
-        "| id | claim | continuous (default) | digital: 1 kHz, Qbot 2 sensing, +-12 V, 1 ms lag | evidence (digital) |",
-        "|---|---|---|---|---|",
+        "| id | continuous (default) | digital: 1 kHz, Qbot 2 sensing, +-12 V, 1 ms lag |",
+        "|---|---|---|",
     ]
     for c in CLAIMS:
-        changed = " (changed)" if D.loc[c.id, "verdict"] != L.loc[c.id, "verdict"] else ""
-        lines.append(
-            f"| {c.id} | {c.text} | {L.loc[c.id, 'verdict']} | **{D.loc[c.id, 'verdict']}**{changed} | "
-            f"{cell(D.loc[c.id, 'evidence'])} |"
-        )
+        mark = " (changed)" if c.id in changed else ""
+        lines.append(f"| {c.id} | {L.loc[c.id, 'verdict']} | **{D.loc[c.id, 'verdict']}**{mark} |")
     ratio = ", ".join(
         f"{s} {np.median(g.RMS_xy_d / g.RMS_xy):.2f} (range {(g.RMS_xy_d / g.RMS_xy).min():.2f}-"
         f"{(g.RMS_xy_d / g.RMS_xy).max():.2f})"
         for s, g in m.groupby("strategy", sort=False)
     )
     links = ", ".join(f"[Table {n}](tables/digital_1khz/table{n}.md)" for n in sorted(TABLES.values()))
-    lines += ["", f"RMS_xy digital / continuous over the 18 runs of each strategy, median: {ratio}. Tables: {links}."]
+    B = pd.read_csv("results/bands.csv").set_index(["reading", "family"]).loc[("digital_1khz", "RMS")]
+    ties = int((D.loc[[c.id for c in CLAIMS], "verdict"] == "tie").sum())
+    lines += [
+        "",
+        f"The profile's own band (section 4): step error {pct(B.step_err)} against h/8 (largest at {B.step_cell}; "
+        f"order {B.order:.2f}) and seed spread {pct(B.seed_err)} (largest at {B.seed_cell}): these runs are not "
+        f"reproducible to better than that, so {ties} of the {len(CLAIMS)} verdicts are ties. "
+        f"{len(changed)} of {len(CLAIMS)} verdicts change. RMS_xy digital / continuous over the "
+        f"{len(m) // len(STRATEGIES)} runs of each strategy, median: {ratio}. Tables: {links}.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def digital_evidence_block() -> str:
+    """Appendix J: each claim's evidence under reading=digital_1khz."""
+    _, D = _digital()
+    lines = ["| id | claim | evidence (digital) |", "|---|---|---|"]
+    lines += [f"| {c.id} | {c.text} | {cell(D.loc[c.id, 'evidence'])} |" for c in CLAIMS]
     return "\n".join(lines) + "\n"
 
 

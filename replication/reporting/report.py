@@ -28,6 +28,7 @@ BLOCKS = {
     "accuracy": answer.accuracy_block,
     "best_fit": answer.best_fit_block,
     "deviations": blocks.deviations_block,
+    "deviations_full": blocks.deviations_full_block,
     "disturbance": blocks.disturbance_block,
     "bands": blocks.bands_block,
     "convergence": blocks.convergence_block,
@@ -40,8 +41,10 @@ BLOCKS = {
     "tables": blocks.tables_block,
     "figures": blocks.figures_block,
     "ablations": blocks.ablations_block,
+    "studies_full": blocks.studies_full_block,
     "failures": blocks.failures_block,
     "digital": blocks.digital_block,
+    "digital_evidence": blocks.digital_evidence_block,
 }
 
 

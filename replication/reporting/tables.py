@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..analysis.readings import generalises
+from ..analysis.readings import generalises, load_cv
 from ..engine.result import load_cell
 from ..outputs import write_text
 from ..paper import PAPER_TABLES as PAPER
@@ -59,7 +59,7 @@ def best_fit_if_it_generalises(
     cv: str | Path = "results/readings_cv.csv", rms: str | Path = "results/readings_best_fit.csv"
 ):
     """The best-fit reading's RMS file if the search's choice generalises out of sample, else None."""
-    folds = pd.read_csv(cv)
+    folds = load_cv(cv)
     return rms if generalises(folds[folds.train != "all"]) else None
 
 
