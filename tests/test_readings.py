@@ -28,6 +28,7 @@ EXPECTED_SCOPE = {
     "filter_rest": (None, None),
     "dist_force": (None, None),
     "window_seconds": (None, None),
+    "noise_step": (None, None),
 }
 
 
@@ -51,7 +52,7 @@ def test_each_choice_steers_exactly_the_runs_that_use_it(steer, factor):
 def test_distinct_runs_are_every_subset_of_each_cells_steering_factors(steer):
     assert len(distinct_runs(None, [(0, 2), (1,), ()])) == 4 + 2 + 1
     st = steer[1]
-    assert len(distinct_runs(None, st)) == sum(2 ** len(s) for s in st) == 6048
+    assert len(distinct_runs(None, st)) == sum(2 ** len(s) for s in st) == 12096
 
 
 def test_combined_parameters_are_the_composed_ones(steer):

@@ -61,6 +61,8 @@ FACTORS = (
         "disturbance window [10, 15) s instead of [0.4, 0.6) of the run",
         ("+window=seconds",),
     ),
+    # alone it moves no verdict of the sensitivity study, with the force entry it does (sensitivity.VARIANTS)
+    Factor("D-DIST", "noise_step", "noise drawn at every integration step instead of every 0.1 s", ("+noise=step",)),
 )
 NAMES = [f.name for f in FACTORS]
 
@@ -113,7 +115,7 @@ def score(F, P, band: Band) -> dict:
 
 
 # -------------------------------------------------------------------------- choosing the best-fit reading
-# The rule, fixed before the search was looked at (REPORT.md section 10.1 states it): winners first, but only
+# The rule, fixed before the search was looked at (REPORT.md section 9.2 states it): winners first, but only
 # as far as the numerical error lets them tell readings apart, then magnitudes.
 #  1. agreement a = cell-metrics whose single lowest strategy is the paper's; a reading's tied cell-metrics
 #     (t: the two tie sets overlap) could go either way, so every reading with a + t >= max(a) is a candidate;

@@ -35,8 +35,7 @@ VARIANTS = [
     ("D-DIST", "disturbance enters as wheel torques", ["disturbance.entry=wheel_torque"], ALL, None),
     ("D-DIST", "disturbance window [0.1, 0.3]", ["disturbance.t1=0.1", "disturbance.t2=0.3"], ALL, None),
     ("D-DIST", "no disturbance", ["disturbance.enabled=false"], ALL, None),
-    # the noise's sample time: in the search only if it moves a verdict (REPORT section 10.1 says whether)
-    ("D-DIST", "noise drawn at every step (not every 0.1 s)", ["+noise=step"], ALL, None),
+    # the noise's sample time with the force entry: why it is a factor of the search
     ("D-DIST", "force entry, noise drawn at every step", ["reading.disturbance_entry=force", "+noise=step"], ALL, None),
     ("D-TSIM", "two laps", ["sim.laps=2"], ALL, None),
     ("D-SAT", "sign instead of sat (layer 0)", ["controller.dynamic.sat_layer=0.0"], ("proposed",), None),
