@@ -21,6 +21,8 @@ export MPLBACKEND := Agg
 export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
+# every python -m replication.<module> of a recipe appends its wall time here (make bench prints the stages)
+export REPLICATION_STAGE_LOG := $(CURDIR)/.build/stages.tsv
 
 M := replication
 TARGETS_MK := .build/targets.mk
@@ -209,7 +211,7 @@ lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject
 	$(PY) -m ruff check replication tests hydra_plugins
 	$(PY) -m ruff format --check replication tests hydra_plugins
 
-bench: $(VENV)/.installed ## Benchmark: 54 runs wall time, time per step, ratio against solve_ivp
+bench: $(VENV)/.installed ## Benchmark: per step against a plain numba port, 54 runs wall time, ratio against solve_ivp, each make stage's wall time
 	$(PY) -m $(M).bench
 
 clean: ## Remove everything `make all` makes (keeps .venv)

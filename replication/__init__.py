@@ -95,6 +95,32 @@ def _use_cache_dir() -> None:
 
 
 _use_cache_dir()
+
+
+def _log_stage(log: str, t0: float) -> None:
+    """At exit of ``python -m replication.<module> ...``: one line (end time, wall seconds since the
+    package was imported, module, arguments) appended to ``log``; what ``make bench`` reads (stages.py)."""
+    import time
+
+    main = getattr(sys.modules.get("__main__"), "__spec__", None)
+    name = getattr(main, "name", "") or ""
+    if not name.startswith(__name__ + "."):
+        return
+    wall = time.perf_counter() - t0
+    line = "\t".join([time.strftime("%Y-%m-%dT%H:%M:%S"), f"{wall:.3f}", name, " ".join(sys.argv[1:])])
+    try:
+        Path(log).parent.mkdir(parents=True, exist_ok=True)
+        with open(log, "a") as f:  # one short write in append mode: whole lines from parallel recipes
+            f.write(line.replace("\n", " ") + "\n")
+    except OSError:
+        pass  # a timing log must never fail a run
+
+
+# The Makefile sets REPLICATION_STAGE_LOG: every command of a recipe records its wall time there.
+if os.environ.get("REPLICATION_STAGE_LOG"):
+    import time as _time
+
+    atexit.register(_log_stage, os.environ["REPLICATION_STAGE_LOG"], _time.perf_counter())
 # Parallelism comes from jobs (threads of the batch runner, launcher workers); idle BLAS threads would
 # only spin against them.  Effective when the package is imported before numpy (every entry point).
 for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):

@@ -1,6 +1,8 @@
 """Benchmark (``make bench``): prints its figures; never a timed unit test.
 
 1. compilation (or cache load) of the compiled loop, reported on its own;
+   the compiled loop against a plain numba port of the same equations (bench_port.py, the baseline of
+   issue 20: target <= 0.4x) on the same 18 circle runs in this process, best of 3, ns per RK4 step;
 2. the compiled loop alone: ns per RK4 step and per closed-loop evaluation (4 per step), per strategy;
 3. the 54 runs of Tables 3-8 at the default step on 1 and on 2 threads: wall time, time per RK4 step;
 4. composition: a full Hydra compose against the fast composer (compose.py), per config, and the
@@ -9,7 +11,8 @@
 5. one of the same closed-loop runs with a straightforward ``scipy.integrate.solve_ivp`` (RK45) on the
    same equations as plain Python (a subprocess with NUMBA_DISABLE_JIT=1, so no code is duplicated),
    at matched accuracy: rtol is tightened until its RMS error against a fine-step reference is no
-   larger than ours; the ratio of wall times is printed.
+   larger than ours; the ratio of wall times is printed;
+6. each make stage's wall time from the log the Makefile's recipes write (stages.py; ``--stages``: only that).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import stages
 from .running.batch import run_many
 from .running.compose import compose_all, table_overrides
 
@@ -74,29 +78,78 @@ def _ours(extra: list[str]) -> tuple[float, dict]:
     return time.perf_counter() - t0, res.metrics
 
 
+def _integrate_args(p) -> tuple[int, tuple]:
+    """(steps, the arguments of integrate()) of one validated RunParams."""
+    from .engine.simulation import initial_state, measurement_noise
+    from .model.disturbance import noise_sequence
+
+    k, h = p.kernel(), p.sim.step
+    n = round(p.duration / h)
+    args = (
+        initial_state(p, k),
+        k,
+        noise_sequence(p, p.duration),
+        round(p.disturbance.sample_time / h),
+        h,
+        n,
+        round(p.sim.record_dt / h),
+        measurement_noise(p),
+        round(p.digital.sample_time / h),
+    )
+    return n, args
+
+
+def _port_ratio(reps: int = 3) -> float:
+    """ns per RK4 step of integrate() and of the plain port (bench_port.simulate) on the 18 circle cells of
+    Tables 3-8, each timed over all 18 runs, the two alternating within each of ``reps`` rounds (the same
+    load on both); best round of each.  Prints both, their ratio and the issue's target; returns the ratio."""
+    from . import bench_port
+    from .engine.params import RunParams
+    from .engine.simulation import integrate
+    from .model.metrics import rms
+
+    jobs = []
+    for c in compose_all(table_overrides(experiment="circle")):
+        p = RunParams.from_cfg(c)
+        n, args = _integrate_args(p)
+        x0, _, noise, hold, h = args[:5]
+        jobs.append((n, args, (bench_port.port_state(x0), bench_port.port_params(p), noise, hold, h, n)))
+    steps = sum(j[0] for j in jobs)
+    integrate(*jobs[0][1][:5], 1, *jobs[0][1][6:])  # compile or load both before timing
+    bench_port.simulate(*jobs[0][2][:5], 1)
+    best_ours = best_port = float("inf")
+    worst = 0.0
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        ours = [integrate(*a) for _, a, _ in jobs]
+        best_ours = min(best_ours, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        port = [bench_port.simulate(*a) for _, _, a in jobs]
+        best_port = min(best_port, time.perf_counter() - t0)
+    for (n, a, _), o, q in zip(jobs, ours, port):
+        T = n * a[4]
+        for mine, theirs in ((o[4], q[0]), (o[5], q[1])):
+            worst = max(worst, abs(rms(theirs, T) / rms(mine, T) - 1))
+    ns_ours, ns_port = 1e9 * best_ours / steps, 1e9 * best_port / steps
+    ratio = ns_ours / ns_port
+    print(
+        f"compiled loop vs plain numba port (bench_port.py), {len(jobs)} circle runs, {steps:,} RK4 steps, best of "
+        f"{reps}: ours {ns_ours:.0f} ns/step, port {ns_port:.0f} ns/step, ratio {ratio:.2f} (target <= 0.4: "
+        f"{'met' if ratio <= 0.4 else 'NOT met'}); RMS agree to {worst:.1e} relative"
+    )
+    return ratio
+
+
 def _kernel_only(cfgs) -> None:
     """ns per RK4 step of integrate() alone (no Python around it), best of 3, per strategy."""
     from .engine.params import RunParams
-    from .engine.simulation import initial_state, integrate, measurement_noise
-    from .model.disturbance import noise_sequence
+    from .engine.simulation import integrate
 
     best: dict[str, float] = {}
     jobs = []
     for c in cfgs:
         p = RunParams.from_cfg(c)
-        k, h = p.kernel(), p.sim.step
-        n = round(p.duration / h)
-        args = (
-            initial_state(p, k),
-            k,
-            noise_sequence(p, p.duration),
-            round(p.disturbance.sample_time / h),
-            h,
-            n,
-            round(p.sim.record_dt / h),
-            measurement_noise(p),
-            round(p.digital.sample_time / h),
-        )
+        n, args = _integrate_args(p)
         jobs.append((p.controller.name, n, args))
     for _ in range(3):
         for name in sorted({j[0] for j in jobs}):
@@ -178,9 +231,16 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--solve-ivp-child", type=float, help=argparse.SUPPRESS)
     ap.add_argument("--skip-solve-ivp", action="store_true")
+    ap.add_argument("--port", action="store_true", help="only the compiled loop against the plain port")
+    ap.add_argument("--stages", action="store_true", help="only each make stage's wall time (stages.py)")
     a = ap.parse_args(argv)
     if a.solve_ivp_child is not None:
         print(json.dumps(_solve_ivp_run(a.solve_ivp_child)))
+        return 0
+    if a.stages:
+        return stages.report()
+    if a.port:
+        _port_ratio()
         return 0
 
     print(f"machine: {os.cpu_count()} cores; numpy {np.__version__}")
@@ -193,6 +253,7 @@ def main(argv: list[str] | None = None) -> int:
     t_compile = time.perf_counter() - t0
     print(f"compose 54 configs: {t_compose:.2f} s; first call (compile or cache load): {t_compile:.2f} s")
 
+    _port_ratio()
     _kernel_only(cfgs)
     _composition()
     _launchers()
@@ -213,6 +274,7 @@ def main(argv: list[str] | None = None) -> int:
     )
 
     if a.skip_solve_ivp:
+        stages.report()
         return 0
     wall_ours, m_ours = _ours([])
     _, m_ref = _ours(["sim.step=6.25e-5"])
@@ -255,6 +317,7 @@ def main(argv: list[str] | None = None) -> int:
         f"(<= solve_ivp's {100 * e_ivp:.3f} %: {'yes' if err(m_h) <= e_ivp else 'no'}): "
         f"speed-up {s['wall'] / wall_h:,.0f}x"
     )
+    stages.report()
     return 0
 
 
