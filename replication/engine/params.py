@@ -186,6 +186,10 @@ class SimParams:
         math.inf, gt=0, finite=False, unit="V", why="(.inf for no limit)", label="voltage limit $u_{max}$"
     )
     divergence_limit: float = param(1e6, gt=0)  # |state| above this stops the run as diverged
+    # rk4: classical RK4 (D-STEP); exponential: the plant's linear part (currents, velocities, heading, wheel
+    # angles, driver) solved exactly over each step, RK4 for the rest (engine/exponential.py); for a sampled
+    # controller only (its voltages are held between the samples)
+    integrator: Literal["rk4", "exponential"] = "rk4"
 
     def check(self, prefix: str) -> None:
         ratio = self.record_dt / self.step
@@ -271,6 +275,14 @@ class RunParams:
             f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)",
         )
         dg = self.digital
+        exact = self.sim.integrator == "exponential"  # the electrical and driver poles integrated exactly
+        require(
+            dg.sampled or not exact,
+            "sim.integrator",
+            self.sim.integrator,
+            "exponential needs a sampled controller (digital.sample_time > 0: the voltages held between the "
+            "samples); a continuous controller cancels the electrical pole in every RK4 stage: use rk4",
+        )
         if dg.sampled:
             ratio = dg.sample_time / h
             require(
@@ -279,7 +291,7 @@ class RunParams:
                 dg.sample_time,
                 f"must be a whole multiple (>= 1) of sim.step = {h} (the plant is integrated between samples)",
             )
-        if dg.actuator_lag > 0:
+        if dg.actuator_lag > 0 and not exact:
             require(
                 h < dg.actuator_lag,
                 "digital.actuator_lag",
@@ -298,21 +310,23 @@ class RunParams:
                 f"gives the reaching gain (beta/q1) floor^(1-q1) = {G:.4g} 1/s near de = 0, too fast for "
                 f"sim.step = {h} (needs gain * step < 1): a larger floor, or sim.step < {1.0 / G:.3g} s",
             )
-        # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped and the model's m, I
-        # are the robot's: a voltage limit exposes the whole pole, a mass error the fraction |1 - 1/factor|.
+        # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped, acts continuously and
+        # the model's m, I are the robot's: a voltage limit or a sampled controller (voltages held between the
+        # samples) exposes the whole pole, a mass error the fraction |1 - 1/factor|.
         pole = self.plant.R_m / self.plant.L_m
         exposed = max(
             abs(1 - 1 / self.mismatch.m_factor),
             abs(1 - 1 / self.mismatch.I_factor),
-            1.0 if math.isfinite(self.sim.u_max) else 0.0,
+            1.0 if math.isfinite(self.sim.u_max) or dg.sampled else 0.0,  # held voltages: the whole pole
         )
-        if exposed > 0:
+        if exposed > 0 and not exact:
             require(
                 exposed * pole * h < 2.0,
                 "sim.step",
                 h,
-                f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max or mismatch set, the electrical pole "
-                f"{exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2",
+                f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max, mismatch or a sampled controller, the "
+                f"electrical pole {exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2 (a "
+                "sampled controller: sim.integrator=exponential integrates it exactly)",
             )
 
     def config_hash(self) -> str:

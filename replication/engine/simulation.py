@@ -12,10 +12,11 @@ u its exogenous input ``inputs(t, f, p)``: the held disturbance sample (f1, f2) 
 (x_ref, y_ref, theta_ref, v_ref, omega_ref) at t.  An RK4 step needs the reference at t, t + h/2 and
 t + h only, and t + h is the next step's t, so the loop evaluates it twice per step, not four times.
 
-Integrator (deviation D-STEP): classical RK4 with a fixed step h.  Adaptive solvers step over the
-switching of sat/sign and crawl near it; a fixed step keeps every run's cost known, matches Simulink's
-fixed-step solvers, and its error is measured by ``analysis/convergence.py`` (halving h).  The held
-noise switches on step boundaries (sample_time is a whole multiple of h), so RK4 never straddles a jump.
+Integrator (deviation D-STEP): classical RK4 with a fixed step h (a sampled run may use ETDRK4 instead,
+``sim.integrator = exponential``: exponential.py).  Adaptive solvers step over the switching of sat/sign
+and crawl near it; a fixed step keeps every run's cost known, matches Simulink's fixed-step solvers, and
+its error is measured by ``analysis/convergence.py`` (halving h).  The held noise switches on step
+boundaries (sample_time is a whole multiple of h), so RK4 never straddles a jump.
 RMS integrals are accumulated at every step (trapezoid rule); signals are recorded every
 ``record_dt``.  A run whose state leaves [-divergence_limit, divergence_limit] or turns non-finite
 stops and raises ``SimulationDiverged`` with the time and state.
@@ -23,11 +24,7 @@ stops and raises ``SimulationDiverged`` with the time and state.
 
 from __future__ import annotations
 
-import signal
-import sys
 import threading
-import time
-from contextlib import contextmanager
 
 import numba as nb
 import numpy as np
@@ -41,7 +38,9 @@ from ..model.paths import reference
 from ..model.plant import B_m_solve, B_m_times, acceleration, g_m, plant_rhs
 from ..model.sliding_mode import aitsmc, ftnftsmc, ptnftsmc
 from ..model.state import CTRL_END, CTRL_FIRST, N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
+from .exponential import E2, E, P, Q, exact_block, held_input, step_table
 from .params import AITSMC, CLASSICAL, DVDT_DIFFERENCE, DVDT_MEASURED, DVDT_NESO, FTNFTSMC, PTNFTSMC, THEOREM1
+from .watch import NS_PER_STEP, _progress, interruptible_compilation  # noqa: F401  (also imported from here)
 
 
 class SimulationDiverged(RuntimeError):
@@ -289,6 +288,60 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sampl
     return 0, n_steps, rec_state, rec_out, sq_xy, sq_th, x
 
 
+@nb.njit(cache=True, nogil=True)
+def integrate_exponential(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sample_steps, blk, A, co):
+    """integrate() of a sampled run (same arguments, records, returns) with the linear part A on the states blk
+    solved exactly over each step, the rest by RK4 (exponential.py); (blk, A, co) = step_table(params)."""
+    n, n_rec = x0.shape[0], n_steps // rec_every + 1
+    rec_state, rec_out, x = np.empty((n_rec, n)), np.empty((n_rec, N_OUT)), x0.copy()
+    k1, k2, k3, k4 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    xa, xb, xc, nh = np.empty(n), np.empty(n), np.empty(n), np.empty(blk.shape[0])
+    out, scratch = np.zeros(N_OUT), np.zeros(N_OUT)
+    sq_xy = sq_th = prev_xy = prev_th = 0.0
+    ref = reference(0.0, p)
+    for i in range(n_steps + 1):
+        t = i * h
+        j = min(i // hold_steps, noise.shape[0] - 1)
+        f1, f2 = noise[j, 0], noise[j, 1]
+        u = (f1, f2, ref[0], ref[1], ref[2], ref[3], ref[4])
+        if i % sample_steps == 0:
+            digital_update(t, x, u, meas_noise[min(i // sample_steps, meas_noise.shape[0] - 1)], p, k4, out)
+        closed_loop(t, x, u, p, k1, out)
+        cur_xy = out[Y.e_x] * out[Y.e_x] + out[Y.e_y] * out[Y.e_y]
+        cur_th = out[Y.e_theta] * out[Y.e_theta]
+        if i > 0:
+            sq_xy += 0.5 * h * (prev_xy + cur_xy)
+            sq_th += 0.5 * h * (prev_th + cur_th)
+        prev_xy, prev_th = cur_xy, cur_th
+        if i % rec_every == 0:
+            r = i // rec_every
+            rec_state[r, :] = x
+            rec_out[r, :] = out
+            rec_out[r, Y.int_e_xy2], rec_out[r, Y.int_e_th2] = sq_xy, sq_th
+        if i == n_steps:
+            break
+        held_input(k1, blk, A, x, nh)
+        um = inputs(t + 0.5 * h, f1, f2, p)
+        rk4_stage(x, k1, RK4_C2, h, xa)
+        exact_block(co, E2, Q, x, blk, nh, xa)
+        closed_loop(t + 0.5 * h, xa, um, p, k2, scratch)
+        rk4_stage(x, k2, RK4_C3, h, xb)
+        for q in blk:
+            xb[q] = xa[q]
+        closed_loop(t + 0.5 * h, xb, um, p, k3, scratch)
+        rk4_stage(x, k3, RK4_C4, h, xc)
+        exact_block(co, E, P, x, blk, nh, xc)
+        u1 = inputs((i + 1) * h, f1, f2, p)
+        closed_loop((i + 1) * h, xc, u1, p, k4, scratch)
+        rk4_update(x, k1, k2, k3, k4, h)
+        for q in blk:
+            x[q] = xc[q]
+        ref = (u1[2], u1[3], u1[4], u1[5], u1[6])
+        if _unsafe(x, p.sim.divergence_limit):
+            return 1, i + 1, rec_state, rec_out, sq_xy, sq_th, x
+    return 0, n_steps, rec_state, rec_out, sq_xy, sq_th, x
+
+
 def measurement_noise(params) -> np.ndarray:
     """Standard-normal pose-noise draws, one row (x, y, theta) per controller sample, from numpy's PCG64
     seeded with (seed, 1): a stream of its own, so the disturbance draws do not change with it."""
@@ -315,52 +368,19 @@ def initial_state(params, kernel) -> np.ndarray:
     return x0
 
 
-NS_PER_STEP = 800  # about what one RK4 step costs here (make bench): the progress display's estimate
-
-
-def _progress(n_steps: int, done, stream=sys.stderr) -> None:
-    """Elapsed time every second while a long run integrates (the compiled loop releases the GIL)."""
-    est, t0 = n_steps * NS_PER_STEP * 1e-9, time.perf_counter()
-    while not done.wait(1.0):
-        stream.write(f"\r[run] {time.perf_counter() - t0:5.1f} s of about {est:.0f} s ({n_steps:,} RK4 steps)")
-        stream.flush()
-    stream.write("\n")
-
-
-@contextmanager
-def interruptible_compilation(*dispatchers):
-    """Let Ctrl-C stop the process while numba compiles ``dispatchers`` for the first time.
-
-    Measured: a SIGINT during compilation lands in LLVM's ctypes callbacks, which print "Exception
-    ignored" and swallow the KeyboardInterrupt, and the run goes on to the end.  So while any of the
-    dispatchers has no compiled signature yet, SIGINT takes the system's default action (the process
-    ends at once).  Nothing of ours is open for writing then, and numba writes its cache files under
-    temporary names.  Only the main thread can change a signal's handler; elsewhere this does nothing.
-    """
-    if (
-        all(d.signatures for d in dispatchers)
-        or threading.current_thread() is not threading.main_thread()
-        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
-    ):
-        yield
-        return
-    previous = signal.signal(signal.SIGINT, signal.SIG_DFL)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-
-
 def compile_loop(params) -> None:
-    """Compile (or load from the cache) the closed loop and its integrator for ``params``' kernel type;
-    interruptible (see interruptible_compilation).  Call it in the main thread before running threads.
-    Every kernel has the same type, so once integrate has a signature there is nothing to do."""
-    if integrate.signatures:
+    """Compile (or load from the cache) the closed loop and its integrators for ``params``' kernel type
+    (RK4 always, the exponential one if ``params`` use it); interruptible (see interruptible_compilation).
+    Call it in the main thread before running threads.  Every kernel has the same type, so once an
+    integrator has a signature there is nothing to do for it."""
+    loops = [integrate] + ([integrate_exponential] if params.sim.integrator == "exponential" else [])
+    if all(f.signatures for f in loops):
         return
-    with interruptible_compilation(integrate):
-        kernel = params.kernel()
-        x0 = initial_state(params, kernel)
-        integrate(x0, kernel, np.zeros((1, 2)), 1, params.sim.step, 0, 1, np.zeros((1, 3)), 0)
+    with interruptible_compilation(*loops):
+        args = (initial_state(params, params.kernel()), params.kernel(), np.zeros((1, 2)), 1, params.sim.step, 0, 1)
+        integrate(*args, np.zeros((1, 3)), 0)
+        if len(loops) > 1:
+            integrate_exponential(*args, np.zeros((1, 3)), 1, *step_table(params))
 
 
 def run_params(params, label: str = "", progress: bool = False):
@@ -380,9 +400,12 @@ def run_params(params, label: str = "", progress: bool = False):
     done = threading.Event()
     if progress and n_steps * NS_PER_STEP * 1e-9 > 5.0:
         threading.Thread(target=_progress, args=(n_steps, done), daemon=True).start()
+    loop, table = (
+        (integrate_exponential, step_table(params)) if params.sim.integrator == "exponential" else (integrate, ())
+    )
     try:
-        status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = integrate(
-            x0, kernel, noise, hold, h, n_steps, rec_every, meas_noise, sample_steps
+        status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = loop(
+            x0, kernel, noise, hold, h, n_steps, rec_every, meas_noise, sample_steps, *table
         )
     finally:
         done.set()

@@ -196,9 +196,10 @@ def run_many(
 
 
 def warm() -> None:
-    """Compile the closed loop once, so that parallel Make recipes only read the numba cache (the proofs'
-    reduced loops of analysis/theory.py are compiled by the one recipe that runs them)."""
-    run_many(compose_all([[f"controller={c}", "sim.laps=0.002"] for c in STRATEGIES]), workers=1)
+    """Compile the closed loop and both integrators once, so that parallel Make recipes only read the numba
+    cache (the proofs' reduced loops of analysis/theory.py are compiled by the one recipe that runs them)."""
+    sampled = ["digital.sample_time=1e-3", "sim.step=1e-3", "sim.integrator=exponential", "sim.laps=0.002"]
+    run_many(compose_all([[f"controller={c}", "sim.laps=0.002"] for c in STRATEGIES] + [sampled]), workers=1)
 
 
 def configuration_changes(overrides: list[str]) -> list[str]:
