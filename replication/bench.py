@@ -2,7 +2,8 @@
 
 1. compilation (or cache load) of the compiled loop, reported on its own;
    the compiled loop against a plain numba port of the same equations (bench_port.py, the baseline of
-   issue 20: target <= 0.4x) on the same 18 circle runs in this process, best of 3, ns per RK4 step;
+   issue 20: target <= 0.4x) on the same 18 circle runs in this process, best of 3, ns per RK4 step; and
+   the digital reading's circle runs with RK4 at 0.1 ms against the exponential integrator at 1 ms;
 2. the compiled loop alone: ns per RK4 step and per closed-loop evaluation (4 per step), per strategy;
 3. the 54 runs of Tables 3-8 at the default step on 1 and on 2 threads: wall time, time per RK4 step;
 4. composition: a full Hydra compose against the fast composer (compose.py), per config, and the
@@ -140,6 +141,43 @@ def _port_ratio(reps: int = 3) -> float:
     return ratio
 
 
+def _digital_ratio(reps: int = 2) -> float:
+    """The 18 circle cells of reading=digital_1khz (1 kHz controller): RK4 at its 0.1 ms step against the
+    exponential integrator at the 1 ms sample period (sim.integrator=exponential), the compiled loops
+    alone, best of ``reps``; prints both, the speed-up and the largest relative change of RMS."""
+    from .engine.exponential import step_table
+    from .engine.params import RunParams
+    from .engine.simulation import integrate, integrate_exponential
+    from .model.metrics import rms
+
+    ov = table_overrides(["reading=digital_1khz"], experiment="circle")
+    jobs = {"rk4": [], "exponential": []}
+    for tag, extra in (("rk4", []), ("exponential", ["sim.step=1e-3", "sim.integrator=exponential"])):
+        for c in compose_all([o + extra for o in ov]):
+            p = RunParams.from_cfg(c)
+            n, args = _integrate_args(p)
+            jobs[tag].append((n * p.sim.step, args + (step_table(p) if tag == "exponential" else ())))
+    best = {tag: float("inf") for tag in jobs}
+    out: dict[str, list] = {}
+    for _ in range(reps):
+        for tag, loop in (("rk4", integrate), ("exponential", integrate_exponential)):
+            loop(*jobs[tag][0][1][:5], 1, *jobs[tag][0][1][6:])  # compiled or loaded before timing
+            t0 = time.perf_counter()
+            out[tag] = [loop(*a) for _, a in jobs[tag]]
+            best[tag] = min(best[tag], time.perf_counter() - t0)
+    change = 0.0
+    for (T, _), a, b in zip(jobs["rk4"], out["rk4"], out["exponential"]):
+        if a[0] == 0 and b[0] == 0:
+            change = max(change, *(abs(rms(y, T) / rms(x, T) - 1) for x, y in ((a[4], b[4]), (a[5], b[5]))))
+    ratio = best["rk4"] / best["exponential"]
+    print(
+        f"digital runs ({len(ov)} circle cells of reading=digital_1khz, loops alone, best of {reps}): RK4 at 0.1 ms "
+        f"{best['rk4']:.2f} s, exponential at 1 ms {best['exponential']:.2f} s, speed-up {ratio:.1f}x (target >= 5x: "
+        f"{'met' if ratio >= 5 else 'NOT met'}); largest relative RMS change {change:.2e}"
+    )
+    return ratio
+
+
 def _kernel_only(cfgs) -> None:
     """ns per RK4 step of integrate() alone (no Python around it), best of 3, per strategy."""
     from .engine.params import RunParams
@@ -231,7 +269,7 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--solve-ivp-child", type=float, help=argparse.SUPPRESS)
     ap.add_argument("--skip-solve-ivp", action="store_true")
-    ap.add_argument("--port", action="store_true", help="only the compiled loop against the plain port")
+    ap.add_argument("--port", action="store_true", help="only the port ratio and the digital speed-up")
     ap.add_argument("--stages", action="store_true", help="only each make stage's wall time (stages.py)")
     a = ap.parse_args(argv)
     if a.solve_ivp_child is not None:
@@ -241,6 +279,7 @@ def main(argv: list[str] | None = None) -> int:
         return stages.report()
     if a.port:
         _port_ratio()
+        _digital_ratio()
         return 0
 
     print(f"machine: {os.cpu_count()} cores; numpy {np.__version__}")
@@ -254,6 +293,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"compose 54 configs: {t_compose:.2f} s; first call (compile or cache load): {t_compile:.2f} s")
 
     _port_ratio()
+    _digital_ratio()
     _kernel_only(cfgs)
     _composition()
     _launchers()

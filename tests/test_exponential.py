@@ -130,6 +130,10 @@ def test_integrator_key_is_checked():
     )
     with pytest.raises(ConfigError, match=r"sim\.step"):
         params("digital.sample_time=1e-3", "sim.step=1e-3", "sim.u_max=12.0")
+    # and the NESO's: a sampled controller advances it at the samples, not in the integrator's stages
+    params("digital.sample_time=1e-2", "sim.step=1e-2", "sim.integrator=exponential")
+    with pytest.raises(ConfigError, match=r"sim\.step.*NESO bandwidth"):
+        params("sim.step=1e-2")
 
 
 # runs of the digital reading and of the digital study (conf/reading/digital_1khz.yaml, conf/study/digital.yaml)

@@ -266,16 +266,17 @@ class RunParams:
             f"must be a whole multiple of sim.step = {h} (the held noise must switch on step boundaries)",
         )
         # RK4 is stable for |lambda h| < 2.78; keep the fastest designed mode (command filter or NESO) well inside.
+        # (The exponential integrator runs a sampled controller, whose filter and NESO advance at the samples.)
+        dg = self.digital
+        exact = self.sim.integrator == "exponential"  # the electrical and driver poles integrated exactly
         o = self.observer
         fastest = max(self.command_filter.omega, o.kappa1 / o.fal_sigma ** (1 - o.fal_alpha))
         require(
-            fastest * h < 1.0,
+            fastest * h < 1.0 or exact,
             "sim.step",
             h,
             f"must be < {1.0 / fastest:.3g} s for the command filter / NESO bandwidth ({fastest:.3g} rad/s)",
         )
-        dg = self.digital
-        exact = self.sim.integrator == "exponential"  # the electrical and driver poles integrated exactly
         require(
             dg.sampled or not exact,
             "sim.integrator",
@@ -299,9 +300,10 @@ class RunParams:
                 f"must exceed sim.step = {h} (RK4 on the driver's pole 1/lag)",
             )
         # D-REACH, reaching = proof with q1 > 1: near de = 0 the law is w = G (de gain + Rch) with G = (beta/q1)
-        # floor^(1-q1), a mode d(de)/dt = -G de of rate >= G; RK4 needs |lambda h| < 2.78, keep G h < 1.
+        # floor^(1-q1), a mode d(de)/dt = -G de of rate >= G; RK4 needs |lambda h| < 2.78, keep G h < 1 (not for
+        # the exponential integrator: its sampled controller evaluates the law at the samples only).
         d = self.controller.dynamic
-        if isinstance(d, PTNFTSMCParams) and d.reaching == "proof" and d.q1 > 1:
+        if isinstance(d, PTNFTSMCParams) and d.reaching == "proof" and d.q1 > 1 and not exact:
             G = d.beta / d.q1 * d.edot_floor_power
             require(
                 G * h < 1.0,
