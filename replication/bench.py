@@ -241,7 +241,7 @@ def _sweep(launcher: str, n: int, out: Path, study: str | None = None) -> float:
     cmd = [
         sys.executable,
         "-m",
-        "replication.simulate",
+        "replication.running.simulate",
         "-m",
         *args,
         f"hydra/launcher={launcher}",
