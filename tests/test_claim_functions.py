@@ -280,3 +280,11 @@ def test_sentence_and_strict_readings_can_differ():
     ok, evidence = BY_ID["C14"].evaluate(F)
     assert ok is True and evidence.startswith("9/15"), evidence
     assert judge(strictly(BY_ID["C14"]), F)[0] == "fails"
+
+
+@pytest.mark.parametrize("cid", ["C1", "C5", "C17", "C18"])
+def test_a_claim_with_nothing_to_compare_is_not_judged_not_held(cid):
+    """No disturbance: no window, so no in-window value anywhere (nan); a claim without evidence is n/a."""
+    empty = lambda p, s, v, n, f: float("nan")  # noqa: E731
+    verdict_, evidence = judge(BY_ID[cid], features_table(empty))
+    assert verdict_ == "n/a", (cid, verdict_, evidence)

@@ -114,7 +114,10 @@ def load_band(reading: str, dt: float, path: str = BANDS_CSV) -> Band:
 
 
 def _verdict(wins: int, ties: int, losses: int):
-    """holds (every comparison decided for the claim), fails (one decided against it), else a tie."""
+    """holds (every comparison decided for the claim), fails (one decided against it), else a tie; None (not
+    judged) when there is nothing to compare: a claim with no evidence does not hold vacuously."""
+    if wins + ties + losses == 0:
+        return None
     return False if losses else (True if not ties else TIE)
 
 

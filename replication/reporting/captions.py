@@ -93,7 +93,8 @@ def pose_errors(traj: str) -> str:
     assert fl["groups"]["pose"]["floor"] is None, "a pose-error level is set by the step: the caption needs a band"
     return (
         f"Pose errors |e_x|, |e_y|, |e_theta| in tracking the {PATH_LABEL[traj]} path: (a-c) without NESO, (d-f) "
-        f"with NESO; grey: the disturbance window. Log axes labelled every second decade, from {floor:g}, the "
+        f"with NESO; grey: the disturbance window. Log axes labelled every second decade, from {floor:g} (lower "
+        f"values clipped), the "
         f"decade of the lowest settled level of any pose error over the 54 runs ({low['signal']} of "
         f"{name(low['strategy'])}, {low['path']}, {low['level']:.2g} {UNIT[low['signal']]}; settled: the median over "
         f"the last {100 * (1 - fl['settled_from']):.0f} % of a run), to twice each row's peak; halving the step moves "
@@ -125,9 +126,10 @@ def velocity_errors(traj: str) -> str:
         f"(dotted, drawn on top) in tracking the {PATH_LABEL[traj]} path: (a-c) without NESO, (d-f) with NESO; grey: "
         f"the disturbance window; {_transient_text()}. Outside the window the errors of {len(g['step_set_runs'])} of "
         f"the 54 runs sit on settled levels that halving the step ({fl['step']:g} -> {fl['half_step']:g} s) moves by "
-        f"more than {fl['factor']:g}x ({levels}): they are the integrator's, not the laws'. The axes therefore end at "
-        f"the decade above the highest of them, {floor:g} (one floor for the three paths), with the decade below "
-        f"hatched as the numerical floor. The proposed law's oscillation (Figure {number_of(traj, 'control')}) moves v "
+        f"more than {fl['factor']:g}x ({levels}): they are the integrator's, not the laws'. The hatched band, "
+        f"{floor / 10:g} to {floor:g} (the decade above the highest of them; one floor for the three paths), marks "
+        f"the numerical floor, and the axes end at its bottom. The proposed law's oscillation "
+        f"(Figure {number_of(traj, 'control')}) moves v "
         f"by {span(ripple, '.2g', 'm/s')} peak to peak in the 1 kHz record, too little to see at this scale"
     )
 
@@ -157,9 +159,11 @@ def control(traj: str) -> str:
     osc_top = osc[(top, False)]
     text = (
         f"Armature voltages u_r, u_l of the three strategies on the {PATH_LABEL[traj]} path, from the table runs "
-        f"recorded every 1 ms (same metrics as Tables 3-8): (a-c) without NESO, (d-f) with NESO; min-max envelopes "
+        f"re-simulated with a 1 kHz record (the tables keep 100 Hz; same configuration, seed and step, checked to be "
+        f"the same runs: same metrics as Tables 3-8): (a-c) without NESO, (d-f) with NESO; min-max envelopes "
         f"over 10 ms; {_transient_text()}; linear axes clipped at 1.5x the larger of {U_SUPPLY:g} V and the 99th "
-        f"percentile of |u|; carets: clipped spikes, one row per strategy; peaks of |u| [V], "
+        f"percentile of |u|; carets: clipped spikes, one row per strategy; peaks of max(|u_r|, |u_l|) over the whole "
+        f"run, start included [V], "
         f"{'/'.join(name(c) for c in STRATEGIES)}: {', '.join(peaks)}; dashed: the Qbot 2's +-{U_SUPPLY:g} V "
         f"supply, not enforced in the paper's runs. (g-i) The proposed law's oscillation of u_r, per 1 s window "
         f"after the first {measure.TRANSIENT:g} s, outside the disturbance window and {measure.AFTER_CORNER:g} s clear "
@@ -185,7 +189,7 @@ def control(traj: str) -> str:
     prop = allp["proposed"]
     kicks = [s for s in prop if "kick" in s]
     return text + (
-        f". (k) The spike of u_r at a corner, {top:g} m/s without NESO: the proposed law's peaks "
+        f". (k) The spike of u_r at a corner, {top:g} m/s without NESO: the proposed law's corner peaks of |u_r| "
         f"{span([abs(s['peak']) for s in prop], '.0f', 'V')} "
         f"over all corners and runs (the 100 Hz record: {span(lo_peaks, '.0f', 'V')}), "
         f"{span([1e3 * s['t_peak'] for s in prop], '.0f', 'ms')} after the corner, "

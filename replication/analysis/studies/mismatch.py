@@ -17,10 +17,21 @@ MF, IF = "mismatch.m_factor", "mismatch.I_factor"
 DARK = 0.6  # |normalised log ratio| above which a cell's text is white
 
 
-def summarize(df: pd.DataFrame) -> StudySummary:
+RUN = ["controller", "trajectory", "neso"]  # a mismatched run is compared with the nominal run of these
+
+
+def ratios(df: pd.DataFrame) -> pd.DataFrame:
+    """The finished runs with ``ratio`` = RMS_xy / RMS_xy of the nominal-model run of the same strategy, path
+    and NESO setting (a run whose nominal counterpart did not finish has none)."""
     ok = df[df.status == "ok"]
+    nom = ok[(ok[MF] == 1.0) & (ok[IF] == 1.0)].set_index(RUN).RMS_xy.rename("nominal")
+    out = ok.join(nom, on=RUN)
+    return out.assign(ratio=out.RMS_xy / out.nominal).dropna(subset=["ratio"])
+
+
+def summarize(df: pd.DataFrame) -> StudySummary:
     ms, Is = sorted(df[MF].unique()), sorted(df[IF].unique())
-    nom = ok[(ok[MF] == 1.0) & (ok[IF] == 1.0)].groupby("strategy").RMS_xy.mean()
+    R = ratios(df)
     grids, fails, totals = {}, {}, {}
     for c in STRATEGIES:
         grid = np.full((len(Is), len(ms)), np.nan)
@@ -28,10 +39,10 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         for i, inertia in enumerate(Is):
             for j, m in enumerate(ms):
                 cell = df[(df[MF] == m) & (df[IF] == inertia) & (df.controller == c)]
-                good = cell[cell.status == "ok"]
+                r = R[(R[MF] == m) & (R[IF] == inertia) & (R.controller == c)].ratio
                 ntot[i, j], nfail[i, j] = len(cell), int((cell.status == "failed").sum())
-                if len(good):
-                    grid[i, j] = good.RMS_xy.mean() / nom[c]
+                if len(r):  # the geometric mean of the matched ratios
+                    grid[i, j] = float(np.exp(np.log(r).mean()))
         grids[c], fails[c], totals[c] = grid, nfail, ntot
     L = log_ratio_range(np.concatenate([g.ravel() for g in grids.values()]))
     norm, cmap = Normalize(-L, L), diverging()
@@ -58,13 +69,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     cb.set_ticks(ticks, labels=[f"{10**t:g}x" for t in ticks])
     cb.set_label("RMS$_{xy}$ / nominal (log, centred on 1)")
     fails_by = df[df.status == "failed"].groupby([MF, IF]).size()
-    worst = ok.groupby(["strategy", "neso"]).apply(
-        lambda g: (
-            g.RMS_xy.max()
-            / ok[(ok[MF] == 1) & (ok[IF] == 1) & (ok.strategy == g.name[0]) & (ok.neso == g.name[1])].RMS_xy.max()
-        ),
-        include_groups=False,
-    )
     mismatched = df[(df[MF] != 1.0) | (df[IF] != 1.0)]
     per_strategy = mismatched.groupby("controller").size()
     failed_per = {c: int(((mismatched.status == "failed") & (mismatched.controller == c)).sum()) for c in STRATEGIES}
@@ -75,16 +79,29 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         f"({of_each(per_strategy, 'runs')}): "
         + ", ".join(f"{name(c)} {failed_per[c]}" for c in STRATEGIES)
         + ". A factor < 1 (the robot lighter than the model) leaves part of the electrical pole uncancelled with "
-        "the wrong sign (plant.py). Among the runs that finish, the worst RMS_xy relative to the nominal model: "
-        + "; ".join(f"{name(c)} NESO {'on' if n else 'off'} {v:.3g}x" for (c, n), v in worst.items())
+        "the wrong sign (plant.py). The worst finished run, RMS_xy relative to the same strategy, path and NESO "
+        "setting with the nominal model: "
+        + "; ".join(_worst(R, mismatched, c, n) for c in STRATEGIES for n in sorted(df.neso.unique()))
         + "."
     )
     top = max(float(np.nanmax(g)) for g in grids.values())
     caption = (
-        "Mean RMS_xy over the paths and both NESO settings of the runs that finish, relative to the same strategy "
-        "with the nominal model, for each true/model ratio of mass (x) and inertia (y); one panel per strategy; "
+        "Geometric mean over the paths and both NESO settings of RMS_xy relative to the same strategy, path and "
+        "NESO setting with the nominal model (the runs that finish), for each true/model ratio of mass (x) and "
+        "inertia (y); one panel per strategy; "
         f"diverging colours centred on 1x ({DIVERGING_WORDS[0]}: better, {DIVERGING_WORDS[1]}: worse) spanning "
         f"10^-{L:g} to 10^{L:g}, which covers every cell (largest {top:.3g}x); hatched: cells with diverged runs, "
         f"their count written ({fixed_text(df)}). Finding: {text}"
     )
     return StudySummary(fig, caption)
+
+
+def _worst(R: pd.DataFrame, mismatched: pd.DataFrame, strategy: str, neso: bool) -> str:
+    """'<strategy> NESO on|off <worst ratio>x (<path> m, I)', or that every mismatched run diverged."""
+    who = f"{name(strategy)} NESO {'on' if neso else 'off'}"
+    r = R[(R.controller == strategy) & (R.neso == neso) & ((R[MF] != 1.0) | (R[IF] != 1.0))]
+    if r.empty:
+        n = int(((mismatched.controller == strategy) & (mismatched.neso == neso)).sum())
+        return f"{who} n/a (all {n} mismatched runs diverged)"
+    w = r.loc[r.ratio.idxmax()]
+    return f"{who} {w.ratio:.3g}x ({w.trajectory}, m {w[MF]:g}, I {w[IF]:g})"

@@ -12,6 +12,9 @@ from .plotting import axis_label, default_of, failure_strip, grid
 
 KEY = "sim.step"
 ORDERS = (1, 4)  # reference slopes drawn: first order and RK4's fourth
+# a change below this fraction of the RMS is round-off and sampling, not convergence: no order is read from it
+# (1e-6 is far below every tie band and far above the summation's round-off)
+AT_FLOOR = 1e-6
 
 
 def summarize(df: pd.DataFrame) -> StudySummary:
@@ -33,7 +36,9 @@ def summarize(df: pd.DataFrame) -> StudySummary:
             plot(a, diff.index, diff.to_numpy(), c, marker="o", ms=3)
             if len(diff) >= 2:
                 h0, h1 = diff.index[:2]
-                orders[traj, c] = float(np.log(diff[h1] / diff[h0]) / np.log(h1 / h0))
+                floor = AT_FLOOR * float(rms.loc[hmin, (traj, c)])
+                at_floor = diff[h0] < floor or diff[h1] < floor
+                orders[traj, c] = None if at_floor else float(np.log(diff[h1] / diff[h0]) / np.log(h1 / h0))
         hs = np.array(sorted(v for v in d[KEY].unique() if v > hmin))
         top = float(change[traj].max().max())
         for p in ORDERS:
@@ -69,9 +74,11 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         )
         + ". Observed order between the two smallest steps above the finest: "
         + "; ".join(
-            f"{traj} " + ", ".join(f"{name(c)} {orders[traj, c]:.1f}" for c in STRATEGIES if (traj, c) in orders)
+            f"{traj} "
+            + ", ".join(f"{name(c)} {_order_text(orders[traj, c])}" for c in STRATEGIES if (traj, c) in orders)
             for traj in trajs
         )
+        + f" (at the floor: a change below {AT_FLOOR:g} of the RMS, where no order can be read)"
         + (f" ({len(zero)} changes exactly zero, not drawn)" if zero else "")
         + f". At the default h = {h0:g} s every RMS_xy is within {100 * at_default:.2g} % of its value at {hmin:g} s."
     )
@@ -81,3 +88,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         f"above each panel for runs that diverged ({fixed_text(df)}). Finding: {text}"
     )
     return StudySummary(fig, caption)
+
+
+def _order_text(order: float | None) -> str:
+    return "at the floor" if order is None else f"{order:.1f}"
