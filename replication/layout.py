@@ -59,3 +59,17 @@ def studies() -> list[str]:
 def study_title(name: str) -> str:
     """The ``study_title`` a study file declares (its REPORT.md heading)."""
     return str(option("study", name)["study_title"])
+
+
+def study_folder(name: str) -> Path:
+    """The folder of a study's jobs that make aggregates (conf/study_defaults.yaml's hydra.sweep.dir, from
+    the working folder): a study run with overrides of its own never writes there (running/sweep.py)."""
+    raw = yaml.safe_load((CONF_DIR / "study_defaults.yaml").read_text())["hydra"]["sweep"]["dir"]
+    return Path(str(raw).replace("${hydra.runtime.choices.study}", name))
+
+
+@cache
+def study_keys(name: str) -> frozenset[str]:
+    """The keys a job of study ``name`` sets: its sweep's keys (without ``+``) and ``study`` itself."""
+    params = option("study", name)["hydra"]["sweeper"]["params"]
+    return frozenset({str(k).lstrip("+~") for k in params} | {"study"})

@@ -130,3 +130,60 @@ def test_study_sweep_lands_in_its_own_folder(tmp_path):
     job = own / "controller.kinematic.eps=0.5,sim.laps=0.01,trajectory=circle"
     assert (job / "result.npz").exists(), sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*"))[:20]
     assert not (tmp_path / "results" / "ablations" / "eps").exists(), "the run wrote into make's study folder"
+
+
+def test_a_study_run_with_overrides_is_refused_make_s_folder(tmp_path):
+    """hydra.sweep.dir naming make's folder of the study (results/ablations/eps) with an override of the
+    user's own (sim.step) is refused in one line before any job: issue 19's run wrote 30 jobs there and
+    changed the eps figure without a word."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    for folder in ("results/ablations/eps", f"{tmp_path}/results/ablations/eps/"):
+        cmd = [sys.executable, "-m", "replication", "simulate", "-m", "+study=eps", "sim.step=5e-4"]
+        done = subprocess.run(
+            [*cmd, f"hydra.sweep.dir={folder}"], capture_output=True, text=True, cwd=tmp_path, env=env
+        )
+        err = done.stderr.strip()
+        assert done.returncode == 2 and len(err.splitlines()) == 1, (folder, done.returncode, err[-1500:])
+        assert "make aggregates" in err and "sim.step=5e-4" in err, (folder, err)
+        assert not (tmp_path / "results").exists(), (folder, sorted(map(str, tmp_path.rglob("*")))[:10])
+
+
+def _job(folder: Path, name: str, swept: dict) -> None:
+    """A job folder as a sweep writes it: only the recorded config matters to check_jobs."""
+    import json
+
+    import numpy as np
+
+    (folder / name).mkdir(parents=True)
+    with open(folder / name / "result.npz", "wb") as fh:
+        np.savez(fh, __config__=json.dumps({"swept": {k: {"value": v} for k, v in swept.items()}}), t=np.zeros(1))
+
+
+@pytest.mark.parametrize(
+    "foreign,named",
+    [
+        ({"controller.kinematic.eps": 0.1, "trajectory": "circle", "study": "eps", "sim.step": 5e-4}, "sim.step"),
+        ({"controller.kinematic.eps": 0.1, "trajectory": "circle"}, "not study"),
+        ({"sim.step": 5e-4, "controller": "group1", "trajectory": "circle", "study": "step"}, "study step"),
+    ],
+    ids=["extra key", "no study", "other study"],
+)
+def test_make_s_aggregation_refuses_a_job_the_study_did_not_make(tmp_path, foreign, named):
+    """The aggregation of make's study folder reads only the study's own jobs: one written by a sweep
+    with other overrides, without the study or by another study stops it, naming the job, before it
+    writes anything."""
+    from replication.analysis.studies.aggregate import aggregate
+
+    folder = tmp_path / "eps"
+    for eps in (0.1, 0.3):
+        _job(
+            folder,
+            f"controller.kinematic.eps={eps},trajectory=circle",
+            {"controller.kinematic.eps": eps, "trajectory": "circle", "study": "eps"},
+        )
+    _job(folder, "zz_foreign", foreign)
+    with pytest.raises(SystemExit) as stop:
+        aggregate("eps", tmp_path, tmp_path / "figures")
+    msg = str(stop.value)
+    assert "zz_foreign" in msg and named in msg and "make studies" in msg, (foreign, msg)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["eps"], (foreign, sorted(tmp_path.iterdir()))

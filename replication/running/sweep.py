@@ -227,10 +227,12 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> 
     sweep over studies or experiments (each carries its own sweep), an empty or unwritable sweep folder,
     out_dir disagreeing with hydra.sweep.dir, more than ``max_jobs`` jobs (the count and the disk they
     need are printed).  A study run with overrides of its own goes to its own folder, named by them
-    (``results/ablations/<study>+<overrides>``), never into the folder that make reads."""
+    (``results/ablations/<study>+<overrides>``), never into the folder that make reads (refused if
+    hydra.sweep.dir names it)."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from omegaconf import open_dict
 
+    from ..layout import study_folder
     from ..outputs import require_writable
     from .compose import short_name
     from .errors import refuse
@@ -251,6 +253,12 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> 
     if study is not None and any(o.key_or_group == "out_dir" for o in own):
         refuse(
             f"a study's jobs go to hydra.sweep.dir ({hc.sweep.dir}), not out_dir: set hydra.sweep.dir=<folder> instead"
+        )
+    if study is not None and own and explicit_dir and _same_folder(hc.sweep.dir, study_folder(study)):
+        refuse(
+            f"hydra.sweep.dir = {hc.sweep.dir!r} is the folder of the study {study} that make aggregates, and "
+            f"{' '.join(o.input_line for o in own)} change the study: drop hydra.sweep.dir (the jobs then go "
+            f"to {study_folder(study)}+<the overrides>) or name another folder"
         )
     if study is not None and own and not explicit_dir:
         name = "+".join(sorted(o.input_line for o in own)).replace("/", "_").replace("'", "")
@@ -278,6 +286,11 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> 
             + _disk([v[0] for v in values.values()], n)
         )
     return launch
+
+
+def _same_folder(a, b) -> bool:
+    """Whether two folder names, each from the working folder, name one folder (it need not exist)."""
+    return Path(str(a)).expanduser().resolve() == Path(str(b)).expanduser().resolve()
 
 
 def _disk(first: list[str], n: int) -> str:

@@ -115,6 +115,39 @@ def collect(folder: Path) -> pd.DataFrame:
     return df
 
 
+def check_jobs(folder: Path, study: str) -> None:
+    """Stop, naming the job and the keys, if a job folder of ``folder`` was not made by the study's own
+    definition: its recorded overrides set other keys than the study's sweep (a sweep with overrides of its
+    own, or another study, wrote it there), or it is a job of another study.  Only the configs are read."""
+    from ...engine.result import UNREADABLE, UnreadableResult
+    from ...layout import study_keys
+
+    want = study_keys(study)
+    for job in sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        if (job / "result.npz").exists():
+            try:
+                with np.load(job / "result.npz", allow_pickle=False) as z:
+                    swept = json.loads(str(z["__config__"])).get("swept", {})
+            except UNREADABLE as exc:
+                raise UnreadableResult(job / "result.npz", exc, "rerun `make studies`") from None
+        elif (job / "failed.json").exists():
+            swept = json.loads((job / "failed.json").read_text()).get("swept", {})
+        else:
+            continue
+        if not swept:  # overrides that did not parse: its failure says why
+            continue
+        of = swept.get("study", {}).get("value", study)
+        if set(swept) != want or of != study:
+            extra, lacking = sorted(set(swept) - want), sorted(want - set(swept))
+            why = f"a job of the study {of}" if of != study else f"it sets {', '.join(extra) or 'no other key'}"
+            why += f" and not {', '.join(lacking)}" if lacking and of == study else ""
+            raise SystemExit(
+                f"error: {job} is not a job of the study {study} as conf/study/{study}.yaml defines it ({why}; "
+                f"the study sets {', '.join(sorted(want))}): a sweep with other overrides wrote it; delete "
+                f"{folder} and run `make studies`"
+            )
+
+
 FAILED_SHOWN = 10  # failed jobs listed in a study's REPORT section (all are in its CSV)
 
 
