@@ -1,8 +1,8 @@
 """make never deletes a committed file (issue 19: with .DELETE_ON_ERROR a truncated result file made make
 delete the tracked figures and tables, and a Ctrl-C during the reading search deleted the tracked
 conf/reading/best_fit.yaml).  In a copy of the tree: the 54 table runs, every target marked up to date,
-one result file truncated; make of the figures fails with one line naming the file and how to rebuild it,
-and every tracked file is still there.  Every target is .PRECIOUS (kept on Ctrl-C too)."""
+one result file truncated; make of the figure that reads it (Figure 15) fails with one line naming the
+file and how to rebuild it, and every tracked file is still there.  Every target is .PRECIOUS (kept on Ctrl-C too)."""
 
 from __future__ import annotations
 
@@ -20,6 +20,7 @@ pytestmark = pytest.mark.slow  # see pyproject.toml: make test leaves these out,
 
 ROOT = Path(__file__).resolve().parent.parent
 CORRUPT = "results/runs/square_proposed_v0.6_nesoTrue/result.npz"
+FIG15 = "figures/fig15_square_paths_neso.png"  # drawn from the square's table runs, this one among them
 
 
 def _tree(tmp: Path) -> list[str]:
@@ -50,11 +51,15 @@ def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(t
     subprocess.run(
         [".venv/bin/python", "-m", "replication", "batch"], cwd=tmp_path, env=env, check=True, capture_output=True
     )
-    touched = _make(tmp_path, "-t", "figures")  # every target of the figures up to date, none rebuilt
+    # every target of the figures marked up to date, none rebuilt (make -t cannot create the folders of stamps)
+    for line in _make(tmp_path, "-t", "-n", "figures").stdout.splitlines():
+        if line.startswith("touch "):
+            (tmp_path / line.split(maxsplit=1)[1]).parent.mkdir(parents=True, exist_ok=True)
+    touched = _make(tmp_path, "-t", "figures")
     assert touched.returncode == 0, touched.stderr[-2000:]
     f = tmp_path / CORRUPT
     f.write_bytes(f.read_bytes()[:1000])  # now newer than the square's figures: make redraws them
-    done = _make(tmp_path, "figures")
+    done = _make(tmp_path, FIG15)  # the issue's case: it read the table runs only (no floors, no 1 kHz runs)
     assert done.returncode != 0, done.stdout[-2000:]
     python_lines = [line for line in done.stderr.splitlines() if not line.startswith("make")]
     assert "Traceback" not in done.stderr and len(python_lines) == 1, done.stderr[-3000:]
