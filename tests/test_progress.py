@@ -63,3 +63,24 @@ def test_the_long_recipes_say_what_they_do_and_about_how_long():
     for header in (r"results/convergence\.csv:", r"\$\(READINGS\) &:"):
         first = _recipe(header)[0]
         assert first.startswith('@echo "[make]') and re.search(r"(about|min|s\))", first), (header, first)
+
+
+def test_the_reading_search_says_how_far_its_scoring_is(monkeypatch, capsys):
+    """After its runs the search scores every reading (minutes, silent in issue 19): a line per tenth and
+    a heartbeat while one reading takes long, the defaults first and every reading once."""
+    from replication.analysis import search
+    from replication.running import batch
+
+    monkeypatch.setattr(batch, "HEARTBEAT_S", 0.2)
+    seen = []
+    for bits in search.every_reading(3):
+        seen.append(bits)
+        if len(seen) == 2:
+            time.sleep(0.7)  # one slow reading: the heartbeat speaks while it is scored
+    err = capsys.readouterr().err.replace("\r", "\n")
+    lines = [line for line in err.splitlines() if line.startswith("[readings]")]
+    assert seen[0] == (0, 0, 0) and len(set(seen)) == 8 == len(seen), seen
+    assert any(line.startswith("[readings] 1/8 readings scored") for line in lines), lines
+    assert any(line.startswith("[readings] 8/8 readings scored") for line in lines), lines
+    assert sum(line.startswith("[readings] 1/8 ") for line in lines) >= 2, ("no heartbeat while slow", lines)
+    assert not any("failed" in line for line in lines), lines

@@ -30,6 +30,7 @@ import dataclasses
 import functools
 import itertools
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -117,6 +118,18 @@ def simulate(base, changes, runs, workers: int) -> dict:
     return dict(zip(runs, features_of(params, workers, "readings")))
 
 
+def every_reading(n_factors: int) -> Iterator[tuple[int, ...]]:
+    """The readings' factor bits (the defaults first) as they are scored, with a progress line: a line per
+    tenth and, while one takes long, every HEARTBEAT_S seconds (the scoring takes minutes after the runs)."""
+    from ..running.batch import Progress
+
+    readings = list(itertools.product((0, 1), repeat=n_factors))
+    with Progress(len(readings), unit="readings scored", label="readings", failures=False) as bar:
+        for bits in readings:
+            yield bits
+            bar.update(True)
+
+
 def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
     """(one row per reading, {reading bits: its feature table}, one row per factor with the cells it
     steers); see the module docstring."""
@@ -133,7 +146,7 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
     dt, bands, P = float(cfgs[0].sim.record_dt), pd.read_csv(BANDS_CSV), cells_of(paper_features())
     band_of = functools.cache(lambda flips: reading_band(list(flips), dt, bands))
     rows, A, B, L = [], [], [], []
-    for bits in itertools.product((0, 1), repeat=len(FACTORS)):  # the defaults first
+    for bits in every_reading(len(FACTORS)):  # the defaults first
         on = {i for i, b in enumerate(bits) if b}
         band = band_of(tuple(NAMES[i] for i in sorted(on)))
         T = Cells.of([(key, feats[(k, tuple(i for i in steer[k] if i in on))]) for k, key in enumerate(keys)])
@@ -141,7 +154,6 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         A.append(agree), B.append(best), L.append(logs)
         row = {**dict(zip(NAMES, bits)), "changes": len(on), **summary(agree, best, logs)}
         rows.append(row | {c.id: judge(c, T, band)[0] for c in CLAIMS})
-    print(f"[readings] {len(rows)} readings scored", file=sys.stderr, flush=True)
     R = pd.DataFrame(rows)
     A, L, changes = np.array(A), np.array(L), R.changes.to_numpy()
     log_tie = band_of(()).rel  # the defaults' relative error of an RMS value: its error of a log ratio

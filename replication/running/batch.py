@@ -38,12 +38,22 @@ HEARTBEAT_S = 10.0  # a long batch or sweep says how far it is at least this oft
 
 class Progress:
     """How far a batch is: one status line on a terminal; otherwise a line per tenth (``tenths``) and, while
-    nothing finishes, a line every HEARTBEAT_S seconds (a heartbeat thread, while used as a context)."""
+    nothing finishes, a line every HEARTBEAT_S seconds (a heartbeat thread, while used as a context).
+    ``label`` names the program (``[batch]``), ``failures`` whether the line counts failed items."""
 
-    def __init__(self, total: int, enabled: bool = True, stream=None, unit: str = "jobs", tenths: bool = True):
+    def __init__(
+        self,
+        total: int,
+        enabled: bool = True,
+        stream=None,
+        unit: str = "jobs",
+        tenths: bool = True,
+        label: str = "batch",
+        failures: bool = True,
+    ):
         stream = sys.stderr if stream is None else stream  # at run time: the stderr of the moment
         self.total, self.enabled, self.stream = total, enabled and total > 0, stream
-        self.unit, self.tenths = unit, tenths
+        self.unit, self.tenths, self.label, self.failures = unit, tenths, label, failures
         self.done = self.failed = 0
         self.t0 = self._last = time.perf_counter()
         self._tty = getattr(stream, "isatty", lambda: False)()
@@ -86,8 +96,9 @@ class Progress:
         el = now - self.t0
         eta = f"{el / self.done * (self.total - self.done):.0f} s to go" if self.done else "first ones running"
         end = "\n" if (self.done == self.total or not self._tty or not self.tenths) else ""
+        failed = f", {self.failed} failed" if self.failures else ""
         self.stream.write(
-            f"\r[batch] {self.done}/{self.total} {self.unit}, {self.failed} failed, {el:.1f} s elapsed, {eta}{end}"
+            f"\r[{self.label}] {self.done}/{self.total} {self.unit}{failed}, {el:.1f} s elapsed, {eta}{end}"
         )
         self.stream.flush()
 
