@@ -81,6 +81,14 @@ def test_a_bad_sweep_is_refused_in_one_line_before_its_first_job(overrides, frag
     assert not list(tmp_path.rglob("result.npz")), "a job of a refused sweep ran"
 
 
+def test_a_sweep_over_studies_by_glob_is_refused_naming_each_study(tmp_path):
+    """``+study=glob(e*)`` is two studies: refused like ``+study=eps,step``, the matching studies named (it
+    said "ConfigLoader is not set")."""
+    done = _cli("-m", "+study=glob(e*)", cwd=tmp_path)
+    _one_line(done, "one study per sweep", "`-m +study=edot_floor`", "`-m +study=eps`")
+    assert not (tmp_path / "results").exists(), sorted(map(str, tmp_path.rglob("*")))[:10]
+
+
 @pytest.mark.slow
 def test_long_job_names_end_in_a_hash_and_the_result_keeps_every_override(tmp_path):
     """14 overrides make a job folder name over 255 bytes: cut at 200 bytes with a hash of the whole."""

@@ -38,7 +38,7 @@ class BatchSweeper(BasicSweeper):
         assert self.config is not None and self.hydra_context is not None
         parser = OverridesParser.create(config_loader=self.hydra_context.config_loader)
         every = parser.parse_overrides([*self._parse_config(), *arguments])
-        return super().sweep(plan_sweep(self.config, list(arguments), every, int(self.max_jobs)))
+        return super().sweep(plan_sweep(self.config, list(arguments), every, int(self.max_jobs), parser))
 
     def validate_batch_is_legal(self, batch) -> None:
         from hydra_plugins.replication_launcher.batch_launcher import ReplicationLauncher

@@ -219,12 +219,13 @@ def run_chunk(specs: list[tuple[str, list[str]]], workers: int = 1) -> list[tupl
 OWN_SWEEP_GROUPS = ("study", "experiment")  # config groups whose options carry their own sweep
 
 
-def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> list[str]:
+def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int, parser=None) -> list[str]:
     """The checks of a sweep before its first job, and the arguments to launch it with.
 
     ``config`` is the sweep's composed config, ``arguments`` the command line's overrides, ``overrides``
-    every sweep parameter parsed (the study's and the command line's).  Refused in one line (exit 2): a
-    sweep over studies or experiments (each carries its own sweep), an empty or unwritable sweep folder,
+    every sweep parameter parsed (the study's and the command line's), ``parser`` the sweeper's override
+    parser (with its config loader: ``+study=glob(e*)`` lists the studies it matches).  Refused in one line
+    (exit 2): a sweep over studies or experiments (each carries its own sweep), an empty or unwritable sweep folder,
     out_dir disagreeing with hydra.sweep.dir, more than ``max_jobs`` jobs (the count and the disk they
     need are printed).  A study run with overrides of its own goes to its own folder, named by them
     (``results/ablations/<study>+<overrides>``), never into the folder that make reads (refused if
@@ -237,7 +238,7 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> 
     from .compose import short_name
     from .errors import refuse
 
-    given = OverridesParser.create().parse_overrides(list(arguments))
+    given = (parser or OverridesParser.create()).parse_overrides(list(arguments))
     for o in given:
         if o.key_or_group in OWN_SWEEP_GROUPS and o.is_sweep_override():
             refuse(
