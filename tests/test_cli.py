@@ -89,6 +89,23 @@ def test_a_sweep_over_studies_by_glob_is_refused_naming_each_study(tmp_path):
     assert not (tmp_path / "results").exists(), sorted(map(str, tmp_path.rglob("*")))[:10]
 
 
+def test_a_key_the_path_lacks_gets_one_message_in_a_sweep_and_in_its_jobs(tmp_path):
+    """trajectory.radius on the square, without +: the sweep's command line is refused with the message of
+    a single run (it was Hydra's "use +trajectory.radius=3", which then failed every job), and a job of a
+    sweep over paths that lacks the key records that message in its failed.json."""
+    done = _cli("-m", "seed=0,1", "trajectory=square", "trajectory.radius=3", f"hydra.sweep.dir={tmp_path}")
+    _one_line(done, "unknown config key 'trajectory.radius'", "allowed keys under 'trajectory'", "side")
+    assert not list(tmp_path.rglob("result.npz"))
+    from replication.running.compose import compose_all
+    from replication.running.errors import job_error
+
+    job = ["seed=0", "trajectory.radius=3", "trajectory=square"]
+    with pytest.raises(Exception) as composed:
+        compose_all([job])
+    err = job_error(composed.value, job)
+    assert "allowed keys under 'trajectory'" in str(err) and "side" in str(err), (job, type(err), str(err))
+
+
 @pytest.mark.slow
 def test_long_job_names_end_in_a_hash_and_the_result_keeps_every_override(tmp_path):
     """14 overrides make a job folder name over 255 bytes: cut at 200 bytes with a hash of the whole."""

@@ -3,7 +3,8 @@
 Exit status 2 is bad input (README); Hydra reports its errors over several lines and exits 1, which the
 README reserves for a diverged run.  ``one_line`` turns Hydra's and OmegaConf's messages into one line,
 ``refuse`` prints a line and exits 2, and ``explained`` gives a key that the chosen controller or path does
-not have the same message whether it was set with ``+`` or without.
+not have the same message whether it was set with ``+`` or without, in a single run, a sweep's command line
+(``first_job``) or one of its jobs (``job_error``).
 """
 
 from __future__ import annotations
@@ -78,3 +79,27 @@ def explained(exc: BaseException, overrides: list[str]) -> str:
         except CONFIG_ERRORS:  # the retry does not compose either: Hydra's own words
             pass
     return one_line(exc)
+
+
+def first_job(overrides: list[str]) -> list[str]:
+    """A sweep's command-line overrides as one job of it: each swept key at its first value, Hydra's own
+    keys left out (what ``explained`` composes again to word a sweep's composition error)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    try:
+        parsed = OverridesParser.create().parse_overrides(list(overrides))
+        return [
+            f"{o.get_key_element()}={next(iter(o.sweep_string_iterator()))}" if o.is_sweep_override() else o.input_line
+            for o in parsed
+            if not o.is_hydra_override()
+        ]
+    except Exception:  # a glob or grammar this parser cannot expand: Hydra's own words then
+        return [o for o in overrides if not o.startswith(("hydra.", "hydra/"))]
+
+
+def job_error(exc: BaseException, overrides: list[str]) -> BaseException:
+    """A job's composition error as the sweep records it: a key its path or controller does not have gets
+    the parameter check's message (ConfigError), as with ``+key=value``; other errors unchanged."""
+    if unknown_key(exc) is None:
+        return exc
+    return ConfigError(explained(exc, overrides))

@@ -33,7 +33,7 @@ from ..layout import CONF_DIR
 from ..outputs import require_writable
 from .batch import compile_first
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
-from .errors import CONFIG_ERRORS, explained, one_line, refuse
+from .errors import CONFIG_ERRORS, explained, first_job, refuse
 from .sweep import swept_or_none, write_failure, write_result
 
 INTERRUPTED = 130  # the shell's status of a process ended by Ctrl-C
@@ -130,8 +130,8 @@ def main(argv: list[str] | None = None) -> int:
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra re-raises its errors (to here) instead of printing them
     try:
         job()
-    except CONFIG_ERRORS as exc:
-        refuse(one_line(exc))
+    except CONFIG_ERRORS as exc:  # a sweep's command line: its first job says which key is not allowed
+        refuse(explained(exc, first_job([a for a in argv if not a.startswith("-")])))
     except KeyboardInterrupt:
         print("interrupted: every job that finished has its files; rerun to complete", file=sys.stderr)
         return INTERRUPTED

@@ -128,7 +128,7 @@ def run_jobs(
     rerun deletes nothing up front: each job's files are replaced when that job is done."""
     from ..engine.simulation import SimulationDiverged
     from .batch import Progress, stream
-    from .errors import one_line
+    from .errors import job_error, one_line
 
     outcomes: dict[int, Outcome] = {}  # by job index: the outcomes in the jobs' order
     bar = Progress(total, progress)
@@ -137,8 +137,8 @@ def run_jobs(
         for i, (out, cfg, overrides) in enumerate(jobs):
             out = Path(out)
             try:
-                if isinstance(cfg, BaseException):
-                    raise cfg
+                if isinstance(cfg, BaseException):  # a key the job's path or controller lacks: as with +key
+                    raise job_error(cfg, overrides)
                 values = swept_or_none(overrides, cfg)  # here, in the main thread (composition is not thread-safe)
                 params = RunParams.from_cfg(cfg)
             except Exception as exc:  # composition or validation: this job fails, the sweep goes on
