@@ -41,6 +41,25 @@ def test_the_table_runner_with_overrides_does_not_write_the_default_cells(tmp_pa
     assert not (tmp_path / "results").exists() or not list((tmp_path / "results").rglob("result.npz"))
 
 
+def test_the_table_runner_with_overrides_refuses_the_repository_s_cells_from_another_folder(
+    tmp_path, monkeypatch, capsys
+):
+    """From another working folder, out_dir naming the repository's results/runs (here tmp_path/repo
+    stands for it) is refused as the working folder's is: the readers would refuse those cells later, after
+    the table runner had replaced the default reading's."""
+    from replication.running import batch
+
+    repo, elsewhere = tmp_path / "repo", tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    monkeypatch.setattr(batch, "ROOT", repo, raising=False)
+    monkeypatch.chdir(elsewhere)
+    overrides = ["sim.laps=0.01", f"out_dir={repo}/results/runs"]
+    with pytest.raises(SystemExit) as stop:
+        batch.table_configs(overrides, "circle")
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "out_dir=<another folder>" in err, (overrides, stop.value.code, err)
+
+
 @pytest.mark.parametrize(
     "overrides,fragments",
     [

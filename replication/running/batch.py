@@ -28,6 +28,7 @@ from omegaconf import OmegaConf
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import TABLE_RECORD, SimResult, table_root
 from ..engine.simulation import SimulationDiverged, compile_loop, run_params
+from ..layout import ROOT
 from ..outputs import require_writable
 from ..paper import STRATEGIES
 from .compose import compose_all, experiment_overrides, table_overrides
@@ -235,8 +236,9 @@ def table_configs(overrides: list[str], experiment: str) -> list:
                 refuse(f"{explained(err, job)} (in the table run {' '.join(job)})")
         refuse(one_line(exc))
     changes = configuration_changes(overrides)
+    cells = {table_root().resolve(), (ROOT / table_root()).resolve()}  # from here, and the repository's
     for out in sorted({str(c.out_dir) for c in cfgs}):
-        if changes and Path(out).resolve() == table_root().resolve():
+        if changes and Path(out).resolve() in cells:
             refuse(
                 f"the overrides {' '.join(changes)} change the table runs, and {out} holds the default "
                 "reading's table cells (Tables 3-8, Figures 4-18): add out_dir=<another folder>, e.g. "
