@@ -106,6 +106,39 @@ def test_a_key_the_path_lacks_gets_one_message_in_a_sweep_and_in_its_jobs(tmp_pa
     assert "allowed keys under 'trajectory'" in str(err) and "side" in str(err), (job, type(err), str(err))
 
 
+@pytest.mark.parametrize(
+    "line",
+    [
+        "seed=range(0,10)",
+        "seed=range(3,20,4)",
+        "x=range(0,1,0.25)",
+        "x=range(5,0,-1)",
+        "x=range(5,5)",
+        "x=shuffle(range(0,7))",
+        "x=1,2,3",
+        "x=7",
+    ],
+)
+def test_a_sweep_parameter_is_counted_as_hydra_lists_it(line):
+    """The size check counts a range without listing it; the count is the number of values Hydra sweeps."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    from replication.running.sweep import _size
+
+    (o,) = OverridesParser.create().parse_overrides([line])
+    listed = list(o.sweep_string_iterator()) if o.is_sweep_override() else [o.value()]
+    n, first = _size(o)
+    assert n == len(listed), (line, n, listed)
+    assert not listed or float(first.split("=")[1]) in [float(v) for v in listed], (line, first, listed)
+
+
+def test_a_sweep_of_a_billion_jobs_is_refused_at_once(tmp_path):
+    """seed=range(0,1e9) was listed in full before the size check (20 s and 0.8 GB for 1e7 jobs; a
+    billion would exhaust the memory): now refused in one line with the count, at once."""
+    done = _cli("-m", "seed=range(0,1000000000)", f"hydra.sweep.dir={tmp_path}", timeout=120)
+    _one_line(done, "1,000,000,000 jobs", "hydra.sweeper.max_jobs=1000000000")
+
+
 @pytest.mark.slow
 def test_long_job_names_end_in_a_hash_and_the_result_keeps_every_override(tmp_path):
     """14 overrides make a job folder name over 255 bytes: cut at 200 bytes with a hash of the whole."""

@@ -276,17 +276,31 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int, par
         require_writable(str(hc.sweep.dir), "hydra.sweep.dir")
     except ConfigError as exc:
         refuse(str(exc))
-    values = {}  # key -> its values, the last override of a key winning (as Hydra's basic sweeper does)
+    values = {}  # key -> (its number of values, its first), the last override of a key winning (as Hydra's)
     for o in overrides:
-        key = o.get_key_element()
-        values[key] = [f"{key}={v}" for v in o.sweep_string_iterator()] if o.is_sweep_override() else [o.input_line]
-    n = math.prod(len(v) for v in values.values())
+        values[o.get_key_element()] = _size(o)
+    n = math.prod(size for size, _ in values.values())
     if n > max_jobs:
         refuse(
             f"this sweep has {n:,} jobs, more than hydra.sweeper.max_jobs = {max_jobs:,}; "
-            + _disk([v[0] for v in values.values()], n)
+            + _disk([first for _, first in values.values()], n)
         )
     return launch
+
+
+def _size(o) -> tuple[int, str]:
+    """(how many values, the override line of the first) of one sweep parameter; a range is counted, not
+    listed (``seed=range(0,100000000)`` is refused at once, in no memory)."""
+    from hydra.core.override_parser.types import RangeSweep
+
+    key = o.get_key_element()
+    if not o.is_sweep_override():
+        return 1, o.input_line
+    v = o.value()
+    if isinstance(v, RangeSweep) and v.step:
+        return max(0, math.ceil((v.stop - v.start) / v.step)), f"{key}={v.start}"
+    listed = [f"{key}={x}" for x in o.sweep_string_iterator()]
+    return len(listed), listed[0] if listed else key
 
 
 def _same_folder(a, b) -> bool:
