@@ -60,6 +60,23 @@ def test_the_table_runner_with_overrides_refuses_the_repository_s_cells_from_ano
     assert stop.value.code == 2 and "out_dir=<another folder>" in err, (overrides, stop.value.code, err)
 
 
+@pytest.mark.parametrize("subdir", ["${run_name}", "circle_group1_v1.0_nesoFalse"])
+def test_a_sweep_never_replaces_a_table_cell(tmp_path, subdir):
+    """A sweep whose job folder is a table cell's (hydra.sweep.dir=results/runs with a subdir naming the
+    cell) is refused before it writes: it replaced the default reading's cell, which the readers then
+    refused as "written by a sweep" (the cell lost)."""
+    cell = tmp_path / "results" / "runs" / ("circle_proposed_v0.5_nesoTrue" if "$" in subdir else subdir)
+    cell.mkdir(parents=True)
+    (cell / "result.npz").write_bytes(b"the table runner's cell")
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    cmd = [sys.executable, "-m", "replication", "simulate", "-m", "seed=1", "sim.laps=0.01"]
+    cmd += ["hydra.sweep.dir=results/runs", f"hydra.sweep.subdir={subdir}"]
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp_path, env=env, timeout=600)
+    _refused(done, "table cell", cell.name, "hydra.sweep.dir=")
+    assert (cell / "result.npz").read_bytes() == b"the table runner's cell", (subdir, sorted(cell.iterdir()))
+    assert sorted(p.name for p in cell.iterdir()) == ["result.npz"], (subdir, sorted(cell.iterdir()))
+
+
 @pytest.mark.parametrize(
     "overrides,fragments",
     [

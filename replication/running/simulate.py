@@ -34,7 +34,7 @@ from ..outputs import require_writable
 from .batch import compile_first
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
 from .errors import CONFIG_ERRORS, explained, first_job, refuse
-from .sweep import swept_or_none, write_failure, write_result
+from .sweep import is_table_cell, swept_or_none, table_cell_message, write_failure, write_result
 
 INTERRUPTED = 130  # the shell's status of a process ended by Ctrl-C
 
@@ -65,6 +65,9 @@ def job(cfg: DictConfig) -> None:
     out = Path(hc.runtime.output_dir)
     overrides = list(hc.overrides.task)  # what this job of a sweep changed
     single = hc.mode != RunMode.MULTIRUN
+    if not single and is_table_cell(out):  # a job of Hydra's own launchers: the cell's file is left alone
+        print(f"error: {table_cell_message(out, overrides)}", file=sys.stderr, flush=True)
+        return
     try:
         params = RunParams.from_cfg(cfg)
         if single:

@@ -189,6 +189,37 @@ def shared_folder(a: list[str], b: list[str], out: Path) -> str:
     )
 
 
+@cache
+def _cell_names() -> frozenset[str]:
+    """The folder names of the table runner's cells: every path, controller, speed level and NESO setting."""
+    from ..engine.result import run_name
+    from ..layout import controllers, paths, speeds
+
+    return frozenset(
+        run_name(p, c, v, n) for p in paths() for c in controllers() for v in speeds(p) for n in (False, True)
+    )
+
+
+def is_table_cell(folder: str | Path) -> bool:
+    """Whether ``folder`` is a table cell's folder (``results/runs/<cell>``, the working folder's or the
+    repository's), which only the table runner writes (Tables 3-8 and Figures 4-18 read it)."""
+    from ..engine.result import table_root
+    from ..layout import ROOT
+
+    folder = Path(folder).resolve()
+    roots = {table_root().resolve(), (ROOT / table_root()).resolve()}
+    return folder.parent in roots and folder.name in _cell_names()
+
+
+def table_cell_message(folder: Path, overrides: list[str]) -> str:
+    """Why a sweep job may not write to a table cell's folder, and what to do instead."""
+    return (
+        f"the sweep job {' '.join(overrides) or '(no overrides)'} would write to {folder}, a table cell of the "
+        "default reading that only `python -m replication batch` writes (its result would be replaced): "
+        "give the sweep a folder of its own, e.g. hydra.sweep.dir=results/mine"
+    )
+
+
 def compose_jobs(job_overrides: Iterable[list[str]], out_of) -> Iterator[tuple[Path, object, list[str]]]:
     """(folder, config or composition error, task overrides) per job, one job at a time; ``out_of(cfg,
     overrides)`` names the folder (given the exception instead of a config, a name from the overrides
@@ -205,6 +236,8 @@ def compose_jobs(job_overrides: Iterable[list[str]], out_of) -> Iterator[tuple[P
             cfg, out = exc, out_of(exc, overrides)
         if out in seen:  # one result would silently replace the other
             raise ConfigError(shared_folder(seen[out], overrides, out))
+        if is_table_cell(out):  # it would replace the cell's result: only the table runner writes there
+            raise ConfigError(table_cell_message(out, overrides))
         seen[out] = list(overrides)
         yield out, cfg, [o for o in overrides if not o.startswith(("hydra.", "hydra/"))]
 
