@@ -20,9 +20,9 @@ Compilation cache.  numba decides whether a cached function is stale from the ti
 defines it only, so ``closed_loop`` (engine/simulation.py) would keep an edited law (model/sliding_mode.py)
 compiled in.  The cache therefore lives in a folder named by a hash of every source file of this package:
 any edit gives a new folder and a fresh compilation, for make, the tests and direct ``python -m`` runs
-alike.  The root is ``$REPLICATION_CACHE_DIR`` (default ``.numba_cache/`` beside the package, or
-``~/.cache/replication`` if that is not writable); it overrides ``NUMBA_CACHE_DIR``.  numba is told to use
-that folder only (``NUMBA_CACHE_LOCATOR_CLASSES``): when it cannot write there it would fall back to the
+alike.  The root is ``$REPLICATION_CACHE_DIR`` (made absolute; if unset or empty, ``.numba_cache/`` beside
+the package, or ``~/.cache/replication`` if that is not writable); it overrides ``NUMBA_CACHE_DIR``.  numba
+is told to use that folder only (``NUMBA_CACHE_LOCATOR_CLASSES``): when it cannot write there it would fall back to the
 in-tree ``__pycache__``, keyed on file timestamps, and run an edited law's stale code.  If the folder
 cannot be created or written, the run compiles into a private temporary folder removed at exit (no
 persistent cache; ``CACHE_PROBLEM`` says why, and the runners print it); if not even that can be written,
@@ -52,12 +52,12 @@ def source_hash() -> str:
 
 def cache_dir() -> Path:
     """The numba cache folder of this exact source tree."""
-    root = os.environ.get("REPLICATION_CACHE_DIR")
+    root = os.environ.get("REPLICATION_CACHE_DIR", "").strip() or None  # set but empty: not set
     if root is None:
         root = _PKG.parent / ".numba_cache"
         if not os.access(root if root.exists() else root.parent, os.W_OK):
             root = Path.home() / ".cache" / "replication"
-    return Path(root) / source_hash()
+    return Path(root).expanduser().absolute() / source_hash()  # one folder whatever a thread's working folder
 
 
 CACHE_PROBLEM: str | None = None  # why cache_dir() cannot be used (then the cache is a temporary folder)

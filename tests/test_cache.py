@@ -127,3 +127,20 @@ def test_the_first_compilation_says_so(tmp_path, capsys, monkeypatch):
     (tmp_path / "x" / "simulation.integrate-233.py311.nbi").write_text("")
     batch.compile_first(None)
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("value", ["", "  "])
+def test_an_empty_cache_variable_is_unset_not_the_working_folder(tmp_path, value):
+    """REPLICATION_CACHE_DIR set but empty put the cache folder (<hash>/) in whatever folder the command ran
+    from; it now means unset, and a relative root is made absolute (one folder for every working folder)."""
+    code = "import replication; print(replication.cache_dir())"
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "REPLICATION_CACHE_DIR": value}
+    run = lambda env: subprocess.run(  # noqa: E731
+        [sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True, check=True
+    ).stdout.strip()
+    got = Path(run(env))
+    unset = Path(run({k: v for k, v in env.items() if k != "REPLICATION_CACHE_DIR"}))
+    assert got == unset and got.is_absolute(), (repr(value), got, unset)
+    assert not any(p.name == got.name for p in tmp_path.iterdir()), (repr(value), sorted(tmp_path.iterdir()))
+    relative = Path(run({**env, "REPLICATION_CACHE_DIR": "rel"}))
+    assert relative == tmp_path / "rel" / got.name, relative
