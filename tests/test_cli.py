@@ -43,6 +43,7 @@ SINGLE = [  # (overrides, fragments of the one line)
     (["hydra.run.dir="], ["'hydra.run.dir' is empty"]),
     (["hydra.run.dir=/tmp/a_folder", "out_dir=/tmp/another"], ["hydra.run.dir", "out_dir", "disagree"]),
     ([f"out_dir=/tmp/{LONG}"], ["'out_dir'", "File name too long"]),
+    (["~speed"], ["~speed deletes 'speed'", "'run_name' interpolates", "set speed="]),
 ]
 
 

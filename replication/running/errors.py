@@ -103,3 +103,20 @@ def job_error(exc: BaseException, overrides: list[str]) -> BaseException:
     if unknown_key(exc) is None:
         return exc
     return ConfigError(explained(exc, overrides))
+
+
+def deleted(message: str, overrides: list[str]) -> str:
+    """A resolution error caused by deleting a key that another key interpolates (``~speed``: run_name
+    reads it) says so; any other message unchanged."""
+    m = re.search(r"config key '([^']+)' could not be resolved: Interpolation key '([^']+)' not found", message)
+    if m is None:
+        return message
+    key, missing = m.groups()
+    gone = [d for o in overrides if o.startswith("~") and (d := o[1:].split("=", 1)[0])]
+    gone = [d for d in gone if missing == d or missing.startswith(f"{d}.")]
+    if not gone:
+        return message
+    return (
+        f"~{gone[0]} deletes '{gone[0]}', which config key '{key}' interpolates ({message}): set "
+        f"{gone[0]}=<value> instead of deleting it"
+    )

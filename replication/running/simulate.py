@@ -33,7 +33,7 @@ from ..layout import CONF_DIR
 from ..outputs import require_writable
 from .batch import compile_first
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
-from .errors import CONFIG_ERRORS, explained, first_job, refuse
+from .errors import CONFIG_ERRORS, deleted, explained, first_job, refuse
 from .sweep import is_table_cell, swept_or_none, table_cell_message, write_failure, write_result
 
 INTERRUPTED = 130  # the shell's status of a process ended by Ctrl-C
@@ -121,7 +121,7 @@ def precheck(argv: list[str]) -> None:
                 "set out_dir only (hydra.run.dir follows it)"
             )
     except ConfigError as exc:
-        refuse(str(exc))
+        refuse(deleted(str(exc), overrides))
 
 
 def main(argv: list[str] | None = None) -> int:
