@@ -107,6 +107,20 @@ def test_a_key_the_path_lacks_gets_one_message_in_a_sweep_and_in_its_jobs(tmp_pa
     assert "allowed keys under 'trajectory'" in str(err) and "side" in str(err), (job, type(err), str(err))
 
 
+def test_a_key_the_controller_lacks_in_every_job_refuses_the_sweep(tmp_path):
+    """controller.kinematic.T2 swept on group1 (which has no T2), no group swept: every job would fail the
+    same way (it ran, exit 3, every job a failed.json); refused in one line before any job instead.  With the
+    controller swept too, only group1's jobs fail."""
+    done = _cli("-m", "seed=0,1", "controller=group1", "controller.kinematic.T2=1,2", f"hydra.sweep.dir={tmp_path}")
+    _one_line(done, "unknown config key 'controller.kinematic.T2'", "kx, ky, ktheta", "every job")
+    assert not list(tmp_path.rglob("*.json")) and not list(tmp_path.rglob("result.npz")), sorted(tmp_path.rglob("*"))
+    mixed = _cli(
+        "-m", "controller=group1,proposed", "controller.kinematic.T2=1", "sim.laps=0.01", f"hydra.sweep.dir={tmp_path}"
+    )
+    assert mixed.returncode == 3, (mixed.returncode, mixed.stderr[-1500:])
+    assert len(list(tmp_path.rglob("result.npz"))) == 1 and len(list(tmp_path.rglob("failed.json"))) == 1
+
+
 @pytest.mark.parametrize(
     "line",
     [

@@ -23,6 +23,7 @@ from pathlib import Path
 
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import SimResult
+from ..layout import CONF_DIR
 from ..outputs import write_text
 
 
@@ -318,7 +319,30 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int, par
             f"this sweep has {n:,} jobs, more than hydra.sweeper.max_jobs = {max_jobs:,}; "
             + _disk([first for _, first in values.values()], n)
         )
+    groups = {p.name for p in CONF_DIR.iterdir() if p.is_dir()}
+    if not any(o.is_sweep_override() and o.key_or_group.lstrip("+~") in groups for o in overrides):
+        if (unknown := _unknown_key([first for _, first in values.values()])) is not None:
+            refuse(f"{unknown} (in every job of this sweep: it sweeps no controller, path or other group)")
     return launch
+
+
+def _unknown_key(job: list[str]) -> str | None:
+    """The message of a key that the job's controller or path does not have, or None.  In a sweep over no
+    config group every job has the same keys: such a key would fail every job, so the sweep is refused."""
+    from .compose import compose_all
+    from .errors import CONFIG_ERRORS, explained
+
+    try:
+        RunParams.from_cfg(compose_all([job])[0])
+    except ConfigError as exc:
+        message = str(exc)
+    except CONFIG_ERRORS as exc:
+        message = explained(exc, job)
+    except Exception:  # any other failure is the job's own (its failed.json)
+        return None
+    else:
+        return None
+    return message if message.startswith("unknown config key") else None
 
 
 def _size(o) -> tuple[int, str]:
