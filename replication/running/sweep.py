@@ -292,7 +292,7 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int, par
     if study is not None and own and explicit_dir and _same_folder(hc.sweep.dir, study_folder(study)):
         refuse(
             f"hydra.sweep.dir = {hc.sweep.dir!r} is the folder of the study {study} that make aggregates, and "
-            f"{' '.join(o.input_line for o in own)} change the study: drop hydra.sweep.dir (the jobs then go "
+            f"the overrides {' '.join(o.input_line for o in own)} change the study: drop hydra.sweep.dir (the jobs go "
             f"to {study_folder(study)}+<the overrides>) or name another folder"
         )
     if study is not None and own and not explicit_dir:
