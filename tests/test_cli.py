@@ -43,6 +43,7 @@ SINGLE = [  # (overrides, fragments of the one line)
     (["hydra.run.dir="], ["'hydra.run.dir' is empty"]),
     (["hydra.run.dir=/tmp/a_folder", "out_dir=/tmp/another"], ["hydra.run.dir", "out_dir", "disagree"]),
     ([f"out_dir=/tmp/{LONG}"], ["'out_dir'", "File name too long"]),
+    (["~speed"], ["~speed deletes 'speed'", "'run_name' interpolates", "set speed="]),
 ]
 
 
@@ -79,6 +80,78 @@ def test_a_bad_sweep_is_refused_in_one_line_before_its_first_job(overrides, frag
     done = _cli("-m", *overrides, cwd=tmp_path)
     _one_line(done, *fragments)
     assert not list(tmp_path.rglob("result.npz")), "a job of a refused sweep ran"
+
+
+def test_a_sweep_over_studies_by_glob_is_refused_naming_each_study(tmp_path):
+    """``+study=glob(e*)`` is two studies: refused like ``+study=eps,step``, the matching studies named (it
+    said "ConfigLoader is not set")."""
+    done = _cli("-m", "+study=glob(e*)", cwd=tmp_path)
+    _one_line(done, "one study per sweep", "`-m +study=edot_floor`", "`-m +study=eps`")
+    assert not (tmp_path / "results").exists(), sorted(map(str, tmp_path.rglob("*")))[:10]
+
+
+def test_a_key_the_path_lacks_gets_one_message_in_a_sweep_and_in_its_jobs(tmp_path):
+    """trajectory.radius on the square, without +: the sweep's command line is refused with the message of
+    a single run (it was Hydra's "use +trajectory.radius=3", which then failed every job), and a job of a
+    sweep over paths that lacks the key records that message in its failed.json."""
+    done = _cli("-m", "seed=0,1", "trajectory=square", "trajectory.radius=3", f"hydra.sweep.dir={tmp_path}")
+    _one_line(done, "unknown config key 'trajectory.radius'", "allowed keys under 'trajectory'", "side")
+    assert not list(tmp_path.rglob("result.npz"))
+    from replication.running.compose import compose_all
+    from replication.running.errors import job_error
+
+    job = ["seed=0", "trajectory.radius=3", "trajectory=square"]
+    with pytest.raises(Exception) as composed:
+        compose_all([job])
+    err = job_error(composed.value, job)
+    assert "allowed keys under 'trajectory'" in str(err) and "side" in str(err), (job, type(err), str(err))
+
+
+def test_a_key_the_controller_lacks_in_every_job_refuses_the_sweep(tmp_path):
+    """controller.kinematic.T2 swept on group1 (which has no T2), no group swept: every job would fail the
+    same way (it ran, exit 3, every job a failed.json); refused in one line before any job instead.  With the
+    controller swept too, only group1's jobs fail."""
+    done = _cli("-m", "seed=0,1", "controller=group1", "controller.kinematic.T2=1,2", f"hydra.sweep.dir={tmp_path}")
+    _one_line(done, "unknown config key 'controller.kinematic.T2'", "kx, ky, ktheta", "every job")
+    assert not list(tmp_path.rglob("*.json")) and not list(tmp_path.rglob("result.npz")), sorted(tmp_path.rglob("*"))
+    mixed = _cli(
+        "-m", "controller=group1,proposed", "controller.kinematic.T2=1", "sim.laps=0.01", f"hydra.sweep.dir={tmp_path}"
+    )
+    assert mixed.returncode == 3, (mixed.returncode, mixed.stderr[-1500:])
+    assert len(list(tmp_path.rglob("result.npz"))) == 1 and len(list(tmp_path.rglob("failed.json"))) == 1
+
+
+@pytest.mark.parametrize(
+    "line",
+    [
+        "seed=range(0,10)",
+        "seed=range(3,20,4)",
+        "x=range(0,1,0.25)",
+        "x=range(5,0,-1)",
+        "x=range(5,5)",
+        "x=shuffle(range(0,7))",
+        "x=1,2,3",
+        "x=7",
+    ],
+)
+def test_a_sweep_parameter_is_counted_as_hydra_lists_it(line):
+    """The size check counts a range without listing it; the count is the number of values Hydra sweeps."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+
+    from replication.running.sweep import _size
+
+    (o,) = OverridesParser.create().parse_overrides([line])
+    listed = list(o.sweep_string_iterator()) if o.is_sweep_override() else [o.value()]
+    n, first = _size(o)
+    assert n == len(listed), (line, n, listed)
+    assert not listed or float(first.split("=")[1]) in [float(v) for v in listed], (line, first, listed)
+
+
+def test_a_sweep_of_a_billion_jobs_is_refused_at_once(tmp_path):
+    """seed=range(0,1e9) was listed in full before the size check (20 s and 0.8 GB for 1e7 jobs; a
+    billion would exhaust the memory): now refused in one line with the count, at once."""
+    done = _cli("-m", "seed=range(0,1000000000)", f"hydra.sweep.dir={tmp_path}", timeout=120)
+    _one_line(done, "1,000,000,000 jobs", "hydra.sweeper.max_jobs=1000000000")
 
 
 @pytest.mark.slow

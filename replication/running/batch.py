@@ -28,6 +28,7 @@ from omegaconf import OmegaConf
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import TABLE_RECORD, SimResult, table_root
 from ..engine.simulation import SimulationDiverged, compile_loop, run_params
+from ..layout import ROOT
 from ..outputs import require_writable
 from ..paper import STRATEGIES
 from .compose import compose_all, experiment_overrides, table_overrides
@@ -38,12 +39,22 @@ HEARTBEAT_S = 10.0  # a long batch or sweep says how far it is at least this oft
 
 class Progress:
     """How far a batch is: one status line on a terminal; otherwise a line per tenth (``tenths``) and, while
-    nothing finishes, a line every HEARTBEAT_S seconds (a heartbeat thread, while used as a context)."""
+    nothing finishes, a line every HEARTBEAT_S seconds (a heartbeat thread, while used as a context).
+    ``label`` names the program (``[batch]``), ``failures`` whether the line counts failed items."""
 
-    def __init__(self, total: int, enabled: bool = True, stream=None, unit: str = "jobs", tenths: bool = True):
+    def __init__(
+        self,
+        total: int,
+        enabled: bool = True,
+        stream=None,
+        unit: str = "jobs",
+        tenths: bool = True,
+        label: str = "batch",
+        failures: bool = True,
+    ):
         stream = sys.stderr if stream is None else stream  # at run time: the stderr of the moment
         self.total, self.enabled, self.stream = total, enabled and total > 0, stream
-        self.unit, self.tenths = unit, tenths
+        self.unit, self.tenths, self.label, self.failures = unit, tenths, label, failures
         self.done = self.failed = 0
         self.t0 = self._last = time.perf_counter()
         self._tty = getattr(stream, "isatty", lambda: False)()
@@ -86,8 +97,9 @@ class Progress:
         el = now - self.t0
         eta = f"{el / self.done * (self.total - self.done):.0f} s to go" if self.done else "first ones running"
         end = "\n" if (self.done == self.total or not self._tty or not self.tenths) else ""
+        failed = f", {self.failed} failed" if self.failures else ""
         self.stream.write(
-            f"\r[batch] {self.done}/{self.total} {self.unit}, {self.failed} failed, {el:.1f} s elapsed, {eta}{end}"
+            f"\r[{self.label}] {self.done}/{self.total} {self.unit}{failed}, {el:.1f} s elapsed, {eta}{end}"
         )
         self.stream.flush()
 
@@ -225,8 +237,9 @@ def table_configs(overrides: list[str], experiment: str) -> list:
                 refuse(f"{explained(err, job)} (in the table run {' '.join(job)})")
         refuse(one_line(exc))
     changes = configuration_changes(overrides)
+    cells = {table_root().resolve(), (ROOT / table_root()).resolve()}  # from here, and the repository's
     for out in sorted({str(c.out_dir) for c in cfgs}):
-        if changes and Path(out).resolve() == table_root().resolve():
+        if changes and Path(out).resolve() in cells:
             refuse(
                 f"the overrides {' '.join(changes)} change the table runs, and {out} holds the default "
                 "reading's table cells (Tables 3-8, Figures 4-18): add out_dir=<another folder>, e.g. "

@@ -33,8 +33,8 @@ from ..layout import CONF_DIR
 from ..outputs import require_writable
 from .batch import compile_first
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
-from .errors import CONFIG_ERRORS, explained, one_line, refuse
-from .sweep import swept_or_none, write_failure, write_result
+from .errors import CONFIG_ERRORS, deleted, explained, first_job, refuse
+from .sweep import is_table_cell, swept_or_none, table_cell_message, write_failure, write_result
 
 INTERRUPTED = 130  # the shell's status of a process ended by Ctrl-C
 
@@ -65,6 +65,9 @@ def job(cfg: DictConfig) -> None:
     out = Path(hc.runtime.output_dir)
     overrides = list(hc.overrides.task)  # what this job of a sweep changed
     single = hc.mode != RunMode.MULTIRUN
+    if not single and is_table_cell(out):  # a job of Hydra's own launchers: the cell's file is left alone
+        print(f"error: {table_cell_message(out, overrides)}", file=sys.stderr, flush=True)
+        return
     try:
         params = RunParams.from_cfg(cfg)
         if single:
@@ -118,7 +121,7 @@ def precheck(argv: list[str]) -> None:
                 "set out_dir only (hydra.run.dir follows it)"
             )
     except ConfigError as exc:
-        refuse(str(exc))
+        refuse(deleted(str(exc), overrides))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -130,8 +133,8 @@ def main(argv: list[str] | None = None) -> int:
     os.environ["HYDRA_FULL_ERROR"] = "1"  # Hydra re-raises its errors (to here) instead of printing them
     try:
         job()
-    except CONFIG_ERRORS as exc:
-        refuse(one_line(exc))
+    except CONFIG_ERRORS as exc:  # a sweep's command line: its first job says which key is not allowed
+        refuse(explained(exc, first_job([a for a in argv if not a.startswith("-")])))
     except KeyboardInterrupt:
         print("interrupted: every job that finished has its files; rerun to complete", file=sys.stderr)
         return INTERRUPTED

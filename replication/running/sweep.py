@@ -23,6 +23,7 @@ from pathlib import Path
 
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import SimResult
+from ..layout import CONF_DIR
 from ..outputs import write_text
 
 
@@ -128,7 +129,7 @@ def run_jobs(
     rerun deletes nothing up front: each job's files are replaced when that job is done."""
     from ..engine.simulation import SimulationDiverged
     from .batch import Progress, stream
-    from .errors import one_line
+    from .errors import job_error, one_line
 
     outcomes: dict[int, Outcome] = {}  # by job index: the outcomes in the jobs' order
     bar = Progress(total, progress)
@@ -137,8 +138,8 @@ def run_jobs(
         for i, (out, cfg, overrides) in enumerate(jobs):
             out = Path(out)
             try:
-                if isinstance(cfg, BaseException):
-                    raise cfg
+                if isinstance(cfg, BaseException):  # a key the job's path or controller lacks: as with +key
+                    raise job_error(cfg, overrides)
                 values = swept_or_none(overrides, cfg)  # here, in the main thread (composition is not thread-safe)
                 params = RunParams.from_cfg(cfg)
             except Exception as exc:  # composition or validation: this job fails, the sweep goes on
@@ -189,6 +190,37 @@ def shared_folder(a: list[str], b: list[str], out: Path) -> str:
     )
 
 
+@cache
+def _cell_names() -> frozenset[str]:
+    """The folder names of the table runner's cells: every path, controller, speed level and NESO setting."""
+    from ..engine.result import run_name
+    from ..layout import controllers, paths, speeds
+
+    return frozenset(
+        run_name(p, c, v, n) for p in paths() for c in controllers() for v in speeds(p) for n in (False, True)
+    )
+
+
+def is_table_cell(folder: str | Path) -> bool:
+    """Whether ``folder`` is a table cell's folder (``results/runs/<cell>``, the working folder's or the
+    repository's), which only the table runner writes (Tables 3-8 and Figures 4-18 read it)."""
+    from ..engine.result import table_root
+    from ..layout import ROOT
+
+    folder = Path(folder).resolve()
+    roots = {table_root().resolve(), (ROOT / table_root()).resolve()}
+    return folder.parent in roots and folder.name in _cell_names()
+
+
+def table_cell_message(folder: Path, overrides: list[str]) -> str:
+    """Why a sweep job may not write to a table cell's folder, and what to do instead."""
+    return (
+        f"the sweep job {' '.join(overrides) or '(no overrides)'} would write to {folder}, a table cell of the "
+        "default reading that only `python -m replication batch` writes (its result would be replaced): "
+        "give the sweep a folder of its own, e.g. hydra.sweep.dir=results/mine"
+    )
+
+
 def compose_jobs(job_overrides: Iterable[list[str]], out_of) -> Iterator[tuple[Path, object, list[str]]]:
     """(folder, config or composition error, task overrides) per job, one job at a time; ``out_of(cfg,
     overrides)`` names the folder (given the exception instead of a config, a name from the overrides
@@ -205,6 +237,8 @@ def compose_jobs(job_overrides: Iterable[list[str]], out_of) -> Iterator[tuple[P
             cfg, out = exc, out_of(exc, overrides)
         if out in seen:  # one result would silently replace the other
             raise ConfigError(shared_folder(seen[out], overrides, out))
+        if is_table_cell(out):  # it would replace the cell's result: only the table runner writes there
+            raise ConfigError(table_cell_message(out, overrides))
         seen[out] = list(overrides)
         yield out, cfg, [o for o in overrides if not o.startswith(("hydra.", "hydra/"))]
 
@@ -219,23 +253,26 @@ def run_chunk(specs: list[tuple[str, list[str]]], workers: int = 1) -> list[tupl
 OWN_SWEEP_GROUPS = ("study", "experiment")  # config groups whose options carry their own sweep
 
 
-def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> list[str]:
+def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int, parser=None) -> list[str]:
     """The checks of a sweep before its first job, and the arguments to launch it with.
 
     ``config`` is the sweep's composed config, ``arguments`` the command line's overrides, ``overrides``
-    every sweep parameter parsed (the study's and the command line's).  Refused in one line (exit 2): a
-    sweep over studies or experiments (each carries its own sweep), an empty or unwritable sweep folder,
+    every sweep parameter parsed (the study's and the command line's), ``parser`` the sweeper's override
+    parser (with its config loader: ``+study=glob(e*)`` lists the studies it matches).  Refused in one line
+    (exit 2): a sweep over studies or experiments (each carries its own sweep), an empty or unwritable sweep folder,
     out_dir disagreeing with hydra.sweep.dir, more than ``max_jobs`` jobs (the count and the disk they
     need are printed).  A study run with overrides of its own goes to its own folder, named by them
-    (``results/ablations/<study>+<overrides>``), never into the folder that make reads."""
+    (``results/ablations/<study>+<overrides>``), never into the folder that make reads (refused if
+    hydra.sweep.dir names it)."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
     from omegaconf import open_dict
 
+    from ..layout import study_folder
     from ..outputs import require_writable
     from .compose import short_name
     from .errors import refuse
 
-    given = OverridesParser.create().parse_overrides(list(arguments))
+    given = (parser or OverridesParser.create()).parse_overrides(list(arguments))
     for o in given:
         if o.key_or_group in OWN_SWEEP_GROUPS and o.is_sweep_override():
             refuse(
@@ -252,6 +289,12 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> 
         refuse(
             f"a study's jobs go to hydra.sweep.dir ({hc.sweep.dir}), not out_dir: set hydra.sweep.dir=<folder> instead"
         )
+    if study is not None and own and explicit_dir and _same_folder(hc.sweep.dir, study_folder(study)):
+        refuse(
+            f"hydra.sweep.dir = {hc.sweep.dir!r} is the folder of the study {study} that make aggregates, and "
+            f"the overrides {' '.join(o.input_line for o in own)} change the study: drop hydra.sweep.dir (the jobs go "
+            f"to {study_folder(study)}+<the overrides>) or name another folder"
+        )
     if study is not None and own and not explicit_dir:
         name = "+".join(sorted(o.input_line for o in own)).replace("/", "_").replace("'", "")
         folder = f"{hc.sweep.dir}+{short_name(name)}"
@@ -267,17 +310,59 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int) -> 
         require_writable(str(hc.sweep.dir), "hydra.sweep.dir")
     except ConfigError as exc:
         refuse(str(exc))
-    values = {}  # key -> its values, the last override of a key winning (as Hydra's basic sweeper does)
+    values = {}  # key -> (its number of values, its first), the last override of a key winning (as Hydra's)
     for o in overrides:
-        key = o.get_key_element()
-        values[key] = [f"{key}={v}" for v in o.sweep_string_iterator()] if o.is_sweep_override() else [o.input_line]
-    n = math.prod(len(v) for v in values.values())
+        values[o.get_key_element()] = _size(o)
+    n = math.prod(size for size, _ in values.values())
     if n > max_jobs:
         refuse(
             f"this sweep has {n:,} jobs, more than hydra.sweeper.max_jobs = {max_jobs:,}; "
-            + _disk([v[0] for v in values.values()], n)
+            + _disk([first for _, first in values.values()], n)
         )
+    groups = {p.name for p in CONF_DIR.iterdir() if p.is_dir()}
+    if not any(o.is_sweep_override() and o.key_or_group.lstrip("+~") in groups for o in overrides):
+        if (unknown := _unknown_key([first for _, first in values.values()])) is not None:
+            refuse(f"{unknown} (in every job of this sweep: it sweeps no controller, path or other group)")
     return launch
+
+
+def _unknown_key(job: list[str]) -> str | None:
+    """The message of a key that the job's controller or path does not have, or None.  In a sweep over no
+    config group every job has the same keys: such a key would fail every job, so the sweep is refused."""
+    from .compose import compose_all
+    from .errors import CONFIG_ERRORS, explained
+
+    try:
+        RunParams.from_cfg(compose_all([job])[0])
+    except ConfigError as exc:
+        message = str(exc)
+    except CONFIG_ERRORS as exc:
+        message = explained(exc, job)
+    except Exception:  # any other failure is the job's own (its failed.json)
+        return None
+    else:
+        return None
+    return message if message.startswith("unknown config key") else None
+
+
+def _size(o) -> tuple[int, str]:
+    """(how many values, the override line of the first) of one sweep parameter; a range is counted, not
+    listed (``seed=range(0,100000000)`` is refused at once, in no memory)."""
+    from hydra.core.override_parser.types import RangeSweep
+
+    key = o.get_key_element()
+    if not o.is_sweep_override():
+        return 1, o.input_line
+    v = o.value()
+    if isinstance(v, RangeSweep) and v.step:
+        return max(0, math.ceil((v.stop - v.start) / v.step)), f"{key}={v.start}"
+    listed = [f"{key}={x}" for x in o.sweep_string_iterator()]
+    return len(listed), listed[0] if listed else key
+
+
+def _same_folder(a, b) -> bool:
+    """Whether two folder names, each from the working folder, name one folder (it need not exist)."""
+    return Path(str(a)).expanduser().resolve() == Path(str(b)).expanduser().resolve()
 
 
 def _disk(first: list[str], n: int) -> str:
