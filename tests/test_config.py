@@ -56,6 +56,7 @@ BAD = [
     ("speed_level=-1", "speed_level", "integer 0..2"),
     ("speed_level=1.7", "speed_level", "integer 0..2"),
     ("speed_level=true", "speed_level", "integer 0..2"),
+    ("trajectory.speeds=[]", "trajectory.speeds", "at least one speed"),
     ("disturbance.t1=0.6", "disturbance.t2", "window is empty"),
     ("sim.laps=1e-6", "sim.laps", "at least one record_dt"),
     ("sim.laps=1e5", "sim.laps", "GB"),

@@ -37,9 +37,12 @@ def test_summarize_tabulates_and_draws_a_t2_sweep(tmp_path, capsys):
     assert (sweep / "summary_RMS_xy.png").stat().st_size > 0 and (sweep / "summary_RMS_xy.pdf").exists()
 
 
-def test_summarize_refuses_a_folder_without_jobs(tmp_path):
+@pytest.mark.parametrize("what", ["empty folder", "not a folder"])
+def test_summarize_refuses_bad_input_with_one_line_and_exit_2(tmp_path, capsys, what):
     from replication.reporting.summarize import main
 
-    with pytest.raises(SystemExit) as info:
-        main([str(tmp_path)])
-    assert "no job folders" in str(info.value)
+    target = tmp_path if what == "empty folder" else tmp_path / "missing"
+    assert main([str(target)]) == 2, what
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error:") and len(err.splitlines()) == 1, (what, err)
+    assert ("no job folders" if what == "empty folder" else "is not a folder") in err, (what, err)

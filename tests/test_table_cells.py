@@ -164,3 +164,18 @@ def test_the_table_runner_records_the_reading_and_overrides_of_each_cell(tmp_pat
     assert rec["overrides"] == ["reading=literal", "sim.laps=0.01"]
     assert rec["reading"]["vc_form"] == "printed" and rec["reading"]["aitsmc_surface"] == "printed"
     assert load_cell(tmp_path, *CELL).config[TABLE_RECORD] == rec
+
+
+def test_the_rebuild_hint_names_the_stamp_of_a_stamped_run_folder(tmp_path):
+    """make remakes a table cell by itself, but a folder it marks done (half-step, 1 kHz, digital) only
+    without its stamp: the hint for a bad file there must say to delete the stamp, or the user loops."""
+    from replication.engine.result import REBUILD, rebuild_hint
+
+    stamped = tmp_path / "results" / "halfstep"
+    (stamped / "runs" / "cell").mkdir(parents=True)
+    (stamped / ".done").write_text("")
+    hint = rebuild_hint(stamped / "runs" / "cell" / "result.npz")
+    assert str(stamped / ".done") in hint and "make all" in hint, hint
+    plain = tmp_path / "results" / "runs" / "cell"
+    plain.mkdir(parents=True)
+    assert rebuild_hint(plain / "result.npz") == REBUILD

@@ -58,6 +58,7 @@ def _resolve(cfg) -> dict:
 
     if "speed_level" in cfg and "trajectory" in cfg and "speeds" in cfg.trajectory:
         lvl, n = cfg._get_node("speed_level")._value(), len(cfg.trajectory.speeds)
+        require(n > 0, "trajectory.speeds", [], "must list at least one speed [m/s]")
         require(
             isinstance(lvl, int) and not isinstance(lvl, bool) and 0 <= lvl < n,
             "speed_level",

@@ -102,6 +102,14 @@ TABLE_RECORD = "table"  # config key of a table cell's record: {"reading": {...}
 REBUILD = "run `make results` (or the `python -m replication batch` command that wrote its folder)"
 
 
+def rebuild_hint(f: str | Path) -> str:
+    """How to remake result file ``f``: make remakes a table cell of results/runs by itself, but a run folder
+    that make marks done with a stamp (``<root>/.done``: the half-step, 1 kHz and digital runs) only when the
+    stamp is gone."""
+    stamp = next((p / ".done" for p in Path(f).parents[1:3] if (p / ".done").exists()), None)
+    return f"delete {stamp} and run `make all`" if stamp else REBUILD
+
+
 def table_root() -> Path:
     """The folder of the default reading's table cells: conf/config.yaml's ``out_dir`` (from the working
     folder, as the table runner resolves it)."""
@@ -142,7 +150,7 @@ def _one_configuration(root: str) -> None:
             with np.load(f, allow_pickle=False) as z:
                 rec = json.loads(str(z["__config__"])).get(TABLE_RECORD)
         except UNREADABLE as exc:
-            raise UnreadableResult(f, exc, REBUILD) from None
+            raise UnreadableResult(f, exc, rebuild_hint(f)) from None
         if rec is None:
             continue
         if first is None:
@@ -161,8 +169,8 @@ def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bo
     configuration as every other cell of its folder; anything else stops with a message naming the file."""
     f = run_file(root, path, strategy, speed, neso)
     if not f.exists():
-        raise SystemExit(f"error: {f} is missing: {REBUILD}")
-    res = SimResult.load(f, rebuild=REBUILD)
+        raise SystemExit(f"error: {f} is missing: {rebuild_hint(f)}")
+    res = SimResult.load(f, rebuild=rebuild_hint(f))
     c = res.config
     got = (c["trajectory"]["name"], c["controller"]["name"], float(c["speed"]), bool(c["neso"]))
     if got != (path, strategy, float(speed), bool(neso)) or "overrides" in c or TABLE_RECORD not in c:
@@ -175,7 +183,7 @@ def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bo
         )
         raise SystemExit(
             f"error: {f} is not the table runner's result for cell {(path, strategy, speed, neso)} ({why}): "
-            f"delete it and {REBUILD}"
+            f"delete it and {rebuild_hint(f)}"
         )
     if Path(root).resolve() == table_root().resolve():
         want = default_record()

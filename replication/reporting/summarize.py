@@ -69,6 +69,17 @@ def plot(df: pd.DataFrame, metric: str, key: str):
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Exit status 0, or 2 with one line on bad input (README: exit statuses)."""
+    try:
+        return _main(argv)
+    except SystemExit as exc:
+        if isinstance(exc.code, str):
+            print(exc.code, file=sys.stderr)
+            return 2
+        raise
+
+
+def _main(argv: list[str] | None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("folder", help="a sweep's folder (hydra.sweep.dir), e.g. results/ablations/eps")
     ap.add_argument("--csv", help="the table's file (default: <folder>/summary.csv)")

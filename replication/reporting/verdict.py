@@ -100,14 +100,14 @@ def cells_figure(F: pd.DataFrame, B: pd.DataFrame | None, P: pd.DataFrame, band)
                 ax.set_ylabel("log$_{10}$(ours / paper)")
     a = axes[0, 0]
     for n in (False, True):
-        a.plot([], [], color=style.INK, ls="", marker=NESO_MARKER[n], ms=3.2, label=f"NESO {'on' if n else 'off'}")
-    a.plot([], [], color=style.INK, ls="", marker="o", ms=3.2, label="default reading (filled)")
+        a.plot([], [], color=style.MUTED, ls="", marker=NESO_MARKER[n], ms=3.2, label=f"NESO {'on' if n else 'off'}")
+    a.plot([], [], color=style.INK, ls="-", lw=0.8, marker="o", ms=3.2, label="default reading (filled)")
     if best is not None:
         a.plot(
             [], [], color=style.INK, ls="-", lw=0.4, marker="o", mfc="none", ms=3.6, label="best-fit reading (hollow)"
         )
     a.plot([], [], **style.MISMATCH, label="lowest strategy is not the paper's (default reading)")
-    style.top_legend(fig, list(axes.flat), ncol=4)
+    style.top_legend(fig, list(axes.flat), ncol=4, handlelength=3.2)  # long enough to show each line style
     return fig
 
 
