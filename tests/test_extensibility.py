@@ -15,6 +15,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from replication.analysis.band import FAMILIES
+
 ROOT = Path(__file__).resolve().parent.parent
 
 CONTROLLER = """\
@@ -107,10 +109,17 @@ def trees(tmp_path_factory):
         ]
     )
     mc.to_csv(work / "results" / "ablations" / "montecarlo.csv", index=False)
+    # the tie band the claims read (errors.py measures it in a full build)
+    band = {"reading": "default", "step": 1e-3, "refinement": 8, "step_err": 2e-3, "step_cell": "-", "order": 1.4}
+    band |= {"step_cells": 54, "seed_err": 2e-3, "seeds": 5, "seed_cell": "-"}
+    pd.DataFrame([band | {"family": f} for f in FAMILIES]).to_csv(work / "results" / "bands.csv", index=False)
     # the best-fit rows of the tables (any values: both trees read the same file)
     rows = pd.read_csv(ROOT / "tables" / "all.csv")
     wide = rows.pivot_table(index=["trajectory", "strategy", "speed", "neso"], columns="metric", values="ours")
     wide.reset_index().to_csv(work / "best_fit.csv", index=False)
+    # a cross-validation under which the best-fit reading generalises, so the tables carry its rows
+    cv = {"chosen_flips": "x", "chosen_agree": 2, "default_agree": 1, "chosen_log": 0.1, "default_log": 0.2}
+    pd.DataFrame([{"train": "fold", "test": "-", **cv, "median_log": 0.3}]).to_csv(work / "cv.csv", index=False)
     return base, ext, work
 
 
@@ -160,6 +169,7 @@ def test_the_papers_comparison_is_unchanged(trees):
             f"--results={runs}",
             f"--out={work / name / 'tables'}",
             f"--best-fit={work / 'best_fit.csv'}",
+            f"--cv={work / 'cv.csv'}",
             cwd=work,
         )
         _py(t, "-m", "replication", "claims", f"--results={runs}", f"--out={work / name / 'claims.csv'}", cwd=work)

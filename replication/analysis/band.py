@@ -7,6 +7,7 @@ printed digit."""
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import pandas as pd
 
@@ -99,6 +100,8 @@ def reading_band(flips: list[str], dt: float, bands: pd.DataFrame) -> Band:
 def load_band(reading: str, dt: float, path: str = BANDS_CSV) -> Band:
     """The measured band of ``reading`` (a conf/reading option, ``factor:<name>`` or ``variant:<choice>``,
     errors.sample) for values recorded every ``dt`` [s] (errors.py)."""
+    if not Path(path).is_file():
+        raise SystemExit(f"error: {path} is missing: run `make {path}`")
     B = pd.read_csv(path)
     rows = B[B.reading == reading].set_index("family")
     if rows.empty:

@@ -158,8 +158,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--results", default="results/runs")
     ap.add_argument("--out", default="tables")
     ap.add_argument("--label", default=OURS_LABEL, help="row label of the results' values")
+    ap.add_argument("--cv", default="results/readings_cv.csv", help="the search's cross-validation (readings_cv)")
+    ap.add_argument("--best-fit", default="results/readings_best_fit.csv", help="the best-fit reading's RMS")
     a = ap.parse_args(argv)
-    write_all(a.results, a.out, best_fit_if_it_generalises(), a.label)
+    write_all(a.results, a.out, best_fit_if_it_generalises(a.cv, a.best_fit), a.label)
     return 0
 
 
