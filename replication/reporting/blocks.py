@@ -195,7 +195,7 @@ def disturbance_block() -> str:
 
 def bands_block() -> str:
     """Section 4: the measured errors of the named readings and the spread of those of the sample."""
-    B = pd.read_csv("results/bands.csv")
+    B = pd.concat([pd.read_csv(f) for f in ("results/bands.csv", "results/bands_best_fit.csv")], ignore_index=True)
     fam = {"RMS": "whole-run RMS", "steady": "RMS after convergence", "window": "RMS in the window"}
     lines = [
         "| reading | values | step h [s] | step error vs h/8 (cells) | measured order | seed spread, 2 sd (seeds) "
