@@ -3,6 +3,10 @@ replication.compose)."""
 
 from __future__ import annotations
 
+import signal
+import subprocess
+import time
+
 import pytest
 
 from replication.engine.params import RunParams
@@ -19,3 +23,22 @@ def compose_cfg():
 def params_of(compose_cfg):
     """params_of(*overrides) -> validated RunParams."""
     return lambda *o: RunParams.from_cfg(compose_cfg(*o))
+
+
+def _ctrl_c(p: subprocess.Popen, timeout: float, what: str) -> float:
+    """Send Ctrl-C (SIGINT) to ``p`` and wait for it to end; fail naming ``what`` if it is still running after
+    ``timeout`` [s] (the process is killed). Returns the seconds it took to stop."""
+    t0 = time.time()
+    p.send_signal(signal.SIGINT)
+    try:
+        p.wait(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        pytest.fail(f"Ctrl-C {what} did not stop it within {timeout:g} s")
+    return time.time() - t0
+
+
+@pytest.fixture
+def ctrl_c():
+    """_ctrl_c: interrupt a subprocess and fail if it does not stop in time."""
+    return _ctrl_c

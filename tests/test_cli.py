@@ -198,10 +198,9 @@ def test_the_help_says_what_mean_and_variance_are_under_each_entry():
 
 
 @pytest.mark.slow
-def test_ctrl_c_stops_a_sweep_of_100000_jobs_within_seconds_and_memory_stays_flat(tmp_path):
+def test_ctrl_c_stops_a_sweep_of_100000_jobs_within_seconds_and_memory_stays_flat(tmp_path, ctrl_c):
     """The jobs are composed as they run: Ctrl-C lands in the composition or between runs and stops the
     sweep within a few seconds; the process stays far below the GBs that composing every job first took."""
-    import signal
     import time
 
     cmd = [sys.executable, "-m", "replication", "simulate", "-m", "seed=range(0,100000)", "sim.laps=0.01"]
@@ -216,14 +215,7 @@ def test_ctrl_c_stops_a_sweep_of_100000_jobs_within_seconds_and_memory_stays_fla
             line for line in Path(f"/proc/{p.pid}/status").read_text().splitlines() if line.startswith("VmHWM")
         ).split()[1]
     )
-    t0 = time.time()
-    p.send_signal(signal.SIGINT)
-    try:
-        p.wait(timeout=10)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        pytest.fail("Ctrl-C did not stop the sweep of 100,000 jobs within 10 s")
-    stopped = time.time() - t0
+    stopped = ctrl_c(p, 10, "to the sweep of 100,000 jobs")
     err = p.stderr.read()
     assert p.returncode == 130 and "interrupted" in err and "Traceback" not in err, (p.returncode, err[-1500:])
     assert stopped < 5, f"stopped {stopped:.1f} s after Ctrl-C"

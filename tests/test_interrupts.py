@@ -69,7 +69,7 @@ def test_interrupted_sweep_leaves_no_partial_file(tmp_path):
         SimResult.load(f)
 
 
-def test_interrupt_during_first_compilation_stops_at_once(tmp_path):
+def test_interrupt_during_first_compilation_stops_at_once(tmp_path, ctrl_c):
     """numba's compiler swallows KeyboardInterrupt (LLVM's ctypes callbacks print "Exception ignored" and
     the run goes on to the end, measured).  With an empty cache the first small function is cached about
     1.5 s after start and the closed loop's machine code is generated over the next 3-6 s; a Ctrl-C 2.5 s
@@ -87,14 +87,7 @@ def test_interrupt_during_first_compilation_stops_at_once(tmp_path):
         time.sleep(0.05)
     time.sleep(2.5)
     assert p.poll() is None, "the run ended before the interrupt: the test interrupted nothing"
-    t0 = time.time()
-    p.send_signal(signal.SIGINT)
-    try:
-        p.wait(timeout=2.0)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        pytest.fail("Ctrl-C during the first compilation did not stop the run within 2 s")
-    assert time.time() - t0 < 2.0
+    assert ctrl_c(p, 2.0, "during the first compilation") < 2.0
     assert p.returncode != 0
     assert not list((tmp_path / "out").rglob("result.npz")), "the interrupted run still wrote its result"
 
