@@ -228,6 +228,34 @@ def _unsafe(x, limit):
     return False
 
 
+@nb.njit(cache=True, nogil=True, inline="always")
+def step_start(i, h, x, ref, p, noise, hold_steps, meas_noise, sample_steps, rec, k1, k4, out, acc):
+    """The start of step i, shared by both integrators: the held disturbance draw, the controller sample
+    (sampled runs, every sample_steps steps; k4 is its scratch), closed_loop at (t, x) into k1 and out, the
+    trapezoid of the squared errors and the record.  rec = (rec_every, rec_state, rec_out); acc = (Int e_xy^2,
+    Int e_th^2, e_xy^2 and e_th^2 at the step's start).  Returns (f1, f2, acc)."""
+    sq_xy, sq_th, prev_xy, prev_th = acc
+    rec_every, rec_state, rec_out = rec
+    t = i * h
+    j = min(i // hold_steps, noise.shape[0] - 1)
+    f1, f2 = noise[j, 0], noise[j, 1]
+    u = (f1, f2, ref[0], ref[1], ref[2], ref[3], ref[4])
+    if sample_steps > 0 and i % sample_steps == 0:
+        digital_update(t, x, u, meas_noise[min(i // sample_steps, meas_noise.shape[0] - 1)], p, k4, out)
+    closed_loop(t, x, u, p, k1, out)
+    cur_xy = out[Y.e_x] * out[Y.e_x] + out[Y.e_y] * out[Y.e_y]
+    cur_th = out[Y.e_theta] * out[Y.e_theta]
+    if i > 0:
+        sq_xy += 0.5 * h * (prev_xy + cur_xy)
+        sq_th += 0.5 * h * (prev_th + cur_th)
+    if i % rec_every == 0:
+        r = i // rec_every
+        rec_state[r, :] = x
+        rec_out[r, :] = out
+        rec_out[r, Y.int_e_xy2], rec_out[r, Y.int_e_th2] = sq_xy, sq_th
+    return f1, f2, (sq_xy, sq_th, cur_xy, cur_th)
+
+
 @nb.njit(cache=True, nogil=True)
 def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sample_steps):
     """Fixed-step RK4 of closed_loop; with sample_steps > 0 a digital_update every sample_steps steps
@@ -246,30 +274,11 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sampl
     k1, k2, k3, k4, xs = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     out = np.zeros(N_OUT)  # a sampled run leaves the controller entries to digital_update: never read unset
     scratch = np.zeros(N_OUT)
-    sq_xy = 0.0
-    sq_th = 0.0
-    prev_xy = 0.0
-    prev_th = 0.0
+    rec, acc = (rec_every, rec_state, rec_out), (0.0, 0.0, 0.0, 0.0)
     ref = reference(0.0, p)
     for i in range(n_steps + 1):
         t = i * h
-        j = min(i // hold_steps, noise.shape[0] - 1)
-        f1, f2 = noise[j, 0], noise[j, 1]
-        u = (f1, f2, ref[0], ref[1], ref[2], ref[3], ref[4])
-        if sample_steps > 0 and i % sample_steps == 0:
-            digital_update(t, x, u, meas_noise[min(i // sample_steps, meas_noise.shape[0] - 1)], p, k4, out)
-        closed_loop(t, x, u, p, k1, out)
-        cur_xy = out[Y.e_x] * out[Y.e_x] + out[Y.e_y] * out[Y.e_y]
-        cur_th = out[Y.e_theta] * out[Y.e_theta]
-        if i > 0:
-            sq_xy += 0.5 * h * (prev_xy + cur_xy)
-            sq_th += 0.5 * h * (prev_th + cur_th)
-        prev_xy, prev_th = cur_xy, cur_th
-        if i % rec_every == 0:
-            r = i // rec_every
-            rec_state[r, :] = x
-            rec_out[r, :] = out
-            rec_out[r, Y.int_e_xy2], rec_out[r, Y.int_e_th2] = sq_xy, sq_th
+        f1, f2, acc = step_start(i, h, x, ref, p, noise, hold_steps, meas_noise, sample_steps, rec, k1, k4, out, acc)
         if i == n_steps:
             break
         um = inputs(t + RK4_C2 * h, f1, f2, p)  # RK4_C3 == RK4_C2: one reference for both
@@ -284,8 +293,8 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sampl
         rk4_update(x, k1, k2, k3, k4, h)
         ref = (u1[2], u1[3], u1[4], u1[5], u1[6])
         if _unsafe(x, p.sim.divergence_limit):
-            return 1, i + 1, rec_state, rec_out, sq_xy, sq_th, x
-    return 0, n_steps, rec_state, rec_out, sq_xy, sq_th, x
+            return 1, i + 1, rec_state, rec_out, acc[0], acc[1], x
+    return 0, n_steps, rec_state, rec_out, acc[0], acc[1], x
 
 
 @nb.njit(cache=True, nogil=True)
@@ -297,27 +306,11 @@ def integrate_exponential(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_
     k1, k2, k3, k4 = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     xa, xb, xc, nh = np.empty(n), np.empty(n), np.empty(n), np.empty(blk.shape[0])
     out, scratch = np.zeros(N_OUT), np.zeros(N_OUT)
-    sq_xy = sq_th = prev_xy = prev_th = 0.0
+    rec, acc = (rec_every, rec_state, rec_out), (0.0, 0.0, 0.0, 0.0)
     ref = reference(0.0, p)
     for i in range(n_steps + 1):
         t = i * h
-        j = min(i // hold_steps, noise.shape[0] - 1)
-        f1, f2 = noise[j, 0], noise[j, 1]
-        u = (f1, f2, ref[0], ref[1], ref[2], ref[3], ref[4])
-        if i % sample_steps == 0:
-            digital_update(t, x, u, meas_noise[min(i // sample_steps, meas_noise.shape[0] - 1)], p, k4, out)
-        closed_loop(t, x, u, p, k1, out)
-        cur_xy = out[Y.e_x] * out[Y.e_x] + out[Y.e_y] * out[Y.e_y]
-        cur_th = out[Y.e_theta] * out[Y.e_theta]
-        if i > 0:
-            sq_xy += 0.5 * h * (prev_xy + cur_xy)
-            sq_th += 0.5 * h * (prev_th + cur_th)
-        prev_xy, prev_th = cur_xy, cur_th
-        if i % rec_every == 0:
-            r = i // rec_every
-            rec_state[r, :] = x
-            rec_out[r, :] = out
-            rec_out[r, Y.int_e_xy2], rec_out[r, Y.int_e_th2] = sq_xy, sq_th
+        f1, f2, acc = step_start(i, h, x, ref, p, noise, hold_steps, meas_noise, sample_steps, rec, k1, k4, out, acc)
         if i == n_steps:
             break
         held_input(k1, blk, A, x, nh)
@@ -338,8 +331,8 @@ def integrate_exponential(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_
             x[q] = xc[q]
         ref = (u1[2], u1[3], u1[4], u1[5], u1[6])
         if _unsafe(x, p.sim.divergence_limit):
-            return 1, i + 1, rec_state, rec_out, sq_xy, sq_th, x
-    return 0, n_steps, rec_state, rec_out, sq_xy, sq_th, x
+            return 1, i + 1, rec_state, rec_out, acc[0], acc[1], x
+    return 0, n_steps, rec_state, rec_out, acc[0], acc[1], x
 
 
 def measurement_noise(params) -> np.ndarray:
