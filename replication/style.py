@@ -35,6 +35,7 @@ LIMIT = dict(color=INK, lw=0.6, ls=(0, (2, 2)))  # a limit line (+-12 V supply, 
 DEFAULT = dict(color=INK, lw=0.6, ls=":")  # the default value of a swept key
 GUIDE = dict(color=MUTED, lw=0.5, ls="-", zorder=1)  # a guide that is not data (a reference slope), labelled in place
 FAILED = dict(marker="x", ms=4, mew=1.1, ls="")  # a failed run in a failure strip (colour: its strategy's)
+LOST = dict(marker="o", ms=4, mew=1.0, mfc="none", ls="")  # a run that left the path (strip; its strategy's colour)
 MARKERS = {"circle": "o", "eight": "s", "square": "^"}  # paths by marker
 FACTOR_MARKERS = ("o", "s", "^", "D", "v", "P")  # the levels of any other factor, in order
 DIVERGING = "PiYG_r"  # low (better, a ratio < 1) to high (worse); shares no hue with LINES

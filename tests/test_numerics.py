@@ -144,3 +144,20 @@ def test_reaching_time_equals_lemma1_with_c4_zero_and_no_layer(params_of):
             assert abs(got - want) <= 2 * h, (
                 f"e0={e0} de0={de0} channel {c}: S0={S0:.4f}, reached {tol} at {got:.5f} s, Lemma 1: {want:.5f} s"
             )
+
+
+def test_square_corners_on_the_grid_converge_at_first_order(compose_cfg):
+    """The step study's reading of the square (analysis/studies/step.py, _corner_text): a corner's heading jump
+    inside a step costs O(h), so with every corner on the grid of every step (side / speed = 4 s at 0.5 m/s)
+    halving h halves the change of RMS_xy (order 1, monotone).  Group 2, NESO on, as in the study."""
+    from replication.model.paths.square import SquareParams
+    from replication.running.simulate import run
+
+    speed, steps = 0.5, (1e-3, 5e-4, 2.5e-4, 1.25e-4)
+    every = SquareParams().lap_time(speed) / 4
+    assert all(abs(every / h - round(every / h)) < 1e-9 for h in steps), (every, steps)
+    overrides = ["controller=group2", "trajectory=square", "speed_level=2", f"trajectory.speeds=[0.25,0.5,{speed}]"]
+    rms_xy = np.array([run(compose_cfg(*overrides, f"sim.step={h}", "neso=true")).metrics["RMS_xy"] for h in steps])
+    change = np.abs(np.diff(rms_xy))
+    order = np.log2(change[:-1] / change[1:])
+    assert np.all((order > 0.8) & (order < 1.2)), f"RMS_xy {rms_xy} at h = {steps}: orders {order}"

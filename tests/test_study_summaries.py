@@ -38,3 +38,38 @@ def test_mismatch_ratios_are_matched_by_path_and_neso_not_max_over_max():
         R, mismatched, "proposed", False
     )
     assert "n/a (all 1 mismatched runs diverged)" in _worst(R, mismatched, "proposed", True)
+
+
+def test_a_run_that_left_the_path_is_marked_not_drawn_as_data():
+    """excursion/left_path on signals where the answer is known: a circle of radius 2.5 m, one run whose
+    error peaks at 3 m and comes back (left the path), one whose error stays at 2 m (did not), one that
+    failed (not 'left': it has no excursion).  The disturbance study then draws the first in the strip."""
+    from replication.analysis.studies.common import excursion, left_path
+    from replication.analysis.studies.disturbance import summarize
+
+    t = np.linspace(0.0, 10.0, 1001)
+    ref = {"x_ref": 2.5 * np.sin(t), "y_ref": 3.5 - 2.5 * np.cos(t), "v": np.ones_like(t)}
+    bump = np.exp(-((t - 5.0) ** 2))
+    out = excursion({**ref, "e_x": 3.0 * bump, "e_y": 0 * t})
+    assert abs(out["path_R"] - 2.5) < 1e-3 and abs(out["e_max"] - 3.0) < 1e-9 and out["e_end"] < 1e-9, out
+    stay = excursion({**ref, "e_x": 2.0 * bump, "e_y": 0 * t})
+    rows = []
+    for c, ex in (("group2", out), ("group1", stay)):
+        rows.append({"strategy": c, "status": "ok", "RMS_xy": 1.0, "u_peak": 9.0, **ex})
+    rows.append({"strategy": "proposed", "status": "failed", "RMS_xy": np.nan})
+    df = pd.DataFrame(rows)
+    assert left_path(df).tolist() == [True, False, False], df
+    study = df.assign(
+        **{"disturbance.mean": 5.0, "disturbance.t1": 0.4, "disturbance.entry": "force", "neso": False},
+        neso_on=False,
+        trajectory_name="circle",
+        speed=1.0,
+        h=1e-3,
+        entry="force",
+        window_length=0.2,
+    )
+    caption = summarize(study).caption
+    assert "Left the path (largest position error above R = 2.5 m" in caption, caption
+    assert "Group 2 force mean 5 NESO off, window from 0.4 T: largest error 3 m" in caption, caption
+    assert "back within 0.1 m at the end in 1 of 1" in caption, caption
+    assert "force 5 NESO off: lost/1/n/a" in caption, caption

@@ -66,6 +66,21 @@ def pt_features(res: SimResult) -> dict:
     }
 
 
+def excursion(s: dict) -> dict:
+    """How far a run strayed: the largest and the final position error [m], the largest |v| [m/s], and the
+    path's half extent R [m] (half the larger side of the reference's bounding box: the circle's radius).
+    A run whose error ever exceeds R has left the path; its RMS then measures the excursion, not tracking."""
+    e = np.hypot(s["e_x"], s["e_y"])
+    half = 0.5 * max(np.ptp(s["x_ref"]), np.ptp(s["y_ref"]))
+    return {"e_max": float(e.max()), "e_end": float(e[-1]), "v_peak": float(np.abs(s["v"]).max()), "path_R": half}
+
+
+def left_path(df: pd.DataFrame) -> pd.Series:
+    """The finished runs of a study table that left the path (largest position error above the path's half
+    extent, see ``excursion``)."""
+    return (df.status == "ok") & (df.e_max > df.path_R)
+
+
 def collect(folder: Path) -> pd.DataFrame:
     """One row per job folder of a study: its swept values, status and features (failed: the reason);
     ``df.attrs["swept"]`` holds each swept key's default, unit and label as the sweep recorded them."""
@@ -93,6 +108,7 @@ def collect(folder: Path) -> pd.DataFrame:
                 row.update(pt_features(res))
             du = np.abs(np.diff(res.signals["u_r"])).sum()
             row["u_total_variation"] = float(du)
+            row.update(excursion(res.signals))
         elif (job / "failed.json").exists():
             f = json.loads((job / "failed.json").read_text())
             swept = f.get("swept", {})

@@ -39,10 +39,11 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     floors = sorted(df[FLOOR].dropna().unique())
     for j, reach in enumerate(placements):
         for k, ex in enumerate(EXPONENTS):
-            for h in steps:
+            for h in reversed(steps):  # the hollow rings first and larger: a filled marker inside a ring = a tie
                 d = ok[(ok[REACH] == reach) & (ok[EXPO] == ex) & (ok[STEP] == h)].sort_values(FLOOR)
                 filled = h == steps[0]
-                kw = dict(marker=FACTOR_MARKERS[k], ms=4, mfc=colour("proposed") if filled else "none", lw=0.8)
+                kw = dict(marker=FACTOR_MARKERS[k], ms=3.5 if filled else 6.5, lw=0.8)
+                kw["mfc"] = colour("proposed") if filled else "none"
                 label = f"{EXPONENTS[ex]}, h = {h:g} s"
                 plot(ax[0, j], d[FLOOR], d.u_peak, "proposed", label=label, **kw)
                 plot(ax[1, j], d[FLOOR], d.RMS_xy, "proposed", label=label, **kw)
@@ -99,7 +100,8 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     caption = (
         f"The floor of |de| in the reaching terms (D-REACH; dotted: the default) on the {PATH}: peak |u| over the run "
         f"(top, log) and RMS_xy (bottom) of {name('proposed')}, one column per placement of the reaching terms, the "
-        f"exponent set by marker, the step filled ({steps[0]:g} s) or hollow ({steps[-1]:g} s); jobs the config check "
+        f"exponent set by marker, the step filled ({steps[0]:g} s) or a hollow ring ({steps[-1]:g} s; "
+        "a filled marker inside its ring: the two steps agree); jobs the config check "
         f"rejects (gain x step >= 1) in the strip above each panel ({fixed_text(df)}). Finding: {text}"
     )
     return StudySummary(fig, caption, claim=claim)

@@ -14,7 +14,7 @@ import pandas as pd  # noqa: E402
 from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator  # noqa: E402
 
 from ...paper import STRATEGIES  # noqa: E402
-from ...style import DEFAULT, FAILED, MUTED, WIDTH, colour, name, plot, top_legend  # noqa: E402
+from ...style import DEFAULT, FAILED, LOST, MUTED, WIDTH, colour, name, plot, top_legend  # noqa: E402
 
 METRIC_LABEL = {"RMS_xy": "RMS$_{xy}$ [m]", "RMS_theta": r"RMS$_\theta$ [rad]"}
 
@@ -61,26 +61,41 @@ def grid(nrows: int, ncols: int, height: float, sharey: bool = False, **kw):
 
 
 NONE = {"diverged": "none diverged", "never settled": "every run settled", "rejected": "none rejected"}
+LOST_WHAT = "left the path"
 
 
-def failure_strip(strip, failed: dict[str, list], what: str = "diverged", first: bool = True, rows=None) -> None:
+def failure_strip(
+    strip, failed: dict[str, list], what: str = "diverged", first: bool = True, rows=None, lost=None
+) -> None:
     """Crosses at the x of each failed run, in the strip's row of its strategy (``rows``: the study's
-    strategies, default the paper's three); a number beside a cross that stands for more than one run;
-    NONE[what] when the panel has none."""
+    strategies, default the paper's three); a number beside a mark that stands for more than one run;
+    NONE[what] when the panel has none.  ``lost``: runs that finished but left the path (LOST_WHAT), as
+    hollow circles half a row above the crosses, so that a cross and a circle at one x stay apart."""
     rows = list(rows or STRATEGIES)
+    lift = 0.22 if lost is not None else 0.0
+    marks = [(failed, FAILED, what, -lift)] + ([(lost, LOST, LOST_WHAT, lift)] if lost is not None else [])
     for k, c in enumerate(rows):
-        xs = pd.Series(failed.get(c, []), dtype=float)
-        if not len(xs):
-            continue
-        counts = xs.value_counts().sort_index()
-        strip.plot(counts.index, np.full(len(counts), k), color=colour(c), **FAILED, label=f"{name(c)}: {what}")
-        for x, n in counts.items():
-            if n > 1:
-                strip.annotate(
-                    f"{n}", (x, k), xytext=(3.5, 0), textcoords="offset points", fontsize=5, va="center", color=MUTED
-                )
-    if not any(len(v) for v in failed.values()):
-        empty = NONE.get(what, f"none {what}")
+        for runs, style, label, dy in marks:
+            xs = pd.Series(runs.get(c, []), dtype=float)
+            if not len(xs):
+                continue
+            counts = xs.value_counts().sort_index()
+            strip.plot(
+                counts.index, np.full(len(counts), k + dy), color=colour(c), **style, label=f"{name(c)}: {label}"
+            )
+            for x, n in counts.items():
+                if n > 1:
+                    strip.annotate(
+                        f"{n}",
+                        (x, k + dy),
+                        xytext=(3.5, 0),
+                        textcoords="offset points",
+                        fontsize=5,
+                        va="center",
+                        color=MUTED,
+                    )
+    if not any(len(v) for runs, *_ in marks for v in runs.values()):
+        empty = NONE.get(what, f"none {what}") + (f", none {LOST_WHAT}" if lost is not None else "")
         strip.text(0.5, 0.5, empty, transform=strip.transAxes, ha="center", va="center", fontsize=5.5, color=MUTED)
     strip.set_ylim(-0.7, len(rows) - 0.3)
     strip.yaxis.set_major_locator(NullLocator())
@@ -90,7 +105,8 @@ def failure_strip(strip, failed: dict[str, list], what: str = "diverged", first:
         strip.spines[side].set_color(MUTED)
         strip.spines[side].set_linewidth(0.4)
     if first:
-        strip.set_ylabel(what, rotation=0, ha="right", va="center", fontsize=6, color=MUTED)
+        label = what if lost is None else f"{what} (x)\n{LOST_WHAT} (o)"
+        strip.set_ylabel(label, rotation=0, ha="right", va="center", fontsize=6, color=MUTED)
 
 
 def lines(ax, strip, df, x, y, by="strategy", logx=False, first=True):

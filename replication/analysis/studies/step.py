@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ...model.paths.square import SquareParams
 from ...paper import STRATEGIES
 from ...style import GUIDE, MUTED, name, plot, top_legend
 from .common import StudySummary, fixed_text
@@ -80,6 +81,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         )
         + f" (at the floor: a change below {AT_FLOOR:g} of the RMS, where no order can be read)"
         + (f" ({len(zero)} changes exactly zero, not drawn)" if zero else "")
+        + _corner_text(ok, sorted(ok[KEY].unique()))
         + f". At the default h = {h0:g} s every RMS_xy is within {100 * at_default:.2g} % of its value at {hmin:g} s."
     )
     caption = (
@@ -88,6 +90,25 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         f"above each panel for runs that diverged ({fixed_text(df)}). Finding: {text}"
     )
     return StudySummary(fig, caption)
+
+
+def _corner_text(ok: pd.DataFrame, steps: list) -> str:
+    """Where the square's corners fall on each step's grid: the heading steps at t = k side / speed, and a
+    step that contains the jump integrates it with an O(h) error (RK4's O(h^5) needs a smooth right-hand
+    side) whose size depends on where in the step the jump falls.  When the offset differs between steps
+    the change need not fall with h (with corners on the grid, at 0.5 m/s, it falls at order 1:
+    tests/test_numerics.py)."""
+    sq = ok[ok.trajectory_name == "square"]
+    if not len(sq):
+        return ""
+    speed = float(sq.speed.iloc[0])
+    every = SquareParams().lap_time(speed) / 4
+    offsets = ", ".join(f"{(every / h) % 1:.2f} at {h:g} s" for h in steps)
+    return (
+        f". The square's corners come every {every:.4g} s (side / speed), off the step grid by a fraction of a "
+        f"step that changes with h ({offsets}); a step that contains a corner's jump has a first-order error "
+        f"whose size depends on where in the step the jump falls, and the square's changes need not fall with h"
+    )
 
 
 def _order_text(order: float | None) -> str:
