@@ -66,6 +66,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     for a in axes.flat:
         a.set_xticks(rates, [f"{r:g}" for r in rates], rotation=90)
         a.xaxis.set_minor_formatter(NullFormatter())
+        a.set_xlim(rates[0] / 1.3, rates[-1] * 1.8)  # room right of the fastest rate for the strip's counts
     top_legend(fig, list(axes.flat) + list(strips.flat), ncol=4)
     fmt = lambda r: "never (not even 10 kHz)" if r is None else f"{r:g} Hz"  # noqa: E731
     parts = [
