@@ -146,9 +146,12 @@ $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_bes
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
 # ---- figures (issue 17): the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----
-# The voltage figures draw the 54 table runs recorded every 1 ms (the same runs: checked on loading); the
-# numerical floor of the error figures comes from the same runs at h/2 (replication/reporting/floors.py).
+# The voltage figures draw the 54 table runs recorded every 1 ms (the same runs: checked on loading) and
+# measure the oscillation again in the same runs at h/2, also recorded every 1 ms (is the cycle the law's or
+# the integrator's?); the numerical floor of the error figures comes from the runs at h/2 recorded at 100 Hz
+# (replication/reporting/floors.py).
 FIG_HIRATE := results/hirate_1khz
+FIG_HIRATE_HALF := results/hirate_halfstep
 FIG_HALFSTEP := results/halfstep
 FIG_FLOORS := results/numerical_floor.json
 figures_of = $(foreach n,$(FIGURE_NUMBERS),$(if $(filter %_$(1),$(FIGURE_$(n))),$(call fig,$(n))))
@@ -158,11 +161,14 @@ $(FIG_HIRATE)/.done: $(ALL_CONF) $(SRC_running.batch) | $(WARM)
 $(FIG_HALFSTEP)/.done: $(ALL_CONF) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms sim.step=5e-4 out_dir=$(FIG_HALFSTEP)/runs
 	touch $@
+$(FIG_HIRATE_HALF)/.done: $(ALL_CONF) $(SRC_running.batch) | $(WARM)
+	$(PY) -m $(M).running.batch --experiment rms sim.step=5e-4 sim.record_dt=1e-3 out_dir=$(FIG_HIRATE_HALF)/runs
+	touch $@
 $(FIG_FLOORS): $(RESULTS) $(FIG_HALFSTEP)/.done $(SRC_reporting.floors)
 	$(PY) -m $(M).reporting.floors
-$(call figures_of,control): $(FIG_HIRATE)/.done
+$(call figures_of,control): $(FIG_HIRATE)/.done $(FIG_HIRATE_HALF)/.done
 $(call figures_of,pose_errors) $(call figures_of,velocity_errors): $(FIG_FLOORS)
-REPORT.md: $(FIG_HIRATE)/.done $(FIG_FLOORS)
+REPORT.md: $(FIG_HIRATE)/.done $(FIG_HIRATE_HALF)/.done $(FIG_FLOORS)
 # ---- end of the figures block ----
 
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices (full factorial of conf/reading's factors)

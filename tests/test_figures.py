@@ -1,7 +1,8 @@
 """What Figures 4-18 measure and how they draw it, on synthetic records whose answer is known: the voltage
 oscillation's frequency and amplitude per window, the corners of a reference and the spike and kick there,
 the min-max envelope, the numerical floor of a group of signals, the expanded time axis, the zoom sizes,
-and the failure strip of the study figures."""
+the failure strip of the study figures; the slow swing a window's detrend leaves, the pairing of the windows
+of one run at two steps, how far two paths are apart, and the tight zoom."""
 
 from __future__ import annotations
 
@@ -138,3 +139,55 @@ def test_log_ticks_are_round_and_at_least_two():
     assert round_ticks(0.0018, 0.025) == [0.003, 0.01]
     ticks = round_ticks(0.011, 0.031)  # no round value twice: two values inside the range
     assert len(ticks) == 2 and all(0.011 < t < 0.031 for t in ticks)
+
+
+def test_the_one_period_mean_removes_the_bend_a_quadratic_detrend_leaves():
+    t = np.arange(0, 1, 1e-3)
+    f = 25.0
+    cycle = 0.5 * np.sin(2 * np.pi * f * t)
+    bend = 0.6 * np.sin(2 * np.pi * 1.5 * t)  # the path's own, slower swing: not a quadratic over the window
+    slow, pp_cycle = measure.slow_left(t, cycle + bend, f)
+    assert slow > 0.5, slow
+    assert pp_cycle == pytest.approx(1.0, rel=0.05)
+    # a quadratic trend: next to nothing left of it (the fit itself takes a little of the partial cycles)
+    flat_slow, flat_pp = measure.slow_left(t, cycle + 0.3 * t**2, f)
+    assert flat_slow < 0.05 and flat_pp == pytest.approx(1.0, rel=0.05)
+
+
+def test_windows_are_paired_by_their_mid_time():
+    a = {"t": np.array([5.5, 6.5, 8.5, 9.5])}
+    b = {"t": np.array([5.5, 7.5, 8.5, 9.5])}
+    ia, ib = measure.paired(a, b)
+    assert list(a["t"][ia]) == [5.5, 8.5, 9.5] and list(b["t"][ib]) == [5.5, 8.5, 9.5]
+
+
+class Paths:
+    """A Runs stand-in: straight paths along x, strategy c at lateral offset offsets[c](t)."""
+
+    def __init__(self, offsets):
+        self.t = np.linspace(0, 10, 1001)
+        self.offsets = offsets
+
+    def __call__(self, c, v, neso):
+        t = self.t
+        zero = np.zeros_like(t)
+        return Record(t, x=t, y=self.offsets[c](t), x_ref=t, y_ref=zero)
+
+
+def test_two_paths_are_apart_where_they_part_and_one_line_elsewhere():
+    runs = Paths({"a": lambda t: 0 * t, "b": lambda t: np.where((t >= 2) & (t < 4), 0.02, 0.0)})
+    got = measure.apart(runs, 1.0, False, "a", "b", within=0.01)
+    assert got["max"] == pytest.approx(0.02) and 0.2 <= got["at"] < 0.4
+    assert got["share"] == pytest.approx(0.8, abs=0.01)
+    assert len(got["stretches"]) == 1 and got["stretches"][0] == pytest.approx([0.2, 0.4], abs=0.01)
+
+
+def test_a_tight_zoom_is_sized_on_the_robots_but_the_farthest():
+    from replication.reporting import pathplots
+
+    offsets = {"group2": lambda t: 0 * t + 3e-4, "group1": lambda t: 0 * t - 2e-4, "proposed": lambda t: 0 * t + 0.02}
+    runs = Paths(offsets)
+    assert pathplots.zoom_half_width(runs, 1.0, False, 0.5) == 0.05  # 1.6 x 2 cm, rounded up
+    assert pathplots.zoom_half_width(runs, 1.0, False, 0.5, tight=True) == 0.0005  # 1.6 x 0.3 mm, rounded up
+    assert pathplots.tight_drawn(runs, 1.0, False, 0.5) and pathplots.farthest(runs, 1.0, False, 0.5) == "proposed"
+    assert pathplots.width_text(0.0005) == "1 mm" and pathplots.width_text(0.05) == "10 cm"

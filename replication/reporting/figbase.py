@@ -13,6 +13,7 @@ from ..style import WINDOW
 PANEL = "abcdefghijkl"
 RESULTS = "results/runs"
 HIRATE = "results/hirate_1khz/runs"  # the table runs recorded every 1 ms (make: the figures block)
+HIRATE_HALF = "results/hirate_halfstep/runs"  # the same runs at half the step, recorded every 1 ms
 
 
 class Runs:
@@ -48,6 +49,30 @@ class Runs:
                     if a.metrics != b.metrics or ca != cb:
                         raise SystemExit(
                             f"error: {self.root} holds another run than {other.root} for "
+                            f"{(self.traj, c, v, neso)}: rerun `make figures`"
+                        )
+        return self
+
+    def same_runs_at_another_step(self, other: Runs) -> Runs:
+        """self, once every run of it is checked to be ``other``'s run at another integration step: the same
+        config but for the step, the record interval, the duration rounded to the step and the overrides
+        that set them."""
+
+        def rest(r: SimResult) -> dict:
+            c = {k: v for k, v in r.config.items() if k != "table"}
+            return {
+                **c,
+                "sim": {**c["sim"], "step": None, "record_dt": None},
+                "derived": {**c.get("derived", {}), "duration": None},
+            }
+
+        for c in STRATEGIES:
+            for v in self.speeds():
+                for neso in (False, True):
+                    a, b = self(c, v, neso), other(c, v, neso)
+                    if rest(a) != rest(b) or a.config["sim"]["step"] == b.config["sim"]["step"]:
+                        raise SystemExit(
+                            f"error: {self.root} does not hold {other.root}'s run at another step for "
                             f"{(self.traj, c, v, neso)}: rerun `make figures`"
                         )
         return self

@@ -41,13 +41,26 @@ def dominant_frequency(t, u) -> float:
     return float(k * (f[1] - f[0]))
 
 
+def slow_left(t, u, f: float) -> tuple[float, float]:
+    """(what the quadratic detrend leaves of u's slow part, the cycle's peak-to-peak without it) over the
+    window [same unit as u]: the peak-to-peak of u's moving average over one period 1/f minus the quadratic
+    trend, and of u minus that moving average; both one period clear of the window's ends."""
+    k = max(1, int(round(1 / f / float(np.median(np.diff(t))))))
+    mean = np.convolve(u, np.ones(k) / k, mode="same")
+    inner = slice(k, u.size - k)
+    trend = u - _detrended(t, u)
+    return float(np.ptp((mean - trend)[inner])), float(np.ptp((u - mean)[inner]))
+
+
 def oscillation(r: SimResult, name: str = "u_r") -> dict[str, np.ndarray]:
     """Per window of WIN s after the transient, outside the disturbance window and AFTER_CORNER s clear of
-    each corner: mid time [s], frequency [Hz], peak-to-peak [V] of ``name`` and median |e_y| [m]."""
+    each corner: mid time [s], frequency [Hz], peak-to-peak [V] of ``name`` (about its quadratic trend) and
+    median |e_y| [m]; ``slow`` and ``pp_cycle``: slow_left's two peak-to-peaks (how much of the path's own,
+    slower ``name`` the quadratic detrend leaves in the window, and the peak-to-peak without it)."""
     t, u = r["t"], r[name]
     w = window(r)
     cs = corners(r)
-    out = {"t": [], "f": [], "pp": [], "e_y": []}
+    out = {"t": [], "f": [], "pp": [], "e_y": [], "slow": [], "pp_cycle": []}
     for t0 in np.arange(TRANSIENT, t[-1] - WIN + 1e-9, WIN):
         t1 = t0 + WIN
         if w and t1 > w[0] and t0 < w[1]:
@@ -59,7 +72,17 @@ def oscillation(r: SimResult, name: str = "u_r") -> dict[str, np.ndarray]:
         out["f"].append(dominant_frequency(t[m], u[m]))
         out["pp"].append(float(np.ptp(_detrended(t[m], u[m]))))
         out["e_y"].append(float(np.median(np.abs(r["e_y"][m]))))
+        slow, cycle = slow_left(t[m], u[m], out["f"][-1])
+        out["slow"].append(slow)
+        out["pp_cycle"].append(cycle)
     return {k: np.asarray(v) for k, v in out.items()}
+
+
+def paired(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Indices (ia, ib) of the windows two oscillation() results share (same mid time): the same run at
+    two steps can leave out a different window next to a corner (the corner found one sample apart)."""
+    ia, ib = np.nonzero(np.isclose(a["t"][:, None], b["t"][None, :], rtol=0, atol=1e-6))
+    return ia, ib
 
 
 def crossing_count(r: SimResult, name: str = "u_r", at: float = 0.85) -> float:
@@ -133,3 +156,22 @@ def largest_share(runs, v: float, neso: bool, name: str = "e_y", who: str = "pro
     mine = np.abs(rs[who][name][m])
     others = np.max([np.abs(r[name][m]) for c, r in rs.items() if c != who], axis=0)
     return float(np.mean(mine > others))
+
+
+def apart(runs, v: float, neso: bool, a: str, b: str, within: float, merge: float = 0.05) -> dict:
+    """How far the paths of strategies a and b are apart at the same instant: the share of the run they stay
+    within ``within`` [m] of each other, the largest distance [m] and when (fraction of the run), and the
+    stretches (fractions of the run; gaps shorter than ``merge`` closed) where they are farther apart."""
+    ra, rb = runs(a, v, neso), runs(b, v, neso)
+    d = np.hypot(ra["x"] - rb["x"], ra["y"] - rb["y"])
+    f = ra["t"] / ra["t"][-1]
+    edges = np.flatnonzero(np.diff(np.r_[0, (d >= within).astype(int), 0]))
+    stretches: list[list[float]] = []
+    for s, e in zip(edges[::2], edges[1::2]):
+        lo, hi = float(f[s]), float(f[e - 1])
+        if stretches and lo - stretches[-1][1] < merge:
+            stretches[-1][1] = hi
+        else:
+            stretches.append([lo, hi])
+    k = int(np.argmax(d))
+    return {"share": float(np.mean(d < within)), "max": float(d[k]), "at": float(f[k]), "stretches": stretches}

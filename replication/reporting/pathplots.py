@@ -4,8 +4,10 @@ The start pose is a hollow circle with the heading as a short arrow beside it (n
 half metre, the proposed law's start-up reversal included, stays visible); an arrowhead on the reference
 gives the direction of travel.  Each zoom (ZOOMS) is centred on the reference point at a fraction of the
 run, sized from the data so that the lines separate (the farthest robot at about 1/ZOOM_FILL of the
-half-width), marked on the panel by a numbered square.  Lines are drawn widest first (Group 2 under Group 1
-under the proposed law), so that a path that coincides with another still shows.
+half-width), marked on the panel by a numbered square; a tight zoom at the same point, sized on the robots
+but the farthest, separates the lines that merge in the first.  Lines are drawn widest first (Group 2 under
+Group 1 under the proposed law, each WIDTH_STEP times as wide as the next), so that a path that coincides
+with another still shows on both sides of it.
 """
 
 from __future__ import annotations
@@ -21,15 +23,19 @@ from ..style import INK, WIDTH, plot, top_legend
 from .figbase import PANEL, Runs
 from .measure import distances
 
-# per path: (fraction of the run whose reference point is zoomed, inset box in axes fractions)
+# per path: (fraction of the run whose reference point is zoomed, inset box in axes fractions, tight); a tight
+# zoom is sized on the robots but the farthest from the point (so that lines which merge in the zoom sized on
+# all of them separate) and drawn only in the panels where it is tighter than that zoom
 ZOOMS = {
-    "circle": ((0.5, (0.33, 0.3, 0.34, 0.34)),),
-    "eight": ((0.45, (0.38, 0.64, 0.24, 0.34)),),
-    "square": ((0.25, (0.52, 0.2, 0.29, 0.29)), (0.5, (0.18, 0.2, 0.29, 0.29))),
+    "circle": ((0.5, (0.33, 0.3, 0.34, 0.34), False),),
+    "eight": ((0.45, (0.38, 0.64, 0.24, 0.34), False), (0.45, (0.38, 0.03, 0.24, 0.34), True)),
+    "square": ((0.25, (0.52, 0.2, 0.29, 0.29), False), (0.5, (0.18, 0.2, 0.29, 0.29), False)),
 }
 ZOOM_FILL = 1.6  # half-width of a zoom / the largest distance of a robot from the zoomed reference point
 ZOOM_MIN = 0.005  # [m] smallest half-width (a robot on the reference)
+TIGHT_MIN = 0.0005  # [m] smallest half-width of a tight zoom
 MARK = 0.03  # a zoom narrower than this share of the path's width is marked by a square of fixed size
+WIDTH_STEP = 1.7  # each strategy's path line is this many times as wide as the next one drawn over it
 
 
 def nice_up(x: float) -> float:
@@ -38,13 +44,33 @@ def nice_up(x: float) -> float:
     return next(m * 10.0**k for m in (1, 2, 5, 10) if m * 10.0**k >= x * (1 - 1e-12))
 
 
-def zoom_half_width(runs: Runs, v: float, neso: bool, frac: float) -> float:
-    return nice_up(max(ZOOM_MIN, ZOOM_FILL * max(distances(runs, v, neso, frac).values())))
+def zoom_half_width(runs: Runs, v: float, neso: bool, frac: float, tight: bool = False) -> float:
+    """[m] half-width of a zoom: round, the farthest robot at 1/ZOOM_FILL of it (tight: the farthest but one)."""
+    d = sorted(distances(runs, v, neso, frac).values())
+    if tight:
+        return nice_up(max(TIGHT_MIN, ZOOM_FILL * d[-2]))
+    return nice_up(max(ZOOM_MIN, ZOOM_FILL * d[-1]))
+
+
+def tight_drawn(runs: Runs, v: float, neso: bool, frac: float) -> bool:
+    """Whether a tight zoom at frac is drawn in the panel of (v, neso): only where it is the tighter one."""
+    return zoom_half_width(runs, v, neso, frac, tight=True) < zoom_half_width(runs, v, neso, frac)
+
+
+def width_text(h: float) -> str:
+    """The width 2h of a zoom of half-width h [m], in mm, cm or m."""
+    return f"{2000 * h:g} mm" if h < 0.005 else f"{200 * h:g} cm" if h < 0.5 else f"{2 * h:g} m"
+
+
+def farthest(runs: Runs, v: float, neso: bool, frac: float) -> str:
+    d = distances(runs, v, neso, frac)
+    return max(d, key=d.get)
 
 
 def width_of(c: str) -> float:
-    """Line width of strategy c: widest first in drawing order, so coinciding paths all show."""
-    return 1.0 + 0.4 * (len(STRATEGIES) - 1 - STRATEGIES.index(c))
+    """Line width of strategy c: widest first in drawing order, each WIDTH_STEP times the next one's, so that a
+    path under another it coincides with shows on both sides of it."""
+    return WIDTH_STEP ** (len(STRATEGIES) - 1 - STRATEGIES.index(c))
 
 
 def _draw(target, runs: Runs, v: float, neso: bool):
@@ -80,16 +106,28 @@ def _start(ax, ref) -> None:
     )
 
 
-def _zoom(ax, runs: Runs, v: float, neso: bool, number: int, frac: float, box) -> None:
+def _point(runs: Runs, v: float, neso: bool, frac: float) -> tuple[float, float]:
     ref = runs(STRATEGIES[0], v, neso)
     i = int(frac * (ref["t"].size - 1))
-    cx, cy = ref["x_ref"][i], ref["y_ref"][i]
+    return ref["x_ref"][i], ref["y_ref"][i]
+
+
+def _mark(ax, runs: Runs, v: float, neso: bool, frac: float, numbers: list[int]) -> None:
+    """The square on the panel where the zooms at frac (numbered ``numbers``) are, sized as the widest."""
+    ref = runs(STRATEGIES[0], v, neso)
+    cx, cy = _point(runs, v, neso, frac)
     h = zoom_half_width(runs, v, neso, frac)
     if 2 * h >= MARK * float(np.ptp(ref["x_ref"])):
         ax.add_patch(Rectangle((cx - h, cy - h), 2 * h, 2 * h, fill=False, ec=INK, lw=0.6, zorder=7))
     else:  # too small to see at the panel's scale: a square of fixed size marks where it is
         ax.plot(cx, cy, marker="s", ms=5, mfc="none", mec=INK, mew=0.6, ls="", zorder=7)
-    ax.annotate(f"{number}", (cx, cy), xytext=(4, 4), textcoords="offset points", fontsize=6, zorder=7)
+    label = ", ".join(f"{n}" for n in numbers)
+    ax.annotate(label, (cx, cy), xytext=(4, 4), textcoords="offset points", fontsize=6, zorder=7)
+
+
+def _zoom(ax, runs: Runs, v: float, neso: bool, number: int, frac: float, box, tight: bool) -> None:
+    cx, cy = _point(runs, v, neso, frac)
+    h = zoom_half_width(runs, v, neso, frac, tight)
     ins = ax.inset_axes(box)
     ins.set_in_layout(False)
     _draw(ins, runs, v, neso)
@@ -100,8 +138,7 @@ def _zoom(ax, runs: Runs, v: float, neso: bool, number: int, frac: float, box) -
     ins.set_xticks([])
     ins.set_yticks([])
     ins.grid(False)
-    width = f"{200 * h:g} cm" if h < 0.5 else f"{2 * h:g} m"
-    ins.set_title(f"{number}: {width} wide", fontsize=5.5, pad=1.5)
+    ins.set_title(f"{number}: {width_text(h)} wide", fontsize=5.5, pad=1.5)
 
 
 def paths(runs: Runs, neso: bool):
@@ -112,8 +149,14 @@ def paths(runs: Runs, neso: bool):
         ax.set_title(f"({p}) {v} m/s")
         ax.set_xlabel("x [m]")
         _start(ax, ref)
-        for number, (frac, box) in enumerate(ZOOMS[runs.traj], start=1):
-            _zoom(ax, runs, v, neso, number, frac, box)
+        at: dict[float, list[int]] = {}
+        for number, (frac, box, tight) in enumerate(ZOOMS[runs.traj], start=1):
+            if tight and not tight_drawn(runs, v, neso, frac):
+                continue
+            _zoom(ax, runs, v, neso, number, frac, box, tight)
+            at.setdefault(frac, []).append(number)
+        for frac, numbers in at.items():
+            _mark(ax, runs, v, neso, frac, numbers)
     axes[0].set_ylabel("y [m]")
     top_legend(fig, axes[0], ncol=5)
     return fig

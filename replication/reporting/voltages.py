@@ -4,7 +4,8 @@ checked: figbase.Runs.same_runs_as), with the proposed law's oscillation measure
 (a-f) u_r and u_l of the three strategies (without NESO, with NESO) on linear axes clipped to the operating
 range; a clipped spike is a triangle on the edge; the traces are min-max envelopes over 10 ms, so no peak
 of the band is lost; the proposed law is drawn first, under the baselines.  (g) frequency and (h)
-peak-to-peak of the proposed law's oscillation per 1 s window (measure.oscillation) over the run, (i) the
+peak-to-peak of the proposed law's oscillation per 1 s window (measure.oscillation) over the run, with the
+same runs at half the step on top (small black markers: is the cycle the law's or the integrator's?), (i) the
 peak-to-peak against |e_y| in the same windows, (j) 0.2 s of u_r at 1 kHz with the 100 Hz samples of the
 tables' record.  Paths whose reference has corners: (k) the spike at a corner, (l) the kick that follows.
 """
@@ -104,7 +105,7 @@ def _voltages(fig, runs: Runs):
     return axes
 
 
-def _oscillation_panels(axes, runs: Runs, runs_lo: Runs):
+def _oscillation_panels(axes, runs: Runs, runs_lo: Runs, runs_half: Runs):
     vs = runs.speeds()
     fa, pa, ea, za = axes
     for k, v in enumerate(vs):
@@ -119,6 +120,18 @@ def _oscillation_panels(axes, runs: Runs, runs_lo: Runs):
             plot(fa, x, np.insert(o["f"], gaps, np.nan), "proposed", label=label, **kw)
             plot(pa, x, np.insert(o["pp"], gaps, np.nan), "proposed", label=label, **kw)
             plot(ea, o["e_y"], o["pp"], "proposed", label=label, **{**kw, "lw": 0})
+    for k, v in enumerate(vs):  # the same runs at h/2 on top: small black markers, no line
+        for neso in (False, True):
+            r = runs_half("proposed", v, neso)
+            o = measure.oscillation(r)
+            for a, y in ((fa, o["f"]), (pa, o["pp"])):
+                a.plot(o["t"] / r["t"][-1], y, ls="", marker=FACTOR_MARKERS[k], ms=1.5, mew=0, color=INK, zorder=5)
+    half = runs_half("proposed", vs[0], False).config["sim"]["step"]
+    fa.add_line(
+        plt.Line2D(
+            [], [], ls="", marker="o", ms=2, mew=0, color=INK, label=f"black: the same at h/2 = {1e3 * half:g} ms"
+        )
+    )
     fa.set_ylabel("frequency [Hz]")
     pa.set_ylabel("peak-to-peak [V]")
     ea.set_xscale("log")
@@ -179,21 +192,21 @@ def _corner_panels(axes, runs: Runs):
     ka.set_xlabel("t - corner [s]")
 
 
-def control(runs: Runs, runs_lo: Runs):
+def control(runs: Runs, runs_lo: Runs, runs_half: Runs):
     has_corners = bool(len(measure.corners(runs("proposed", runs.speeds()[-1], False))))
     heights = [4.6, 1.75] + ([1.6] if has_corners else [])
     fig = plt.figure(figsize=(WIDTH, sum(heights) + 0.4), layout="constrained")
     blocks = fig.subfigures(len(heights), 1, height_ratios=heights, hspace=0.02)
     top = _voltages(blocks[0], runs)
     osc = blocks[1].subplots(1, 4, gridspec_kw={"width_ratios": [1, 1, 1, 1.1]})
-    _oscillation_panels(osc, runs, runs_lo)
+    _oscillation_panels(osc, runs, runs_lo, runs_half)
     if has_corners:
         _corner_panels(blocks[2].subplots(1, 2), runs)
     top_legend(fig, [top[0, 0]], ncol=3)
     blocks[1].legend(
         *osc[0].get_legend_handles_labels(),
         loc="outside upper center",
-        ncol=6,
+        ncol=4,
         frameon=False,
         fontsize=6,
         handlelength=1.5,
