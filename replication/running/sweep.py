@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import threading
 from collections import Counter
 from collections.abc import Iterable, Iterator
@@ -201,15 +202,21 @@ def _cell_names() -> frozenset[str]:
     )
 
 
-def is_table_cell(folder: str | Path) -> bool:
-    """Whether ``folder`` is a table cell's folder (``results/runs/<cell>``, the working folder's or the
-    repository's), which only the table runner writes (Tables 3-8 and Figures 4-18 read it)."""
+@lru_cache(maxsize=8)
+def _table_roots(cwd: str) -> frozenset[Path]:
+    """The table cells' folder from the working folder ``cwd`` and the repository's, resolved: conf/config.yaml
+    parsed once per working folder rather than twice for every job of a sweep."""
     from ..engine.result import table_root
     from ..layout import ROOT
 
+    return frozenset({(Path(cwd) / table_root()).resolve(), (ROOT / table_root()).resolve()})
+
+
+def is_table_cell(folder: str | Path) -> bool:
+    """Whether ``folder`` is a table cell's folder (``results/runs/<cell>``, the working folder's or the
+    repository's), which only the table runner writes (Tables 3-8 and Figures 4-18 read it)."""
     folder = Path(folder).resolve()
-    roots = {table_root().resolve(), (ROOT / table_root()).resolve()}
-    return folder.parent in roots and folder.name in _cell_names()
+    return folder.parent in _table_roots(os.getcwd()) and folder.name in _cell_names()
 
 
 def table_cell_message(folder: Path, overrides: list[str]) -> str:
