@@ -5,8 +5,10 @@ values (band.FAMILIES: the whole-run RMS, the RMS after convergence, the RMS in 
 
     step_err  max over the cells of |F(h) - F(h_ref)| / |F(h_ref)|, h the reading's step and h_ref = h/8: the
               measured difference from a converged reference step (the default reading: all 54 cells from
-              the convergence study's ladder; a reading with its own step, the digital one: a sample of
-              cells); the other readings carry the default's (they share its step and integrator)
+              the convergence study's ladder, RK4; a reading with its own step or integrator, the digital one
+              (the exponential integrator at its sample period): a sample of cells, the ladder refining its
+              own integrator's step); the other readings carry the default's (they share its step and
+              integrator)
     step_cell the cell where it is largest (path strategy speed NESO)
     order     the median convergence order log2(|F(h) - F(h/2)| / |F(h/2) - F(h/4)|) where the ladder has it
     seed_err  twice the largest relative standard deviation over seeds of a cell: the default reading from the
@@ -96,7 +98,12 @@ def seed_spread(rows: pd.DataFrame) -> dict[str, tuple[float, int, str]]:
 
 def _rows_of(keys: list[tuple], params: list[RunParams], label: str) -> pd.DataFrame:
     feats = features_of(params, label=label)
-    return pd.DataFrame([dict(zip(KEY, k), seed=p.seed, step=p.sim.step, **f) for k, p, f in zip(keys, params, feats)])
+    return pd.DataFrame(
+        [
+            dict(zip(KEY, k), seed=p.seed, step=p.sim.step, integrator=p.sim.integrator, **f)
+            for k, p, f in zip(keys, params, feats)
+        ]
+    )
 
 
 def _runs(sets: list[list[str]], label: str) -> pd.DataFrame:
@@ -113,7 +120,7 @@ def steered_seed_runs(sets: list[list[str]], label: str) -> pd.DataFrame:
     steered = [(k, p) for c in compose_all(sets) if (p := RunParams.from_cfg(c)) != base[(k := cell_key(c))]]
     runs = [(k, dataclasses.replace(p, seed=s)) for k, p in steered for s in SEEDS]
     if not runs:
-        return pd.DataFrame(columns=[*KEY, "seed", "step"])
+        return pd.DataFrame(columns=[*KEY, "seed", "step", "integrator"])
     return _rows_of([k for k, _ in runs], [p for _, p in runs], label)
 
 
@@ -147,6 +154,7 @@ def bands(readings: list[str]) -> pd.DataFrame:
     """One row per reading and family: the step error and the seed spread (see the module docstring)."""
     conv = pd.read_csv(CONVERGENCE_CSV)
     h0 = float(conv.loc[conv.default, "step"].iloc[0])
+    i0 = RunParams.from_cfg(compose_all([[]])[0]).sim.integrator  # the default's, the convergence study's
     default_step = step_error(conv, h0)
     mc = pd.read_csv(MONTECARLO_CSV)  # the cell from each run's config, not from its swept values
     mc = mc.drop(columns=[c for c in ("trajectory", "neso") if c in mc]).rename(
@@ -164,8 +172,11 @@ def bands(readings: list[str]) -> pd.DataFrame:
         wide = {f: max(seed[f], default_seed[f], key=lambda t: t[0]) for f in FAMILIES}
         seed = {f: (wide[f][0], min(seed[f][1], default_seed[f][1]), wide[f][2]) for f in FAMILIES}
         h = float(runs.step.iloc[0]) if len(runs) else h0
+        integrator = str(runs.integrator.iloc[0]) if len(runs) else i0
         step = default_step
-        if not math.isclose(h, h0):  # its own step and integrator (the digital reading): its own step error
+        # its own step or integrator (the digital reading: the exponential integrator at the 1 ms sample period,
+        # the default's step but not its integrator): its own step error, the ladder refining that integrator
+        if not math.isclose(h, h0) or integrator != i0:
             # a sample of its cells (the middle speed, NESO on): a ladder down to h/8 of all 54 would cost more
             # than the rest of the build
             keyed = [(o, cell_key(c)) for o, c in zip(rs, compose_all(rs))]
