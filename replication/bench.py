@@ -142,9 +142,9 @@ def _port_ratio(reps: int = 3) -> float:
 
 
 def _digital_ratio(reps: int = 2) -> float:
-    """The 18 circle cells of reading=digital_1khz (1 kHz controller): RK4 at its 0.1 ms step against the
-    exponential integrator at the 1 ms sample period (sim.integrator=exponential), the compiled loops
-    alone, best of ``reps``; prints both, the speed-up and the largest relative change of RMS."""
+    """The 18 circle cells of reading=digital_1khz (1 kHz controller): RK4 at the 0.1 ms step it needs against
+    the exponential integrator at the 1 ms sample period (the reading's own: sim.integrator=exponential), the
+    compiled loops alone, best of ``reps``; prints both, the speed-up and the largest relative change of RMS."""
     from .engine.exponential import step_table
     from .engine.params import RunParams
     from .engine.simulation import integrate, integrate_exponential
@@ -152,7 +152,10 @@ def _digital_ratio(reps: int = 2) -> float:
 
     ov = table_overrides(["reading=digital_1khz"], experiment="circle")
     jobs = {"rk4": [], "exponential": []}
-    for tag, extra in (("rk4", []), ("exponential", ["sim.step=1e-3", "sim.integrator=exponential"])):
+    for tag, extra in (
+        ("rk4", ["sim.step=1e-4", "sim.integrator=rk4"]),
+        ("exponential", ["sim.step=1e-3", "sim.integrator=exponential"]),
+    ):
         for c in compose_all([o + extra for o in ov]):
             p = RunParams.from_cfg(c)
             n, args = _integrate_args(p)

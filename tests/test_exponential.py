@@ -153,11 +153,11 @@ def test_at_the_sample_period_it_is_as_close_to_the_converged_reference_as_rk4_a
     2.5e-5 s: it is at least as close to the 2.5e-5 run as the 0.1 ms reference is (measured: 1e-6 against
     3e-4 to 5e-4), so it agrees with the 0.1 ms reference within that reference's own step error."""
     base = ["trajectory=circle", "speed_level=1", "neso=true", "sim.laps=0.5", *cell]
-    ts = params(*base, "sim.step=2.5e-5").digital.sample_time
+    ts = params(*base, "sim.step=2.5e-5", "sim.integrator=rk4").digital.sample_time
     rms = {}
-    for tag, extra in (
-        ("fine", ["sim.step=2.5e-5"]),
-        ("rk4", ["sim.step=1e-4"]),
+    for tag, extra in (  # the integrator named in each: the digital reading's own is the exponential one
+        ("fine", ["sim.step=2.5e-5", "sim.integrator=rk4"]),
+        ("rk4", ["sim.step=1e-4", "sim.integrator=rk4"]),
         ("exp", [f"sim.step={ts}", "sim.integrator=exponential"]),
     ):
         rms[tag] = np.array([run_params(params(*base, *extra)).metrics[k] for k in ("RMS_xy", "RMS_theta")])
@@ -166,3 +166,29 @@ def test_at_the_sample_period_it_is_as_close_to_the_converged_reference_as_rk4_a
     assert 1e-5 < band < 1e-3, f"not a converging cell: the RK4 ladder moves RMS by {band:.2e}"
     assert err <= max(band, 2e-6), (err, band)
     assert np.abs(rms["exp"] / rms["rk4"] - 1).max() <= 2 * band
+
+
+def study_sample_times() -> list[float]:
+    """The sample times the digital study sweeps (conf/study/digital.yaml)."""
+    import yaml
+
+    from replication.layout import CONF_DIR
+
+    study = yaml.safe_load((CONF_DIR / "study" / "digital.yaml").read_text())
+    return [float(t) for t in str(study["hydra"]["sweeper"]["params"]["digital.sample_time"]).split(",")]
+
+
+def test_the_digital_targets_run_the_exponential_integrator_at_the_sample_period():
+    """`make digital` (reading=digital_1khz, every one of its 54 cells) and every sample time of the digital
+    study integrate with the exponential integrator at the run's own sample period, not RK4 at 0.1 ms (the
+    sample period divides the record interval: the step check passes)."""
+    from replication.running.compose import table_overrides
+
+    reading = [RunParams.from_cfg(c) for c in compose_all(table_overrides(["reading=digital_1khz"]))]
+    study = [params("+study=digital", f"digital.sample_time={ts}") for ts in study_sample_times()]
+    assert len(reading) == 54 and len(study) == 7
+    for p in reading + study:
+        assert p.sim.integrator == "exponential"
+        assert p.sim.step == p.digital.sample_time
+    assert {p.sim.step for p in reading} == {1e-3}
+    assert sorted(p.sim.step for p in study) == sorted(study_sample_times())

@@ -2,15 +2,17 @@
 # Would it work on the robot?  The three strategies on the three paths at the middle speed, NESO on, with a
 # digital controller: sample rate 10 kHz down to 100 Hz, three sources of dV/dt (measured acceleration, the
 # NESO's x2^, a filtered difference of the encoder velocity), two sensor sets (exact; Qbot 2 encoders and
-# pose noise) and the voltage unlimited or at the +-12 V supply.  The plant is integrated at 1e-4 s, which
-# every sample time is a multiple of (and which the step check requires with a voltage limit).
+# pose noise) and the voltage unlimited or at the +-12 V supply.  Every run integrates the plant at its own
+# sample period with the exponential integrator (engine/exponential.py: the electrical part, the body and the
+# driver solved exactly under the zero-order hold; RK4 would need a step below 0.19 ms there).
 defaults:
   - /study_defaults
   - _self_
 
 study_title: "Digital implementation: sample rate, dV/dt source, sensing"
 sim:
-  step: 1.0e-4
+  step: ${digital.sample_time}
+  integrator: exponential
 hydra:
   sweeper:
     params:

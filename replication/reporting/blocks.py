@@ -14,9 +14,11 @@ import pandas as pd
 from ..analysis.band import FAMILIES, PAPER_BAND
 from ..analysis.claims import CLAIMS, EXPECTED, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from ..analysis.readings import DECIDES, FACTORS, MATCH_RATIO, common, deciding, flipped, ranked
+from ..engine.result import load_cell
 from ..layout import studies, study_title
 from ..paper import FIGURES, STRATEGIES, STRATEGY_LABEL, TABLES, figure_stem
 from ..paper import N_CELL_METRICS as N
+from ..paper import cells as table_cells
 from .captions import caption
 
 # the strategies as the report's prose names them (the proposed law is the paper's "This Paper")
@@ -376,9 +378,13 @@ def digital_block() -> str:
     )
     links = ", ".join(f"[Table {n}](tables/digital_1khz/table{n}.md)" for n in sorted(TABLES.values()))
     B = pd.read_csv("results/bands.csv").set_index(["reading", "family"]).loc[("digital_1khz", "RMS")]
+    sim = load_cell("results/digital_1khz/runs", *table_cells()[0]).config["sim"]  # the runs' step and integrator
+    if not np.isclose(B.step, sim["step"], rtol=1e-9, atol=0):
+        raise SystemExit(f"error: results/bands.csv has the digital band at h = {B.step:g} s, not its runs' h")
     ties = int((D.loc[[c.id for c in CLAIMS], "verdict"] == "tie").sum())
     lines += [
         "",
+        f"The profile's runs: h = {sim['step']:g} s, the {sim.get('integrator', 'rk4')} integrator. "
         f"The profile's own band (section 4): step error {pct(B.step_err)} against h/8 (largest at {B.step_cell}; "
         f"order {B.order:.2f}) and seed spread {pct(B.seed_err)} (largest at {B.seed_cell}): these runs are not "
         f"reproducible to better than that, so {ties} of the {len(CLAIMS)} verdicts are ties. "

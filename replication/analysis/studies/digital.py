@@ -93,12 +93,16 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         + "."
     )
     n_ok = int(base.sum())
+    # the step of every finished run is its own sample period: the exponential integrator's (RK4's step check
+    # refuses a step above 0.19 ms with the voltages held), so no single h is fixed
+    at_rate = bool(len(ok)) and bool(((ok.h - ok[ts]).abs() <= 1e-12 * ok[ts]).all())
+    step = "; h = the sample period, the exponential integrator" if at_rate else ""
     caption = (
         "Worst RMS_xy over the paths of each strategy with a sampled (digital) controller, relative to its run at "
         f"the fastest rate ({1 / ok[ts].min():g} Hz) with exact sensing, measured dV/dt and no voltage limit ({n_ok} "
         "reference runs), against the sample rate (log-log); rows: sensing (ideal, Qbot 2 encoders and pose noise) x "
         "voltage limit, columns: the source of dV/dt; a rate is drawn only where every path finished, the runs that "
         f"diverged are in the strip above each panel; dashed: {DEGRADE:g}x, where a strategy stops tracking "
-        f"({fixed_text(df)}). Finding: {text}"
+        f"({fixed_text(df)}{step}). Finding: {text}"
     )
     return StudySummary(fig, caption)
