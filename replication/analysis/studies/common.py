@@ -66,6 +66,10 @@ def pt_features(res: SimResult) -> dict:
     }
 
 
+def _scalar(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
 def excursion(s: dict) -> dict:
     """How far a run strayed: the largest and the final position error [m], the largest |v| [m/s], and the
     path's half extent R [m] (half the larger side of the reference's bounding box: the circle's radius).
@@ -96,6 +100,8 @@ def collect(folder: Path) -> pd.DataFrame:
                 "reason": "",
                 **_swept_values(swept),
                 "trajectory_name": res.config["trajectory"]["name"],
+                # the path's scalar parameters (the square's side, the circle's radius, ...) as trajectory.<key>
+                **{f"trajectory.{k}": v for k, v in res.config["trajectory"].items() if _scalar(v)},
                 "strategy": res.config["controller"]["name"],
                 "speed": res.config["speed"],
                 "neso_on": res.config["neso"],

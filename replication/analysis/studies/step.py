@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...model.paths.square import SquareParams
 from ...paper import STRATEGIES
 from ...style import GUIDE, MUTED, name, plot, top_legend
 from .common import StudySummary, fixed_text
@@ -101,8 +100,7 @@ def _corner_text(ok: pd.DataFrame, steps: list) -> str:
     sq = ok[ok.trajectory_name == "square"]
     if not len(sq):
         return ""
-    speed = float(sq.speed.iloc[0])
-    every = SquareParams().lap_time(speed) / 4
+    every = float(sq["trajectory.side"].iloc[0] / sq.speed.iloc[0])
     offsets = ", ".join(f"{(every / h) % 1:.2f} at {h:g} s" for h in steps)
     return (
         f". The square's corners come every {every:.4g} s (side / speed), off the step grid by a fraction of a "
