@@ -115,7 +115,8 @@ $(call fig,$(1)) &: $(RUNS_$(FIGURE_PATH_$(1))) $(SRC_reporting.figures)
 endef
 $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 
-# every configuration a run can read (the studies and launchers have their own rules; best_fit.yaml is an output)
+# every configuration a run can read, for the targets that compose any reading (the bands, the search, the
+# sensitivity); the others depend on what their compositions read (CONF_*, replication/make.py conf_reads)
 ALL_CONF := $(filter-out $(GENERATED_CONF) conf/study/% conf/hydra/%,$(wildcard conf/*.yaml conf/*/*.yaml conf/*/*/*.yaml))
 # The ledgers' tie bands, measured per reading: the step error against h/8 (the convergence study), the seed
 # spread (the Monte Carlo study and seed runs of the other readings); best_fit's after the search writes it.
@@ -131,13 +132,13 @@ results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
 # after the search (order only): most of its runs are the search's, found in the run store
 results/sensitivity.csv results/sensitivity_features.csv &: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BANDS) | $(WARM) results/readings.csv
 	$(PY) -m $(M).analysis.sensitivity
-results/convergence.csv: $(SRC_analysis.convergence) $(ALL_CONF) | $(WARM)
+results/convergence.csv: $(SRC_analysis.convergence) $(CONF_TABLE) | $(WARM)
 	@echo "[make] the step convergence study: the 54 table runs at 5 steps (about 85 s on 2 cores)"
 	$(PY) -m $(M).analysis.convergence
 
 # the paper's 54 runs under the embedded setting of conf/reading/digital_1khz.yaml (REPORT section 12)
 digital: $(DIGITAL)/claims.csv $(DIGITAL_TABLES) ## The 54 table runs with a 1 kHz controller, Qbot 2 sensing, +-12 V (reading=digital_1khz)
-$(DIGITAL)/.done: conf/reading/digital_1khz.yaml conf/sensing/qbot2.yaml $(ALL_CONF) $(SRC_running.batch) | $(WARM)
+$(DIGITAL)/.done: $(CONF_DIGITAL) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms reading=digital_1khz out_dir=$(DIGITAL)/runs
 	touch $@
 $(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(BANDS)
@@ -155,13 +156,13 @@ FIG_HIRATE_HALF := results/hirate_halfstep
 FIG_HALFSTEP := results/halfstep
 FIG_FLOORS := results/numerical_floor.json
 figures_of = $(foreach n,$(FIGURE_NUMBERS),$(if $(filter %_$(1),$(FIGURE_$(n))),$(call fig,$(n))))
-$(FIG_HIRATE)/.done: $(ALL_CONF) $(SRC_running.batch) | $(WARM)
+$(FIG_HIRATE)/.done: $(CONF_TABLE) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms sim.record_dt=1e-3 out_dir=$(FIG_HIRATE)/runs
 	touch $@
-$(FIG_HALFSTEP)/.done: $(ALL_CONF) $(SRC_running.batch) | $(WARM)
+$(FIG_HALFSTEP)/.done: $(CONF_TABLE) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms sim.step=5e-4 out_dir=$(FIG_HALFSTEP)/runs
 	touch $@
-$(FIG_HIRATE_HALF)/.done: $(ALL_CONF) $(SRC_running.batch) | $(WARM)
+$(FIG_HIRATE_HALF)/.done: $(CONF_TABLE) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms sim.step=5e-4 sim.record_dt=1e-3 out_dir=$(FIG_HIRATE_HALF)/runs
 	touch $@
 $(FIG_FLOORS): $(RESULTS) $(FIG_HALFSTEP)/.done $(SRC_reporting.floors)
@@ -196,7 +197,7 @@ ablations: studies report ## The studies and the REPORT.md sections they fill (L
 # slurm on a cluster), into a fresh folder that replaces the study's folder only when the sweep is complete:
 # an interrupted rerun leaves the previous complete study in place, and no job of an older definition stays.
 define study_rule
-results/ablations/$(1)/.done: conf/study/$(1).yaml conf/study_defaults.yaml $(wildcard conf/hydra/launcher/$(LAUNCHER).yaml) $(ALL_CONF) $(SRC_running.simulate) | $(WARM)
+results/ablations/$(1)/.done: $(CONF_study_$(1)) $(wildcard conf/hydra/launcher/$(LAUNCHER).yaml) $(SRC_running.simulate) | $(WARM)
 	rm -rf results/ablations/.$(1).new
 	time $(PY) -m $(M).running.simulate -m +study=$(1) hydra/launcher=$(LAUNCHER) hydra.sweep.dir=results/ablations/.$(1).new \
 	  || [ $$$$? -eq 3 ]  # 3: some jobs failed, by design

@@ -3,16 +3,87 @@ list: the strategies, paths, run files, figures, studies, the compilation cache 
 source files (found from its import statements).
 
     python -m replication make      # what the Makefile includes (.build/targets.mk)
+
+A target that runs configs depends on the conf/ files their compositions read (Hydra's own defaults lists:
+``conf_reads``), not on every file of conf/: an edit of conf/reading/digital_1khz.yaml reruns what reads that
+reading, not the 11 studies.
 """
 
 from __future__ import annotations
 
+import itertools
 import sys
 
 from .engine.result import run_name
 from .imports import module_file, modules, sources
 from .layout import studies
 from .paper import FIGURES, NESO, PATHS, STRATEGIES, TABLES, figure_stem, speeds
+
+
+def conf_reads(override_sets) -> list[str]:
+    """The conf/ files (paths relative to the project) that the compositions of ``override_sets`` read:
+    the union of Hydra's defaults lists (every config it loads, nested ones included), kept where a file
+    exists (the dataclass defaults of running/compose.py register_defaults are not files)."""
+    from hydra import initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+    from hydra.types import RunMode
+
+    from .layout import CONF_DIR, ROOT
+    from .running.compose import register_defaults
+
+    register_defaults()
+    found = {CONF_DIR / "config.yaml"}
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        loader = GlobalHydra.instance().config_loader()
+        for overrides in override_sets:
+            for d in loader.compute_defaults_list("config", list(overrides), RunMode.MULTIRUN).defaults:
+                found.add(CONF_DIR / f"{d.config_path}.yaml")
+    GlobalHydra.instance().clear()
+    return sorted(str(f.relative_to(ROOT)) for f in found if f.is_file())
+
+
+def sweep_combinations(group: str, name: str) -> list[list[str]]:
+    """One override set per combination of the config-group values that conf/<group>/<name>.yaml sweeps
+    (its other swept keys do not change which files are read), each starting with +<group>=<name>."""
+    from hydra import compose, initialize_config_dir
+    from hydra.core.global_hydra import GlobalHydra
+
+    from .layout import CONF_DIR
+    from .running.compose import register_defaults, sweep_values
+
+    register_defaults()
+    GlobalHydra.instance().clear()
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
+        cfg = compose("config", overrides=[f"+{group}={name}"], return_hydra_config=True)
+        params = cfg.hydra.sweeper.params or {}
+        groups = {k: sweep_values(k, str(v)) for k, v in params.items() if (CONF_DIR / k.lstrip("+~")).is_dir()}
+    GlobalHydra.instance().clear()
+    return [
+        [f"+{group}={name}", *(f"{k}={v}" for k, v in zip(groups, values))]
+        for values in itertools.product(*groups.values())
+    ]
+
+
+def conf_variables() -> list[str]:
+    """CONF_TABLE: what the 54 table runs read (Section 4.4's experiments, every controller and path; also
+    what the convergence study and the figure runs read); CONF_DIGITAL: the same under reading=digital_1khz;
+    CONF_study_<s>: what a study's jobs read."""
+    from .layout import CONF_DIR
+
+    runs = [
+        str(e)
+        for e in __import__("yaml").safe_load((CONF_DIR / "experiment" / "rms.yaml").read_text())["experiment_runs"]
+    ]
+    table = [o for e in runs for o in sweep_combinations("experiment", e)]
+    rms = "conf/experiment/rms.yaml"
+    lines = [
+        f"CONF_TABLE := {' '.join([rms, *conf_reads(table)])}",
+        f"CONF_DIGITAL := {' '.join([rms, *conf_reads([[*o, 'reading=digital_1khz'] for o in table])])}",
+    ]
+    for s in studies():
+        lines.append(f"CONF_study_{s} := {' '.join(conf_reads(sweep_combinations('study', s)))}")
+    return lines
 
 
 def make_variables() -> str:
@@ -44,6 +115,7 @@ def make_variables() -> str:
         lines.append(f"FIGURE_{n:02d} := {figure_stem(n)}")
         lines.append(f"FIGURE_PATH_{n:02d} := {p}")
     lines.append("TABLE_NUMBERS := " + " ".join(str(n) for n in sorted(TABLES.values())))
+    lines += conf_variables()
     return "\n".join(lines) + "\n"
 
 

@@ -84,3 +84,39 @@ def test_every_target_is_precious_and_none_is_deleted_on_error(tmp_path):
     }
     assert len(targets) > 50, sorted(targets)[:10]
     assert targets <= precious, f"committed targets make may delete on Ctrl-C: {sorted(targets - precious)[:10]}"
+
+
+def _all_up_to_date(tmp: Path) -> None:
+    """Every target of `make all` marked up to date without running it (make -t; the stamps' folders first)."""
+    for line in _make(tmp, "-t", "-n", "all").stdout.splitlines():
+        if line.startswith("touch "):
+            (tmp / line.split(maxsplit=1)[1]).parent.mkdir(parents=True, exist_ok=True)
+    touched = _make(tmp, "-t", "all")
+    assert touched.returncode == 0, touched.stderr[-2000:]
+    left = [x for x in _make(tmp, "-n", "all").stdout.splitlines() if ".venv/bin/python" in x]
+    assert not left, left[:5]
+
+
+def _would_run(tmp: Path, edited: str) -> str:
+    """The recipes `make all` would run after an edit of ``edited`` (make -n -W: as if it were newer)."""
+    return "\n".join(x for x in _make(tmp, "-n", "-W", edited, "all").stdout.splitlines() if ".venv/bin/python" in x)
+
+
+def test_a_config_edit_reruns_what_reads_it_and_nothing_else(tmp_path):
+    """A target depends on the conf files its compositions read (replication/make.py conf_reads): the
+    digital reading's file reruns the digital runs and the targets that compose every reading (tie bands,
+    search, sensitivity), not a study or the convergence runs; a controller's file reruns every study that
+    runs it; a sensing file only the digital study among the studies."""
+    _tree(tmp_path)
+    _all_up_to_date(tmp_path)
+    digital = _would_run(tmp_path, "conf/reading/digital_1khz.yaml")
+    for wanted in ("out_dir=results/digital_1khz", "analysis.errors", "analysis.search", "analysis.sensitivity"):
+        assert wanted in digital, (wanted, digital)
+    for unwanted in ("+study=", "analysis.convergence", "out_dir=results/hirate_1khz"):
+        assert unwanted not in digital, (unwanted, digital)
+    group2 = _would_run(tmp_path, "conf/controller/group2.yaml")
+    ran = set(re.findall(r"\+study=(\w+)", group2))
+    assert {"montecarlo", "digital", "step", "disturbance"} <= ran and "eps" not in ran, (ran, group2)
+    assert "analysis.convergence" in group2, group2
+    sensing = set(re.findall(r"\+study=(\w+)", _would_run(tmp_path, "conf/sensing/qbot2.yaml")))
+    assert sensing == {"digital"}, sensing
