@@ -66,17 +66,13 @@ def sweep_combinations(group: str, name: str) -> list[list[str]]:
 
 
 def conf_variables() -> list[str]:
-    """CONF_TABLE: what the 54 table runs read (Section 4.4's experiments, every controller and path; also
-    what the convergence study and the figure runs read); CONF_DIGITAL: the same under reading=digital_1khz;
-    CONF_study_<s>: what a study's jobs read."""
-    from .layout import CONF_DIR
+    """CONF_TABLE: what the 54 table runs read (also the convergence study's and the figure runs', the same
+    cells; a controller or path that conf/ adds is not among them); CONF_DIGITAL: the same under
+    reading=digital_1khz; CONF_study_<s>: what a study's jobs read."""
+    from .running.compose import table_overrides
 
-    runs = [
-        str(e)
-        for e in __import__("yaml").safe_load((CONF_DIR / "experiment" / "rms.yaml").read_text())["experiment_runs"]
-    ]
-    table = [o for e in runs for o in sweep_combinations("experiment", e)]
-    rms = "conf/experiment/rms.yaml"
+    table = table_overrides()
+    rms = "conf/experiment/rms.yaml"  # read by the batch runner for its list of experiments
     lines = [
         f"CONF_TABLE := {' '.join([rms, *conf_reads(table)])}",
         f"CONF_DIGITAL := {' '.join([rms, *conf_reads([[*o, 'reading=digital_1khz'] for o in table])])}",

@@ -124,8 +124,9 @@ def trees(tmp_path_factory):
 
 
 def _make_lists(text: str) -> list[str]:
-    """The Make variables of the paper's comparison (not the source lists or the cache folder)."""
-    return [line for line in text.splitlines() if not line.startswith(("SRC_", "CACHE_DIR"))]
+    """The Make variables of the paper's comparison (not the source lists, the cache folder or the config files
+    of the studies, which run every controller and so read a new one's file)."""
+    return [line for line in text.splitlines() if not line.startswith(("SRC_", "CACHE_DIR", "CONF_study_"))]
 
 
 @pytest.mark.slow
