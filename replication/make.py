@@ -23,15 +23,14 @@ from .paper import FIGURES, NESO, PATHS, STRATEGIES, TABLES, figure_stem, speeds
 def conf_reads(override_sets) -> list[str]:
     """The conf/ files (paths relative to the project) that the compositions of ``override_sets`` read:
     the union of Hydra's defaults lists (every config it loads, nested ones included), kept where a file
-    exists (the dataclass defaults of running/compose.py register_defaults are not files)."""
+    exists (the dataclass defaults that running/compose.py registers on import are not files)."""
     from hydra import initialize_config_dir
     from hydra.core.global_hydra import GlobalHydra
     from hydra.types import RunMode
 
     from .layout import CONF_DIR, ROOT
-    from .running.compose import register_defaults
+    from .running import compose  # noqa: F401  (registers the dataclass defaults the compositions start from)
 
-    register_defaults()
     found = {CONF_DIR / "config.yaml"}
     GlobalHydra.instance().clear()
     with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
@@ -46,19 +45,11 @@ def conf_reads(override_sets) -> list[str]:
 def sweep_combinations(group: str, name: str) -> list[list[str]]:
     """One override set per combination of the config-group values that conf/<group>/<name>.yaml sweeps
     (its other swept keys do not change which files are read), each starting with +<group>=<name>."""
-    from hydra import compose, initialize_config_dir
-    from hydra.core.global_hydra import GlobalHydra
-
     from .layout import CONF_DIR
-    from .running.compose import register_defaults, sweep_values
+    from .running.compose import _sweep
 
-    register_defaults()
-    GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose("config", overrides=[f"+{group}={name}"], return_hydra_config=True)
-        params = cfg.hydra.sweeper.params or {}
-        groups = {k: sweep_values(k, str(v)) for k, v in params.items() if (CONF_DIR / k.lstrip("+~")).is_dir()}
-    GlobalHydra.instance().clear()
+    grid = _sweep(name, (), group)[1]
+    groups = {k: v for k, v in grid.items() if (CONF_DIR / k.lstrip("+~")).is_dir()}
     return [
         [f"+{group}={name}", *(f"{k}={v}" for k, v in zip(groups, values))]
         for values in itertools.product(*groups.values())

@@ -31,51 +31,46 @@ class Runs:
     def speeds(self) -> tuple[float, ...]:
         return speeds(self.traj)
 
-    def same_runs_as(self, other: Runs) -> Runs:
-        """self, once every run of it is checked to be ``other``'s run recorded at another rate: same
-        metrics (computed at every step, whatever the record) and same config but for the record interval."""
+    def _pairs(self, other: Runs):
+        """(cell, self's run, other's run) for every table cell of the path."""
         for c in STRATEGIES:
             for v in self.speeds():
                 for neso in (False, True):
-                    a, b = self(c, v, neso), other(c, v, neso)
-                    # the record interval, and the override that set it (the runner records its overrides)
-                    ca, cb = (
-                        {
-                            **{k: v for k, v in r.config.items() if k != "table"},
-                            "sim": {**r.config["sim"], "record_dt": None},
-                        }
-                        for r in (a, b)
-                    )
-                    if a.metrics != b.metrics or ca != cb:
-                        raise SystemExit(
-                            f"error: {self.root} holds another run than {other.root} for "
-                            f"{(self.traj, c, v, neso)}: rerun `make figures`"
-                        )
+                    yield (self.traj, c, v, neso), self(c, v, neso), other(c, v, neso)
+
+    def same_runs_as(self, other: Runs) -> Runs:
+        """self, once every run of it is checked to be ``other``'s run recorded at another rate: same
+        metrics (computed at every step, whatever the record) and same config but for the record interval."""
+        for cell, a, b in self._pairs(other):
+            # the record interval, and the override that set it (the runner records its overrides)
+            if a.metrics != b.metrics or _config_but(a, ("record_dt",)) != _config_but(b, ("record_dt",)):
+                raise SystemExit(
+                    f"error: {self.root} holds another run than {other.root} for {cell}: rerun `make figures`"
+                )
         return self
 
     def same_runs_at_another_step(self, other: Runs) -> Runs:
         """self, once every run of it is checked to be ``other``'s run at another integration step: the same
         config but for the step, the record interval, the duration rounded to the step and the overrides
         that set them."""
-
-        def rest(r: SimResult) -> dict:
-            c = {k: v for k, v in r.config.items() if k != "table"}
-            return {
-                **c,
-                "sim": {**c["sim"], "step": None, "record_dt": None},
-                "derived": {**c.get("derived", {}), "duration": None},
-            }
-
-        for c in STRATEGIES:
-            for v in self.speeds():
-                for neso in (False, True):
-                    a, b = self(c, v, neso), other(c, v, neso)
-                    if rest(a) != rest(b) or a.config["sim"]["step"] == b.config["sim"]["step"]:
-                        raise SystemExit(
-                            f"error: {self.root} does not hold {other.root}'s run at another step for "
-                            f"{(self.traj, c, v, neso)}: rerun `make figures`"
-                        )
+        but = ("step", "record_dt"), ("duration",)
+        for cell, a, b in self._pairs(other):
+            if _config_but(a, *but) != _config_but(b, *but) or a.config["sim"]["step"] == b.config["sim"]["step"]:
+                raise SystemExit(
+                    f"error: {self.root} does not hold {other.root}'s run at another step for {cell}: "
+                    "rerun `make figures`"
+                )
         return self
+
+
+def _config_but(r: SimResult, sim: tuple = (), derived: tuple = ()) -> dict:
+    """r's config without the table entry (the runner's overrides) and with the named keys of its sim and
+    derived blocks blanked: what two runs of one cell share when they differ only there."""
+    c = {k: v for k, v in r.config.items() if k != "table"}
+    out = {**c, "sim": {**c["sim"], **dict.fromkeys(sim)}}
+    if derived:
+        out["derived"] = {**c.get("derived", {}), **dict.fromkeys(derived)}
+    return out
 
 
 def window(r: SimResult) -> tuple[float, float] | None:
