@@ -98,8 +98,10 @@ _use_cache_dir()
 
 
 def _log_stage(log: str, t0: float) -> None:
-    """At exit of ``python -m replication.<module> ...``: one line (end time, wall seconds since the
-    package was imported, module, arguments) appended to ``log``; what ``make bench`` reads (stages.py)."""
+    """At exit of ``python -m replication.<module> ...``: one line appended to ``log`` (end time, wall seconds
+    since the package was imported, the process's CPU seconds (user + system, all threads), the integration
+    steps and core-seconds of its compiled loops (engine/watch.py TALLY), module, arguments); what ``make
+    bench`` reads (stages.py)."""
     import time
 
     main = getattr(sys.modules.get("__main__"), "__spec__", None)
@@ -107,7 +109,12 @@ def _log_stage(log: str, t0: float) -> None:
     if not name.startswith(__name__ + "."):
         return
     wall = time.perf_counter() - t0
-    line = "\t".join([time.strftime("%Y-%m-%dT%H:%M:%S"), f"{wall:.3f}", name, " ".join(sys.argv[1:])])
+    t = os.times()
+    cpu = t.user + t.system  # this process only: a joblib launcher's workers are not in it
+    tally = getattr(sys.modules.get(f"{__name__}.engine.watch"), "TALLY", None)  # never imported here: no numba
+    steps, sim = (tally.steps, tally.seconds) if tally is not None else (0, 0.0)
+    fields = [time.strftime("%Y-%m-%dT%H:%M:%S"), f"{wall:.3f}", f"{cpu:.3f}", str(steps), f"{sim:.6f}", name]
+    line = "\t".join([*fields, " ".join(sys.argv[1:])])
     try:
         Path(log).parent.mkdir(parents=True, exist_ok=True)
         with open(log, "a") as f:  # one short write in append mode: whole lines from parallel recipes

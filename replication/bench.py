@@ -34,6 +34,7 @@ from .running.batch import run_many
 from .running.compose import compose_all, table_overrides
 
 REF_RUN = ["trajectory=circle", "controller=proposed", "speed=1.0", "neso=true"]
+PORT_TARGET = 0.4  # issue 20: ns per step of the compiled loop at most this fraction of the plain port's
 
 
 def _solve_ivp_run(rtol: float) -> dict:
@@ -100,10 +101,11 @@ def _integrate_args(p) -> tuple[int, tuple]:
     return n, args
 
 
-def _port_ratio(reps: int = 3) -> float:
+def _port_ratio(reps: int = 3) -> tuple[float, float]:
     """ns per RK4 step of integrate() and of the plain port (bench_port.simulate) on the 18 circle cells of
-    Tables 3-8, each timed over all 18 runs, the two alternating within each of ``reps`` rounds (the same
-    load on both); best round of each.  Prints both, their ratio and the issue's target; returns the ratio."""
+        Tables 3-8, each timed over all 18 runs, the two alternating within each of ``reps`` rounds (the same
+        load on both); best round of each.  Prints both, their ratio and the issue's target; returns (the ratio,
+    the port's ns per step)."""
     from . import bench_port
     from .engine.params import RunParams
     from .engine.simulation import integrate
@@ -135,10 +137,15 @@ def _port_ratio(reps: int = 3) -> float:
     ratio = ns_ours / ns_port
     print(
         f"compiled loop vs plain numba port (bench_port.py), {len(jobs)} circle runs, {steps:,} RK4 steps, best of "
-        f"{reps}: ours {ns_ours:.0f} ns/step, port {ns_port:.0f} ns/step, ratio {ratio:.2f} (target <= 0.4: "
-        f"{'met' if ratio <= 0.4 else 'NOT met'}); RMS agree to {worst:.1e} relative"
+        f"{reps}: ours {ns_ours:.0f} ns/step, port {ns_port:.0f} ns/step, ratio {ratio:.2f} (target <= {PORT_TARGET}: "
+        f"{'met' if ratio <= PORT_TARGET else 'NOT met'}); RMS agree to {worst:.1e} relative"
     )
-    return ratio
+    return ratio, ns_port
+
+
+def _floors(ns_port: float) -> dict[str, float]:
+    """The ns per step at which the stage report prints the build's simulation floor besides the measured."""
+    return {f"{PORT_TARGET}x the plain port, issue 20's target": PORT_TARGET * ns_port, "the plain port": ns_port}
 
 
 def _digital_ratio(reps: int = 2) -> float:
@@ -281,9 +288,9 @@ def main(argv: list[str] | None = None) -> int:
     if a.stages:
         return stages.report()
     if a.port:
-        _port_ratio()
+        _, ns_port = _port_ratio()
         _digital_ratio()
-        return 0
+        return stages.report(ns_per_step=_floors(ns_port))
 
     print(f"machine: {os.cpu_count()} cores; numpy {np.__version__}")
     t0 = time.perf_counter()
@@ -295,7 +302,7 @@ def main(argv: list[str] | None = None) -> int:
     t_compile = time.perf_counter() - t0
     print(f"compose 54 configs: {t_compose:.2f} s; first call (compile or cache load): {t_compile:.2f} s")
 
-    _port_ratio()
+    _, ns_port = _port_ratio()
     _digital_ratio()
     _kernel_only(cfgs)
     _composition()
@@ -317,8 +324,7 @@ def main(argv: list[str] | None = None) -> int:
     )
 
     if a.skip_solve_ivp:
-        stages.report()
-        return 0
+        return stages.report(ns_per_step=_floors(ns_port))
     wall_ours, m_ours = _ours([])
     _, m_ref = _ours(["sim.step=6.25e-5"])
     err = lambda m: max(
@@ -360,8 +366,7 @@ def main(argv: list[str] | None = None) -> int:
         f"(<= solve_ivp's {100 * e_ivp:.3f} %: {'yes' if err(m_h) <= e_ivp else 'no'}): "
         f"speed-up {s['wall'] / wall_h:,.0f}x"
     )
-    stages.report()
-    return 0
+    return stages.report(ns_per_step=_floors(ns_port))
 
 
 if __name__ == "__main__":

@@ -3,17 +3,23 @@
 What it measures.  The Makefile exports ``REPLICATION_STAGE_LOG=.build/stages.tsv``; every
 ``python -m replication.<module>`` process a recipe starts appends one line at exit (replication/__init__.py):
 its end time, its wall time from the package's import to exit (interpreter start-up, about 0.05 s, is not
-counted), the module and its arguments.  This module groups the newest line of each distinct command into
-the make stages (runs, digital, studies, search, bands, ...) and prints each stage's summed wall time.
+counted), its CPU seconds, the integration steps and core-seconds spent inside the compiled loops
+(engine/watch.py), the module and its arguments.  This module groups the newest line of each distinct
+command into the make stages (runs, digital, studies, search, bands, ...) and prints each stage's summed
+wall time, CPU time, simulation core-seconds and steps, and the whole build's simulation floor: the
+simulations alone, on the cores given, at the measured ns per step (and at any other ns per step asked).
 Under ``make -j2`` two commands overlap, so the stages' sum exceeds the elapsed time; a stage's figure is
 what it would cost alone on a loaded core pair.  Nothing is rerun: the report is only as fresh as the last
 build that ran the stage (its time is printed), and a stage that make found up to date keeps its old line.
+A line of the older four-column log (no CPU or steps) counts its wall time only.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 LOG = Path(".build/stages.tsv")
@@ -56,34 +62,85 @@ def stage_of(module: str, args: str) -> str:
     return module.removeprefix("replication.")
 
 
-def read(log: Path) -> dict[str, tuple[str, float]]:
-    """The newest (end time, wall seconds) of each distinct command in the log."""
-    newest: dict[str, tuple[str, float]] = {}
+@dataclass(frozen=True)
+class Line:
+    """One command's record: end time, wall and CPU seconds, integration steps, core-seconds in the loops
+    (cpu is NaN on a line of the older log, which had no such columns)."""
+
+    end: str
+    wall: float
+    cpu: float = math.nan
+    steps: int = 0
+    sim: float = 0.0
+
+
+def read(log: Path) -> dict[str, Line]:
+    """The newest record of each distinct command in the log."""
+    newest: dict[str, Line] = {}
     for line in log.read_text().splitlines():
         parts = line.split("\t")
-        if len(parts) != 4:
-            continue  # a line cut by a full disk: skip it
-        end, wall, module, args = parts
+        try:
+            if len(parts) == 7:
+                end, wall, cpu, steps, sim, module, args = parts
+                rec = Line(end, float(wall), float(cpu), int(steps), float(sim))
+            elif len(parts) == 4:
+                end, wall, module, args = parts
+                rec = Line(end, float(wall))
+            else:
+                continue  # a line cut by a full disk: skip it
+        except ValueError:
+            continue
         if module in ("replication.stages", "replication.bench"):
             continue  # the report's own commands
-        newest[f"{module}\t{args}"] = (end, float(wall))
+        newest[f"{module}\t{args}"] = rec
     return newest
 
 
-def report(log: Path = LOG, stream=sys.stdout) -> int:
+def _fmt_steps(n: int) -> str:
+    return f"{n / 1e6:7.1f} M" if n else "      - "
+
+
+def report(log: Path = LOG, stream=sys.stdout, cores: int = 2, ns_per_step: dict[str, float] | None = None) -> int:
+    """Print the stages (see the module docstring); ``ns_per_step`` {label: ns} adds a floor line each."""
     if not log.is_file():
         print(f"stages: no stage log {log} yet (make writes it as its recipes run; run make first)", file=stream)
         return 1
     stages: dict[str, list] = {}
-    for cmd, (end, wall) in read(log).items():
+    for cmd, rec in read(log).items():
         module, args = cmd.split("\t")
-        s = stages.setdefault(stage_of(module, args), [0.0, 0, ""])
-        s[0], s[1], s[2] = s[0] + wall, s[1] + 1, max(s[2], end)
-    total = sum(s[0] for s in stages.values())
-    print(f"make stages, from {log} (newest run of each command; wall time from package import to exit):", file=stream)
-    for name, (wall, n, end) in sorted(stages.items(), key=lambda kv: -kv[1][0]):
-        print(f"  {name:32s} {wall:8.1f} s  {100 * wall / total:5.1f} %  ({n} command(s), last at {end})", file=stream)
-    print(f"  {'sum (overlaps under make -j2)':32s} {total:8.1f} s", file=stream)
+        s = stages.setdefault(stage_of(module, args), [0.0, 0.0, 0, 0.0, 0, ""])
+        s[0], s[1], s[2], s[3] = s[0] + rec.wall, s[1] + rec.cpu, s[2] + rec.steps, s[3] + rec.sim
+        s[4], s[5] = s[4] + 1, max(s[5], rec.end)
+    wall, cpu, steps, sim = (sum(s[i] for s in stages.values()) for i in range(4))
+    print(
+        f"make stages, from {log} (newest run of each command; wall time from package import to exit; CPU of the "
+        "process; steps and core-seconds inside the compiled loops):",
+        file=stream,
+    )
+    print(f"  {'stage':32s} {'wall':>8s} {'CPU':>8s} {'in loops':>9s} {'steps':>9s}", file=stream)
+    for name, (w, c, n, t, k, end) in sorted(stages.items(), key=lambda kv: -kv[1][0]):
+        cpu_s = f"{c:7.1f} s" if math.isfinite(c) else "      - "
+        print(
+            f"  {name:32s} {w:6.1f} s {cpu_s} {t:7.1f} s {_fmt_steps(n)}  {100 * w / wall:5.1f} % of the wall sum "
+            f"({k} command(s), last at {end})",
+            file=stream,
+        )
+    cpu_s = f"{cpu:7.1f} s" if math.isfinite(cpu) else "      - "
+    print(
+        f"  {'sum (overlaps under make -j2)':32s} {wall:6.1f} s {cpu_s} {sim:7.1f} s {_fmt_steps(steps)}", file=stream
+    )
+    if steps:
+        ns = 1e9 * sim / steps
+        share = f" ({100 * sim / cpu:.0f} % of the CPU time)" if math.isfinite(cpu) and cpu > 0 else ""
+        print(
+            f"simulation floor: the compiled loops took {sim:.1f} core-s{share} for {steps:,} steps ({ns:.0f} ns per "
+            f"step); on {cores} cores the simulations alone take at least {sim / cores:.0f} s",
+            file=stream,
+        )
+        for label, target in (ns_per_step or {}).items():
+            print(
+                f"  at {target:.0f} ns per step ({label}): at least {steps * target * 1e-9 / cores:.0f} s", file=stream
+            )
     return 0
 
 

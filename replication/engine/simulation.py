@@ -25,6 +25,7 @@ stops and raises ``SimulationDiverged`` with the time and state.
 from __future__ import annotations
 
 import threading
+import time
 
 import numba as nb
 import numpy as np
@@ -40,7 +41,7 @@ from ..model.sliding_mode import aitsmc, ftnftsmc, ptnftsmc
 from ..model.state import CTRL_END, CTRL_FIRST, N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
 from .exponential import E2, E, P, Q, exact_block, held_input, step_table
 from .params import AITSMC, CLASSICAL, DVDT_DIFFERENCE, DVDT_MEASURED, DVDT_NESO, FTNFTSMC, PTNFTSMC, THEOREM1
-from .watch import NS_PER_STEP, _progress, interruptible_compilation  # noqa: F401  (also imported from here)
+from .watch import NS_PER_STEP, TALLY, _progress, interruptible_compilation  # noqa: F401  (also imported from here)
 
 
 class SimulationDiverged(RuntimeError):
@@ -396,12 +397,14 @@ def run_params(params, label: str = "", progress: bool = False):
     loop, table = (
         (integrate_exponential, step_table(params)) if params.sim.integrator == "exponential" else (integrate, ())
     )
+    t0 = time.perf_counter()
     try:
         status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = loop(
             x0, kernel, noise, hold, h, n_steps, rec_every, meas_noise, sample_steps, *table
         )
     finally:
         done.set()
+    TALLY.add(n_done, time.perf_counter() - t0)
     if status != 0:
         raise SimulationDiverged(n_done * h, dict(zip(STATE_NAMES, x_end)), label)
     T = n_steps * h
