@@ -41,8 +41,9 @@ def _solve_ivp_run(rtol: float) -> dict:
     """(In a NUMBA_DISABLE_JIT=1 process) the REF_RUN closed loop with solve_ivp RK45; returns RMS and time."""
     from scipy.integrate import solve_ivp
 
+    from .engine.closed_loop import closed_loop, inputs
     from .engine.params import RunParams
-    from .engine.simulation import closed_loop, initial_state, inputs
+    from .engine.simulation import initial_state
     from .model.disturbance import noise_sequence
     from .model.metrics import rms_of_signal
     from .model.state import N_OUT, N_STATE, Y

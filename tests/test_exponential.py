@@ -10,9 +10,10 @@ import math
 import numpy as np
 import pytest
 
+from replication.engine.closed_loop import closed_loop, inputs
 from replication.engine.exponential import E2, E, P, Q, block, coefficients, linear_part
 from replication.engine.params import ConfigError, RunParams
-from replication.engine.simulation import closed_loop, inputs, run_params
+from replication.engine.simulation import run_params
 from replication.model.state import N_OUT, N_STATE, X
 from replication.running.compose import compose_all
 

@@ -14,9 +14,9 @@ NS_PER_STEP = 800  # about what one RK4 step costs here (make bench): the progre
 
 
 class Tally:
-    """Integration steps done and seconds spent inside the compiled loops by this process, summed over its
-    threads (so core-seconds: two threads for 1 s count 2 s).  What separates simulation from the Python
-    around it in a stage's time (stages.py)."""
+    """Integration steps done and CPU seconds spent inside the compiled loops by this process, summed over its
+    threads (core-seconds; each loop's thread CPU time, so waiting for a core under load is not counted).
+    What separates simulation from the Python around it in a stage's time (stages.py)."""
 
     def __init__(self) -> None:
         self.steps, self.seconds = 0, 0.0
