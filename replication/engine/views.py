@@ -3,10 +3,10 @@
 Numba counts the references of every array it passes to a function it has not inlined: closed_loop, called
 four times per RK4 step, took and dropped six references on entry and exit, and the loop around it seven,
 about 60 atomic increments and decrements per step (counted with a debugger on NRT_incref/NRT_decref; the
-port ratio of make bench measures what removing them saves).  An array whose meminfo is NULL is not counted (NRT_incref and NRT_decref
-return at once), so the loops pass ``borrowed`` views of arrays that stay alive for the loop's whole run:
-they are arguments of the function that borrows them (a caller holds its arguments until the call returns),
-never a local that numba may release after its last use.
+port ratio of make bench measures what removing them saves). An array whose meminfo is NULL is not counted
+(NRT_incref and NRT_decref return at once), so the loops pass ``borrowed`` views of arrays that stay alive
+for the loop's whole run: they are arguments of the function that borrows them (a caller holds its arguments
+until the call returns), never a local that numba may release after its last use.
 """
 
 from __future__ import annotations
