@@ -17,7 +17,7 @@ The readers of results (``analysis`` except the modules that simulate, and ``rep
 numba nor Hydra (tests/test_architecture.py).
 
 Compilation cache.  numba decides whether a cached function is stale from the timestamp of the file that
-defines it only, so ``closed_loop`` (engine/simulation.py) would keep an edited law (model/sliding_mode.py)
+defines it only, so ``closed_loop`` (engine/closed_loop.py) would keep an edited law (model/sliding_mode.py)
 compiled in.  The cache therefore lives in a folder named by a hash of every source file of this package:
 any edit gives a new folder and a fresh compilation, for make, the tests and direct ``python -m`` runs
 alike.  The root is ``$REPLICATION_CACHE_DIR`` (made absolute; if unset or empty, ``.numba_cache/`` beside

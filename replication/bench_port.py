@@ -1,6 +1,6 @@
 """The benchmark's baseline (``make bench``): a plain numba port of the closed loop, written the obvious way.
 
-The same equations as engine/simulation.py for the continuous controller of the default reading on the
+The same equations as engine/closed_loop.py for the continuous controller of the default reading on the
 circle (lumped disturbance, no voltage limit, no mismatch): Theorem 1 or the classical kinematic law, the
 command filter, PTNFTSMC / FTNFTSMC / AITSMC, the NESO and the full-order plant, classical RK4 at a fixed
 step and the trapezoid RMS integrals.  It is what a competent person would write without tuning: one

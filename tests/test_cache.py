@@ -1,7 +1,7 @@
 """The compiled loop's cache is keyed on every source file of the package (replication/__init__.py).
 
 numba alone decides staleness from the timestamp of the file that defines a function, so an edited law
-(sliding_mode.py) would stay compiled into ``closed_loop`` (simulation.py).  Here a law is edited in a
+(sliding_mode.py) would stay compiled into ``closed_loop`` (closed_loop.py).  Here a law is edited in a
 copy of the package and the result must change, with a fresh compilation in a new cache folder."""
 
 from __future__ import annotations

@@ -44,7 +44,8 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
 
     Reads the measured pose (px, py, pth) [m, m, rad], velocities (v, w), their derivatives (vdot, wdot)
     and the controller's states in x; writes the controller-state derivatives into dx[CTRL_FIRST:CTRL_END]
-    and its signals into out; returns the commanded voltages (u_r, u_l) [V] (after sim.u_max)."""
+    and its signals into out; returns the commanded voltages (u_r, u_l) [V] (after sim.u_max) and the pose
+    error (e_x, e_y, e_theta) of eq. (14) at the measured pose."""
     xr, yr, thr, vr, wr = ref
     ex, ey, eth = pose_error(px, py, pth, xr, yr, thr)
     if p.run.kinematic == THEOREM1:
@@ -92,7 +93,7 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
     out[Y.v_c_raw], out[Y.omega_c_raw], out[Y.e_v], out[Y.e_omega] = vc, wc, ev, ew
     out[Y.de_v], out[Y.de_omega] = dev, dew
     out[Y.zeta], out[Y.S_v], out[Y.S_w] = zeta, Sv, Sw
-    return u_r, u_l
+    return u_r, u_l, (ex, ey, eth)
 
 
 @nb.njit(cache=True, nogil=True)
@@ -109,8 +110,9 @@ def closed_loop(t, x, u, p, dx, out):
         for q in range(CTRL_FIRST, CTRL_END):
             dx[q] = 0.0
         u_r, u_l = x[X.u_hold_r], x[X.u_hold_l]
-    else:
-        u_r, u_l = control(
+        err = pose_error(x[X.x], x[X.y], x[X.theta], xr, yr, thr)
+    else:  # the controller measures the true pose: its pose error is the one recorded
+        u_r, u_l, err = control(
             t, x, x[X.x], x[X.y], x[X.theta], x[X.v], x[X.omega], vdot, wdot, (xr, yr, thr, vr, wr), p, dx, out
         )
     # motor driver: the plant receives u_act, a first-order lag of the command (or the command itself)
@@ -134,7 +136,7 @@ def closed_loop(t, x, u, p, dx, out):
     vddot = gain * (dx[X.i_r] + dx[X.i_l]) / p.run.m_true
     wddot = p.plant.R * gain * (dx[X.i_r] - dx[X.i_l]) / p.run.I_true
     out[Y.x_ref], out[Y.y_ref], out[Y.theta_ref], out[Y.v_ref], out[Y.omega_ref] = xr, yr, thr, vr, wr
-    out[Y.e_x], out[Y.e_y], out[Y.e_theta] = pose_error(x[X.x], x[X.y], x[X.theta], xr, yr, thr)
+    out[Y.e_x], out[Y.e_y], out[Y.e_theta] = err
     out[Y.u_r], out[Y.u_l] = u_pr, u_pl
     out[Y.F_m_v], out[Y.F_m_w] = vddot - bu_v - gv, wddot - bu_w - gw
     out[Y.dv], out[Y.domega] = vdot, wdot
@@ -172,7 +174,7 @@ def digital_update(t, x, u, noise, p, dxc, out):
     elif d.dvdt_source != DVDT_MEASURED:  # measured: the plant's acceleration computed above
         raise ValueError("unknown dV/dt source code")
     x[X.v_meas], x[X.w_meas] = v, w
-    u_r, u_l = control(t, x, px, py, pth, v, w, vdot, wdot, (u[2], u[3], u[4], u[5], u[6]), p, dxc, out)
+    u_r, u_l, _ = control(t, x, px, py, pth, v, w, vdot, wdot, (u[2], u[3], u[4], u[5], u[6]), p, dxc, out)
     for q in range(CTRL_FIRST, CTRL_END):
         x[q] += Ts * dxc[q]
     x[X.u_hold_r], x[X.u_hold_l] = u_r, u_l

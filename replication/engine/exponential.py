@@ -67,7 +67,7 @@ def block(params) -> np.ndarray:
 def linear_part(params) -> np.ndarray:
     """A on block(params): the derivative of every block state is A @ y[block] plus a term constant between
     two samples (the held voltages, the disturbance); the same parameters as plant.plant_rhs and
-    simulation.closed_loop."""
+    closed_loop.closed_loop."""
     pl, lag, blk = params.plant, params.digital.actuator_lag, block(params)
     at = {q: n for n, q in enumerate(blk)}
     A = np.zeros((len(blk), len(blk)))

@@ -75,7 +75,7 @@ def _resolve(cfg) -> dict:
 # -------------------------------------------------------------------------------------- controllers
 # The laws, by kind; a law's position is its code in p.run.kinematic / p.run.dynamic, its name (its block's
 # ``law`` field) is what conf/controller/<name>.yaml selects.  A new law: its block and function beside the
-# others (model/), its class here and its branch in engine/simulation.control().
+# others (model/), its class here and its branch in engine/closed_loop.control().
 KINEMATIC_LAWS = (Theorem1Params, ClassicalKinematicParams)
 DYNAMIC_LAWS = (PTNFTSMCParams, FTNFTSMCParams, AITSMCParams)
 LAWS = {cls.law: cls for cls in KINEMATIC_LAWS + DYNAMIC_LAWS}
@@ -139,7 +139,7 @@ def trajectory_from_cfg(data: Mapping[str, Any], prefix: str = "trajectory"):
 
 @dataclass(frozen=True)
 class DigitalParams:
-    """A digital implementation of the controllers (beyond the paper; simulation.py explains the scheme).
+    """A digital implementation of the controllers (beyond the paper; closed_loop.py explains the scheme).
 
     sample_time = 0 is the paper's continuous-time controller, evaluated in every RK4 stage; > 0: the
     kinematic law, the command filter, the dynamic law and the NESO run at the sample instants on sampled

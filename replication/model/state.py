@@ -85,5 +85,5 @@ Y = namedtuple("OutputIndex", OUT_NAMES)(*range(N_OUT))
 N_PLANT = X.i_l + 1  # the full-order plant's states come first
 UNITS = {"t": "s", **{n: u for n, u, _ in STATE_LAYOUT}, **{n: u for n, u, _ in OUTPUT_LAYOUT}}
 # the controller's own states z .. gamma_w: integrated in every RK4 stage with a continuous controller,
-# advanced by forward Euler at the samples of a sampled one (simulation.digital_update)
+# advanced by forward Euler at the samples of a sampled one (closed_loop.digital_update)
 CTRL_FIRST, CTRL_END = X.z, X.gamma_w + 1
