@@ -29,6 +29,7 @@ from ..model.plant import B_m_solve, B_m_times, acceleration, g_m, plant_rhs
 from ..model.sliding_mode import aitsmc, ftnftsmc, ptnftsmc
 from ..model.state import CTRL_END, CTRL_FIRST, X, Y
 from .params import AITSMC, CLASSICAL, DVDT_DIFFERENCE, DVDT_MEASURED, DVDT_NESO, FTNFTSMC, PTNFTSMC, THEOREM1
+from .views import pointer
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
@@ -98,7 +99,14 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
 
 @nb.njit(cache=True, nogil=True)
 def closed_loop(t, x, u, p, dx, out):
-    """d/dt of the closed-loop state into dx; recorded signals into out; u = inputs(t, f1, f2, p).
+    """rhs() on arrays x, dx, out (N_STATE, N_STATE, N_OUT): what Python calls; the loops call rhs()."""
+    rhs(t, pointer(x), u, p, pointer(dx), pointer(out))
+
+
+@nb.njit(cache=True, nogil=True)
+def rhs(t, x, u, p, dx, out):
+    """d/dt of the closed-loop state into dx; recorded signals into out; u = inputs(t, f1, f2, p); x, dx and
+    out are data pointers (views.pointer) of the state, its derivative and the signals.
 
     Continuous controller (digital.sample_time = 0): control() on the true state in every call.  Sampled:
     the plant runs on the held voltages x[u_hold] and the controller's states stand still between the

@@ -23,9 +23,9 @@ from ..model.disturbance import noise_sequence
 from ..model.metrics import rms
 from ..model.paths import reference
 from ..model.state import N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
-from .closed_loop import closed_loop, digital_update, inputs
+from .closed_loop import closed_loop, digital_update, inputs, rhs
 from .exponential import E2, E, P, Q, exact_block, held_input, step_table
-from .views import borrowed
+from .views import borrowed, pointer
 from .watch import NS_PER_STEP, TALLY, _progress, interruptible_compilation  # noqa: F401  (also imported from here)
 
 
@@ -61,10 +61,11 @@ def rk4_update(x, k1, k2, k3, k4, h):
 
 @nb.njit(cache=True, nogil=True)
 def _unsafe(x, limit):
+    """True if any |x_i| > limit or x_i is NaN; no early exit, so the loop vectorises (it runs every step)."""
+    bad = False
     for v in x:
-        if not (abs(v) <= limit):  # also true for NaN
-            return True
-    return False
+        bad |= not (abs(v) <= limit)  # also true for NaN
+    return bad
 
 
 @nb.njit(cache=True, nogil=True, inline="always")
@@ -81,7 +82,7 @@ def step_start(i, h, x, ref, p, noise, hold_steps, meas_noise, sample_steps, rec
     u = (f1, f2, ref[0], ref[1], ref[2], ref[3], ref[4])
     if sample_steps > 0 and i % sample_steps == 0:
         digital_update(t, x, u, meas_noise[min(i // sample_steps, meas_noise.shape[0] - 1)], p, k4, out)
-    closed_loop(t, x, u, p, k1, out)
+    rhs(t, pointer(x), u, p, pointer(k1), pointer(out))
     cur_xy = out[Y.e_x] * out[Y.e_x] + out[Y.e_y] * out[Y.e_y]
     cur_th = out[Y.e_theta] * out[Y.e_theta]
     if i > 0:
@@ -146,13 +147,13 @@ def _rk4_loop(bufs, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sam
             break
         um = inputs(t + RK4_C2 * h, f1, f2, p)  # RK4_C3 == RK4_C2: one reference for both
         rk4_stage(x, k1, RK4_C2, h, xs)
-        closed_loop(t + RK4_C2 * h, xs, um, p, k2, scratch)
+        rhs(t + RK4_C2 * h, pointer(xs), um, p, pointer(k2), pointer(scratch))
         rk4_stage(x, k2, RK4_C3, h, xs)
-        closed_loop(t + RK4_C3 * h, xs, um, p, k3, scratch)
+        rhs(t + RK4_C3 * h, pointer(xs), um, p, pointer(k3), pointer(scratch))
         t1 = (i + 1) * h  # RK4_C4 == 1: the end of the step is the next step's start
         u1 = inputs(t1, f1, f2, p)
         rk4_stage(x, k3, RK4_C4, h, xs)
-        closed_loop(t1, xs, u1, p, k4, scratch)
+        rhs(t1, pointer(xs), u1, p, pointer(k4), pointer(scratch))
         rk4_update(x, k1, k2, k3, k4, h)
         ref = (u1[2], u1[3], u1[4], u1[5], u1[6])
         if _unsafe(x, p.sim.divergence_limit):
@@ -188,15 +189,15 @@ def _exponential_loop(bufs, p, noise, hold_steps, h, n_steps, rec_every, meas_no
         um = inputs(t + 0.5 * h, f1, f2, p)
         rk4_stage(x, k1, RK4_C2, h, xa)
         exact_block(co, E2, Q, x, blk, nh, xa)
-        closed_loop(t + 0.5 * h, xa, um, p, k2, scratch)
+        rhs(t + 0.5 * h, pointer(xa), um, p, pointer(k2), pointer(scratch))
         rk4_stage(x, k2, RK4_C3, h, xb)
         for q in blk:
             xb[q] = xa[q]
-        closed_loop(t + 0.5 * h, xb, um, p, k3, scratch)
+        rhs(t + 0.5 * h, pointer(xb), um, p, pointer(k3), pointer(scratch))
         rk4_stage(x, k3, RK4_C4, h, xc)
         exact_block(co, E, P, x, blk, nh, xc)
         u1 = inputs((i + 1) * h, f1, f2, p)
-        closed_loop((i + 1) * h, xc, u1, p, k4, scratch)
+        rhs((i + 1) * h, pointer(xc), u1, p, pointer(k4), pointer(scratch))
         rk4_update(x, k1, k2, k3, k4, h)
         for q in blk:
             x[q] = xc[q]

@@ -1,12 +1,14 @@
-"""Array views without reference counting, for the arrays the compiled loop hands to closed_loop.
+"""Arrays without reference counting, for the arrays the compiled loops hand to the closed loop.
 
-Numba counts the references of every array it passes to a function it has not inlined: closed_loop, called
-four times per RK4 step, took and dropped six references on entry and exit, and the loop around it seven,
-about 60 atomic increments and decrements per step (counted with a debugger on NRT_incref/NRT_decref; the
-port ratio of make bench measures what removing them saves). An array whose meminfo is NULL is not counted
-(NRT_incref and NRT_decref return at once), so the loops pass ``borrowed`` views of arrays that stay alive
-for the loop's whole run: they are arguments of the function that borrows them (a caller holds its arguments
-until the call returns), never a local that numba may release after its last use.
+Numba counts the references of every array it passes to a function it has not inlined, and of the arrays the
+inlined functions receive: closed_loop, called four times per RK4 step, took and dropped six references on
+entry and exit, and the loop around it seven, about 60 atomic increments and decrements per step (counted
+with a debugger on NRT_incref/NRT_decref). An array whose meminfo is NULL is not counted (NRT_incref and
+NRT_decref return at once), and a data pointer has no count at all: the loops work on ``borrowed`` views and
+call the closed loop's right-hand side with ``pointer`` s. Both are only for arrays that stay alive while
+they are used: arguments of the function that borrows them (a caller holds its arguments until the call
+returns), never a local that numba may release after its last use. make bench's port ratio measures what
+this saves; the results are bit-identical.
 """
 
 from __future__ import annotations
@@ -29,3 +31,15 @@ def borrowed(typingctx, arr):
         return view._getvalue()
 
     return arr(arr), codegen
+
+
+@intrinsic
+def pointer(typingctx, arr):
+    """The data pointer of a C-contiguous array, for a function that only indexes it (x[i], x[i] = v): a
+    pointer argument has no reference count to take or drop at all.  Only while the array is alive."""
+    from numba.core import types
+
+    def codegen(context, builder, signature, args):
+        return context.make_array(signature.args[0])(context, builder, args[0]).data
+
+    return types.CPointer(arr.dtype)(arr), codegen
