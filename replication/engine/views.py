@@ -5,7 +5,7 @@ inlined functions receive: closed_loop, called four times per RK4 step, took and
 entry and exit, and the loop around it seven, about 60 atomic increments and decrements per step (counted
 with a debugger on NRT_incref/NRT_decref). An array whose meminfo is NULL is not counted (NRT_incref and
 NRT_decref return at once), and a data pointer has no count at all: the loops work on ``borrowed`` views and
-call the closed loop's right-hand side with ``pointer`` s. Both are only for arrays that stay alive while
+call the closed loop's right-hand side with data pointers (``pointer``). Both are only for arrays that stay alive while
 they are used: arguments of the function that borrows them (a caller holds its arguments until the call
 returns), never a local that numba may release after its last use. make bench's port ratio measures what
 this saves; the results are bit-identical.
