@@ -187,7 +187,7 @@ $(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(RE
 	$(PY) -m $(M).reporting.verdict
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md report/deviations.csv $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
+REPORT.md: report/REPORT.src.md report/deviations.csv $(wildcard report/bench.json) $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
 	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)

@@ -30,11 +30,14 @@ from pathlib import Path
 import numpy as np
 
 from . import stages
+from .outputs import write_text
+from .reporting.speed import RECORD
 from .running.batch import run_many
 from .running.compose import compose_all, table_overrides
 
 REF_RUN = ["trajectory=circle", "controller=proposed", "speed=1.0", "neso=true"]
 PORT_TARGET = 0.4  # issue 20: ns per step of the compiled loop at most this fraction of the plain port's
+DIGITAL_TARGET = 5.0  # issue 20: the digital runs at least this much faster at their sample period
 
 
 def _solve_ivp_run(rtol: float) -> dict:
@@ -141,12 +144,52 @@ def _port_ratio(reps: int = 3) -> tuple[float, float]:
         f"{reps}: ours {ns_ours:.0f} ns/step, port {ns_port:.0f} ns/step, ratio {ratio:.2f} (target <= {PORT_TARGET}: "
         f"{'met' if ratio <= PORT_TARGET else 'NOT met'}); RMS agree to {worst:.1e} relative"
     )
-    return ratio, ns_port
+    return ns_ours, ns_port
 
 
 def _floors(ns_port: float) -> dict[str, float]:
     """The ns per step at which the stage report prints the build's simulation floor besides the measured."""
     return {f"{PORT_TARGET}x the plain port, issue 20's target": PORT_TARGET * ns_port, "the plain port": ns_port}
+
+
+def _record(ns_ours: float, ns_port: float, digital_speedup: float, cores: int = 2) -> None:
+    """Write RECORD: the machine, the port ratio, the digital speed-up and the last build's stage sums (the
+    figures REPORT.md Appendix K prints; a file of make bench's, committed, so make all reproduces them)."""
+    import platform
+
+    import numba
+
+    cpu = next((ln.split(":", 1)[1].strip() for ln in _cpuinfo() if ln.startswith("model name")), platform.machine())
+    record = {
+        "measured": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
+        "machine": {
+            "cpu": cpu,
+            "cores": os.cpu_count(),
+            "python": platform.python_version(),
+            "numba": numba.__version__,
+        },
+        "port": {"ours_ns": round(ns_ours, 1), "port_ns": round(ns_port, 1), "target": PORT_TARGET},
+        "digital": {"speedup": round(digital_speedup, 2), "target": DIGITAL_TARGET},
+    }
+    if stages.LOG.is_file():
+        table = stages.stage_table()
+        record["build"] = {
+            "cores": cores,
+            "span_s": round(stages.span(), 1),
+            "stages": {
+                name: {k: round(v, 3) for k, v in vars(st).items() if k in ("wall", "cpu", "sim")} | {"steps": st.steps}
+                for name, st in table.items()
+            },
+        }
+    write_text(RECORD, json.dumps(record, indent=1) + "\n")
+    print(f"wrote {RECORD}")
+
+
+def _cpuinfo() -> list[str]:
+    try:
+        return Path("/proc/cpuinfo").read_text().splitlines()
+    except OSError:
+        return []
 
 
 def _digital_ratio(reps: int = 2) -> float:
@@ -183,8 +226,9 @@ def _digital_ratio(reps: int = 2) -> float:
     ratio = best["rk4"] / best["exponential"]
     print(
         f"digital runs ({len(ov)} circle cells of reading=digital_1khz, loops alone, best of {reps}): RK4 at 0.1 ms "
-        f"{best['rk4']:.2f} s, exponential at 1 ms {best['exponential']:.2f} s, speed-up {ratio:.1f}x (target >= 5x: "
-        f"{'met' if ratio >= 5 else 'NOT met'}); largest relative RMS change {change:.2e}"
+        f"{best['rk4']:.2f} s, exponential at 1 ms {best['exponential']:.2f} s, speed-up {ratio:.1f}x (target >= "
+        f"{DIGITAL_TARGET:g}x: {'met' if ratio >= DIGITAL_TARGET else 'NOT met'}); largest relative RMS change "
+        f"{change:.2e}"
     )
     return ratio
 
@@ -289,8 +333,8 @@ def main(argv: list[str] | None = None) -> int:
     if a.stages:
         return stages.report()
     if a.port:
-        _, ns_port = _port_ratio()
-        _digital_ratio()
+        ns_ours, ns_port = _port_ratio()
+        _record(ns_ours, ns_port, _digital_ratio())
         return stages.report(ns_per_step=_floors(ns_port))
 
     print(f"machine: {os.cpu_count()} cores; numpy {np.__version__}")
@@ -303,8 +347,8 @@ def main(argv: list[str] | None = None) -> int:
     t_compile = time.perf_counter() - t0
     print(f"compose 54 configs: {t_compose:.2f} s; first call (compile or cache load): {t_compile:.2f} s")
 
-    _, ns_port = _port_ratio()
-    _digital_ratio()
+    ns_ours, ns_port = _port_ratio()
+    _record(ns_ours, ns_port, _digital_ratio())
     _kernel_only(cfgs)
     _composition()
     _launchers()

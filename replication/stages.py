@@ -20,6 +20,7 @@ import argparse
 import math
 import sys
 from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 
 LOG = Path(".build/stages.tsv")
@@ -100,48 +101,79 @@ def _fmt_steps(n: int) -> str:
     return f"{n / 1e6:7.1f} M" if n else "      - "
 
 
+@dataclass
+class Stage:
+    """A stage's sums over its commands: wall, CPU and loop seconds, steps, commands, the last end time."""
+
+    wall: float = 0.0
+    cpu: float = 0.0
+    steps: int = 0
+    sim: float = 0.0
+    commands: int = 0
+    last: str = ""
+
+
+def stage_table(log: Path = LOG) -> dict[str, Stage]:
+    """{stage: its sums} over the newest record of each command of the log, the largest wall time first."""
+    stages: dict[str, Stage] = {}
+    for cmd, rec in read(log).items():
+        s = stages.setdefault(stage_of(*cmd.split("\t")), Stage())
+        s.wall, s.cpu, s.steps, s.sim = s.wall + rec.wall, s.cpu + rec.cpu, s.steps + rec.steps, s.sim + rec.sim
+        s.commands, s.last = s.commands + 1, max(s.last, rec.end)
+    return dict(sorted(stages.items(), key=lambda kv: -kv[1].wall))
+
+
+def span(log: Path = LOG) -> float:
+    """Seconds from the first logged command's start to the last one's end (newest record of each command):
+    the build's elapsed time when the log holds one build (a fresh clone's, or after make clean)."""
+    recs = list(read(log).values())
+    stamp = lambda r: datetime.fromisoformat(r.end).timestamp()  # noqa: E731
+    return max(map(stamp, recs)) - min(stamp(r) - r.wall for r in recs) if recs else math.nan
+
+
 def report(log: Path = LOG, stream=sys.stdout, cores: int = 2, ns_per_step: dict[str, float] | None = None) -> int:
     """Print the stages (see the module docstring); ``ns_per_step`` {label: ns} adds a floor line each."""
     if not log.is_file():
         print(f"stages: no stage log {log} yet (make writes it as its recipes run; run make first)", file=stream)
         return 1
-    stages: dict[str, list] = {}
-    for cmd, rec in read(log).items():
-        module, args = cmd.split("\t")
-        s = stages.setdefault(stage_of(module, args), [0.0, 0.0, 0, 0.0, 0, ""])
-        s[0], s[1], s[2], s[3] = s[0] + rec.wall, s[1] + rec.cpu, s[2] + rec.steps, s[3] + rec.sim
-        s[4], s[5] = s[4] + 1, max(s[5], rec.end)
-    wall, cpu, steps, sim = (sum(s[i] for s in stages.values()) for i in range(4))
+    stages = stage_table(log)
+    tot = Stage(*(sum(getattr(s, f) for s in stages.values()) for f in ("wall", "cpu", "steps", "sim")))
     print(
         f"make stages, from {log} (newest run of each command; wall time from package import to exit; CPU of the "
-        "process; steps and core-seconds inside the compiled loops):",
+        f"process; steps and core-seconds inside the compiled loops); {span(log):.0f} s from the first command's "
+        "start to the last one's end:",
         file=stream,
     )
     print(f"  {'stage':32s} {'wall':>8s} {'CPU':>8s} {'in loops':>9s} {'steps':>9s}", file=stream)
-    for name, (w, c, n, t, k, end) in sorted(stages.items(), key=lambda kv: -kv[1][0]):
-        cpu_s = f"{c:7.1f} s" if math.isfinite(c) else "      - "
+    for name, s in stages.items():
         print(
-            f"  {name:32s} {w:6.1f} s {cpu_s} {t:7.1f} s {_fmt_steps(n)}  {100 * w / wall:5.1f} % of the wall sum "
-            f"({k} command(s), last at {end})",
+            f"  {name:32s} {s.wall:6.1f} s {_fmt_cpu(s.cpu)} {s.sim:7.1f} s {_fmt_steps(s.steps)}  "
+            f"{100 * s.wall / tot.wall:5.1f} % of the wall sum ({s.commands} command(s), last at {s.last})",
             file=stream,
         )
-    cpu_s = f"{cpu:7.1f} s" if math.isfinite(cpu) else "      - "
     print(
-        f"  {'sum (overlaps under make -j2)':32s} {wall:6.1f} s {cpu_s} {sim:7.1f} s {_fmt_steps(steps)}", file=stream
+        f"  {'sum (overlaps under make -j2)':32s} {tot.wall:6.1f} s {_fmt_cpu(tot.cpu)} {tot.sim:7.1f} s "
+        f"{_fmt_steps(tot.steps)}",
+        file=stream,
     )
-    if steps:
-        ns = 1e9 * sim / steps
-        share = f" ({100 * sim / cpu:.0f} % of the CPU time)" if math.isfinite(cpu) and cpu > 0 else ""
+    if tot.steps:
+        ns = 1e9 * tot.sim / tot.steps
+        share = f" ({100 * tot.sim / tot.cpu:.0f} % of the CPU time)" if math.isfinite(tot.cpu) and tot.cpu > 0 else ""
         print(
-            f"simulation floor: the compiled loops took {sim:.1f} core-s{share} for {steps:,} steps ({ns:.0f} ns per "
-            f"step); on {cores} cores the simulations alone take at least {sim / cores:.0f} s",
+            f"simulation floor: the compiled loops took {tot.sim:.1f} core-s{share} for {tot.steps:,} steps ({ns:.0f} "
+            f"ns per step); on {cores} cores the simulations alone take at least {tot.sim / cores:.0f} s",
             file=stream,
         )
         for label, target in (ns_per_step or {}).items():
             print(
-                f"  at {target:.0f} ns per step ({label}): at least {steps * target * 1e-9 / cores:.0f} s", file=stream
+                f"  at {target:.0f} ns per step ({label}): at least {tot.steps * target * 1e-9 / cores:.0f} s",
+                file=stream,
             )
     return 0
+
+
+def _fmt_cpu(c: float) -> str:
+    return f"{c:7.1f} s" if math.isfinite(c) else "      - "
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -77,6 +77,8 @@ def test_the_report_sums_the_newest_line_of_each_command_by_stage(tmp_path):
     assert table["figures"][:2] == ["4.0", "-"], text
     assert "claims" not in table and "99.0" not in text and "77.0" not in text, text
     assert table["sum (overlaps under make -j2)"] == ["13.0", "-", "240.0", "300.0"], text
+    # the newest records start at 00:00:57 (the digital runs: 3 s before 00:01:00) and end at 00:02:00
+    assert stages.span(log) == 63.0 and "63 s from the first command's start to the last one's end" in text, text
     # 240 core-s for 3e8 steps: 800 ns per step, 120 s on two cores; at 400 ns per step, 60 s
     assert "(800 ns per step); on 2 cores the simulations alone take at least 120 s" in text, text
     assert "at 400 ns per step (a target): at least 60 s" in text, text
