@@ -19,6 +19,7 @@ import dataclasses
 import itertools
 import json
 import sys
+import time
 
 import numba as nb
 import numpy as np
@@ -220,6 +221,7 @@ def t3_readings() -> list[dict]:
 
 def measure() -> tuple[list[dict], dict]:
     """Rows of the theory table and the verdicts of the four theory claims of the ledger."""
+    t0 = time.perf_counter()
     cases = initial_errors()
     rows, verdict = [], {}
     t2_ok = True
@@ -241,6 +243,7 @@ def measure() -> tuple[list[dict], dict]:
         "holds" if t2_ok else "fails",
         "worst zeta settling / T2 = " + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows),
     )
+    _progress("T2", t0)
     # T1: |e_x|, |e_theta| at t_zeta + T1 over the grid (the proof's claim is that both are 0)
     p = with_kinematic()
     T1 = p.controller.kinematic.T1
@@ -263,6 +266,7 @@ def measure() -> tuple[list[dict], dict]:
         "fails" if bad else "holds",
         f"max(|e_x|, |e_theta|) > 1e-2 at t_zeta + T1 in {bad}/{len(cases)} cases (largest {max(left):.3g})",
     )
+    _progress("T1", t0)
     t3_ok = True
     for T3 in T3_GRID:
         for reach in ("proof", "nonsingular"):
@@ -286,7 +290,9 @@ def measure() -> tuple[list[dict], dict]:
         + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows if "proof" in r["bound"])
         + "; reaching = nonsingular exceeds T3",
     )
+    _progress("T3", t0)
     verdict["T3_readings"] = t3_readings()
+    _progress("T3_readings", t0)
     # K2 (abstract, introduction): without k2 atan(e_y) in omega_c, e_y persists once e_x, e_theta are 0
     left = {
         k2: [abs(kinematic_run(with_kinematic(k2=k2), (0.0, ey, 0.0), K2_TIME)[-1, 2]) for ey in K2_EY0]
@@ -299,6 +305,7 @@ def measure() -> tuple[list[dict], dict]:
         f"k2 = 8: at most {max(left[8.0]):.2g} m; "
         f"k2 = 0: {100 * min(kept):.1f}-{100 * max(kept):.1f} % of e_y(0) remain",
     )
+    _progress("K2", t0)
     from ..model.observer import error_matrix, lyapunov_P
 
     o = RunParams().observer
@@ -309,7 +316,13 @@ def measure() -> tuple[list[dict], dict]:
         "holds" if hurwitz and pd_ else "fails",
         f"eigenvalues of (27) all at -w0 = -{RunParams().observer.omega0:g}; P > 0: {pd_}",
     )
+    _progress("NESO", t0)
     return rows, verdict
+
+
+def _progress(claim: str, t0: float) -> None:
+    """A progress line on stderr as each claim's measurement ends (the whole takes about a minute)."""
+    print(f"[theory] {claim} measured, {time.perf_counter() - t0:.1f} s elapsed", file=sys.stderr, flush=True)
 
 
 def markdown(rows: list[dict]) -> str:
