@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import math
 import sys
 
@@ -112,11 +113,17 @@ def _runs(sets: list[list[str]], label: str) -> pd.DataFrame:
     return _rows_of([cell_key(c) for c in cfgs], [RunParams.from_cfg(c) for c in cfgs], label)
 
 
+@functools.cache
+def _default_cells() -> dict[tuple, RunParams]:
+    """{cell: the default reading's parameters} of the 54 table cells (composed once: every reading asks)."""
+    return {cell_key(c): RunParams.from_cfg(c) for c in compose_all(table_overrides())}
+
+
 def steered_seed_runs(sets: list[list[str]], label: str) -> pd.DataFrame:
     """Seed runs (seeds SEEDS) of every cell a reading (its 54 override sets) changes; a cell it leaves
     alone has the default reading's spread.  The seed is one field of the run's parameters (RunParams.seed;
     tests/test_bands.py checks that replacing it is composing ``seed=<s>``)."""
-    base = {cell_key(c): RunParams.from_cfg(c) for c in compose_all(table_overrides())}
+    base = _default_cells()
     steered = [(k, p) for c in compose_all(sets) if (p := RunParams.from_cfg(c)) != base[(k := cell_key(c))]]
     runs = [(k, dataclasses.replace(p, seed=s)) for k, p in steered for s in SEEDS]
     if not runs:

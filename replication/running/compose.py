@@ -174,12 +174,15 @@ def study_grid(study: str, key: str) -> list[str]:
 
 
 def _sweep(name: str, extra: tuple, group: str) -> tuple[list[str], dict[str, list[str]]]:
-    """(experiment_runs, {key: values of hydra.sweeper.params}) of conf/<group>/<name>.yaml."""
+    """(experiment_runs, {key: values of hydra.sweeper.params}) of conf/<group>/<name>.yaml, composed with
+    the cached composer (a table of every reading asks for the same experiment under many overrides)."""
+    cfg = _COMPOSER([f"+{group}={name}", *extra], return_hydra_config=True)
+    runs = [str(s) for s in cfg.experiment_runs] if "experiment_runs" in cfg else []
+    params = {} if runs else (cfg.hydra.sweeper.params or {})
+    if not params:
+        return runs, {}
     GlobalHydra.instance().clear()
-    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):
-        cfg = compose("config", overrides=[f"+{group}={name}", *extra], return_hydra_config=True)
-        runs = [str(s) for s in cfg.experiment_runs] if "experiment_runs" in cfg else []
-        params = {} if runs else (cfg.hydra.sweeper.params or {})
+    with initialize_config_dir(config_dir=str(CONF_DIR), version_base="1.3"):  # what glob(*) lists
         grid = {k: sweep_values(k, str(params[k])) for k in params}
     GlobalHydra.instance().clear()
     return runs, grid
