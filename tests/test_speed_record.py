@@ -49,13 +49,26 @@ def test_the_build_and_its_simulation_floor(tmp_path):
     # 600 M steps: at 0.4 x 1000 ns on 2 cores, 120 s, less than 180 s; the loops' 420 core-s: 210 s
     text = _record(tmp_path)
     assert "ran 10.0 min" in text and "(target 3 min: not met)" in text, text
-    assert "600 million RK4 steps in 420 core-seconds of compiled loops, 88 % of its 480 CPU-seconds" in text, text
-    assert "the simulations alone take at least 210 s" in text, text
-    assert "(0.4x the port) 120 s, less than the whole build's 180 s target" in text, text
+    assert "600 million RK4 steps in 420 core-seconds of compiled loops (700 ns per step" in text, text
+    assert "88 % of its 480 CPU-seconds; the rest (60 s:" in text, text
+    assert "the simulations alone take at least 210 s and the rest 30 s more" in text, text
+    assert "(0.4x the port, 400 ns per step) the simulations alone would take 120 s of the whole build's 180 s" in text
+    assert "target." in text and "and more" not in text, text
     assert "| reading search | 300.0 | 400.0 | 400.0 | 600.0 |" in text, text
+    assert "| figures | 50.0 | 80.0 | 20.0 | 0.0 |" in text, text  # 1000 steps: 0.0 million, not none
     # 1.2e9 steps: 240 s at the kernel target, more than the build's target; a 170 s build meets it
     text = _record(tmp_path, steps=1.2e9, span=170.0)
-    assert "(0.4x the port) 240 s, more than" in text and "(target 3 min: met)" in text, text
+    assert "would take 240 s of the whole build's 180 s target and more." in text, text
+    assert "(target 3 min: met)" in text, text
+
+
+def test_a_stage_without_simulation_shows_no_loop_figures(tmp_path):
+    path = tmp_path / "bench.json"
+    _record(tmp_path)
+    rec = json.loads(path.read_text())
+    rec["build"]["stages"]["theory"] = {"wall": 40.0, "cpu": 41.0, "sim": 0.0, "steps": 0}
+    path.write_text(json.dumps(rec))
+    assert "| theory | 40.0 | 41.0 | - | - |" in speed_block(path)
 
 
 def test_no_record_says_how_to_make_one(tmp_path):

@@ -45,18 +45,21 @@ def speed_block(record: Path = RECORD) -> str:
             f"- The last build the stage log holds (`.build/stages.tsv`, every recipe's command) ran "
             f"{b['span_s'] / 60:.1f} min from its first command's start to its last one's end (target "
             f"{BUILD_TARGET_S / 60:g} min: {_met(b['span_s'] <= BUILD_TARGET_S)}). It integrated "
-            f"{steps / 1e6:.0f} million RK4 steps in {sim:.0f} core-seconds of compiled loops, "
-            f"{100 * sim / cpu:.0f} % of its {cpu:.0f} CPU-seconds. On {cores} cores the simulations alone take "
-            f"at least {sim / cores:.0f} s; at the kernel target ({port['target']:g}x the port) "
-            f"{floor:.0f} s, {'more' if floor > BUILD_TARGET_S else 'less'} than the whole build's "
-            f"{BUILD_TARGET_S:.0f} s target.",
+            f"{steps / 1e6:.0f} million RK4 steps in {sim:.0f} core-seconds of compiled loops ({1e9 * sim / steps:.0f} "
+            f"ns per step under make -j2), {100 * sim / cpu:.0f} % of its {cpu:.0f} CPU-seconds; the rest "
+            f"({cpu - sim:.0f} s: composing and validating configs, files, features, figures, the theory's own "
+            f"loops) is Python. On {cores} cores the simulations alone take at least {sim / cores:.0f} s and the "
+            f"rest {(cpu - sim) / cores:.0f} s more. At the kernel target ({port['target']:g}x the port, "
+            f"{port['target'] * port['port_ns']:.0f} ns per step) the simulations alone would take {floor:.0f} s of "
+            f"the whole build's {BUILD_TARGET_S:.0f} s target{' and more' if floor > BUILD_TARGET_S else ''}.",
             "",
             "| stage | wall [s] | CPU [s] | in compiled loops [core-s] | RK4 steps [million] |",
             "|---|---:|---:|---:|---:|",
         ]
         for name, s in st.items():
             c = f"{s['cpu']:.1f}" if math.isfinite(s["cpu"]) else "-"
-            lines.append(f"| {name} | {s['wall']:.1f} | {c} | {s['sim']:.1f} | {s['steps'] / 1e6:.1f} |")
+            loops = f"{s['sim']:.1f} | {s['steps'] / 1e6:.1f}" if s["steps"] else "- | -"
+            lines.append(f"| {name} | {s['wall']:.1f} | {c} | {loops} |")
         lines += [
             "",
             "Under `make -j2` two recipes overlap, so the stages' wall times add up to more than the build's.",
