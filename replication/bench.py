@@ -107,9 +107,9 @@ def _integrate_args(p) -> tuple[int, tuple]:
 
 def _port_ratio(reps: int = 3) -> tuple[float, float]:
     """ns per RK4 step of integrate() and of the plain port (bench_port.simulate) on the 18 circle cells of
-        Tables 3-8, each timed over all 18 runs, the two alternating within each of ``reps`` rounds (the same
-        load on both); best round of each.  Prints both, their ratio and the issue's target; returns (the ratio,
-    the port's ns per step)."""
+    Tables 3-8, each timed over all 18 runs, the two alternating within each of ``reps`` rounds (the same
+    load on both); best round of each.  Prints both, their ratio and the issue's target; returns (ours, the
+    port's) ns per step."""
     from . import bench_port
     from .engine.params import RunParams
     from .engine.simulation import integrate
@@ -152,7 +152,7 @@ def _floors(ns_port: float) -> dict[str, float]:
     return {f"{PORT_TARGET}x the plain port, issue 20's target": PORT_TARGET * ns_port, "the plain port": ns_port}
 
 
-def _record(ns_ours: float, ns_port: float, digital_speedup: float, cores: int = 2) -> None:
+def _record(ns_ours: float, ns_port: float, digital_speedup: float) -> None:
     """Write RECORD: the machine, the port ratio, the digital speed-up and the last build's stage sums (the
     figures REPORT.md Appendix K prints; a file of make bench's, committed, so make all reproduces them)."""
     import platform
@@ -174,7 +174,7 @@ def _record(ns_ours: float, ns_port: float, digital_speedup: float, cores: int =
     if stages.LOG.is_file():
         table = stages.stage_table()
         record["build"] = {
-            "cores": cores,
+            "cores": stages.BUILD_CORES,
             "span_s": round(stages.span(), 1),
             "stages": {
                 name: {k: round(v, 3) for k, v in vars(st).items() if k in ("wall", "cpu", "sim")} | {"steps": st.steps}

@@ -24,6 +24,7 @@ from datetime import datetime
 from pathlib import Path
 
 LOG = Path(".build/stages.tsv")
+BUILD_CORES = 2  # make -j2 on the CI's two cores: what the simulation floor divides by
 
 # (module prefix, stage); the first match names the stage of a command
 STAGES = (
@@ -101,6 +102,10 @@ def _fmt_steps(n: int) -> str:
     return f"{n / 1e6:7.1f} M" if n else "      - "
 
 
+def _fmt_cpu(c: float) -> str:
+    return f"{c:7.1f} s" if math.isfinite(c) else "      - "
+
+
 @dataclass
 class Stage:
     """A stage's sums over its commands: wall, CPU and loop seconds, steps, commands, the last end time."""
@@ -131,7 +136,9 @@ def span(log: Path = LOG) -> float:
     return max(map(stamp, recs)) - min(stamp(r) - r.wall for r in recs) if recs else math.nan
 
 
-def report(log: Path = LOG, stream=sys.stdout, cores: int = 2, ns_per_step: dict[str, float] | None = None) -> int:
+def report(
+    log: Path = LOG, stream=sys.stdout, cores: int = BUILD_CORES, ns_per_step: dict[str, float] | None = None
+) -> int:
     """Print the stages (see the module docstring); ``ns_per_step`` {label: ns} adds a floor line each."""
     if not log.is_file():
         print(f"stages: no stage log {log} yet (make writes it as its recipes run; run make first)", file=stream)
@@ -170,10 +177,6 @@ def report(log: Path = LOG, stream=sys.stdout, cores: int = 2, ns_per_step: dict
                 file=stream,
             )
     return 0
-
-
-def _fmt_cpu(c: float) -> str:
-    return f"{c:7.1f} s" if math.isfinite(c) else "      - "
 
 
 def main(argv: list[str] | None = None) -> int:

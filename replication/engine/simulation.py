@@ -7,8 +7,9 @@ its error is measured by ``analysis/convergence.py`` (halving h).  The held nois
 boundaries (sample_time is a whole multiple of h), so RK4 never straddles a jump.
 RMS integrals are accumulated at every step (trapezoid rule); signals are recorded every
 ``record_dt``.  A run whose state leaves [-divergence_limit, divergence_limit] or turns non-finite
-stops and raises ``SimulationDiverged`` with the time and state.  The loops hand closed_loop borrowed
-views of their arrays (views.py): numba's reference counting of them took a large share of each step.
+stops and raises ``SimulationDiverged`` with the time and state.  The loops work on borrowed views of
+their arrays and call closed_loop's right-hand side rhs() with data pointers (views.py): numba's reference
+counting of the arrays took a large share of each step.
 """
 
 from __future__ import annotations
