@@ -63,9 +63,9 @@ DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/dig
 # and a target older than its sources reruns.  Hence no .DELETE_ON_ERROR, and every target is .PRECIOUS.
 .PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
   $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv \
-  $(VERDICT) $(VERDICT_FIGS) $(BANDS) results/bands_best_fit.csv results/sensitivity_features.csv
+  $(VERDICT) $(VERDICT_FIGS) $(BAND) $(ALT_BAND) $(DIGITAL)/band.csv results/sensitivity_features.csv
 
-.PHONY: all help test test-all bench results figures tables report studies ablations readings digital clean venv lint FORCE
+.PHONY: all help test test-all bench results figures tables ledger report studies ablations readings digital clean venv lint FORCE
 FORCE:
 
 all: results figures tables studies readings digital report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, the digital protocol, REPORT.md
@@ -105,7 +105,7 @@ endef
 $(foreach p,$(PATHS),$(eval $(call results_rule,$(p))))
 
 tables: $(TABLES) ## Tables 3-8: paper, ours, ratio (CSV, Markdown, LaTeX)
-$(TABLES) &: $(RESULTS) data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
+$(TABLES) &: $(RESULTS) data/paper_tables.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables
 
 figures: $(FIGURES) ## Figures 4-18 (PDF and PNG)
@@ -118,21 +118,26 @@ $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 # every configuration a run can read, for the targets that compose any reading (the bands, the search, the
 # sensitivity); the others depend on what their compositions read (CONF_*, replication/make.py conf_reads)
 ALL_CONF := $(filter-out $(GENERATED_CONF) conf/study/% conf/hydra/%,$(wildcard conf/*.yaml conf/*/*.yaml conf/*/*/*.yaml))
-# The ledgers' tie bands, measured per reading: the step error against h/8 (the convergence study), the seed
-# spread (the Monte Carlo study and seed runs of the other readings); best_fit's after the search writes it.
-BANDS := results/bands.csv
-$(BANDS): $(SRC_analysis.errors) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+# The core: Tables 3-8, Figures 4-18 and the claims ledger read the 54 table runs and the band measured on
+# them alone (each cell at h/8 and on the seeds of analysis/band.py SEEDS: analysis/errors.py).
+BAND := results/band.csv
+$(BAND): $(SRC_analysis.errors) $(CONF_TABLE) | $(WARM)
+	@echo "[make] the tie band: the 54 table runs at h/8 and on 7 more seeds (about a minute on 2 cores)"
 	$(PY) -m $(M).analysis.errors
-results/bands_best_fit.csv: $(SRC_analysis.errors) $(GENERATED_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
-	$(PY) -m $(M).analysis.errors --readings best_fit --out $@
-results/claims.csv results/features.csv &: $(RESULTS) $(SRC_analysis.claims) $(BANDS)
+results/claims.csv results/features.csv &: $(RESULTS) $(SRC_analysis.claims) $(BAND)
 	$(PY) -m $(M).analysis.claims
+ledger: results/claims.csv ## The claims ledger of the 54 table runs within their own measured band
+# The exploration reads the core and never feeds it: the band of the cells each alternative reading changes
+# (the search's factors and the sensitivity table's variants, each alone) for the search and the sensitivity.
+ALT_BAND := results/band_alternatives.csv
+$(ALT_BAND): $(SRC_analysis.errors) $(ALL_CONF) | $(WARM)
+	$(PY) -m $(M).analysis.errors --alternatives
 results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
 	$(PY) -m $(M).analysis.theory
 # after the search (order only): most of its runs are the search's, found in the run store
-results/sensitivity.csv results/sensitivity_features.csv &: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BANDS) | $(WARM) results/readings.csv
+results/sensitivity.csv results/sensitivity_features.csv &: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BAND) $(ALT_BAND) | $(WARM) results/readings.csv
 	$(PY) -m $(M).analysis.sensitivity
-results/convergence.csv: $(SRC_analysis.convergence) $(CONF_TABLE) | $(WARM)
+results/convergence.csv: $(SRC_analysis.convergence) $(CONF_TABLE) | $(WARM) $(BAND)
 	@echo "[make] the step convergence study: the 54 table runs at 5 steps (about 85 s on 2 cores)"
 	$(PY) -m $(M).analysis.convergence
 
@@ -141,9 +146,11 @@ digital: $(DIGITAL)/claims.csv $(DIGITAL_TABLES) ## The 54 table runs with a 1 k
 $(DIGITAL)/.done: $(CONF_DIGITAL) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms reading=digital_1khz out_dir=$(DIGITAL)/runs
 	touch $@
-$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(BANDS)
-	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv --reading digital_1khz
-$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
+$(DIGITAL)/band.csv: $(SRC_analysis.errors) $(CONF_DIGITAL) | $(WARM)
+	$(PY) -m $(M).analysis.errors --reading digital_1khz
+$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(DIGITAL)/band.csv
+	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv --band $(DIGITAL)/band.csv
+$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
 # ---- figures (issue 17): the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----
@@ -174,20 +181,20 @@ REPORT.md: $(FIG_HIRATE)/.done $(FIG_HIRATE_HALF)/.done $(FIG_FLOORS)
 
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices (full factorial of conf/reading's factors)
 # conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
-$(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) $(BANDS) | $(WARM)
+$(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) $(BAND) $(ALT_BAND) | $(WARM)
 	@echo "[make] the reading search: every combination of the reading factors (it prints its size and progress)"
 	$(PY) -m $(M).analysis.search
 $(READINGS_FIG) &: results/readings.csv $(SRC_reporting.readings_plot)
 	$(PY) -m $(M).reporting.readings_plot
 
 # the answer: every ledger row across the readings and the paper's tables, the accuracy split, the glance figures
-$(VERDICT) &: $(SRC_analysis.scorecard) results/claims.csv results/features.csv $(READINGS) results/theory.json $(DIGITAL)/claims.csv $(ABL_MD) $(BANDS)
+$(VERDICT) &: $(SRC_analysis.scorecard) results/claims.csv results/features.csv $(READINGS) results/theory.json $(DIGITAL)/claims.csv $(ABL_MD) $(BAND)
 	$(PY) -m $(M).analysis.scorecard
-$(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(READINGS) results/sensitivity.csv $(BANDS)
+$(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(READINGS) results/sensitivity.csv $(BAND)
 	$(PY) -m $(M).reporting.verdict
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md report/deviations.csv $(wildcard report/bench.json) $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
+REPORT.md: report/REPORT.src.md report/deviations.csv $(wildcard report/bench.json) $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BAND) $(ALT_BAND) $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
 	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)

@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from replication.analysis.band import PAPER_BAND, Band
+from replication.analysis.claim_functions import Cells
 from replication.analysis.claims import CLAIMS, NOT_IN_TABLES, judge, strictly, suspect_cells
 from replication.analysis.features import paper_features
 from replication.paper import cells
@@ -122,16 +123,6 @@ def test_verdicts_on_the_papers_own_tables():
 BAND = Band(rel=0.005, dt=0.01, source="test")
 
 
-def test_band_comparisons():
-    """Two values tie when they differ by no more than the sum of their errors (rel |x| + abs_)."""
-    assert BAND.cmp(1.0, 1.009) == 0 and BAND.cmp(1.0, 1.011) == -1 and BAND.cmp(1.011, 1.0) == 1
-    assert Band(abs_=0.01).cmp(0.10, 0.119) == 0 and Band(abs_=0.01).cmp(0.10, 0.121) == -1
-    assert BAND.cmp_time(1.0, 1.015) == 0 and BAND.cmp_time(1.0, 1.025) == -1
-    assert BAND.cmp_time(float("inf"), float("inf")) == 0
-    r, e = BAND.ratio(1.0, 2.0)
-    assert r == 0.5 and abs(e - 0.005) < 1e-12  # relative errors add: 0.5 * (0.005 + 0.005)
-
-
 def test_differences_inside_the_band_are_ties_not_wins():
     """Proposed 0.3 % below Group 1 everywhere: a win exactly, a tie within a 0.5 % band; 2 % below: a win."""
     near = table(lambda p, s, v, n: (0.997 if s == "proposed" else 1.0) * (1 + v) * (1.0 if s != "group2" else 2.0))
@@ -243,12 +234,23 @@ def test_accuracy_claims_fail_on_one_cell_after_convergence_or_in_the_window(cid
     assert judge(BY_ID["C1"], features_table(one))[0] == "holds"
 
 
-def test_accuracy_claims_use_their_own_familys_band():
-    """0.8 % apart: a tie within a band whose steady family carries 0.5 % per value, a win within 0.1 %."""
+def test_accuracy_claims_use_each_values_own_error():
+    """0.8 % apart after convergence: a tie where those values carry a 0.5 % step error each, a win where
+    they carry 0.1 % (the whole-run values' errors do not enter)."""
     near = lambda p, s, v, n, f: (1.0 if s == "proposed" else 1.008) if f.startswith("steady") else BASE[s]  # noqa: E731
     F = features_table(near)
-    wide = Band(rel=0.001, rel_of=(("steady", 0.005),))
-    assert judge(BY_ID["C17"], F, wide)[0] == "tie" and judge(BY_ID["C17"], F, Band(rel=0.001))[0] == "holds"
+
+    def errors(rel):
+        return {
+            (r.trajectory, r.strategy, float(r.speed), bool(r.neso)): {
+                f: ((rel if f.startswith("steady") else 0.0) * getattr(r, f), 0.0, None, 0.0)
+                for f in F.columns[4:]
+            }
+            for r in F.itertuples(index=False)
+        }
+
+    assert judge(BY_ID["C17"], Cells(F, errors=errors(0.005)))[0] == "tie"
+    assert judge(BY_ID["C17"], Cells(F, errors=errors(0.001)))[0] == "holds"
 
 
 def test_neso_window_claim_is_judged_only_where_the_disturbance_shows():

@@ -1,43 +1,36 @@
 """The claims ledger of REPORT.md, verified: every claim is recomputed from fresh simulations of the 54
-table runs (default configuration) within a tie band measured here the way errors.py measures it for
-REPORT.md (the step error against a reference step, here h/4 instead of h/8; the seed spread over SEEDS
-seeds instead of the Monte Carlo study's 30), and must give the verdict the ledger states (claims.EXPECTED,
-with its reason).  A claim of the paper that fails is asserted to fail, with our numbers in the message."""
+table runs (default configuration), each value carrying errors measured here the way errors.py measures
+them for REPORT.md (the step error against a reference step, here h/4 instead of h/8; the spread over seeds
+0-2 instead of band.SEEDS), and must give the verdict the ledger states (claims.EXPECTED, with its reason).
+A claim of the paper that fails is asserted to fail, with our numbers in the message."""
 
 from __future__ import annotations
 
-import pandas as pd
+import math
+
 import pytest
 
-from replication.analysis.band import band_from
-from replication.analysis.claims import CLAIMS, EXPECTED, judge
-from replication.analysis.errors import KEY, seed_spread, step_error
+from replication.analysis import errors
+from replication.analysis.claims import CLAIMS, EXPECTED, judge, measured_table
 from replication.analysis.features import feature_frame, features
-from replication.engine.params import SimParams
-from replication.running.batch import run_many
-from replication.running.compose import cell_key, compose_all, table_overrides
+from replication.engine.result import SimResult
+from replication.running.batch import simulate_many
 
-pytestmark = pytest.mark.slow  # 54 runs x (1 + 1/2 + 1/4 step ladder, 2 more seeds): make test-all (CI)
-
-SEEDS = (1, 2)
+pytestmark = pytest.mark.slow  # 54 runs x (1 + the h/4 run + 2 more seeds): make test-all (CI)
 
 
-def _rows(extra, **tags):
-    cfgs = compose_all(table_overrides(extra))
-    return [dict(zip(KEY, cell_key(c)), **tags, **features(r)) for c, r in zip(cfgs, run_many(cfgs))]
+def _simulate(params, label=""):
+    """The features of each run, simulated here (no run store)."""
+    res = simulate_many(params, [str(i) for i in range(len(params))], 2, keep_going=True)
+    return [features(r) if isinstance(r, SimResult) else {"RMS_xy": math.nan, "RMS_theta": math.nan} for r in res]
 
 
 @pytest.fixture(scope="module")
-def ledger_inputs():
-    sim = SimParams()
-    base = _rows([], step=sim.step, seed=0)
-    ladder = base + [r for k in (1, 2) for r in _rows([f"sim.step={sim.step / 2**k!r}"], step=sim.step / 2**k)]
-    seeds = base + [r for s in SEEDS for r in _rows([f"seed={s}"], seed=s)]
-    band = band_from(
-        step_error(pd.DataFrame(ladder), sim.step), seed_spread(pd.DataFrame(seeds)), sim.record_dt, "test"
-    )
-    F = feature_frame([(tuple(r[k] for k in KEY), {k: v for k, v in r.items() if k not in KEY}) for r in base])
-    return F, band
+def table():
+    cells = errors.reading_cells()
+    E = errors.measure(cells, "test", seeds=(0, 1, 2), refinement=4, simulate=_simulate)
+    F = feature_frame(list(zip([k for k, _ in cells], _simulate([p for _, p in cells]))))
+    return measured_table(F, E), E
 
 
 def test_every_claim_has_a_stated_verdict_and_reason():
@@ -46,14 +39,15 @@ def test_every_claim_has_a_stated_verdict_and_reason():
     assert all(v in ("holds", "fails", "tie", "n/a") and len(why) > 20 for v, why in EXPECTED.values())
 
 
-def test_the_band_is_measured_not_zero(ledger_inputs):
-    _, band = ledger_inputs
-    assert 1e-4 < band.rel < 0.02 and band.dt > 0, band
+def test_the_band_is_measured_not_zero(table):
+    _, E = table
+    rms = E[E.feature == "RMS_xy"]
+    assert (rms.step_err > 0).any() and (rms[["s1", "s2"]].to_numpy() != rms[["s0"]].to_numpy()).any()
 
 
 @pytest.mark.parametrize("claim", CLAIMS, ids=[c.id for c in CLAIMS])
-def test_claim(ledger_inputs, claim):
-    features, band = ledger_inputs
-    verdict, evidence = judge(claim, features, band)
+def test_claim(table, claim):
+    T, _ = table
+    verdict, evidence = judge(claim, T)
     want, why = EXPECTED[claim.id]
     assert verdict == want, f"{claim.id} ({claim.text}): now {verdict}, stated {want} because {why}; {evidence}"

@@ -9,6 +9,7 @@ import pytest
 import yaml
 
 from replication.analysis.band import PAPER_BAND
+from replication.analysis.claim_functions import cells_of
 from replication.analysis.features import paper_features
 from replication.analysis.readings import FACTORS, NAMES, best_fit_yaml, choose, generalises, held_out, score
 from replication.analysis.search import combine, distinct_runs, steering
@@ -84,7 +85,7 @@ def test_score_of_the_papers_own_table_against_itself():
     proposed-best count is the paper's (34 of 36 proposed, by the ledger's reading of Tables 3-8)."""
     P = paper_features()
     F = P.assign(**{c: float("nan") for c in ("t_pos", "t_vel", "overshoot", "win_err", "pre_err")})
-    r = score(F, P, PAPER_BAND)
+    r = score(cells_of(F, PAPER_BAND), cells_of(P, PAPER_BAND))
     assert r["agree"] + r["agree_tied"] == 36 and r["med_log"] == 0.0, r
     assert r["best"] == 34, r
 
@@ -97,7 +98,7 @@ def test_score_counts_disagreement():
     for m in ("RMS_xy", "RMS_theta"):
         a, b = F.strategy == "proposed", F.strategy == "group2"
         F.loc[a, m], F.loc[b, m] = P.loc[b, m].to_numpy(), P.loc[a, m].to_numpy()
-    r = score(F, P, PAPER_BAND)
+    r = score(cells_of(F, PAPER_BAND), cells_of(P, PAPER_BAND))
     assert r["best"] == 0 and r["agree"] <= 36 - 34, r
     assert r["med_log_group1"] == 0.0 and r["med_log_proposed"] > 0.1, r
 

@@ -6,6 +6,7 @@ import pandas as pd
 import pytest
 
 from replication.analysis.band import Band
+from replication.analysis.claim_functions import cells_of
 from replication.analysis.scorecard import SPLIT, STATUSES, accuracy, classify
 from replication.paper import STRATEGIES, cells
 
@@ -43,7 +44,7 @@ def test_accuracy_split_counts_each_part_of_the_run_separately():
     def value(part, s):
         return 1.0 if part == "inside the window" else (0.5 if s == lowest[part] else 1.0 + STRATEGIES.index(s))
 
-    A = accuracy(_features(value), Band(rel=0.01)).set_index(["part", "strategy"])
+    A = accuracy(cells_of(_features(value), Band(rel=0.01))).set_index(["part", "strategy"])
     n = len(cells()) // len(STRATEGIES) * 2
     assert A.loc[("whole run", "proposed"), "lowest"] == n and A.loc[("whole run", "group1"), "lowest"] == 0
     assert A.loc[("after convergence", "group1"), "lowest"] == n

@@ -1,72 +1,186 @@
-"""The tie band: the numerical error each compared value carries.  Two values are a tie when they differ
-by no more than the sum of their errors; a claim decided only by ties is a "tie".  Our runs' band is
-measured per reading (errors.py: the step error against a converged reference step, the seed spread over
-seeds), never derived from an assumed order; the paper's tables carry half a unit of their coarsest
-printed digit."""
+"""The tie band: the numerical error each compared value carries, measured on the run it belongs to.
+
+A compared value is a ``Measured``: the value x of the table's run (seed 0, step h) with
+
+    step    |x(h) - x(h/8)|, its difference from a converged reference step on the same run (errors.py)
+    floor   its resolution: one record interval for a settling time, half the paper's last printed digit
+    seeds   x on each of the band's seeds (SEEDS; NaN where that seed was not run, inf where it diverged or
+            never settles), the same seeds for every cell, so that two cells' values are differenced seed by seed
+    spread  for a value whose seeds were not run (a combination of readings, a derived value whose parts lack
+            them): a bound on its standard deviation over seeds
+
+Two values a, b are compared through their difference d = a - b: it is a tie when
+
+    |d| <= d.step + d.floor + K_SD sd_s(d)
+
+where d.step and d.floor add the two values' errors and sd_s(d) is the standard deviation over the seeds of
+the paired differences a_s - b_s (strategies share the seed; with K_SD = 2).  Where the pairs are not there it
+is bounded by sd(a) + sd(b), never smaller.  A comparison is judged with the two cells' own errors and nothing
+else, so a reading that changes one strategy's runs leaves every comparison between the other two as it was.
+Derived values (ratios, differences, means) carry their errors to first order in step and floor and exactly
+(seed by seed) in the spread.
+
+``Band`` is a uniform error added to every value of a table that has no measured errors: the paper's tables
+(half a unit of the coarsest printed digit) and the test tables.  A claim decided only by ties is a "tie".
+"""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
-from pathlib import Path
+import math
+from dataclasses import dataclass
 
 import pandas as pd
 
 TIE = "tie"  # a claim whose deciding comparisons are all inside the tie band (neither holds nor fails)
+K_SD = 2.0  # a difference counts beyond the seed spread when it exceeds this many standard deviations
+SEEDS = (0, 1, 2, 3, 4, 5, 6, 7)  # the band's seeds (seed 0: the table's run)
+REFINEMENT = 8  # the reference step is h / REFINEMENT
+NAN = math.nan
+TIMES = ("t_pos", "t_vel", "t_recover")  # the settling times: read off the record, so they carry its interval
+KEY = ["trajectory", "strategy", "speed", "neso"]
+SEED_COLS = [f"s{s}" for s in SEEDS]
+BAND_CSV = "results/band.csv"  # the 54 table cells' errors (errors.py)
+ALTERNATIVES_CSV = "results/band_alternatives.csv"  # the cells each alternative reading changes, alone
+# {(path, strategy, speed, neso): {feature: (step, floor, seeds or None, spread)}}: claim_functions.Cells
+Errors = dict
 
 
-# The RMS values the claims compare, by family: each family's numerical error is measured on its own
-# (errors.py), since an interval's RMS converges differently from the whole run's.
-FAMILIES = {
-    "RMS": ("RMS_xy", "RMS_theta"),
-    "steady": ("steady_xy", "steady_theta"),
-    "window": ("win_err", "win_theta", "pre_err"),
-}
-FAMILY_OF = {f: fam for fam, fs in FAMILIES.items() for f in fs}
+def _sd(xs) -> float:
+    """Standard deviation (ddof 1) of the finite values of xs; NaN for fewer than two."""
+    v = [x for x in xs if math.isfinite(x)]
+    if len(v) < 2:
+        return NAN
+    m = sum(v) / len(v)
+    return math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
+
+
+def seed_sd(seeds, x: float = 0.0) -> float:
+    """The standard deviation over the seeds run (NaN: not run); infinite where a finite value x has a seed on
+    which it is infinite (never settles, or diverged): no bound; 0 with fewer than two seeds."""
+    if seeds is None:
+        return 0.0
+    if math.isfinite(x) and any(math.isinf(s) for s in seeds):
+        return math.inf
+    s = _sd(seeds)
+    return 0.0 if math.isnan(s) else s
+
+
+@dataclass(frozen=True, slots=True)
+class Measured:
+    """A compared value and its numerical error (module docstring): the value [its feature's unit], its step
+    error, its resolution, its values over SEEDS (or None) and, without them, a bound on its seed sd."""
+
+    x: float
+    step: float = 0.0
+    floor: float = 0.0
+    seeds: tuple[float, ...] | None = None
+    spread: float = 0.0
+
+    def __float__(self) -> float:
+        return self.x
+
+    def __format__(self, spec: str) -> str:
+        return format(self.x, spec)
+
+    def sd(self) -> float:
+        """Its standard deviation over seeds: measured where its seeds are, else the bound ``spread``."""
+        return self.spread if self.seeds is None else seed_sd(self.seeds, self.x)
+
+    def _pair(self, other: Measured, f, dfa, dfb) -> Measured:
+        """f(self, other) with the errors: step and floor to first order (partial derivatives dfa, dfb at the
+        values), the seed values seed by seed where both have them, else the sd bound."""
+        x = f(self.x, other.x)
+        ga, gb = abs(dfa(self.x, other.x)), abs(dfb(self.x, other.x))
+        step = _lin(ga, self.step, gb, other.step)
+        floor = _lin(ga, self.floor, gb, other.floor)
+        if self.seeds is not None and other.seeds is not None:
+            seeds = tuple(0.0 if a == b and f is _sub else f(a, b) for a, b in zip(self.seeds, other.seeds))
+            return Measured(x, step, floor, seeds)
+        return Measured(x, step, floor, None, _lin(ga, self.sd(), gb, other.sd()))
+
+    def __sub__(self, other) -> Measured:
+        return self._pair(measured(other), _sub, lambda a, b: 1.0, lambda a, b: -1.0)
+
+    def __rsub__(self, other) -> Measured:
+        return measured(other) - self
+
+    def __add__(self, other) -> Measured:
+        return self._pair(measured(other), lambda a, b: a + b, lambda a, b: 1.0, lambda a, b: 1.0)
+
+    __radd__ = __add__
+
+    def __truediv__(self, other) -> Measured:
+        return self._pair(measured(other), _div, lambda a, b: 1 / b if b else NAN, lambda a, b: -a / b**2 if b else NAN)
+
+    def __mul__(self, k: float) -> Measured:
+        """Scaled by an exact number."""
+        seeds = None if self.seeds is None else tuple(k * s for s in self.seeds)
+        return Measured(k * self.x, abs(k) * self.step, abs(k) * self.floor, seeds, abs(k) * self.spread)
+
+    __rmul__ = __mul__
+
+
+def _sub(a, b):
+    return a - b
+
+
+def _div(a, b):
+    return a / b if b else (NAN if a == 0 else math.copysign(math.inf, a))
+
+
+def _lin(ga, ea, gb, eb) -> float:
+    """ga ea + gb eb, with 0 x anything = 0 (an exact part adds nothing, even where the other is infinite)."""
+    return (ga * ea if ea else 0.0) + (gb * eb if eb else 0.0)
+
+
+def measured(x) -> Measured:
+    return x if isinstance(x, Measured) else Measured(float(x))
+
+
+def mean(values) -> Measured:
+    """The mean of measured values, with its errors (the step and floor the mean of theirs)."""
+    vs = [measured(v) for v in values]
+    out = vs[0]
+    for v in vs[1:]:
+        out = out + v
+    return out * (1 / len(vs))
+
+
+def cmp(a, b) -> int:
+    """-1 if a < b beyond the band, +1 if a > b beyond it, 0 for a tie (module docstring)."""
+    a, b = measured(a), measured(b)
+    if a.x == b.x:  # also inf == inf: two runs that never settle
+        return 0
+    d = a - b
+    if math.isnan(d.x):
+        return 0
+    sign = -1 if d.x < 0 else 1
+    if d.seeds is not None and any(math.isinf(s) and s * sign < 0 for s in d.seeds):
+        return 0  # on some seed the difference is infinite the other way (one never settles): no decision
+    finite = None if d.seeds is None else tuple(s for s in d.seeds if math.isfinite(s))
+    sd = d.spread if finite is None else (0.0 if math.isnan(s := _sd(finite)) else s)
+    tol = d.step + d.floor + K_SD * sd
+    if math.isinf(d.x):
+        return sign if not math.isinf(tol) else 0
+    return 0 if abs(d.x) <= tol else sign
 
 
 @dataclass(frozen=True)
 class Band:
-    """The numerical error of each compared value: two values are a tie when they differ by no more than
-    the sum of their errors.  An RMS value x has error ``rel |x| + abs_`` (``rel`` for the whole-run RMS;
-    ``rel_of`` for the other families of FAMILIES); a settling time ``dt``.
-
-    Our runs (errors.py, results/bands.csv): ``rel`` = the measured difference between the default step and
-    a converged reference step (h/8), the largest over the 54 cells, plus twice the largest relative seed
-    spread of the reading; ``dt`` = one record interval.  The paper's tables: ``abs_`` = half a unit of the
-    coarsest printed digit (some cells have 4 decimals)."""
+    """A uniform error for a table without measured errors: a value x carries ``rel |x| + abs_``, a settling
+    time ``dt`` [s] (as its floor)."""
 
     rel: float = 0.0
     abs_: float = 0.0
     dt: float = 0.0  # [s]
     source: str = "exact comparison"
-    rel_of: tuple[tuple[str, float], ...] = ()  # ((family, rel), ...) for the families other than "RMS"
 
-    def of(self, feature: str) -> "Band":
-        """The band for values of ``feature`` (its family's relative error)."""
-        rel = dict(self.rel_of).get(FAMILY_OF.get(feature, "RMS"))
-        return self if rel is None else replace(self, rel=rel, rel_of=())
-
-    def err(self, x: float) -> float:
-        return self.rel * abs(x) + self.abs_
-
-    def cmp(self, a: float, b: float, ea: float | None = None, eb: float | None = None) -> int:
-        """-1 if a < b beyond the band, +1 if a > b beyond it, 0 for a tie (ea, eb: errors if not err())."""
-        if a == b:  # also inf == inf: two runs that never settle
-            return 0
-        tol = (self.err(a) if ea is None else ea) + (self.err(b) if eb is None else eb)
-        return 0 if abs(a - b) <= tol else (-1 if a < b else 1)
-
-    def cmp_time(self, a: float, b: float) -> int:
-        return self.cmp(a, b, self.dt, self.dt)
-
-    def ratio(self, num: float, den: float) -> tuple[float, float]:
-        """num / den and its error."""
-        r = num / den
-        return r, abs(r) * (self.err(num) / abs(num) + self.err(den) / abs(den))
+    def value(self, x: float, time: bool = False) -> Measured:
+        """x as a Measured carrying this band's error (a settling time: ``dt`` only)."""
+        return Measured(x, floor=self.dt if time else self.rel * abs(x) + self.abs_)
 
     def describe(self) -> str:
-        parts = [f"+-{100 * self.rel:.2g} % per RMS value"] if self.rel else []
-        parts += [f"+-{100 * r:.2g} % per {fam} RMS" for fam, r in self.rel_of]
+        parts = [f"+-{100 * self.rel:.2g} % per value"] if self.rel else []
         parts += [f"+-{self.abs_:g} per value"] if self.abs_ else []
         parts += [f"+-{self.dt:g} s per settling time"] if self.dt else []
         return (", ".join(parts) or "none") + f" ({self.source})"
@@ -74,46 +188,6 @@ class Band:
 
 EXACT = Band()
 PAPER_BAND = Band(abs_=5e-5, source="half a unit of the paper's coarsest printed digit, 1e-4")
-
-BANDS_CSV = "results/bands.csv"
-
-
-def band_from(step: dict, seed: dict, dt: float, source: str) -> Band:
-    """A band from measured errors: ``step`` {family: {"step_err": ...}}, ``seed`` {family: (seed_err, seeds)};
-    each family's error is the sum of the two."""
-    total = {fam: step[fam]["step_err"] + seed[fam][0] for fam in FAMILIES}
-    return Band(rel=total.pop("RMS"), dt=dt, source=source, rel_of=tuple(sorted(total.items())))
-
-
-def reading_band(flips: list[str], dt: float, bands: pd.DataFrame) -> Band:
-    """The band of a reading of the search that flips the factors ``flips``: in each family the largest of the
-    defaults' and of each flipped factor's measured alone (errors.py; ``bands``: results/bands.csv)."""
-    names = ["default", *(f"factor:{f}" for f in flips)]
-    B = bands[bands.reading.isin(names)]
-    worst = B.groupby("family")[["step_err", "seed_err"]].max()
-    seeds = int(B.seeds.min())
-    step = {fam: {"step_err": float(worst.loc[fam, "step_err"])} for fam in FAMILIES}
-    seed = {fam: (float(worst.loc[fam, "seed_err"]), seeds) for fam in FAMILIES}
-    return band_from(step, seed, dt, f"the largest of the bands of {', '.join(names)}")
-
-
-def load_band(reading: str, dt: float, path: str = BANDS_CSV) -> Band:
-    """The measured band of ``reading`` (a conf/reading option, ``factor:<name>`` or ``variant:<choice>``,
-    errors.sample) for values recorded every ``dt`` [s] (errors.py)."""
-    if not Path(path).is_file():
-        raise SystemExit(f"error: {path} is missing: run `make {path}`")
-    B = pd.read_csv(path)
-    rows = B[B.reading == reading].set_index("family")
-    if rows.empty:
-        raise SystemExit(f"error: {path} has no band for reading '{reading}': run `make results/bands.csv`")
-    r = rows.loc["RMS"]
-    source = (
-        f"step error {100 * r.step_err:.2g} % (h = {r.step:g} s against h/{r.refinement:g}, the largest over "
-        f"{r.step_cells:g} cells) + seed spread {100 * r.seed_err:.2g} % (2 sd over {r.seeds:g} seeds)"
-    )
-    step = {fam: {"step_err": float(rows.loc[fam, "step_err"])} for fam in FAMILIES}
-    seed = {fam: (float(rows.loc[fam, "seed_err"]), int(rows.loc[fam, "seeds"])) for fam in FAMILIES}
-    return band_from(step, seed, dt, source)
 
 
 def _verdict(wins: int, ties: int, losses: int):
@@ -126,3 +200,26 @@ def _verdict(wins: int, ties: int, losses: int):
 
 def _counts(wins: int, ties: int, n: int) -> str:
     return f"{wins}/{n}" + (f" ({ties} tied)" if ties else "")
+
+
+def errors_of(E: pd.DataFrame) -> Errors:
+    """{cell: {feature: (step, floor, seeds, spread)}} for claim_functions.Cells from error rows (floor: one
+    record interval for a settling time).  A seed that diverged is inf (errors.measure), so its cell's sd is
+    unbounded (Measured.sd)."""
+    out: Errors = {}
+    cols = [c for c in SEED_COLS if c in E]
+    for r in E.itertuples(index=False):
+        key = (r.trajectory, r.strategy, float(r.speed), bool(r.neso))
+        seeds = tuple(float(getattr(r, c)) for c in cols)
+        floor = float(r.record_dt) if r.feature in TIMES else 0.0
+        step = float(r.step_err) if not math.isnan(r.step_err) else math.inf
+        out.setdefault(key, {})[r.feature] = (step, floor, seeds, 0.0)
+    return out
+
+
+def load_errors(path: str = BAND_CSV) -> pd.DataFrame:
+    """The error rows of ``path``, or one line saying how to make them."""
+    try:
+        return pd.read_csv(path)
+    except FileNotFoundError:
+        raise SystemExit(f"error: {path} is missing: run `make {path}`") from None

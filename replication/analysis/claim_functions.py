@@ -1,56 +1,66 @@
-"""The claim functions of the ledger: each takes a feature table F (features.py; our runs, or the paper's
-Tables 3-8 with RMS only) and a tie band, and returns (True / False / TIE / None, evidence).  Every
-comparison goes through ``band.cmp`` (a difference within the two values' errors is a tie, counted as
-such); a claim decided only by ties is a TIE.  A value that is missing or NaN (a cell the table lacks, a
-window a run does not reach) is left out of the comparisons, never counted against the claim.  claims.py
-registers them with the sentence each tests.
+"""The claim functions of the ledger: each takes a feature table (features.py; our runs, or the paper's
+Tables 3-8 with RMS only) and returns (True / False / TIE / None, evidence).  The table's values carry their
+errors (band.Measured: our runs' measured per cell, errors.py; a uniform band.Band for the paper's tables and
+test tables), and every comparison goes through ``band.cmp`` (a difference within the two values' errors is a
+tie, counted as such); a claim decided only by ties is a TIE.  A value that is missing or NaN (a cell the
+table lacks, a window a run does not reach) is left out of the comparisons, never counted against the claim.
+claims.py registers them with the sentence each tests.
 
 The functions read the table through ``Cells`` (dictionary lookups: the reading search judges every claim
-on thousands of tables); they accept a DataFrame too and wrap it.
+on thousands of tables); they accept a DataFrame and a Band too and wrap them.
 """
 
 from __future__ import annotations
 
 import math
+import statistics
 
-import numpy as np
 import pandas as pd
 
 from ..paper import PATHS, STRATEGIES
-from .band import EXACT, TIE, Band, _counts, _verdict
+from .band import EXACT, TIE, TIMES, Band, Errors, Measured, _counts, _verdict, cmp, mean
 from .features import IMPACT, NESO_TOL, POS_TOL
 
 BASELINES = tuple(s for s in STRATEGIES if s != "proposed")
 
 
 class Cells:
-    """A feature table for lookups: ``T(feature, path, strategy, speed, neso)`` (NaN for a missing cell; a
-    missing feature raises KeyError, which claims.judge reports as "not in the tables")."""
+    """A feature table for lookups: ``T(feature, path, strategy, speed, neso)`` is a band.Measured (NaN for a
+    missing cell; a missing feature raises KeyError, which claims.judge reports as "not in the tables").  Its
+    errors: ``errors`` measured per cell (errors.py) where given, else the uniform ``band``."""
 
-    def __init__(self, F: pd.DataFrame):
+    def __init__(self, F: pd.DataFrame, band: Band = EXACT, errors: Errors | None = None):
         rows = {(r["trajectory"], r["strategy"], float(r["speed"]), bool(r["neso"])): r for r in F.to_dict("records")}
-        self._index(rows, set(F.columns))
+        self._index(rows, set(F.columns), band, errors)
 
     @classmethod
-    def of(cls, items) -> "Cells":
+    def of(cls, items, band: Band = EXACT, errors: Errors | None = None) -> "Cells":
         """From ((path, strategy, speed, neso), features) pairs without a DataFrame (the reading search)."""
         T = cls.__new__(cls)
         rows = {(p, s, float(v), bool(n)): f for (p, s, v, n), f in items}
-        T._index(rows, set().union(*(f.keys() for f in rows.values())))
+        T._index(rows, set().union(*(f.keys() for f in rows.values())), band, errors)
         return T
 
-    def _index(self, rows: dict, columns: set) -> None:
-        self.rows, self.columns = rows, columns
+    def _index(self, rows: dict, columns: set, band: Band, errors: Errors | None) -> None:
+        self.rows, self.columns, self.band, self.errors = rows, columns, band, errors
         keys = rows.keys()
         self.paths = [p for p in PATHS if any(k[0] == p for k in keys)]
         self.speeds = {p: sorted({k[2] for k in keys if k[0] == p}) for p in self.paths}
         self.neso = sorted({k[3] for k in keys})
 
-    def __call__(self, feature: str, path: str, strategy: str, speed: float, neso: bool) -> float:
+    def __call__(self, feature: str, path: str, strategy: str, speed: float, neso: bool) -> Measured:
         if feature not in self.columns:
             raise KeyError(feature)
-        r = self.rows.get((path, strategy, speed, neso))
-        return math.nan if r is None else float(r[feature])
+        key = (path, strategy, speed, neso)
+        r = self.rows.get(key)
+        x = math.nan if r is None else float(r.get(feature, math.nan))
+        if self.errors is None or r is None or math.isnan(x):
+            return self.band.value(x, feature in TIMES)
+        try:
+            step, floor, seeds, spread = self.errors[key][feature]
+        except KeyError:
+            raise ValueError(f"no measured error for {feature} of {key}: rerun the band (make results/band.csv)")
+        return Measured(x, step, floor, seeds, spread)
 
     def cells(self, neso=None, paths=None):
         """(path, speed, neso) of every cell, NESO off and on (or only ``neso``), on ``paths`` (or all)."""
@@ -59,31 +69,31 @@ class Cells:
                 for n in self.neso if neso is None else [neso]:
                     yield p, v, n
 
-    def best_other(self, feature, p, v, n, strategy="proposed", pick=min) -> float:
+    def best_other(self, feature, p, v, n, strategy="proposed", pick=min) -> Measured:
         """The lowest (or with pick=max the highest) value of the other strategies in a cell (NaN if none)."""
-        vals = [x for s in STRATEGIES if s != strategy and not math.isnan(x := self(feature, p, s, v, n))]
-        return pick(vals) if vals else math.nan
+        vals = [x for s in STRATEGIES if s != strategy and not math.isnan((x := self(feature, p, s, v, n)).x)]
+        return pick(vals, key=float) if vals else Measured(math.nan)
 
 
-def cells_of(F) -> Cells:
-    return F if isinstance(F, Cells) else Cells(F)
+def cells_of(F, band: Band = EXACT) -> Cells:
+    return F if isinstance(F, Cells) else Cells(F, band)
 
 
 def _known(*xs) -> bool:
-    return not any(math.isnan(x) for x in xs)
+    return not any(math.isnan(float(x)) for x in xs)
 
 
 def _lowest(F, neso, band: Band, values=("RMS_xy", "RMS_theta"), what: str = "cell-metrics"):
     """The proposed strategy's value lowest of the three in every cell (neso: False, True or None for both),
     for each of ``values``, each compared within the band of its family."""
-    T = cells_of(F)
+    T = cells_of(F, band)
     n = wins = ties = 0
     for p, v, ne in T.cells(neso):
         for m in values:
             a, b = T(m, p, "proposed", v, ne), T.best_other(m, p, v, ne)
             if not _known(a, b):
                 continue
-            c = band.of(m).cmp(a, b)
+            c = cmp(a, b)
             n, wins, ties = n + 1, wins + (c < 0), ties + (c == 0)
     return _verdict(wins, ties, n - wins - ties), f"proposed lowest in {_counts(wins, ties, n)} {what}"
 
@@ -112,18 +122,18 @@ def c_accuracy_window(F, band=EXACT):
 def c_neso_reduces(F, band=EXACT):
     """Every strategy's RMS lower with NESO, beyond the band, in a majority of its comparisons (a cell
     missing on either side, as in the paper's tables without the D-TABLES cells, is left out)."""
-    T = cells_of(F)
+    T = cells_of(F, band)
     parts, ok = [], True
     for c in STRATEGIES:
-        cmp = []
+        cs = []
         for p, v, _ in T.cells(False):
             for m in ("RMS_xy", "RMS_theta"):
                 on, off = T(m, p, c, v, True), T(m, p, c, v, False)
                 if _known(on, off):
-                    cmp.append(band.cmp(on, off))
-        lower, tied = cmp.count(-1), cmp.count(0)
-        ok &= lower > len(cmp) / 2
-        parts.append(f"{c} {_counts(lower, tied, len(cmp))}")
+                    cs.append(cmp(on, off))
+        lower, tied = cs.count(-1), cs.count(0)
+        ok &= lower > len(cs) / 2
+        parts.append(f"{c} {_counts(lower, tied, len(cs))}")
     return ok, "RMS lower with NESO: " + ", ".join(parts)
 
 
@@ -133,20 +143,20 @@ def c_neso_window(F, band=EXACT):
     them.  A strategy whose error the disturbance does not visibly raise is no evidence either way and is
     listed as not judged, with what NESO does to its in-window error.  (Both thresholds are far outside the
     tie band.)"""
-    T = cells_of(F)
+    T = cells_of(F, band)
     ok, parts, unjudged = None, [], []  # None: the disturbance is visible in no run, so it cannot be judged
     for c in STRATEGIES:
         runs = [(p, v) for p, v, _ in T.cells(False)]
         off = [T("win_err", p, c, v, False) for p, v in runs]
         on = [T("win_err", p, c, v, True) for p, v in runs]
-        hit = [w > IMPACT * T("pre_err", p, c, v, False) for (p, v), w in zip(runs, off)]
-        cut = [b < 0.8 * a for a, b in zip(off, on)]
+        hit = [w.x > IMPACT * T("pre_err", p, c, v, False).x for (p, v), w in zip(runs, off)]
+        cut = [b.x < 0.8 * a.x for a, b in zip(off, on)]
         n_hit, n_cut = sum(hit), sum(h and k for h, k in zip(hit, cut))
         if n_hit:
             ok = (ok is not False) and n_cut > n_hit / 2
             parts.append(f"{c}: disturbance visible in {n_hit}/{len(runs)} runs, NESO cuts it >= 20 % in {n_cut}")
         else:
-            change = [b / a - 1 for a, b in zip(off, on) if _known(a, b)]
+            change = [b.x / a.x - 1 for a, b in zip(off, on) if _known(a, b)]
             effect = (
                 f"NESO changes its in-window error by {100 * min(change):+.2g} to {100 * max(change):+.2g} %"
                 if change
@@ -157,13 +167,13 @@ def c_neso_window(F, band=EXACT):
 
 
 def c_speed(F, band=EXACT):
-    T = cells_of(F)
+    T = cells_of(F, band)
     n = rising = tied = 0
     for p in T.paths:
         for c in STRATEGIES:
             for ne in T.neso:
-                x = [y for v in T.speeds[p] if not math.isnan(y := T("RMS_xy", p, c, v, ne))]
-                steps = [band.cmp(b, a) for a, b in zip(x[:-1], x[1:])]
+                x = [y for v in T.speeds[p] if not math.isnan((y := T("RMS_xy", p, c, v, ne)).x)]
+                steps = [cmp(b, a) for a, b in zip(x[:-1], x[1:])]
                 if not steps:
                     continue
                 n += 1
@@ -178,13 +188,13 @@ def c_fastest(F, band=EXACT, then_group1=("circle",)):
     """As the paper says it: in every run the proposed strategy reaches POS_TOL first ("the fastest
     convergence", 4.1-4.3), and on the paths of ``then_group1`` Group 1 second ("followed by Group 1": 4.1,
     the circle).  c_fastest_every_path is the stricter reading, Group 1 second on every path."""
-    T = cells_of(F)
+    T = cells_of(F, band)
     n = first = wins = tied = 0
     for p, v, ne in T.cells():
         t = {s: T("t_pos", p, s, v, ne) for s in STRATEGIES}
         n += 1
-        c1 = band.cmp_time(t["proposed"], min(t["group1"], t["group2"]))
-        c2 = band.cmp_time(t["group1"], t["group2"]) if p in then_group1 else -1
+        c1 = cmp(t["proposed"], min(t["group1"], t["group2"], key=float))
+        c2 = cmp(t["group1"], t["group2"]) if p in then_group1 else -1
         first += c1 < 0
         wins += c1 < 0 and c2 < 0
         tied += c1 <= 0 and c2 <= 0 and 0 in (c1, c2)
@@ -201,11 +211,11 @@ def c_fastest_every_path(F, band=EXACT):
 
 
 def c_velocity_fastest(F, band=EXACT):
-    T = cells_of(F)
+    T = cells_of(F, band)
     n = k = tied = 0
     for p, v, ne in T.cells():
         n += 1
-        c = band.cmp_time(T("t_vel", p, "proposed", v, ne), T.best_other("t_vel", p, v, ne))
+        c = cmp(T("t_vel", p, "proposed", v, ne), T.best_other("t_vel", p, v, ne))
         k, tied = k + (c < 0), tied + (c == 0)
     return _verdict(k, tied, n - k - tied), f"proposed velocity errors settle first in {_counts(k, tied, n)} runs"
 
@@ -221,17 +231,17 @@ def _shown(T: Cells, feature, path, neso, fmt=".3f") -> str:
 def c_square_oscillation(F, band=EXACT, every_step=False):
     """4.3: both baselines overshoot the new heading more than the proposed law at every speed, and more at
     the highest speed than at the lowest (every_step: the stricter reading, more at each faster speed)."""
-    T = cells_of(F)
+    T = cells_of(F, band)
     wins = ties = n = 0
     parts = []
     for ne in (False, True):
         prop = _series(T, "overshoot", "square", "proposed", ne)
         for base in BASELINES:
             x = _series(T, "overshoot", "square", base, ne)
-            cmp = [band.cmp(b, q) for b, q in zip(x, prop)]  # the baseline more than the proposed
+            cs = [cmp(b, q) for b, q in zip(x, prop)]  # the baseline more than the proposed
             steps = zip(x[:-1], x[1:]) if every_step else [(x[0], x[-1])]
-            cmp += [band.cmp(b, a) for a, b in steps]  # grows with speed
-            n, wins, ties = n + len(cmp), wins + cmp.count(1), ties + cmp.count(0)
+            cs += [cmp(b, a) for a, b in steps]  # grows with speed
+            n, wins, ties = n + len(cs), wins + cs.count(1), ties + cs.count(0)
         parts.append(
             f"NESO {'on' if ne else 'off'}: heading overshoot [rad] by speed " + _shown(T, "overshoot", "square", ne)
         )
@@ -245,14 +255,14 @@ def c_square_oscillation_every_step(F, band=EXACT):
 
 
 def c_group2_square(F, band=EXACT):
-    T = cells_of(F)
+    T = cells_of(F, band)
     top = T.speeds["square"][-1]
-    cmp, worst = [], []
+    cs, worst = [], []
     for ne in (False, True):
         r = {s: T("RMS_xy", "square", s, top, ne) for s in STRATEGIES}
-        worst.append(max(r, key=r.get))
-        cmp.append(band.cmp(r["group2"], T.best_other("RMS_xy", "square", top, ne, "group2", max)))
-    wins, ties = cmp.count(1), cmp.count(0)
+        worst.append(max(r, key=lambda s: r[s].x))
+        cs.append(cmp(r["group2"], T.best_other("RMS_xy", "square", top, ne, "group2", max)))
+    wins, ties = cs.count(1), cs.count(0)
     return _verdict(wins, ties, 2 - wins - ties), (
         f"highest RMS_xy on the square at {top} m/s: {worst} (NESO off, on)"
         + (f"; {ties} within the tie band" if ties else "")
@@ -261,59 +271,59 @@ def c_group2_square(F, band=EXACT):
 
 def c_low_speed_advantage(F, band=EXACT):
     """proposed / best baseline RMS_xy (without NESO) smallest at the lowest speed on every path."""
-    T = cells_of(F)
+    T = cells_of(F, band)
     wins = ties = 0
     parts = []
     for p in T.paths:
-        r = [band.ratio(T("RMS_xy", p, "proposed", v, False), T.best_other("RMS_xy", p, v, False)) for v in T.speeds[p]]
-        cmp = [band.cmp(r[0][0], x, r[0][1], e) for x, e in r[1:]]
-        wins, ties = wins + all(c < 0 for c in cmp), ties + (0 in cmp and 1 not in cmp)
-        parts.append(f"{p} " + "/".join(f"{x:.2f}" for x, _ in r))
+        r = [T("RMS_xy", p, "proposed", v, False) / T.best_other("RMS_xy", p, v, False) for v in T.speeds[p]]
+        cs = [cmp(r[0], x) for x in r[1:]]
+        wins, ties = wins + all(c < 0 for c in cs), ties + (0 in cs and 1 not in cs)
+        parts.append(f"{p} " + "/".join(f"{x:.2f}" for x in r))
     n = len(T.paths)
     return _verdict(wins, ties, n - wins - ties), "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
 
 
 def c_group2_early_oscillation(F, band=EXACT):
     """Circle (4.1): Group 2 oscillates most in the early stage, more so at higher speed, and converges last."""
-    T = cells_of(F)
+    T = cells_of(F, band)
     wins = ties = n = 0
     speeds = T.speeds["circle"]
     for ne in (False, True):
         osc = _series(T, "osc_early", "circle", "group2", ne)
-        cmp = [band.cmp(o, T.best_other("osc_early", "circle", v, ne, "group2", max)) for v, o in zip(speeds, osc)]
-        cmp += [band.cmp(b, a) for a, b in zip(osc[:-1], osc[1:])]  # more at higher speed
-        cmp += [
-            band.cmp_time(T("t_pos", "circle", "group2", v, ne), T.best_other("t_pos", "circle", v, ne, "group2", max))
+        cs = [cmp(o, T.best_other("osc_early", "circle", v, ne, "group2", max)) for v, o in zip(speeds, osc)]
+        cs += [cmp(b, a) for a, b in zip(osc[:-1], osc[1:])]  # more at higher speed
+        cs += [
+            cmp(T("t_pos", "circle", "group2", v, ne), T.best_other("t_pos", "circle", v, ne, "group2", max))
             for v in speeds
         ]  # converges last
-        n, wins, ties = n + len(cmp), wins + cmp.count(1), ties + cmp.count(0)
+        n, wins, ties = n + len(cs), wins + cs.count(1), ties + cs.count(0)
     shown = "early heading back-and-forth [rad] by speed: " + _shown(T, "osc_early", "circle", False)
     return _verdict(wins, ties, n - wins - ties), f"{_counts(wins, ties, n)} comparisons as claimed | " + shown
 
 
 def c_second_turn(F, band=EXACT):
     """Square (4.3): after the second right-angle turn Group 2's position error is the highest, at every speed."""
-    T = cells_of(F)
-    cmp = [
-        band.cmp(T("turn2_err", p, "group2", v, ne), T.best_other("turn2_err", p, v, ne, "group2", max))
+    T = cells_of(F, band)
+    cs = [
+        cmp(T("turn2_err", p, "group2", v, ne), T.best_other("turn2_err", p, v, ne, "group2", max))
         for p, v, ne in T.cells(paths=["square"])
     ]
-    wins, ties = cmp.count(1), cmp.count(0)
+    wins, ties = cs.count(1), cs.count(0)
     top = T.speeds["square"][-1]
-    return _verdict(wins, ties, len(cmp) - wins - ties), (
-        f"Group 2 highest after the second turn in {_counts(wins, ties, len(cmp))} runs; at {top} m/s "
+    return _verdict(wins, ties, len(cs) - wins - ties), (
+        f"Group 2 highest after the second turn in {_counts(wins, ties, len(cs))} runs; at {top} m/s "
         "without NESO [m]: " + ", ".join(f"{c} {T('turn2_err', 'square', c, top, False):.3f}" for c in STRATEGIES)
     )
 
 
 def c_corner_response(F, band=EXACT):
     """Square (4.3, Fig. 18): at the corners the proposed law gives a larger control output and recovers sooner."""
-    T = cells_of(F)
+    T = cells_of(F, band)
     wins = ties = n = 0
     for p, v, ne in T.cells(paths=["square"]):
-        cmp = [-band.cmp(T("u_corner", p, "proposed", v, ne), T.best_other("u_corner", p, v, ne, pick=max))]  # larger
-        cmp += [band.cmp_time(T("t_recover", p, "proposed", v, ne), T.best_other("t_recover", p, v, ne))]  # sooner
-        n, wins, ties = n + 2, wins + cmp.count(-1), ties + cmp.count(0)
+        cs = [-cmp(T("u_corner", p, "proposed", v, ne), T.best_other("u_corner", p, v, ne, pick=max))]  # larger
+        cs += [cmp(T("t_recover", p, "proposed", v, ne), T.best_other("t_recover", p, v, ne))]  # sooner
+        n, wins, ties = n + 2, wins + cs.count(-1), ties + cs.count(0)
     top = T.speeds["square"][-1]
     at = lambda f, c: T(f, "square", c, top, False)  # noqa: E731
     return _verdict(wins, ties, n - wins - ties), (
@@ -334,23 +344,20 @@ def c_neso_where(F, band=EXACT, every=False):
     and larger on the eight and the square than on the circle (each strategy, mean over speeds): as the
     sentence says it, in most of these comparisons (a majority of those decided); every=True: the stricter
     reading, in all of them."""
-    T = cells_of(F)
+    T = cells_of(F, band)
     wins = ties = n = 0
     gain = {}
     for p in T.paths:
         for c in STRATEGIES:
-            rs = [band.ratio(T("RMS_xy", p, c, v, True), T("RMS_xy", p, c, v, False)) for v in T.speeds[p]]
-            gain[p, c] = [(1 - r, e) for r, e in rs]  # on / off and its error
-            (lo, elo), (hi, ehi) = gain[p, c][0], gain[p, c][-1]
-            cm = band.cmp(hi, lo, ehi, elo)
+            gain[p, c] = [1 - T("RMS_xy", p, c, v, True) / T("RMS_xy", p, c, v, False) for v in T.speeds[p]]
+            cm = cmp(gain[p, c][-1], gain[p, c][0])
             n, wins, ties = n + 1, wins + (cm > 0), ties + (cm == 0)
     for c in STRATEGIES:
-        circ = np.mean([x for x, _ in gain["circle", c]]), np.mean([e for _, e in gain["circle", c]])
+        circ = mean(gain["circle", c])
         for p in ("eight", "square"):
-            m = np.mean([x for x, _ in gain[p, c]]), np.mean([e for _, e in gain[p, c]])
-            cm = band.cmp(m[0], circ[0], m[1], circ[1])
+            cm = cmp(mean(gain[p, c]), circ)
             n, wins, ties = n + 1, wins + (cm > 0), ties + (cm == 0)
-    shown = ", ".join(f"{c} " + "/".join(f"{100 * x:.2g}" for x, _ in gain["square", c]) for c in STRATEGIES)
+    shown = ", ".join(f"{c} " + "/".join(f"{100 * x.x:.2g}" for x in gain["square", c]) for c in STRATEGIES)
     verdict = _verdict(wins, ties, n - wins - ties) if every else _majority(wins, ties, n - wins - ties)
     return verdict, (
         f"{_counts(wins, ties, n)} comparisons as claimed; NESO's RMS_xy reduction [%] on the square by speed: {shown}"
@@ -364,8 +371,8 @@ def c_neso_where_all(F, band=EXACT):
 def c_neso_estimates(F, band=EXACT):
     """Section 3.2.1 in closed loop: inside the disturbance window NESO's x3^ follows F_m within NESO_TOL
     (relative RMS, the worse channel) in every run."""
-    T = cells_of(F)
-    e = {(p, s, v, ne): T("neso_err", p, s, v, ne) for p, v, ne in T.cells() for s in STRATEGIES}
+    T = cells_of(F, band)
+    e = {(p, s, v, ne): T("neso_err", p, s, v, ne).x for p, v, ne in T.cells() for s in STRATEGIES}
     known = {k: x for k, x in e.items() if not math.isnan(x)}
     if not known:
         return None, "no disturbance inside the window"
@@ -373,6 +380,6 @@ def c_neso_estimates(F, band=EXACT):
     (p, s, v, ne), worst = max(known.items(), key=lambda kv: kv[1])
     return ok == len(known), (
         f"relative RMS error of x3^ below {NESO_TOL:g} in {ok}/{len(known)} runs; "
-        f"median {np.median(list(known.values())):.3g}, worst {worst:.3g} "
+        f"median {statistics.median(known.values()):.3g}, worst {worst:.3g} "
         f"({p} {s} {v} m/s, NESO {'on' if ne else 'off'})"
     )

@@ -4,9 +4,9 @@
 
 Each claim is a function of per-run features (features.py: RMS, settling times, heading overshoot,
 in-window error) returning True (holds), False (fails) or None (cannot be judged, "n/a") and the evidence
-(counts).  Every comparison is made within a tie band (band.py) measured from the numerical error:
-differences smaller than the two values' errors are ties, counted as ties, and a claim decided only by ties
-is a "tie".  ``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration, with
+(counts).  Every comparison is made within the two cells' own measured errors (band.py; results/band.csv,
+errors.py: each cell's step error against h/8 and its spread over seeds, paired across strategies):
+differences smaller than that are ties, counted as ties, and a claim decided only by ties is a "tie".  ``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration, with
 its reason; tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI
 verifies the ledger; tests/test_claim_functions.py checks each claim function on tables with known
 answers.  sensitivity.py and search.py evaluate the same claims under the other readings of the paper.
@@ -21,11 +21,13 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from ..outputs import write_text
 from . import claim_functions as cf
-from .band import EXACT, PAPER_BAND, TIE, Band, load_band
+from .band import BAND_CSV, EXACT, KEY, PAPER_BAND, TIE, Band, errors_of, load_errors
+from .claim_functions import Cells
 from .features import feature_table, load_results, paper_features
 
 
@@ -226,16 +228,17 @@ EXPECTED = {
 NOT_IN_TABLES = "not in the tables"
 
 
-def judge(claim: Claim, F: pd.DataFrame, band: Band = EXACT) -> tuple[str, str]:
-    """(verdict, evidence) of one claim on a feature table: holds, fails, tie (every deciding comparison
-    inside ``band``), n/a (cannot be judged, e.g. runs diverged), or NOT_IN_TABLES when the table lacks a
-    feature the claim needs (the paper's tables hold RMS only)."""
-    T = cf.cells_of(F)
+def judge(claim: Claim, F, band: Band = EXACT) -> tuple[str, str]:
+    """(verdict, evidence) of one claim on a feature table (a Cells carrying its measured errors, or a
+    DataFrame judged within the uniform ``band``): holds, fails, tie (every deciding comparison inside the
+    errors), n/a (cannot be judged, e.g. runs diverged), or NOT_IN_TABLES when the table lacks a feature the
+    claim needs (the paper's tables hold RMS only)."""
+    T = cf.cells_of(F, band)
     diverged = sum(math.isnan(r["RMS_xy"]) or math.isnan(r["RMS_theta"]) for r in T.rows.values())
     if diverged:
         return "n/a", f"{diverged} runs diverged"
     try:
-        ok, evidence = claim.evaluate(T, band)
+        ok, evidence = claim.evaluate(T)
     except KeyError as exc:
         return NOT_IN_TABLES, f"needs {exc.args[0]}"
     return ({None: "n/a", TIE: TIE, True: "holds", False: "fails"}[ok]), evidence
@@ -256,17 +259,17 @@ def suspect_cells(P: pd.DataFrame) -> pd.DataFrame:
     return P[[tuple(r) in cells for r in P[key].itertuples(index=False)]]
 
 
-def ledger(F: pd.DataFrame, band: Band = EXACT, paper: pd.DataFrame | None = None) -> pd.DataFrame:
-    """One row per claim: our verdict and evidence within ``band`` (and by the stricter reading where a claim
-    has one); with ``paper`` (paper_features()) also the verdict the same claim function gives on the
-    paper's own Tables 3-8 (within PAPER_BAND), with and without the cells D-TABLES suspects."""
+def ledger(T: Cells, paper: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row per claim: our verdict and evidence on the table T (its values carry their errors: claims.main
+    gives ours their measured ones) and by the stricter reading where a claim has one; with ``paper``
+    (paper_features()) also the verdict the same claim function gives on the paper's own Tables 3-8 (within
+    PAPER_BAND), with and without the cells D-TABLES suspects."""
     rows = []
     clean = None if paper is None else paper.drop(suspect_cells(paper).index)
     for c in CLAIMS:
-        verdict, evidence = judge(c, F, band)
+        verdict, evidence = judge(c, T)
         row = {"id": c.id, "source": c.source, "claim": c.text, "verdict": verdict, "evidence": evidence}
-        row["strict_verdict"], row["strict_evidence"] = judge(strictly(c), F, band) if c.strict else ("", "")
-        row["band"] = band.describe()
+        row["strict_verdict"], row["strict_evidence"] = judge(strictly(c), T) if c.strict else ("", "")
         if paper is not None:
             row["paper_verdict"], row["paper_evidence"] = judge(c, paper, PAPER_BAND)
             if c.paper_clean:
@@ -281,19 +284,33 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", default="results/runs")
     ap.add_argument("--out", default="results/claims.csv")
-    ap.add_argument("--reading", default="default", help="whose measured band (results/bands.csv) to judge in")
+    ap.add_argument("--band", default=BAND_CSV, help="the runs' measured errors (errors.py)")
     a = ap.parse_args(argv)
-    runs = load_results(a.results)
-    F = feature_table(runs)
-    dt = {r.config["sim"]["record_dt"] for r in runs.values()}  # settling times carry one record interval
-    band = load_band(a.reading, float(max(dt)))
-    L = ledger(F, band, paper_features())
+    F = feature_table(load_results(a.results))
+    L = ledger(measured_table(F, load_errors(a.band), a.band), paper_features())
     write_text(a.out, L.to_csv(index=False))
     write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.6g"))
     for r in L.itertuples():
         print(f"{r.id:4s} {r.verdict:6s} (paper's tables: {r.paper_verdict}) {r.claim} -- {r.evidence}")
-    print(f"tie band: {band.describe()}")
     return 0
+
+
+def measured_table(F: pd.DataFrame, E: pd.DataFrame, source: str = "the band") -> Cells:
+    """The feature table F with each value's measured errors (error rows E of errors.py), after checking that
+    E was measured on F's runs: every value of F is the band's value of that cell."""
+    key = KEY
+    long = F.melt(id_vars=key, var_name="feature", value_name="x").dropna(subset=["x"])
+    m = long.merge(E[[*key, "feature", "value"]], on=[*key, "feature"], how="left")
+    same = np.isclose(m.x, m.value, rtol=1e-7, atol=0) | (m.x == m.value) | (m.x.isna() & m.value.isna())
+    bad = m[~same]
+    if len(bad):
+        r = bad.iloc[0]
+        raise SystemExit(
+            f"error: {source} was not measured on these runs ({len(bad)} values differ, e.g. {r.feature} of "
+            f"{r.trajectory} {r.strategy} {r.speed:g} m/s NESO {r.neso}: {r.x} here, {r.value} there): rebuild it "
+            f"(make {source})"
+        )
+    return Cells(F, errors=errors_of(E))
 
 
 if __name__ == "__main__":

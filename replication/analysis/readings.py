@@ -3,13 +3,17 @@ the figures of merit of one reading against the paper's Tables 3-8, the ranking 
 generated best-fit profile, and the analysis of the search's table (which choices decide a claim).
 Reads tables only: imports neither numba nor Hydra.
 
-Per reading (every comparison within the measured tie band, band.load_band; the paper's values within
+Per reading (every comparison within the cells' measured errors, band.py; the paper's values within
 band.PAPER_BAND):
     best, best_tied      cell-metrics (of 36) where the proposed strategy is lowest / tied for lowest
     agree, agree_tied    cell-metrics where our lowest strategy is the paper's / the two tie sets overlap
-    med_log, med_log_<s> median |log(ours / paper)| over the 108 cells and per strategy (36 each)
-    C1 ... C15           the claims ledger's verdicts
-    within_20pct         share of the 108 cells where ours is within 20 % of the paper's
+    med_log, mean_log    median and mean |log(ours / paper)| over the 108 cells (natural log)
+    med_log_<s>          median |log(ours / paper)| of each strategy's 36 cells; worst_med_log, worst_strategy
+                         the largest of them and whose: a pooled statistic can hide one strategy's misfit
+    ratio_<s>, med_ratio exp(median log(ours / paper)): the typical ratio, signed (below 1: ours lower)
+    below                share of the 108 cells where ours is below the paper's
+    within_20pct         share of the 108 cells where 0.8 <= ours / paper <= 1.2
+    C1 ... C18           the claims ledger's verdicts
 The best-fit reading: the rule of choose() below (winners as far as the band tells readings apart, then
 magnitudes, never proposed wins), cross-validated by held_out().
 """
@@ -24,7 +28,7 @@ import pandas as pd
 
 from ..paper import METRICS, PATHS, STRATEGIES, cells
 from ..paper import N_CELL_METRICS as N
-from .band import PAPER_BAND, Band
+from .band import PAPER_BAND, Measured, cmp
 from .claim_functions import Cells, cells_of
 from .claims import CLAIMS, judge
 
@@ -67,50 +71,62 @@ FACTORS = (
 NAMES = [f.name for f in FACTORS]
 
 
-def _lowest_set(values: dict[str, float], band: Band) -> set[str]:
-    """The strategies tied with the lowest value."""
-    low = min(values, key=values.get)
-    return {s for s, v in values.items() if band.cmp(v, values[low]) == 0}
+def _lowest_set(values: dict[str, Measured]) -> set[str]:
+    """The strategies tied with the lowest value (each compared within its own errors)."""
+    low = min(values, key=lambda s: values[s].x)
+    return {s for s, v in values.items() if cmp(v, values[low]) == 0}
 
 
-def cell_scores(T: Cells, P: Cells, band: Band) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def cell_scores(T: Cells, P: Cells) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per cell-metric of the paper's tables (CELL_METRICS order): agreement with the paper's winner (1: the
     same single lowest strategy, 0.5: the two tie sets overlap, 0: not, NaN: a run diverged) and the proposed
-    strategy alone lowest (1, 0.5 tied for lowest, 0); per cell (CELLS order): |log(ours / paper)|."""
+    strategy alone lowest (1, 0.5 tied for lowest, 0); per cell (CELLS order): log(ours / paper), signed.
+    T and P carry their errors (ours measured, the paper's PAPER_BAND: cells_of(paper_features(), PAPER_BAND))."""
     agree, best = np.full(len(CELL_METRICS), np.nan), np.full(len(CELL_METRICS), np.nan)
     for i, (p, v, n, m) in enumerate(CELL_METRICS):
         o = {s: T(m, p, s, v, n) for s in STRATEGIES}
-        if any(math.isnan(x) for x in o.values()):
+        if any(math.isnan(x.x) for x in o.values()):
             continue
-        lo, lp = _lowest_set(o, band), _lowest_set({s: P(m, p, s, v, n) for s in STRATEGIES}, PAPER_BAND)
+        lo, lp = _lowest_set(o), _lowest_set({s: P(m, p, s, v, n) for s in STRATEGIES})
         agree[i] = 1.0 if lo == lp and len(lo) == 1 else (0.5 if lo & lp else 0.0)
         best[i] = 1.0 if lo == {"proposed"} else (0.5 if "proposed" in lo else 0.0)
-    logs = np.array([abs(math.log(T(m, p, s, v, n) / P(m, p, s, v, n))) for p, s, v, n, m in CELLS])
+    logs = np.array([math.log(T(m, p, s, v, n).x / P(m, p, s, v, n).x) for p, s, v, n, m in CELLS])
     return agree, best, logs
 
 
+WITHIN = 0.2  # "within 20 %": 0.8 <= ours / paper <= 1.2
+STRATEGY_OF_CELL = np.array([c[1] for c in CELLS])
+
+
 def summary(agree: np.ndarray, best: np.ndarray, logs: np.ndarray) -> dict:
-    """The figures of merit of one reading from its cell scores (see the module docstring)."""
+    """The figures of merit of one reading from its cell scores (see the module docstring; logs signed)."""
+    a = np.abs(logs)
     row = {
         "best": int(np.sum(best == 1)),
         "best_tied": int(np.sum(best == 0.5)),
         "agree": int(np.sum(agree == 1)),
         "agree_tied": int(np.sum(agree == 0.5)),
-        "med_log": float(np.nanmedian(logs)),
+        "med_log": float(np.nanmedian(a)),
+        "mean_log": float(np.nanmean(a)),
     }
     for s in STRATEGIES:
-        row[f"med_log_{s}"] = float(np.nanmedian(logs[[c[1] == s for c in CELLS]]))
-    row["within_20pct"] = float(np.nanmean(logs <= math.log(1.2)))
+        mine = STRATEGY_OF_CELL == s
+        row[f"med_log_{s}"] = float(np.nanmedian(a[mine]))
+        row[f"ratio_{s}"] = float(np.exp(np.nanmedian(logs[mine])))
+    worst = max(STRATEGIES, key=lambda s: row[f"med_log_{s}"])
+    row["worst_med_log"], row["worst_strategy"] = row[f"med_log_{worst}"], worst
+    row["med_ratio"] = float(np.exp(np.nanmedian(logs)))
+    row["below"] = float(np.nanmean(np.where(np.isnan(logs), np.nan, logs < 0)))
+    row["within_20pct"] = float(np.nanmean(np.where(np.isnan(logs), np.nan, np.abs(np.expm1(logs)) <= WITHIN)))
     return row
 
 
-def score(F, P, band: Band) -> dict:
-    """The search's figures of merit of one reading's feature table F against the paper's P, and every claim's
-    verdict."""
-    T, Pc = cells_of(F), cells_of(P)
-    row = summary(*cell_scores(T, Pc, band))
+def score(T: Cells, P: Cells) -> dict:
+    """The search's figures of merit of one reading's feature table T against the paper's P (both carrying
+    their errors), and every claim's verdict."""
+    row = summary(*cell_scores(T, P))
     for c in CLAIMS:
-        row[c.id] = judge(c, T, band)[0]
+        row[c.id] = judge(c, T)[0]
     return row
 
 
@@ -132,7 +148,7 @@ def choose(agree: np.ndarray, logs: np.ndarray, changes: np.ndarray, log_tie: fl
     cm = slice(None) if cm is None else cm
     cl = slice(None) if cl is None else cl
     a, t = np.sum(agree[:, cm] == 1, axis=1), np.sum(agree[:, cm] == 0.5, axis=1)
-    med = np.nanmedian(logs[:, cl], axis=1)
+    med = np.nanmedian(np.abs(logs[:, cl]), axis=1)
     cand = np.flatnonzero(a + t >= a.max())
     best = med[cand].min()
     tied = cand[med[cand] <= best + log_tie]
@@ -156,7 +172,7 @@ def held_out(agree, logs, changes, log_tie: float) -> pd.DataFrame:
         cm, cl = np.array(cm), np.array(cl)
         pick = choose(agree, logs, changes, log_tie, cm, cl)
         test_agree = np.nansum(agree[:, ~cm], axis=1)
-        test_log = np.nanmedian(logs[:, ~cl], axis=1)
+        test_log = np.nanmedian(np.abs(logs[:, ~cl]), axis=1)
         rows.append(
             {
                 "train": train,

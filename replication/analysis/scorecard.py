@@ -33,9 +33,9 @@ import pandas as pd
 
 from ..outputs import write_text
 from ..paper import STRATEGIES
-from .band import Band, load_band
-from .claim_functions import cells_of
-from .claims import CLAIMS, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
+from .band import BAND_CSV, cmp, load_errors
+from .claim_functions import Cells
+from .claims import CLAIMS, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS, measured_table
 from .readings import FACTORS, deciding
 
 STATUSES = ("replicated", "not replicated", "depends on reading", "not supported by the paper's own tables")
@@ -127,10 +127,10 @@ SPLIT = {
 }
 
 
-def accuracy(F: pd.DataFrame, band: Band) -> pd.DataFrame:
+def accuracy(T: Cells) -> pd.DataFrame:
     """One row per strategy and part of the run (SPLIT): cell-metrics where it alone is lowest, tied for
-    lowest, judged, and the median of its position [m] and heading [rad] values."""
-    T = cells_of(F)
+    lowest, judged, and the median of its position [m] and heading [rad] values (T carries each value's
+    measured errors)."""
     rows = []
     for part, values in SPLIT.items():
         for s in STRATEGIES:
@@ -139,12 +139,12 @@ def accuracy(F: pd.DataFrame, band: Band) -> pd.DataFrame:
             for p, v, ne in T.cells():
                 for m in values:
                     x = {c: T(m, p, c, v, ne) for c in STRATEGIES}
-                    if any(np.isnan(y) for y in x.values()):
+                    if any(np.isnan(y.x) for y in x.values()):
                         continue
-                    others = min(y for c, y in x.items() if c != s)
-                    c = band.of(m).cmp(x[s], others)
+                    others = min((y for c, y in x.items() if c != s), key=float)
+                    c = cmp(x[s], others)
                     n, wins, ties = n + 1, wins + (c < 0), ties + (c == 0)
-                    mine[m].append(x[s])
+                    mine[m].append(x[s].x)
             rows.append(
                 {"part": part, "strategy": s, "lowest": wins, "tied": ties, "judged": n}
                 | {
@@ -166,8 +166,7 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     S = scorecard()
     write_text(a.out, S.to_csv(index=False))
-    band = load_band("default", dt=0.0)  # RMS comparisons only, never settling times
-    A = accuracy(pd.read_csv("results/features.csv"), band)
+    A = accuracy(measured_table(pd.read_csv("results/features.csv"), load_errors(BAND_CSV), BAND_CSV))
     write_text(Path(a.out).with_name("accuracy.csv"), A.to_csv(index=False, float_format="%.6g"))
     for r in S.itertuples():
         print(f"{r.id:5s} {r.default:6s} {r.readings_holds:>4}/{r.readings_judged:<4} paper {r.paper:18s} {r.status}")

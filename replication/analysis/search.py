@@ -29,6 +29,7 @@ import argparse
 import dataclasses
 import functools
 import itertools
+import math
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -42,7 +43,7 @@ from ..outputs import write_text
 from ..paper import METRICS, STRATEGIES
 from ..paper import N_CELL_METRICS as N
 from ..running.compose import cell_key, compose_all, table_overrides
-from .band import BANDS_CSV, reading_band
+from .band import ALTERNATIVES_CSV, BAND_CSV, K_SD, KEY, PAPER_BAND, errors_of, load_errors, seed_sd
 from .claim_functions import Cells, cells_of
 from .claims import CLAIMS, judge
 from .features import feature_frame, paper_features
@@ -118,6 +119,66 @@ def simulate(base, changes, runs, workers: int) -> dict:
     return dict(zip(runs, features_of(params, workers, "readings")))
 
 
+def run_errors(keys, runs, feats) -> dict[tuple, dict]:
+    """{(cell index, active factors): {feature: (step, floor, seeds, spread)}}: the errors of every distinct
+    run, measured on the run itself where it was (the defaults: results/band.csv; a factor alone:
+    results/band_alternatives.csv), else (two factors or more: a run no band measured) the largest of those
+    measured on its cell under the defaults and under each of its factors alone, as a bound without seeds.
+    Checks that each measured band belongs to the run the search made (same values)."""
+    default = errors_of(load_errors(BAND_CSV))
+    F = load_errors(ALTERNATIVES_CSV)
+    F = F[F.alternative.isin([f.alternative for f in FACTORS])].replace(
+        {"alternative": {f.alternative: f.name for f in FACTORS}}
+    )
+    alone = {f: errors_of(g) for f, g in F.groupby("alternative")}
+    values = {(None, *k): v for k, v in _values(load_errors(BAND_CSV)).items()}
+    values |= {(f, *k): v for f, g in F.groupby("alternative") for k, v in _values(g).items()}
+    out = {}
+    for k, sub in runs:
+        key = keys[k]
+        parts = [default[key]] + [alone[NAMES[j]][key] for j in sub]
+        if len(sub) <= 1:
+            out[(k, sub)] = parts[-1]
+            where = (NAMES[sub[0]] if sub else None, *key)
+            for f, x in feats[(k, sub)].items():
+                if not _same(x, values[where].get(f, math.nan)):
+                    raise SystemExit(
+                        f"error: the band of {key} ({where[0] or 'defaults'}) was measured on another run ({f}: "
+                        f"{values[where].get(f)} there, {x} here): rebuild results/band.csv and {ALTERNATIVES_CSV}"
+                    )
+            continue
+        out[(k, sub)] = {
+            f: (
+                max(p[f][0] for p in parts),
+                max(p[f][1] for p in parts),
+                None,
+                max(seed_sd(p[f][2]) for p in parts),
+            )
+            for f in parts[0]
+        }
+    return out
+
+
+def _values(E: pd.DataFrame) -> dict[tuple, dict[str, float]]:
+    return {k: dict(zip(g.feature, g.value)) for k, g in E.groupby(KEY, sort=False)}
+
+
+def _same(a: float, b: float) -> bool:
+    return (math.isnan(a) and math.isnan(b)) or a == b or math.isclose(a, b, rel_tol=1e-7)
+
+
+def log_error(errs: dict, keys, feats) -> float:
+    """The defaults' typical error of a log ratio: the median over the 108 cells of an RMS value's relative
+    error (step + K_SD sd) / value, its error on log(ours / paper) to first order."""
+    rel = []
+    for k, key in enumerate(keys):
+        for m in METRICS:
+            step, floor, seeds, spread = errs[(k, ())][m]
+            x = feats[(k, ())][m]
+            rel.append((step + floor + K_SD * seed_sd(seeds)) / abs(x))
+    return float(np.median(rel))
+
+
 def every_reading(n_factors: int) -> Iterator[tuple[int, ...]]:
     """The readings' factor bits (the defaults first) as they are scored, with a progress line: a line per
     tenth and, while one takes long, every HEARTBEAT_S seconds (the scoring takes minutes after the runs)."""
@@ -143,20 +204,23 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         f"[readings] {len(FACTORS)} factors, {2 ** len(FACTORS)} readings, {len(runs)} distinct runs", file=sys.stderr
     )
     feats = simulate(base, changes, runs, workers)
-    dt, bands, P = float(cfgs[0].sim.record_dt), pd.read_csv(BANDS_CSV), cells_of(paper_features())
-    band_of = functools.cache(lambda flips: reading_band(list(flips), dt, bands))
+    errs = run_errors(keys, runs, feats)
+    P = cells_of(paper_features(), PAPER_BAND)
     rows, A, B, L = [], [], [], []
     for bits in every_reading(len(FACTORS)):  # the defaults first
         on = {i for i, b in enumerate(bits) if b}
-        band = band_of(tuple(NAMES[i] for i in sorted(on)))
-        T = Cells.of([(key, feats[(k, tuple(i for i in steer[k] if i in on))]) for k, key in enumerate(keys)])
-        agree, best, logs = cell_scores(T, P, band)
+        sub = [tuple(i for i in steer[k] if i in on) for k in range(len(keys))]
+        T = Cells.of(
+            [(key, feats[(k, sub[k])]) for k, key in enumerate(keys)],
+            errors={key: errs[(k, sub[k])] for k, key in enumerate(keys)},
+        )
+        agree, best, logs = cell_scores(T, P)
         A.append(agree), B.append(best), L.append(logs)
         row = {**dict(zip(NAMES, bits)), "changes": len(on), **summary(agree, best, logs)}
-        rows.append(row | {c.id: judge(c, T, band)[0] for c in CLAIMS})
+        rows.append(row | {c.id: judge(c, T)[0] for c in CLAIMS})
     R = pd.DataFrame(rows)
     A, L, changes = np.array(A), np.array(L), R.changes.to_numpy()
-    log_tie = band_of(()).rel  # the defaults' relative error of an RMS value: its error of a log ratio
+    log_tie = log_error(errs, keys, feats)
     pick = choose(A, L, changes, log_tie)
     cv = held_out(A, L, changes, log_tie)
     cv = pd.concat([cv, pd.DataFrame([{"train": "all", "test": "-", **pick}])], ignore_index=True)

@@ -4,7 +4,7 @@
 
 For each alternative reading (one deviation of REPORT.md at a time, everything else at its default) the
 54 table runs are simulated again (or taken from the run store, which the reading search fills with most
-of them) and every claim of claims.py re-evaluated within the variant's own measured band (errors.py,
+of them) and every claim of claims.py re-evaluated with each run's own measured errors (errors.py,
 band.py).  The result is the choice x claim -> verdict table of REPORT.md.
 """
 
@@ -19,8 +19,8 @@ from ..engine.params import RunParams
 from ..outputs import write_text
 from ..paper import STRATEGIES
 from ..running.compose import cell_key, compose_all, table_overrides
-from .band import load_band
-from .claims import ledger
+from .band import ALTERNATIVES_CSV, BAND_CSV, KEY, load_errors
+from .claims import ledger, measured_table
 from .features import feature_frame
 from .readings import FACTORS
 from .store import features_of
@@ -56,12 +56,18 @@ def variant_sets(variant) -> list[list[str]]:
     return sets
 
 
-def evaluate(variant, band) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """The features and the ledger of the 54 table runs under one variant (runs from the run store, store.py)."""
+def evaluate(variant, default: pd.DataFrame, alternatives: pd.DataFrame) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """The features and the ledger of the 54 table runs under one variant (runs from the run store, store.py),
+    each cell judged within its own measured errors: those of its run under the variant where the variant
+    changes it (results/band_alternatives.csv), the defaults' (results/band.csv) where it does not."""
     cfgs = compose_all(variant_sets(variant))
     feats = features_of([RunParams.from_cfg(c) for c in cfgs], label=f"sensitivity {variant[1]}")
     F = feature_frame([(cell_key(c), f) for c, f in zip(cfgs, feats)])
-    return F, ledger(F, band)
+    mine = alternatives[alternatives.alternative == variant[1]].drop(columns="alternative")
+    changed = set(map(tuple, mine[KEY].itertuples(index=False)))
+    kept = default[[tuple(k) not in changed for k in default[KEY].itertuples(index=False)]]
+    E = pd.concat([mine, kept], ignore_index=True)
+    return F, ledger(measured_table(F, E, f"the band of '{variant[1]}' ({ALTERNATIVES_CSV})"))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -69,11 +75,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="results/sensitivity.csv")
     a = ap.parse_args(argv)
     rows, frames = [], []
-    dt = float(compose_all([[]])[0].sim.record_dt)
+    default, alternatives = load_errors(BAND_CSV), load_errors(ALTERNATIVES_CSV)
     for v in VARIANTS:
         dev, desc, overrides, _, _ = v
-        # each variant within its own measured band (errors.py measures one per variant)
-        F, L = evaluate(v, load_band(f"variant:{desc}" if overrides else "default", dt))
+        F, L = evaluate(v, default, alternatives)
         frames.append(F.assign(deviation=dev, choice=desc))
         for r in L.itertuples():
             rows.append(

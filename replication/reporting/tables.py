@@ -2,10 +2,9 @@
 
     python -m replication tables [--results results/runs] [--out tables]
 
-Reads the 54 result files, ``data/paper_tables.csv`` (the only place the paper's numbers live; they
-appear only in the "paper" rows) and, only if the reading search's best-fit choice generalises out of sample
-(readings.generalises on results/readings_cv.csv), the best-fit reading's RMS (results/readings_best_fit.csv)
-as two more rows.  Writes tables/table{3..8}.{csv,md,tex} and tables/all.csv.
+Reads the 54 result files and ``data/paper_tables.csv`` (the only place the paper's numbers live; they
+appear only in the "paper" rows): nothing of the exploration (the readings, the studies) enters them.
+Writes tables/table{3..8}.{csv,md,tex} and tables/all.csv.
 """
 
 from __future__ import annotations
@@ -16,7 +15,6 @@ from pathlib import Path
 
 import pandas as pd
 
-from ..analysis.readings import generalises, load_cv
 from ..engine.result import load_cell
 from ..outputs import write_text
 from ..paper import PAPER_TABLES as PAPER
@@ -49,31 +47,16 @@ ROWS = {  # column of the tidy table -> (row label, format)
     "paper": ("paper", "{:.5g}"),
     "ours": (OURS_LABEL, "{:.5f}"),
     "ratio": ("ratio", "{:.2f}"),
-    "best_fit": ("best-fit reading", "{:.5f}"),
-    "ratio_best_fit": ("ratio", "{:.2f}"),
 }
 KEY = ["trajectory", "neso", "strategy", "speed"]
 
 
-def best_fit_if_it_generalises(
-    cv: str | Path = "results/readings_cv.csv", rms: str | Path = "results/readings_best_fit.csv"
-):
-    """The best-fit reading's RMS file if the search's choice generalises out of sample, else None."""
-    folds = load_cv(cv)
-    return rms if generalises(folds[folds.train != "all"]) else None
-
-
-def side_by_side(results: str | Path, best_fit: str | Path | None) -> pd.DataFrame:
-    """Tidy table: table, trajectory, neso, metric, strategy, speed, paper, ours, ratio (= ours / paper), and
-    with ``best_fit`` also best_fit (conf/reading/best_fit.yaml) and ratio_best_fit (= best_fit / paper)."""
+def side_by_side(results: str | Path) -> pd.DataFrame:
+    """Tidy table: table, trajectory, neso, metric, strategy, speed, paper, ours, ratio (= ours / paper)."""
     paper = pd.read_csv(PAPER).rename(columns={"value": "paper"})
     o = ours(results).melt(id_vars=KEY, var_name="metric", value_name="ours")
     df = paper.merge(o, on=[*KEY, "metric"], how="left", validate="1:1")
     df["ratio"] = df["ours"] / df["paper"]
-    if best_fit is not None:
-        b = pd.read_csv(best_fit).melt(id_vars=KEY, var_name="metric", value_name="best_fit")
-        df = df.merge(b, on=[*KEY, "metric"], how="left", validate="1:1")
-        df["ratio_best_fit"] = df["best_fit"] / df["paper"]
     order = {s: i for i, s in enumerate(STRATEGIES)}
     df = df.sort_values(
         ["table", "metric", "strategy", "speed"], key=lambda c: c.map(order) if c.name == "strategy" else c
@@ -105,8 +88,7 @@ def markdown(df: pd.DataFrame, number: int, ours_label: str = OURS_LABEL) -> str
     head = ["RMS"] + [f"{STRATEGY_LABEL[s].split(' (')[0]} {v}" for s in STRATEGIES for v in speeds]
     lines = [
         f"**Table {number}.** RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} "
-        f"NESO (speeds in m/s; ratio = the row above / paper"
-        + ("; best-fit reading: conf/reading/best_fit.yaml)." if "best_fit" in df else ")."),
+        f"NESO (speeds in m/s; ratio = the row above / paper).",
         "",
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
@@ -124,8 +106,7 @@ def latex(df: pd.DataFrame, number: int, ours_label: str = OURS_LABEL) -> str:
         r"\centering",
         r"\small",
         rf"\caption{{RMS of {PATH_LABEL[traj]} trajectory tracking {'with' if neso else 'without'} NESO: "
-        r"paper, ours (default reading), ratio to the paper"
-        + (r", best-fit reading, ratio to the paper.}" if "best_fit" in df else ".}"),
+        r"paper, ours (default reading), ratio to the paper.}",
         rf"\label{{tab:table{number}}}",
         rf"\begin{{tabular}}{{{cols}}}",
         r"\hline",
@@ -139,10 +120,8 @@ def latex(df: pd.DataFrame, number: int, ours_label: str = OURS_LABEL) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_all(
-    results: str | Path, out: str | Path, best_fit: str | Path | None, ours_label: str = OURS_LABEL
-) -> pd.DataFrame:
-    df = side_by_side(results, best_fit)
+def write_all(results: str | Path, out: str | Path, ours_label: str = OURS_LABEL) -> pd.DataFrame:
+    df = side_by_side(results)
     out = Path(out)
     write_text(out / "all.csv", df.to_csv(index=False, float_format="%.6g"))
     for number in TABLES.values():
@@ -158,10 +137,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--results", default="results/runs")
     ap.add_argument("--out", default="tables")
     ap.add_argument("--label", default=OURS_LABEL, help="row label of the results' values")
-    ap.add_argument("--cv", default="results/readings_cv.csv", help="the search's cross-validation (readings_cv)")
-    ap.add_argument("--best-fit", default="results/readings_best_fit.csv", help="the best-fit reading's RMS")
     a = ap.parse_args(argv)
-    write_all(a.results, a.out, best_fit_if_it_generalises(a.cv, a.best_fit), a.label)
+    write_all(a.results, a.out, a.label)
     return 0
 
 
