@@ -17,7 +17,16 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from replication.analysis.theory import T2_GRID, ZETA_TOL, initial_errors, kinematic_run
+from replication.analysis.theory import (
+    T1_TOL,
+    ZETA_TOL,
+    _start_text,
+    initial_errors,
+    kinematic_run,
+    paper_starts,
+    t2_grid,
+    with_kinematic,
+)
 from replication.model.gains import lemma1_settling_time, predefined_time_gains
 from replication.model.metrics import settle_time
 
@@ -38,7 +47,7 @@ def test_case_grid_spans_the_required_range():
         assert (CASES[:, j] > 0).any() and (CASES[:, j] < 0).any()
 
 
-@pytest.mark.parametrize("T2", T2_GRID)
+@pytest.mark.parametrize("T2", t2_grid())
 def test_zeta_settles_before_T2(params_of, T2):
     worst, worst_e = 0.0, None
     for e0 in CASES:
@@ -94,7 +103,35 @@ def test_paper_claim_ex_etheta_zero_within_T1_after_zeta(params_of):
         rec, p = run_case(params_of, np.array(e0))
         t, ex, ey, eth, zeta = rec.T
         i = np.searchsorted(t, settle_time(t, zeta, ZETA_TOL) + p.controller.kinematic.T1)
-        assert abs(ex[i]) < 1e-2 and abs(eth[i]) < 1e-2, f"e0={e0}: e_x={ex[i]:.3g}, e_theta={eth[i]:.3g}"
+        assert abs(ex[i]) < T1_TOL and abs(eth[i]) < T1_TOL, f"e0={e0}: e_x={ex[i]:.3g}, e_theta={eth[i]:.3g}"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="Theorem 1's proof drops the k2 atan(e_y) cross terms (D-PROOF1): even from the paper's own starting "
+    "poses (the circle's e = (0, 1 m, 0)) e_x and e_theta are not 0 at t_zeta + T1",
+)
+def test_paper_claim_within_T1_from_the_papers_own_starts():
+    late = [_start_text(r) for r in paper_starts() if r["at_T1"] > T1_TOL]
+    assert not late, "; ".join(late)
+
+
+def test_T1_measurement_at_the_papers_starts_reads_the_loop():
+    """The measurement behind the strict xfail above can come out either way: from the circle's start
+    e = (0, 1 m, 0) the errors are above the tolerance at t_zeta + T1, from a start 1000 times closer below it;
+    and "below for good" is the first record after which they stay below it."""
+    from replication.analysis.theory import _step2
+
+    p = with_kinematic()
+    T1 = p.controller.kinematic.T1
+    for e0, below in (((0.0, 1.0, 0.0), False), ((1e-3, 1e-3, 1e-3), True)):
+        rec = kinematic_run(p, e0, 2 * p.controller.kinematic.T2 + 4 * T1 + 4.0)
+        r = _step2(rec, T1)
+        assert (r["at_T1"] < T1_TOL) == below, (e0, r)
+        t, ex, ey, eth, zeta = rec.T
+        i = np.searchsorted(t, r["t_zeta"] + r["after_zeta"] - 1e-9)
+        big = np.maximum(np.abs(ex), np.abs(eth))
+        assert big[i:].max() < T1_TOL and (i == 0 or big[i - 1] >= T1_TOL), (e0, r)
 
 
 def test_ey_converges_only_asymptotically(params_of):

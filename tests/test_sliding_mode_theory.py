@@ -7,10 +7,10 @@ from __future__ import annotations
 
 import pytest
 
-from replication.analysis.theory import T3_GRID, reach_times
+from replication.analysis.theory import t3_grid, reach_times
 
 
-@pytest.mark.parametrize("T3", T3_GRID)
+@pytest.mark.parametrize("T3", t3_grid())
 def test_S_reaches_layer_before_T3_proof_placement(params_of, T3):
     p = params_of(f"controller.dynamic.T3={T3}", "controller.dynamic.reaching=proof")
     layer = p.controller.dynamic.sat_layer

@@ -16,8 +16,10 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import functools
 import itertools
 import json
+import math
 import sys
 import time
 
@@ -43,9 +45,20 @@ VEL_DE0 = (-10.0, -1.0, 0.0, 1e-2, 1.0, 10.0)
 K2_EY0 = (-10.0, -1.0, -0.1, -0.01, 0.01, 0.1, 1.0, 10.0)  # [m] initial e_y with e_x = e_theta = 0
 K2_TIME = 30.0  # [s]
 K2_TOL = 1e-2  # [m]
-# the predefined times tested: those the closed-loop study sweeps (conf/study/predefined_times.yaml)
-T2_GRID = tuple(float(v) for v in study_grid("predefined_times", "controller.kinematic.T2"))
-T3_GRID = tuple(float(v) for v in study_grid("predefined_times", "controller.dynamic.T3"))
+T1_TOL = 1e-2  # [m, rad]: e_x and e_theta "at zero" (Step 2 of Theorem 1's proof)
+PRINTED_TIME = 40.0  # [s] how long the loop with v_c as printed in (16) is followed before "never settles"
+
+
+@functools.cache
+def t2_grid() -> tuple[float, ...]:
+    """The T2 tested: those the closed-loop study sweeps (conf/study/predefined_times.yaml)."""
+    return tuple(float(v) for v in study_grid("predefined_times", "controller.kinematic.T2"))
+
+
+@functools.cache
+def t3_grid() -> tuple[float, ...]:
+    """The T3 tested: those the closed-loop study sweeps (conf/study/predefined_times.yaml)."""
+    return tuple(float(v) for v in study_grid("predefined_times", "controller.dynamic.T3"))
 
 
 def initial_errors(n_random: int = 48, seed: int = 2025) -> np.ndarray:
@@ -188,7 +201,7 @@ def with_dynamic(**kw) -> RunParams:
 def t3_readings() -> list[dict]:
     """T3 under every combination of the search's factors that change the proposed dynamic law (the
     placement of the reaching terms, the exponents, the floor): holds when S reaches its layer before T3
-    from every start, for every T3 of T3_GRID."""
+    from every start, for every T3 of t3_grid()."""
     from ..running.compose import compose_all
     from .readings import FACTORS
 
@@ -205,7 +218,7 @@ def t3_readings() -> list[dict]:
         law = RunParams.from_cfg(cfg).controller.dynamic
         fields = {f.name: getattr(law, f.name) for f in dataclasses.fields(law) if f.init and f.name != "T3"}
         worst = []
-        for T3 in T3_GRID:
+        for T3 in t3_grid():
             p = with_dynamic(T3=T3, **fields)
             worst.append(max(r[0] for r in reach_times(p, law.sat_layer, 2 * T3 + 3.0)) / T3)
         out.append(
@@ -219,13 +232,78 @@ def t3_readings() -> list[dict]:
     return out
 
 
+def t2_printed(cases) -> dict:
+    """Step 1 of Theorem 1 with v_c as printed in (16) (D-VC): from each start, does zeta reach ZETA_TOL before
+    the default T2, and within PRINTED_TIME at all?  The reading's row for T2_readings, with the theory
+    table's row under "row"."""
+    p = with_kinematic(vc_form="printed")
+    T2 = p.controller.kinematic.T2
+    ts = [settle_time(r[:, 0], r[:, 4], ZETA_TOL) for e in cases for r in [kinematic_run(p, e, PRINTED_TIME)]]
+    late = int(sum(t > T2 for t in ts))
+    never = int(sum(not np.isfinite(t) for t in ts))
+    evidence = (
+        f"v_c as printed in (16): zeta above {ZETA_TOL:g} m after T2 = {T2:g} s from {late}/{len(ts)} starts, "
+        f"{never} of them never below it within {PRINTED_TIME:g} s"
+    )
+    row = {"bound": f"T2 (zeta to {ZETA_TOL:g} m), v_c as printed in (16)", "value": T2, "worst": max(ts)}
+    row |= {"lemma1": float("nan"), "cases": len(ts)}
+    out = {"flips": "vc_printed", "vc_printed": 1, "verdict": "fails" if late else "holds", "evidence": evidence}
+    return out | {"late": late, "never": never, "cases": len(ts), "row": row}
+
+
+def paper_starts() -> list[dict]:
+    """Theorem 1's Step 2 from the paper's own starting poses: each path at each of its speeds (the robot's
+    initial pose of conf/trajectory/ against the reference at t = 0), and a pure heading error e = (0, 0, 1)
+    on the circle at its middle speed.  Per start: the pose error e0, t_zeta, max(|e_x|, |e_theta|) at
+    t_zeta + T1 and how long after t_zeta until it stays below T1_TOL [s] (on the square up to its first
+    corner, where the reference's heading steps and the transient restarts)."""
+    from ..paper import PATHS, speeds
+    from ..running.compose import compose_all
+
+    sets = [[f"trajectory={p}", f"speed_level={i}", "controller=proposed"] for p in PATHS for i in range(len(speeds(p)))]
+    sets.append(["trajectory=circle", "speed_level=1", "controller=proposed"])
+    out = []
+    for j, cfg in enumerate(compose_all(sets)):
+        params = RunParams.from_cfg(cfg)
+        kin = params.controller.kinematic
+        dur = 2 * kin.T2 + 4 * kin.T1 + 4.0
+        if j < len(sets) - 1:
+            pose, name = params.trajectory.initial_pose, f"{params.trajectory.name} {params.speed:g} m/s"
+        else:
+            pose, name = pose_for_error(np.array([0.0, 0.0, 1.0]), params.kernel()), "e = (0, 0, 1 rad), circle"
+        rec = kinematic_loop(np.asarray(pose, float), params.kernel(), KIN_STEP, int(round(dur / KIN_STEP)))
+        side = getattr(params.trajectory, "side", None)  # the square: its first corner ends the transient
+        if side is not None:
+            rec = rec[rec[:, 0] < side / params.speed]
+        out.append(_step2(rec, kin.T1) | {"start": name})
+    return out
+
+
+def _step2(rec: np.ndarray, T1: float) -> dict:
+    t, ex, ey, eth, zeta = rec.T
+    tz = settle_time(t, zeta, ZETA_TOL)
+    big = np.maximum(np.abs(ex), np.abs(eth))
+    i = min(int(np.searchsorted(t, tz + T1)), len(t) - 1)
+    return {
+        "e0": [float(ex[0]), float(ey[0]), float(eth[0])],
+        "t_zeta": float(tz),
+        "at_T1": float(big[i]),
+        "after_zeta": float(settle_time(t, big, T1_TOL) - tz),
+    }
+
+
+def _start_text(r: dict) -> str:
+    when = "never (to its first corner)" if math.isinf(r["after_zeta"]) else f"{r['after_zeta']:.2f} s after t_zeta"
+    return f"{r['start']}: {r['at_T1']:.3g} at t_zeta + T1, below {T1_TOL:g} for good {when}"
+
+
 def measure() -> tuple[list[dict], dict]:
     """Rows of the theory table and the verdicts of the four theory claims of the ledger."""
     t0 = time.perf_counter()
     cases = initial_errors()
     rows, verdict = [], {}
     t2_ok = True
-    for T2 in T2_GRID:
+    for T2 in t2_grid():
         p = with_kinematic(T2=T2)
         ts = [(settle_time(r[:, 0], r[:, 4], ZETA_TOL), e) for e in cases for r in [kinematic_run(p, e, T2 + 3.0)]]
         worst, e = max(ts, key=lambda x: x[0])
@@ -243,6 +321,12 @@ def measure() -> tuple[list[dict], dict]:
         "holds" if t2_ok else "fails",
         "worst zeta settling / T2 = " + ", ".join(f"{r['worst']:.3f}/{r['value']}" for r in rows),
     )
+    printed = t2_printed(cases)
+    rows.append(printed.pop("row"))
+    verdict["T2_readings"] = [
+        {"flips": "(defaults)", "vc_printed": 0, "verdict": verdict["T2"][0], "evidence": verdict["T2"][1]},
+        printed,
+    ]
     _progress("T2", t0)
     # T1: |e_x|, |e_theta| at t_zeta + T1 over the grid (the proof's claim is that both are 0)
     p = with_kinematic()
@@ -252,23 +336,28 @@ def measure() -> tuple[list[dict], dict]:
         r = kinematic_run(p, e, 2.0 + T1 + 1.0)
         i = min(np.searchsorted(r[:, 0], settle_time(r[:, 0], r[:, 4], ZETA_TOL) + T1), len(r) - 1)
         left.append(max(abs(r[i, 1]), abs(r[i, 3])))
-    bad = int(np.sum(np.array(left) > 1e-2))
+    bad = int(np.sum(np.array(left) > T1_TOL))
+    starts = paper_starts()
     rows.append(
         {
-            "bound": "T1 (e_x, e_theta to 1e-2 after zeta = 0)",
+            "bound": f"T1 (e_x, e_theta below {T1_TOL:g} after zeta = 0), from the paper's starts",
             "value": T1,
-            "worst": float("nan"),
+            "worst": max(r["after_zeta"] for r in starts),
             "lemma1": float("nan"),
-            "cases": len(cases),
+            "cases": len(starts),
         }
     )
+    late = [r for r in starts if r["at_T1"] > T1_TOL]
     verdict["T1"] = (
-        "fails" if bad else "holds",
-        f"max(|e_x|, |e_theta|) > 1e-2 at t_zeta + T1 in {bad}/{len(cases)} cases (largest {max(left):.3g})",
+        "fails" if bad or late else "holds",
+        f"at the paper's own starts max(|e_x|, |e_theta|) at t_zeta + T1 is above {T1_TOL:g} in {len(late)}/"
+        f"{len(starts)} ({'; '.join(_start_text(r) for r in starts)}); over the grid of starts in {bad}/"
+        f"{len(cases)} (largest {max(left):.3g})",
     )
+    verdict["T1_starts"] = starts
     _progress("T1", t0)
     t3_ok = True
-    for T3 in T3_GRID:
+    for T3 in t3_grid():
         for reach in ("proof", "nonsingular"):
             p = with_dynamic(T3=T3, reaching=reach)
             res = reach_times(p, p.controller.dynamic.sat_layer, 2 * T3 + 3.0)
@@ -346,6 +435,9 @@ def main(argv: list[str] | None = None) -> int:
     for k, v in verdict.items():
         if k.endswith("_readings"):
             print(f"{k}: " + "; ".join(f"{r['flips']} {r['verdict']}" for r in v))
+            continue
+        if k.endswith("_starts"):
+            print(f"{k}: " + "; ".join(_start_text(r) for r in v))
             continue
         v, ev = v
         print(f"{k}: {v} -- {ev}")
