@@ -109,7 +109,14 @@ def test_measure_records_the_planted_step_error_and_seeds(monkeypatch):
 
 def _table(value=lambda p, s, v, n: {"proposed": 1.0, "group1": 1.2, "group2": 1.5}[s] * (1 + v)):
     rows = [
-        {"trajectory": p, "strategy": s, "speed": v, "neso": n, "RMS_xy": value(p, s, v, n), "RMS_theta": value(p, s, v, n)}
+        {
+            "trajectory": p,
+            "strategy": s,
+            "speed": v,
+            "neso": n,
+            "RMS_xy": value(p, s, v, n),
+            "RMS_theta": value(p, s, v, n),
+        }
         for p, s, v, n in cells()
     ]
     return pd.DataFrame(rows)

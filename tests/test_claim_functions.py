@@ -224,14 +224,36 @@ def features_table(value=lambda p, s, v, n, f: BASE[s] * (1 + v)):
     )
 
 
-@pytest.mark.parametrize("cid,feature", [("C17", "steady_xy"), ("C18", "win_theta")])
-def test_accuracy_claims_fail_on_one_cell_after_convergence_or_in_the_window(cid, feature):
+@pytest.mark.parametrize(
+    "cid,feature,path,n",
+    [("C17", "steady_xy", "circle", 12), ("C19", "steady_theta", "square", 12), ("C18", "win_theta", "circle", 36)],
+)
+def test_accuracy_claims_fail_on_one_cell_after_convergence_or_in_the_window(cid, feature, path, n):
     assert judge(BY_ID[cid], features_table())[0] == "holds"
-    one = lambda p, s, v, n, f: 0.1 if (p, s, v, n, f) == ("circle", "group2", 0.5, True, feature) else BASE[s]  # noqa: E731
+    low = {"circle": 0.5, "square": 0.15}[path]
+    one = lambda p, s, v, ne, f: 0.1 if (p, s, v, ne, f) == (path, "group2", low, True, feature) else BASE[s]  # noqa: E731
     verdict_, evidence = judge(BY_ID[cid], features_table(one))
-    assert verdict_ == "fails" and "35/36" in evidence, evidence
+    assert verdict_ == "fails" and f"{n - 1}/{n}" in evidence, evidence
     # the whole-run claim does not see it: RMS untouched
     assert judge(BY_ID["C1"], features_table(one))[0] == "holds"
+
+
+def test_each_accuracy_sentence_reads_its_own_path():
+    """A cell of the square where Group 2 is lowest after convergence fails 4.3's sentence (C19), not 4.1's
+    (C17, the circle)."""
+    one = lambda p, s, v, ne, f: 0.1 if (p, s, f) == ("square", "group2", "steady_xy") else BASE[s]  # noqa: E731
+    assert judge(BY_ID["C17"], features_table(one))[0] == "holds"
+    assert judge(BY_ID["C19"], features_table(one))[0] == "fails"
+
+
+def test_position_reading_of_the_lowest_rms_claims_ignores_heading():
+    """Group 1 lowest in one heading cell: C1 (both metrics) fails, C1p (position only) holds."""
+    F = table()
+    F.loc[(F.strategy == "group1") & (F.trajectory == "eight") & (F.speed == 1.0) & ~F.neso, "RMS_theta"] = 0.01
+    assert judge(BY_ID["C1"], F)[0] == "fails" and judge(BY_ID["C1p"], F) == (
+        "holds",
+        "proposed lowest in 9/9 position cell-metrics",
+    )
 
 
 def test_accuracy_claims_use_each_values_own_error():
@@ -243,8 +265,7 @@ def test_accuracy_claims_use_each_values_own_error():
     def errors(rel):
         return {
             (r.trajectory, r.strategy, float(r.speed), bool(r.neso)): {
-                f: ((rel if f.startswith("steady") else 0.0) * getattr(r, f), 0.0, None, 0.0)
-                for f in F.columns[4:]
+                f: ((rel if f.startswith("steady") else 0.0) * getattr(r, f), 0.0, None, 0.0) for f in F.columns[4:]
             }
             for r in F.itertuples(index=False)
         }
@@ -284,7 +305,7 @@ def test_sentence_and_strict_readings_can_differ():
     assert judge(strictly(BY_ID["C14"]), F)[0] == "fails"
 
 
-@pytest.mark.parametrize("cid", ["C1", "C5", "C17", "C18"])
+@pytest.mark.parametrize("cid", ["C1", "C1p", "C5", "C17", "C18", "C19"])
 def test_a_claim_with_nothing_to_compare_is_not_judged_not_held(cid):
     """No disturbance: no window, so no in-window value anywhere (nan); a claim without evidence is n/a."""
     empty = lambda p, s, v, n, f: float("nan")  # noqa: E731

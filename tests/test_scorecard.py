@@ -7,7 +7,8 @@ import pytest
 
 from replication.analysis.band import Band
 from replication.analysis.claim_functions import cells_of
-from replication.analysis.scorecard import SPLIT, STATUSES, accuracy, classify
+from replication.analysis.claims import SPLIT, accuracy
+from replication.analysis.scorecard import STATUSES, classify
 from replication.paper import STRATEGIES, cells
 
 REPLICATED, NOT_REPLICATED, DEPENDS, UNSUPPORTED = STATUSES

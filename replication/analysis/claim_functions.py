@@ -59,7 +59,9 @@ class Cells:
         try:
             step, floor, seeds, spread = self.errors[key][feature]
         except KeyError:
-            raise ValueError(f"no measured error for {feature} of {key}: rerun the band (make results/band.csv)")
+            raise ValueError(
+                f"no measured error for {feature} of {key}: rerun the band (make results/band.csv)"
+            ) from None
         return Measured(x, step, floor, seeds, spread)
 
     def cells(self, neso=None, paths=None):
@@ -83,12 +85,12 @@ def _known(*xs) -> bool:
     return not any(math.isnan(float(x)) for x in xs)
 
 
-def _lowest(F, neso, band: Band, values=("RMS_xy", "RMS_theta"), what: str = "cell-metrics"):
-    """The proposed strategy's value lowest of the three in every cell (neso: False, True or None for both),
-    for each of ``values``, each compared within the band of its family."""
+def _lowest(F, neso, band: Band, values=("RMS_xy", "RMS_theta"), what: str = "cell-metrics", paths=None):
+    """The proposed strategy's value lowest of the three in every cell (neso: False, True or None for both) of
+    ``paths`` (all if None), for each of ``values``, each compared within the two values' errors."""
     T = cells_of(F, band)
     n = wins = ties = 0
-    for p, v, ne in T.cells(neso):
+    for p, v, ne in T.cells(neso, paths):
         for m in values:
             a, b = T(m, p, "proposed", v, ne), T.best_other(m, p, v, ne)
             if not _known(a, b):
@@ -106,11 +108,34 @@ def c_lowest_with(F, band=EXACT):
     return _lowest(F, True, band)
 
 
-def c_accuracy_steady(F, band=EXACT):
-    """4.1-4.3 "higher tracking accuracy", after the initial transient: the proposed strategy's position and
-    heading RMS after its own convergence, outside the disturbance window (features.steady_*), lowest of the
-    three in every cell, NESO off and on."""
-    return _lowest(F, None, band, ("steady_xy", "steady_theta"), "cell-metrics after convergence")
+def c_lowest_position_without(F, band=EXACT):
+    """C1 with "RMS error" read as the position RMS alone (RMS_xy)."""
+    return _lowest(F, False, band, ("RMS_xy",), "position cell-metrics")
+
+
+def c_lowest_position_with(F, band=EXACT):
+    """C2 with "RMS error" read as the position RMS alone (RMS_xy)."""
+    return _lowest(F, True, band, ("RMS_xy",), "position cell-metrics")
+
+
+def _steady(F, band, path: str):
+    return _lowest(
+        F, None, band, ("steady_xy", "steady_theta"), f"cell-metrics on the {path} after convergence", [path]
+    )
+
+
+def c_accuracy_steady_circle(F, band=EXACT):
+    """4.1 ("the proposed strategy still has better accuracy than the other two groups", the zoomed plots of
+    the circle), after the initial transient: the proposed strategy's position and heading RMS after its own
+    convergence, outside the disturbance window (features.steady_*), lowest of the three in every circle cell,
+    NESO off and on."""
+    return _steady(F, band, "circle")
+
+
+def c_accuracy_steady_square(F, band=EXACT):
+    """4.3 ("from the zoomed-in plot ... the proposed control strategy has higher tracking accuracy"): as
+    c_accuracy_steady_circle, on the right-angle path."""
+    return _steady(F, band, "square")
 
 
 def c_accuracy_window(F, band=EXACT):

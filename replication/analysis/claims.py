@@ -1,14 +1,20 @@
 """The claims ledger: every comparative claim of the abstract and Section 4, evaluated on our runs.
 
-    python -m replication claims [--results results/runs] [--out results/claims.csv]
+    python -m replication claims [--results results/runs] [--out results/claims.csv] [--band results/band.csv]
+                                 # + features.csv, accuracy.csv beside --out
+
+The accuracy split (``accuracy``, accuracy.csv): for each strategy, in how many of the cell-metrics (path x
+speed x NESO x {position, heading}) it alone is lowest (and tied for lowest) on the whole-run RMS, the RMS
+after its own convergence outside the disturbance window, and the RMS inside the window (features.py), each
+within the two values' measured errors, with the median of its values.
 
 Each claim is a function of per-run features (features.py: RMS, settling times, heading overshoot,
 in-window error) returning True (holds), False (fails) or None (cannot be judged, "n/a") and the evidence
 (counts).  Every comparison is made within the two cells' own measured errors (band.py; results/band.csv,
 errors.py: each cell's step error against h/8 and its spread over seeds, paired across strategies):
-differences smaller than that are ties, counted as ties, and a claim decided only by ties is a "tie".  ``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration, with
-its reason; tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI
-verifies the ledger; tests/test_claim_functions.py checks each claim function on tables with known
+differences smaller than that are ties, counted as ties, and a claim decided only by ties is a "tie".
+``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration, with its reason;
+tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI verifies the ledger; tests/test_claim_functions.py checks each claim function on tables with known
 answers.  sensitivity.py and search.py evaluate the same claims under the other readings of the paper.
 """
 
@@ -25,8 +31,9 @@ import numpy as np
 import pandas as pd
 
 from ..outputs import write_text
+from ..paper import STRATEGIES
 from . import claim_functions as cf
-from .band import BAND_CSV, EXACT, KEY, PAPER_BAND, TIE, Band, errors_of, load_errors
+from .band import BAND_CSV, EXACT, KEY, PAPER_BAND, TIE, Band, cmp, errors_of, load_errors
 from .claim_functions import Cells
 from .features import feature_table, load_results, paper_features
 
@@ -61,7 +68,19 @@ CLAIMS = [
         "Without NESO the proposed strategy has the lowest RMS at all speeds and on all paths",
         cf.c_lowest_without,
     ),
+    Claim(
+        "C1p",
+        "Abstract; 4.4 (RMS = position)",
+        "C1 with RMS read as the position error RMS_xy alone",
+        cf.c_lowest_position_without,
+    ),
     Claim("C2", "4.4", "With NESO the proposed strategy still has the lowest RMS in all cases", cf.c_lowest_with),
+    Claim(
+        "C2p",
+        "4.4 (RMS = position)",
+        "C2 with RMS read as the position error RMS_xy alone",
+        cf.c_lowest_position_with,
+    ),
     Claim(
         "C3", "4.4", "Adding NESO generally decreases the errors of all strategies", cf.c_neso_reduces, paper_clean=True
     ),
@@ -115,9 +134,17 @@ CLAIMS = [
     Claim("C15", "3.2.1", "In closed loop the NESO estimates the lumped disturbance F_m", cf.c_neso_estimates),
     Claim(
         "C17",
-        "4.1-4.3 ('higher tracking accuracy')",
-        "After convergence, outside the disturbance window, the proposed strategy tracks most accurately",
-        cf.c_accuracy_steady,
+        "4.1 (zoomed plots, 'better accuracy')",
+        "On the circle, after convergence and outside the disturbance window, the proposed strategy tracks most "
+        "accurately",
+        cf.c_accuracy_steady_circle,
+    ),
+    Claim(
+        "C19",
+        "4.3 (zoomed plot, 'higher tracking accuracy')",
+        "On the right-angle path, after convergence and outside the disturbance window, the proposed strategy "
+        "tracks most accurately",
+        cf.c_accuracy_steady_square,
     ),
     Claim(
         "C18",
@@ -280,6 +307,41 @@ def ledger(T: Cells, paper: pd.DataFrame | None = None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+SPLIT = {
+    "whole run": ("RMS_xy", "RMS_theta"),
+    "after convergence": ("steady_xy", "steady_theta"),
+    "inside the window": ("win_err", "win_theta"),
+}
+
+
+def accuracy(T: Cells) -> pd.DataFrame:
+    """One row per strategy and part of the run (SPLIT): cell-metrics where it alone is lowest, tied for
+    lowest, judged, and the median of its position [m] and heading [rad] values (T carries each value's
+    measured errors)."""
+    rows = []
+    for part, values in SPLIT.items():
+        for s in STRATEGIES:
+            wins = ties = n = 0
+            mine = {m: [] for m in values}
+            for p, v, ne in T.cells():
+                for m in values:
+                    x = {c: T(m, p, c, v, ne) for c in STRATEGIES}
+                    if any(np.isnan(y.x) for y in x.values()):
+                        continue
+                    others = min((y for c, y in x.items() if c != s), key=float)
+                    c = cmp(x[s], others)
+                    n, wins, ties = n + 1, wins + (c < 0), ties + (c == 0)
+                    mine[m].append(x[s].x)
+            rows.append(
+                {"part": part, "strategy": s, "lowest": wins, "tied": ties, "judged": n}
+                | {
+                    f"median_{what}": float(np.median(mine[m])) if mine[m] else np.nan
+                    for what, m in zip(("position", "heading"), values)
+                }
+            )
+    return pd.DataFrame(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", default="results/runs")
@@ -287,9 +349,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--band", default=BAND_CSV, help="the runs' measured errors (errors.py)")
     a = ap.parse_args(argv)
     F = feature_table(load_results(a.results))
-    L = ledger(measured_table(F, load_errors(a.band), a.band), paper_features())
+    T = measured_table(F, load_errors(a.band), a.band)
+    L = ledger(T, paper_features())
     write_text(a.out, L.to_csv(index=False))
     write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.6g"))
+    write_text(Path(a.out).with_name("accuracy.csv"), accuracy(T).to_csv(index=False, float_format="%.6g"))
     for r in L.itertuples():
         print(f"{r.id:4s} {r.verdict:6s} (paper's tables: {r.paper_verdict}) {r.claim} -- {r.evidence}")
     return 0

@@ -112,9 +112,7 @@ def alternative_cells() -> list[tuple[str, tuple, RunParams]]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reading", default="default", help="a conf/reading option: its 54 table cells")
-    ap.add_argument(
-        "--alternatives", action="store_true", help="the cells each alternative reading changes, alone"
-    )
+    ap.add_argument("--alternatives", action="store_true", help="the cells each alternative reading changes, alone")
     ap.add_argument("--out", default=None)
     a = ap.parse_args(argv)
     if a.alternatives:

@@ -28,8 +28,8 @@ import pandas as pd
 
 from ..paper import METRICS, PATHS, STRATEGIES, cells
 from ..paper import N_CELL_METRICS as N
-from .band import PAPER_BAND, Measured, cmp
-from .claim_functions import Cells, cells_of
+from .band import Measured, cmp
+from .claim_functions import Cells
 from .claims import CLAIMS, judge
 
 # the 36 cell-metrics (path, speed, neso, metric) where the three strategies are compared, and the 108 cells

@@ -2,12 +2,11 @@
 change it, on the paper's own Tables 3-8 (as printed and without the cells D-TABLES suspects), under the
 digital profile, and the status REPORT.md gives it.  Reads result files only.
 
-    python -m replication scorecard [--out results/scorecard.csv]    # + results/accuracy.csv
+    python -m replication scorecard [--out results/scorecard.csv]
 
-The accuracy split (``accuracy``, results/accuracy.csv): for each strategy, in how many of the cell-metrics
-(path x speed x NESO x {position, heading}) it alone is lowest (and tied for lowest) on the whole-run RMS, the
-RMS after its own convergence outside the disturbance window, and the RMS inside the window (features.py),
-each within its family's band, with the median of its values.
+The scorecard is the exploration's verdict on the core's ledger: it reads the ledger (results/claims.csv,
+results/theory.json) and adds what the readings, the digital profile and the studies say; nothing of it
+feeds the ledger.
 
 Across the readings: C1-C18 over the readings of the search (results/readings.csv; a reading with a
 diverged run is n/a and not counted), T3 over the placements, exponents and floors of theory.t3_readings
@@ -28,14 +27,10 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from ..outputs import write_text
-from ..paper import STRATEGIES
-from .band import BAND_CSV, cmp, load_errors
-from .claim_functions import Cells
-from .claims import CLAIMS, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS, measured_table
+from .claims import CLAIMS, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from .readings import FACTORS, deciding
 
 STATUSES = ("replicated", "not replicated", "depends on reading", "not supported by the paper's own tables")
@@ -120,41 +115,6 @@ def scorecard(root: str | Path = "results") -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-SPLIT = {
-    "whole run": ("RMS_xy", "RMS_theta"),
-    "after convergence": ("steady_xy", "steady_theta"),
-    "inside the window": ("win_err", "win_theta"),
-}
-
-
-def accuracy(T: Cells) -> pd.DataFrame:
-    """One row per strategy and part of the run (SPLIT): cell-metrics where it alone is lowest, tied for
-    lowest, judged, and the median of its position [m] and heading [rad] values (T carries each value's
-    measured errors)."""
-    rows = []
-    for part, values in SPLIT.items():
-        for s in STRATEGIES:
-            wins = ties = n = 0
-            mine = {m: [] for m in values}
-            for p, v, ne in T.cells():
-                for m in values:
-                    x = {c: T(m, p, c, v, ne) for c in STRATEGIES}
-                    if any(np.isnan(y.x) for y in x.values()):
-                        continue
-                    others = min((y for c, y in x.items() if c != s), key=float)
-                    c = cmp(x[s], others)
-                    n, wins, ties = n + 1, wins + (c < 0), ties + (c == 0)
-                    mine[m].append(x[s].x)
-            rows.append(
-                {"part": part, "strategy": s, "lowest": wins, "tied": ties, "judged": n}
-                | {
-                    f"median_{what}": float(np.median(mine[m])) if mine[m] else np.nan
-                    for what, m in zip(("position", "heading"), values)
-                }
-            )
-    return pd.DataFrame(rows)
-
-
 def _factors(T: pd.DataFrame):
     """The factor columns of a table of readings (0/1 columns named as the search's factors)."""
     return [f for f in FACTORS if f.name in T]
@@ -166,8 +126,6 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     S = scorecard()
     write_text(a.out, S.to_csv(index=False))
-    A = accuracy(measured_table(pd.read_csv("results/features.csv"), load_errors(BAND_CSV), BAND_CSV))
-    write_text(Path(a.out).with_name("accuracy.csv"), A.to_csv(index=False, float_format="%.6g"))
     for r in S.itertuples():
         print(f"{r.id:5s} {r.default:6s} {r.readings_holds:>4}/{r.readings_judged:<4} paper {r.paper:18s} {r.status}")
     return 0

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import functools
 import itertools
 import math
 import sys
@@ -167,13 +166,13 @@ def _same(a: float, b: float) -> bool:
     return (math.isnan(a) and math.isnan(b)) or a == b or math.isclose(a, b, rel_tol=1e-7)
 
 
-def log_error(errs: dict, keys, feats) -> float:
+def log_error(errs: dict, n_cells: int, feats) -> float:
     """The defaults' typical error of a log ratio: the median over the 108 cells of an RMS value's relative
     error (step + K_SD sd) / value, its error on log(ours / paper) to first order."""
     rel = []
-    for k, key in enumerate(keys):
+    for k in range(n_cells):
         for m in METRICS:
-            step, floor, seeds, spread = errs[(k, ())][m]
+            step, floor, seeds, _ = errs[(k, ())][m]
             x = feats[(k, ())][m]
             rel.append((step + floor + K_SD * seed_sd(seeds)) / abs(x))
     return float(np.median(rel))
@@ -220,7 +219,7 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         rows.append(row | {c.id: judge(c, T)[0] for c in CLAIMS})
     R = pd.DataFrame(rows)
     A, L, changes = np.array(A), np.array(L), R.changes.to_numpy()
-    log_tie = log_error(errs, keys, feats)
+    log_tie = log_error(errs, len(keys), feats)
     pick = choose(A, L, changes, log_tie)
     cv = held_out(A, L, changes, log_tie)
     cv = pd.concat([cv, pd.DataFrame([{"train": "all", "test": "-", **pick}])], ignore_index=True)

@@ -260,7 +260,9 @@ def paper_starts() -> list[dict]:
     from ..paper import PATHS, speeds
     from ..running.compose import compose_all
 
-    sets = [[f"trajectory={p}", f"speed_level={i}", "controller=proposed"] for p in PATHS for i in range(len(speeds(p)))]
+    sets = [
+        [f"trajectory={p}", f"speed_level={i}", "controller=proposed"] for p in PATHS for i in range(len(speeds(p)))
+    ]
     sets.append(["trajectory=circle", "speed_level=1", "controller=proposed"])
     out = []
     for j, cfg in enumerate(compose_all(sets)):

@@ -8,8 +8,9 @@ from collections import Counter
 
 import pandas as pd
 
+from ..analysis.claims import SPLIT
 from ..analysis.readings import FACTORS, deciding, generalises, load_cv
-from ..analysis.scorecard import SPLIT, STATUSES
+from ..analysis.scorecard import STATUSES
 from ..paper import N_CELL_METRICS as N
 from ..paper import STRATEGIES
 from .blocks import SHORT, cell
