@@ -14,8 +14,9 @@ in-window error) returning True (holds), False (fails) or None (cannot be judged
 errors.py: each cell's step error against h/8 and its spread over seeds, paired across strategies):
 differences smaller than that are ties, counted as ties, and a claim decided only by ties is a "tie".
 ``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration, with its reason;
-tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI verifies the ledger; tests/test_claim_functions.py checks each claim function on tables with known
-answers.  sensitivity.py and search.py evaluate the same claims under the other readings of the paper.
+tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI verifies the ledger;
+tests/test_claim_functions.py checks each claim function on tables with known answers.  sensitivity.py and
+search.py evaluate the same claims under the other readings of the paper.
 """
 
 from __future__ import annotations
