@@ -151,3 +151,18 @@ def test_held_out_scores_and_whether_the_choice_generalises():
     assert not generalises(cv)
     better = cv.assign(chosen_log=0.01)
     assert generalises(better)
+
+
+def test_the_fit_cannot_hide_one_strategy():
+    """Reading 1 fits two strategies perfectly and misses the third by a factor e (|log| 1): its pooled median
+    |log ratio| (0) beats reading 2's (0.3 everywhere), but its worst strategy's (1) does not: the rule picks 2."""
+    from replication.analysis.readings import CELLS, fit
+
+    agree = np.ones((3, 36))
+    logs = np.full((3, 108), 0.5)
+    g2 = np.array([c[1] == "group2" for c in CELLS])
+    logs[1] = np.where(g2, -1.0, 0.0)
+    logs[2] = 0.3
+    assert np.median(np.abs(logs[1])) < np.median(np.abs(logs[2]))
+    assert fit(logs).tolist() == [0.5, 1.0, pytest.approx(0.3)]
+    assert choose(agree, logs, np.array([0, 1, 1]), log_tie=0.005)["chosen"] == 2

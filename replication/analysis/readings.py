@@ -131,14 +131,28 @@ def score(T: Cells, P: Cells) -> dict:
 
 
 # -------------------------------------------------------------------------- choosing the best-fit reading
-# The rule, fixed before the search was looked at (REPORT.md section 9.2 states it): winners first, but only
-# as far as the numerical error lets them tell readings apart, then magnitudes.
+# The rule (REPORT.md section 9.2 states it): winners first, but only as far as the numerical error lets them
+# tell readings apart, then magnitudes.
 #  1. agreement a = cell-metrics whose single lowest strategy is the paper's; a reading's tied cell-metrics
 #     (t: the two tie sets overlap) could go either way, so every reading with a + t >= max(a) is a candidate;
-#  2. among the candidates, the smallest median |log(ours / paper)|; readings within LOG_TIE of it tie;
+#  2. among the candidates, the smallest fit: the worst strategy's median |log(ours / paper)| (each strategy's
+#     median over its own cells, the largest of the three); readings within LOG_TIE of it tie;
 #  3. among those, the fewest changes from the defaults, then the first in the search's order.
 # It never looks at which strategy wins (the proposed law wins 34 of the paper's 36 cell-metrics, so a score
 # of proposed wins would mostly count agreement with the paper's headline).
+# Step 2 took the median over all 108 cells until an audit of the search showed that a reading can lower it
+# while one strategy's cells move away from the paper (the printed AITSMC surface: the pooled median fell
+# 0.254 -> 0.210 while Group 2's rose 0.361 -> 0.619); the worst strategy's median cannot hide one strategy.
+# This rule was committed before the search that uses it was run.
+
+
+def fit(logs: np.ndarray, cl=None) -> np.ndarray:
+    """The rule's magnitude score of each reading (rows of logs: signed log ratios per cell, CELLS order) on the
+    cells ``cl`` (a boolean mask; all if None): the largest over the strategies of the median |log ratio| of
+    its cells."""
+    cl = np.ones(logs.shape[1], bool) if cl is None else np.asarray(cl)
+    a = np.abs(logs)
+    return np.max([np.nanmedian(a[:, cl & (STRATEGY_OF_CELL == s)], axis=1) for s in STRATEGIES], axis=0)
 
 
 def choose(agree: np.ndarray, logs: np.ndarray, changes: np.ndarray, log_tie: float, cm=None, cl=None) -> dict:
@@ -146,9 +160,8 @@ def choose(agree: np.ndarray, logs: np.ndarray, changes: np.ndarray, log_tie: fl
     to the cell-metrics ``cm`` and cells ``cl`` (boolean masks; all if None): the chosen reading's index, and
     how many readings were candidates and how many tied on magnitude."""
     cm = slice(None) if cm is None else cm
-    cl = slice(None) if cl is None else cl
     a, t = np.sum(agree[:, cm] == 1, axis=1), np.sum(agree[:, cm] == 0.5, axis=1)
-    med = np.nanmedian(np.abs(logs[:, cl]), axis=1)
+    med = fit(logs, cl)
     cand = np.flatnonzero(a + t >= a.max())
     best = med[cand].min()
     tied = cand[med[cand] <= best + log_tie]
@@ -159,7 +172,8 @@ def choose(agree: np.ndarray, logs: np.ndarray, changes: np.ndarray, log_tie: fl
 def held_out(agree, logs, changes, log_tie: float) -> pd.DataFrame:
     """Cross-validation of the rule: chosen on two paths and scored on the third (three folds), chosen on one
     metric and scored on the other (two folds); for each fold the held-out agreement (a tie counted as half)
-    and median |log ratio| of the chosen reading, of the defaults (reading 0) and of the median reading."""
+    and fit (the worst strategy's median |log ratio|) of the chosen reading, of the defaults (reading 0) and
+    of the median reading."""
     rows = []
     folds = [
         (f"paths without {p}", f"{p}", [c[0] != p for c in CELL_METRICS], [c[0] != p for c in CELLS]) for p in PATHS
@@ -172,7 +186,7 @@ def held_out(agree, logs, changes, log_tie: float) -> pd.DataFrame:
         cm, cl = np.array(cm), np.array(cl)
         pick = choose(agree, logs, changes, log_tie, cm, cl)
         test_agree = np.nansum(agree[:, ~cm], axis=1)
-        test_log = np.nanmedian(np.abs(logs[:, ~cl]), axis=1)
+        test_log = fit(logs, ~cl)
         rows.append(
             {
                 "train": train,
@@ -197,8 +211,9 @@ def load_cv(path: str = "results/readings_cv.csv") -> pd.DataFrame:
 
 
 def generalises(cv: pd.DataFrame) -> bool:
-    """The chosen reading generalises when in every fold its held-out median |log ratio| is below both the
-    defaults' and the median reading's, and its held-out agreement is at least the defaults'."""
+    """The chosen reading generalises when in every fold its held-out fit (the worst strategy's median |log
+    ratio|) is below both the defaults' and the median reading's, and its held-out agreement is at least the
+    defaults'."""
     return bool(
         (
             (cv.chosen_log < cv.default_log) & (cv.chosen_log < cv.median_log) & (cv.chosen_agree >= cv.default_agree)
@@ -207,12 +222,12 @@ def generalises(cv: pd.DataFrame) -> bool:
 
 
 def ranked(R: pd.DataFrame) -> pd.DataFrame:
-    """The readings in the rule's order: the candidates (agree + agree_tied >= the best agree) by median |log
-    ratio| and changes, then the others by agreement and median |log ratio| (REPORT.md's top ten)."""
+    """The readings in the rule's order: the candidates (agree + agree_tied >= the best agree) by fit (the worst
+    strategy's median |log ratio|) and changes, then the others by agreement and fit (REPORT.md's top ten)."""
     cand = (R.agree + R.agree_tied >= R.agree.max()).astype(int)
     return (
         R.assign(_c=cand)
-        .sort_values(["_c", "med_log", "changes", "agree"], ascending=[False, True, True, False], kind="stable")
+        .sort_values(["_c", "worst_med_log", "changes", "agree"], ascending=[False, True, True, False], kind="stable")
         .drop(columns="_c")
     )
 
