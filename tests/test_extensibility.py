@@ -1,7 +1,9 @@
 """A house you can extend: in a copy of the tree, a fourth controller composed from existing laws is one
 YAML file, and a new path is its YAML file plus one module with its parameter block and reference function.
-Both run and appear in --help; the paper's comparison (the table runs make builds, Tables 3-8, the claims
-ledger) is unchanged byte for byte, because it takes its design from data/paper_tables.csv."""
+Both run and appear in --help; the paper's comparison (the table runs make builds, Tables 3-8, the tie band
+measured on the table cells, the claims ledger) is unchanged byte for byte, because it takes its design from
+data/paper_tables.csv: the new controller's runs (a noisier law: the proposed one with sign(S) instead of
+its boundary layer) enter neither the band nor a verdict."""
 
 from __future__ import annotations
 
@@ -11,23 +13,22 @@ import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
-import pandas as pd
 import pytest
-
-from replication.analysis.band import FAMILIES
 
 ROOT = Path(__file__).resolve().parent.parent
 
 CONTROLLER = """\
-# Theorem 1's kinematic law with Group 1's dynamic law (no style: the figures pick a spare one)
+# The proposed laws with sign(S) for sat(S / phi): a chattering, noisier law (no style: the figures pick a
+# spare one)
 defaults:
   - /law/theorem1@kinematic
-  - /law/ftnftsmc@dynamic
+  - /law/ptnftsmc@dynamic
   - _self_
 
 name: mine
-label: Theorem 1 + FTNFTSMC
+label: Theorem 1 + PTNFTSMC with sign(S)
+dynamic:
+  sat_layer: 0.0
 """
 PATH_YAML = """\
 defaults:
@@ -89,37 +90,13 @@ def _py(tree: Path, *args, cwd: Path, check: bool = True) -> subprocess.Complete
 
 @pytest.fixture(scope="module")
 def trees(tmp_path_factory):
-    """(original copy, extended copy, a work folder with the 54 table runs and the tie band's inputs)."""
+    """(original copy, extended copy, a work folder with the 54 table runs)."""
     tmp = tmp_path_factory.mktemp("extend")
     base, ext, work = _tree(tmp / "base"), _tree(tmp / "ext"), tmp / "work"
     (ext / "conf" / "controller" / "mine.yaml").write_text(CONTROLLER)
     (ext / "conf" / "trajectory" / "sine.yaml").write_text(PATH_YAML)
     (ext / "replication" / "model" / "paths" / "sine.py").write_text(PATH_MODULE)
     _py(ROOT, "-m", "replication", "batch", f"out_dir={work / 'results' / 'runs'}", cwd=ROOT)
-    rng = np.random.default_rng(0)
-    pd.DataFrame({"step": 1e-3, "default": True, "rel_change_RMS_xy": [2e-3], "rel_change_RMS_theta": [1e-3]}).to_csv(
-        work / "results" / "convergence.csv", index=False
-    )
-    (work / "results" / "ablations").mkdir()
-    mc = pd.DataFrame(
-        [
-            {"status": "ok", "seed": s, "trajectory": "circle", "strategy": "proposed", "speed": 0.5, "neso_on": True}
-            | {"RMS_xy": 0.1 * (1 + 1e-3 * rng.standard_normal()), "RMS_theta": 0.2}
-            for s in range(5)
-        ]
-    )
-    mc.to_csv(work / "results" / "ablations" / "montecarlo.csv", index=False)
-    # the tie band the claims read (errors.py measures it in a full build)
-    band = {"reading": "default", "step": 1e-3, "refinement": 8, "step_err": 2e-3, "step_cell": "-", "order": 1.4}
-    band |= {"step_cells": 54, "seed_err": 2e-3, "seeds": 5, "seed_cell": "-"}
-    pd.DataFrame([band | {"family": f} for f in FAMILIES]).to_csv(work / "results" / "bands.csv", index=False)
-    # the best-fit rows of the tables (any values: both trees read the same file)
-    rows = pd.read_csv(ROOT / "tables" / "all.csv")
-    wide = rows.pivot_table(index=["trajectory", "strategy", "speed", "neso"], columns="metric", values="ours")
-    wide.reset_index().to_csv(work / "best_fit.csv", index=False)
-    # a cross-validation under which the best-fit reading generalises, so the tables carry its rows
-    cv = {"chosen_flips": "x", "chosen_agree": 2, "default_agree": 1, "chosen_log": 0.1, "default_log": 0.2}
-    pd.DataFrame([{"train": "fold", "test": "-", **cv, "median_log": 0.3}]).to_csv(work / "cv.csv", index=False)
     return base, ext, work
 
 
@@ -148,7 +125,7 @@ def test_new_controller_and_path_run_and_are_listed(trees):
     assert "RMS_xy" in done.stdout, done.stdout
     (f,) = out.glob("sine_mine_v0.5_nesoTrue_*/result.npz")
     help_text = _py(ext, "-m", "replication", "simulate", "--help", cwd=work).stdout
-    assert "controller=mine (laws theorem1 + ftnftsmc" in help_text and "trajectory.wavenumber " in help_text
+    assert "controller=mine (laws theorem1 + ptnftsmc" in help_text and "trajectory.wavenumber " in help_text
     assert "trajectory=sine (trajectory.*; speed levels [0.25, 0.5] m/s)" in help_text
 
 
@@ -169,11 +146,21 @@ def test_the_papers_comparison_is_unchanged(trees):
             "tables",
             f"--results={runs}",
             f"--out={work / name / 'tables'}",
-            f"--best-fit={work / 'best_fit.csv'}",
-            f"--cv={work / 'cv.csv'}",
             cwd=work,
         )
-        _py(t, "-m", "replication", "claims", f"--results={runs}", f"--out={work / name / 'claims.csv'}", cwd=work)
+        # the tie band, measured in each tree on the table cells (a short version: 2 seeds, h/2)
+        band = work / name / "band.csv"
+        _py(t, "-m", "replication", "errors", f"--out={band}", "--seeds=2", "--refinement=2", cwd=work)
+        _py(
+            t,
+            "-m",
+            "replication",
+            "claims",
+            f"--results={runs}",
+            f"--band={band}",
+            f"--out={work / name / 'claims.csv'}",
+            cwd=work,
+        )
         outputs[name] = {p.relative_to(work / name): p.read_bytes() for p in sorted((work / name).rglob("*.*"))}
     assert len(outputs["base"]) > 10 and outputs["base"] == outputs["ext"], sorted(
         str(k) for k in outputs["base"] if outputs["base"][k] != outputs["ext"].get(k)

@@ -1,6 +1,6 @@
 """Step-convergence study that fixes the default integration step (deviation D-STEP).
 
-    python -m replication convergence [--steps 2e-3 1e-3 5e-4 2.5e-4 1.25e-4] [overrides...]
+    python -m replication convergence [--steps 2e-3 1e-3 5e-4 2.5e-4 1.25e-4]
 
 Runs all 54 table cells at each step h and compares each RMS with the run at h/2.  The criterion of the
 simulation-core issue: the default step is the largest h for which every RMS_xy and RMS_theta of the 54
@@ -16,33 +16,34 @@ import sys
 
 import pandas as pd
 
-from ..engine.params import RunParams, SimParams
+from ..engine.params import SimParams
 from ..engine.result import run_name
 from ..outputs import write_text
 from ..paper import cells
-from ..running.compose import cell_key, compose_all, table_overrides
-from .band import FAMILIES
+from .errors import reading_cells, with_step
 from .store import features_of
 
 TOLERANCE = 0.01
-# the values whose convergence the error bands need (band.FAMILIES)
-FEATURES = [f for fam in FAMILIES.values() for f in fam]
+# the RMS values reported per step (whole run, after convergence, in and before the window)
+FEATURES = ["RMS_xy", "RMS_theta", "steady_xy", "steady_theta", "win_err", "win_theta", "pre_err"]
 
 
-def study(steps: list[float], extra: list[str], workers: int = 2) -> pd.DataFrame:
+def study(steps: list[float], workers: int = 2) -> pd.DataFrame:
+    """One row per table cell and step h of ``steps``: the cell's run (the default reading) with its step
+    replaced by h (the validated parameters, errors.with_step)."""
+    runs = reading_cells()
     rows = []
     for h in steps:
-        cfgs = compose_all(table_overrides([f"sim.step={h!r}", *extra]))
-        feats = features_of([RunParams.from_cfg(c) for c in cfgs], workers, f"convergence h = {h:g} s")
-        for cfg, f in zip(cfgs, feats):
-            diverged = math.isnan(f["RMS_xy"])
+        params = [with_step(p, h) for _, p in runs]
+        feats = features_of(params, workers, f"convergence h = {h:g} s")
+        for (key, _), f in zip(runs, feats):
             rows.append(
                 {
-                    "run": str(cfg.run_name),
-                    **dict(zip(("trajectory", "strategy", "speed", "neso"), cell_key(cfg))),
+                    "run": run_name(*key),
+                    **dict(zip(("trajectory", "strategy", "speed", "neso"), key)),
                     "step": h,
                     "default": h == SimParams().step,
-                    "diverged": diverged,
+                    "diverged": math.isnan(f["RMS_xy"]),
                     **{k: f.get(k, math.nan) for k in FEATURES},
                 }
             )
@@ -73,9 +74,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=float, nargs="+", default=[2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4])
     ap.add_argument("--out", default="results/convergence.csv")
-    ap.add_argument("overrides", nargs="*")
     a = ap.parse_args(argv)
-    df = study(sorted(a.steps, reverse=True), a.overrides)
+    df = study(sorted(a.steps, reverse=True))
     write_text(a.out, df.to_csv(index=False))
     return 0
 

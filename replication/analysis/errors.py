@@ -40,9 +40,14 @@ from .store import features_of
 ALTERNATIVE_SEEDS = 4  # an alternative reading's cells: seeds 0-3 of band.SEEDS (the table cells: all of them)
 
 
+def with_step(p: RunParams, h: float) -> RunParams:
+    """The run ``p`` integrated at step h [s]."""
+    return dataclasses.replace(p, sim=dataclasses.replace(p.sim, step=h))
+
+
 def refined(p: RunParams, k: int = REFINEMENT) -> RunParams:
     """The run ``p`` with its integration step divided by k."""
-    return dataclasses.replace(p, sim=dataclasses.replace(p.sim, step=p.sim.step / k))
+    return with_step(p, p.sim.step / k)
 
 
 def reseeded(p: RunParams, seed: int) -> RunParams:
@@ -114,18 +119,25 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--reading", default="default", help="a conf/reading option: its 54 table cells")
     ap.add_argument("--alternatives", action="store_true", help="the cells each alternative reading changes, alone")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--seeds", type=int, default=len(SEEDS), help="how many of band.SEEDS (a quick check: fewer)")
+    ap.add_argument("--refinement", type=int, default=REFINEMENT, help="the reference step is h / this")
     a = ap.parse_args(argv)
     if a.alternatives:
         fc = alternative_cells()
         parts = [
-            measure([(k, p) for g, k, p in fc if g == v], f"band {v}", SEEDS[:ALTERNATIVE_SEEDS]).assign(alternative=v)
+            measure(
+                [(k, p) for g, k, p in fc if g == v],
+                f"band {v}",
+                SEEDS[: min(a.seeds, ALTERNATIVE_SEEDS)],
+                a.refinement,
+            ).assign(alternative=v)
             for v in dict.fromkeys(g for g, _, _ in fc)
         ]
         E = pd.concat(parts, ignore_index=True)
         E = E[["alternative", *E.columns.drop("alternative")]]
         out = a.out or ALTERNATIVES_CSV
     else:
-        E = measure(reading_cells(a.reading), f"band {a.reading}")
+        E = measure(reading_cells(a.reading), f"band {a.reading}", SEEDS[: a.seeds], a.refinement)
         out = a.out or band_path(a.reading)
     write_text(out, E.to_csv(index=False, float_format="%.9g"))
     print(summary(E), file=sys.stderr)

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..analysis.band import FAMILIES, PAPER_BAND
+from ..analysis.band import ALTERNATIVES_CSV, BAND_CSV, K_SD, PAPER_BAND, SEED_COLS
 from ..analysis.claims import CLAIMS, EXPECTED, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from ..analysis.readings import DECIDES, FACTORS, MATCH_RATIO, common, deciding, flipped, ranked
 from ..engine.result import load_cell
@@ -195,29 +195,45 @@ def disturbance_block() -> str:
     return "\n".join(lines) + "\n"
 
 
+def _relative_errors(E: pd.DataFrame) -> pd.DataFrame:
+    """Per row of error rows (errors.py): the relative step error and K_SD seed sd's over the seeds run."""
+    seeds = E[[c for c in SEED_COLS if c in E]]
+    ref = E.value.abs().replace(0, np.nan)
+    return E.assign(rel_step=E.step_err / ref, rel_seed=K_SD * seeds.std(axis=1, ddof=1) / ref)
+
+
+def _cell_of(r) -> str:
+    return f"{r.trajectory} {SHORT[r.strategy]} {r.speed:g} m/s NESO {'on' if r.neso else 'off'}"
+
+
 def bands_block() -> str:
-    """Section 4: the measured errors of the named readings and the spread of those of the sample."""
-    B = pd.concat([pd.read_csv(f) for f in ("results/bands.csv", "results/bands_best_fit.csv")], ignore_index=True)
-    fam = {"RMS": "whole-run RMS", "steady": "RMS after convergence", "window": "RMS in the window"}
+    """Section 4: the per-cell errors of the 54 table runs (results/band.csv), per compared feature: the median
+    and the largest over the cells of the relative step error against h/8 and of K_SD seed sd's, and where the
+    largest is; then the same summary for the cells of every alternative reading (results/band_alternatives.csv)."""
+    E = _relative_errors(pd.read_csv(BAND_CSV))
+    seeds = int(E[[c for c in SEED_COLS if c in E]].notna().sum(axis=1).max())
     lines = [
-        "| reading | values | step h [s] | step error vs h/8 (cells) | measured order | seed spread, 2 sd (seeds) "
-        "| band |",
-        "|---|---|---|---|---|---|---|",
+        f"| compared value | cells | step error vs h/{int(E.refinement.iloc[0])}: median | largest (where) | "
+        f"{K_SD:g} sd over {seeds} seeds: median | largest (where) |",
+        "|---|---|---|---|---|---|",
     ]
-    named = B[~B.reading.str.contains(":")]
-    for r in named.itertuples():
+    for f, g in E.groupby("feature", sort=False):
+        g = g.dropna(subset=["value"])
+        if g.empty:
+            continue
+        i, j = g.rel_step.fillna(np.inf).idxmax(), g.rel_seed.fillna(np.inf).idxmax()
         lines.append(
-            f"| {r.reading} | {fam[r.family]} | {r.step:g} | {pct(r.step_err)} ({r.step_cells}) | {r.order:.2f} | "
-            f"{pct(r.seed_err)} ({r.seeds}) | +-{pct(r.step_err + r.seed_err)} |"
+            f"| {f} | {len(g)} | {pct(g.rel_step.median())} | {pct(g.rel_step[i])} ({_cell_of(g.loc[i])}) | "
+            f"{pct(g.rel_seed.median())} | {pct(g.rel_seed[j])} ({_cell_of(g.loc[j])}) |"
         )
-    sample = B[B.reading.str.contains(":")]
-    for f in FAMILIES:
-        g = sample[sample.family == f]
-        total = g.step_err + g.seed_err
-        lines.append(
-            f"| {len(g)} factors and variants (band.reading_band) | {fam[f]} | - | - | - | "
-            f"{pct(g.seed_err.min())} to {pct(g.seed_err.max())} | +-{pct(total.min())} to +-{pct(total.max())} |"
-        )
+    A = _relative_errors(pd.read_csv(ALTERNATIVES_CSV))
+    rms = A[A.feature.isin(["RMS_xy", "RMS_theta"])]
+    lines += [
+        "",
+        f"The cells of the {A.alternative.nunique()} alternative readings (each alone; {len(rms) // 2} runs): the "
+        f"whole-run RMS values' step error median {pct(rms.rel_step.median())}, largest {pct(rms.rel_step.max())}; "
+        f"{K_SD:g} sd over seeds median {pct(rms.rel_seed.median())}, largest {pct(rms.rel_seed.max())}.",
+    ]
     return "\n".join(lines) + "\n"
 
 
