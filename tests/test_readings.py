@@ -126,11 +126,11 @@ def test_the_best_fit_rule_weighs_magnitudes_not_proposed_wins():
     agree[2, :31] = 1
     logs = np.stack([np.full(108, 2.0), np.full(108, 0.1), np.full(108, 0.5)])
     pick = choose(agree, logs, np.array([0, 2, 1]), log_tie=0.005)
-    assert pick == {"chosen": 1, "candidates": 2, "tied": 1}, pick
+    assert pick.pop("tied_readings").tolist() == [1] and pick == {"chosen": 1, "candidates": 2, "tied": 1}, pick
     # a tie on magnitude is broken by the fewest changes from the defaults
     logs[2] = 0.1 + 1e-3
     pick = choose(agree, logs, np.array([0, 2, 1]), log_tie=0.005)
-    assert pick == {"chosen": 2, "candidates": 2, "tied": 2}, pick
+    assert pick.pop("tied_readings").tolist() == [1, 2] and pick == {"chosen": 2, "candidates": 2, "tied": 2}
 
 
 def test_held_out_scores_and_whether_the_choice_generalises():

@@ -85,10 +85,10 @@ def _known(*xs) -> bool:
     return not any(math.isnan(float(x)) for x in xs)
 
 
-def _lowest(F, neso, band: Band, values=("RMS_xy", "RMS_theta"), what: str = "cell-metrics", paths=None):
-    """The proposed strategy's value lowest of the three in every cell (neso: False, True or None for both) of
-    ``paths`` (all if None), for each of ``values``, each compared within the two values' errors."""
-    T = cells_of(F, band)
+def lowest_counts(T: Cells, values, neso=None, paths=None) -> tuple[int, int, int]:
+    """(wins, ties, compared): in how many cell-metrics (cells of ``paths`` with ``neso``, None: all, times
+    ``values``) the proposed strategy's value is the lowest of the three, each compared within the two values'
+    errors."""
     n = wins = ties = 0
     for p, v, ne in T.cells(neso, paths):
         for m in values:
@@ -97,6 +97,13 @@ def _lowest(F, neso, band: Band, values=("RMS_xy", "RMS_theta"), what: str = "ce
                 continue
             c = cmp(a, b)
             n, wins, ties = n + 1, wins + (c < 0), ties + (c == 0)
+    return wins, ties, n
+
+
+def _lowest(F, neso, band: Band, values=("RMS_xy", "RMS_theta"), what: str = "cell-metrics", paths=None):
+    """The proposed strategy's value lowest of the three in every cell (neso: False, True or None for both) of
+    ``paths`` (all if None), for each of ``values``."""
+    wins, ties, n = lowest_counts(cells_of(F, band), values, neso, paths)
     return _verdict(wins, ties, n - wins - ties), f"proposed lowest in {_counts(wins, ties, n)} {what}"
 
 

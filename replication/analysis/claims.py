@@ -211,14 +211,20 @@ BY_ID = {c.id: c for c in LEDGER}
 EXPECTED = {
     "C1": (
         "fails",
-        "the proposed law is lowest in 14 of the 18 NESO-off cell-metrics: Group 2 on the circle and the eight "
-        "at 1.0 m/s in RMS_xy, Group 1 on the eight at 1.0 m/s in RMS_theta (as in the paper's Tables 4, 7)",
+        "the proposed law is lowest in 14 of the 18 NESO-off cell-metrics: Group 2 on the circle at 0.5 and 1.0 m/s "
+        "and on the eight at 1.0 m/s in RMS_xy, Group 1 on the eight at 1.0 m/s in RMS_theta",
     ),
-    "C2": ("fails", "the same cells as C1: under the lumped disturbance NESO moves no RMS beyond the band"),
+    "C1p": (
+        "fails",
+        "read as position RMS only, the paper's tables hold it (9/9) but our runs do not: Group 2's RMS_xy is lower "
+        "on the circle at 0.5 and 1.0 m/s and on the eight at 1.0 m/s",
+    ),
+    "C2": ("fails", "the same cells as C1: under the lumped disturbance NESO moves the proposed law's RMS by < 0.01 %"),
+    "C2p": ("fails", "the same position cells as C1p"),
     "C3": (
         "fails",
-        "NESO's effect on whole-run RMS is inside the tie band in every comparison (lumped reading); the claim "
-        "needs strict decreases",
+        "NESO lowers the baselines' whole-run RMS in most comparisons, but the proposed law's by less than its "
+        "own numerical error in every one (lumped reading): the claim needs all three strategies",
     ),
     "C4": (
         "holds",
@@ -239,16 +245,17 @@ EXPECTED = {
     "C12": ("fails", "after the second turn Group 1's error is the highest, Group 2's is never the highest"),
     "C13": ("holds", "the proposed law's corner peaks are the largest and it recovers first"),
     "C14": (
-        "tie",
-        "NESO's RMS reductions are inside the tie band in 13 of the 15 comparisons (lumped reading), so no "
-        "majority either way",
+        "holds",
+        "of the 15 comparisons the decided ones go the claim's way by a narrow majority; the proposed law's NESO "
+        "effects are inside its own band (lumped reading)",
     ),
     "C15": ("holds", "x3^ follows F_m to within the NESO tolerance inside the window in every run"),
     "C17": (
         "fails",
-        "after convergence the proposed law is lowest in only part of the cell-metrics: its whole-run lead comes "
-        "partly from the initial transient",
+        "on the circle, after convergence, the proposed law is lowest in only part of the cell-metrics: its "
+        "whole-run lead there comes partly from the initial transient",
     ),
+    "C19": ("holds", "on the right-angle path the proposed law is lowest after convergence in every cell-metric"),
     "C18": ("fails", "inside the window the proposed law is lowest in fewer than half of the cell-metrics"),
 }
 

@@ -157,8 +157,9 @@ def fit(logs: np.ndarray, cl=None) -> np.ndarray:
 
 def choose(agree: np.ndarray, logs: np.ndarray, changes: np.ndarray, log_tie: float, cm=None, cl=None) -> dict:
     """The rule on readings' cell scores (agree: readings x cell-metrics, logs: readings x cells), restricted
-    to the cell-metrics ``cm`` and cells ``cl`` (boolean masks; all if None): the chosen reading's index, and
-    how many readings were candidates and how many tied on magnitude."""
+    to the cell-metrics ``cm`` and cells ``cl`` (boolean masks; all if None): the chosen reading's index, how
+    many readings were candidates and how many tied on magnitude, and which (the plausible readings: every
+    one that fits the paper as well as the chosen one, within the band)."""
     cm = slice(None) if cm is None else cm
     a, t = np.sum(agree[:, cm] == 1, axis=1), np.sum(agree[:, cm] == 0.5, axis=1)
     med = fit(logs, cl)
@@ -166,7 +167,7 @@ def choose(agree: np.ndarray, logs: np.ndarray, changes: np.ndarray, log_tie: fl
     best = med[cand].min()
     tied = cand[med[cand] <= best + log_tie]
     chosen = int(tied[np.lexsort((tied, changes[tied]))][0])
-    return {"chosen": chosen, "candidates": len(cand), "tied": len(tied)}
+    return {"chosen": chosen, "candidates": len(cand), "tied": len(tied), "tied_readings": tied}
 
 
 def held_out(agree, logs, changes, log_tie: float) -> pd.DataFrame:
@@ -185,6 +186,7 @@ def held_out(agree, logs, changes, log_tie: float) -> pd.DataFrame:
     for train, test, cm, cl in folds:
         cm, cl = np.array(cm), np.array(cl)
         pick = choose(agree, logs, changes, log_tie, cm, cl)
+        pick.pop("tied_readings")
         test_agree = np.nansum(agree[:, ~cm], axis=1)
         test_log = fit(logs, ~cl)
         rows.append(

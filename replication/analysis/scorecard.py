@@ -33,6 +33,7 @@ from ..outputs import write_text
 from .claims import CLAIMS, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from .readings import FACTORS, deciding
 
+NAMED = ("literal", "best_fit")  # the named readings whose verdicts the scorecard shows beside the default's
 STATUSES = ("replicated", "not replicated", "depends on reading", "not supported by the paper's own tables")
 UNJUDGED = ("n/a", NOT_IN_TABLES, "", "-")
 
@@ -52,8 +53,11 @@ def classify(verdicts: list[str], paper: str) -> str:
     return STATUSES[2]
 
 
-def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders="") -> dict:
+def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders="", named=None, plausible=None):
+    """A scorecard row; ``named`` {reading: verdict} for the named readings of the search, ``plausible`` the
+    verdicts in the readings that fit the paper as well as the best fit (results/readings.csv plausible)."""
     judged = [v for v in across if v not in UNJUDGED]
+    pl = [v for v in (plausible or []) if v not in UNJUDGED]
     return {
         "id": cid,
         "claim": text,
@@ -61,6 +65,9 @@ def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders
         "readings_holds": sum(v == "holds" for v in judged),
         "readings_judged": len(judged),
         "readings_searched": len(across),
+        **{f"in_{n}": (named or {}).get(n, "-") for n in NAMED},
+        "plausible_holds": sum(v == "holds" for v in pl),
+        "plausible_judged": len(pl),
         "paper": paper,
         "paper_clean": clean,
         "digital": digital,
@@ -85,6 +92,7 @@ def scorecard(root: str | Path = "results") -> pd.DataFrame:
             across = list(T.verdict)
             deciders = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(T, _factors(T), "verdict"))
         rows.append(_row(c.id, c.text, verdict, across, deciders=deciders))
+    named = {n: R[R.named.str.split().apply(lambda x, n=n: n in x)] for n in NAMED}
     for c in CLAIMS:
         r = L.loc[c.id]
         dec = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(R, FACTORS, c.id)[:3])
@@ -99,6 +107,8 @@ def scorecard(root: str | Path = "results") -> pd.DataFrame:
                 clean,
                 D.loc[c.id, "verdict"] if D is not None and c.id in D.index else "-",
                 dec,
+                {n: g[c.id].iloc[0] for n, g in named.items() if len(g)},
+                list(R.loc[R.plausible == 1, c.id]),
             )
         )
     for c in STUDY_CLAIMS:

@@ -37,13 +37,13 @@ import numpy as np
 import pandas as pd
 
 from ..engine.params import RunParams
-from ..layout import CONF_DIR
+from ..layout import CONF_DIR, options
 from ..outputs import write_text
 from ..paper import METRICS, STRATEGIES
 from ..paper import N_CELL_METRICS as N
 from ..running.compose import cell_key, compose_all, table_overrides
 from .band import ALTERNATIVES_CSV, BAND_CSV, K_SD, KEY, PAPER_BAND, errors_of, load_errors, seed_sd
-from .claim_functions import Cells, cells_of
+from .claim_functions import Cells, cells_of, lowest_counts
 from .claims import CLAIMS, judge
 from .features import feature_frame, paper_features
 from .readings import FACTORS, NAMES, best_fit_yaml, cell_scores, choose, generalises, held_out, summary
@@ -118,6 +118,9 @@ def simulate(base, changes, runs, workers: int) -> dict:
     return dict(zip(runs, features_of(params, workers, "readings")))
 
 
+STEADY = ("steady_xy", "steady_theta")  # the RMS after convergence, outside the window (features.py)
+
+
 def run_errors(keys, runs, feats) -> dict[tuple, dict]:
     """{(cell index, active factors): {feature: (step, floor, seeds, spread)}}: the errors of every distinct
     run, measured on the run itself where it was (the defaults: results/band.csv; a factor alone:
@@ -178,6 +181,34 @@ def log_error(errs: dict, n_cells: int, feats) -> float:
     return float(np.median(rel))
 
 
+def named_bits(base, changes, steer) -> dict[str, tuple[int, ...]]:
+    """{conf/reading option: its factor bits} for every named reading whose 54 runs are one of the search's
+    readings (the defaults, the literal reading; not best_fit, the search's own output, nor a reading that
+    changes what no factor changes, such as the digital profile)."""
+    out = {}
+    for name in options("reading"):
+        if name == "best_fit":
+            continue
+        mine = [RunParams.from_cfg(c) for c in compose_all(table_overrides([f"reading={name}"]))]
+        bits = set()
+        for k, p in enumerate(mine):
+            sub = next(
+                (
+                    sub
+                    for n in range(len(steer[k]) + 1)
+                    for sub in itertools.combinations(steer[k], n)
+                    if combine(base[k], [changes[k][j] for j in sub]) == p
+                ),
+                None,
+            )
+            if sub is None:
+                break
+            bits |= set(sub)
+        else:
+            out[name] = tuple(int(i in bits) for i in range(len(FACTORS)))
+    return out
+
+
 def every_reading(n_factors: int) -> Iterator[tuple[int, ...]]:
     """The readings' factor bits (the defaults first) as they are scored, with a progress line: a line per
     tenth and, while one takes long, every HEARTBEAT_S seconds (the scoring takes minutes after the runs)."""
@@ -216,11 +247,19 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         agree, best, logs = cell_scores(T, P)
         A.append(agree), B.append(best), L.append(logs)
         row = {**dict(zip(NAMES, bits)), "changes": len(on), **summary(agree, best, logs)}
+        wins, ties, n = lowest_counts(T, STEADY)
+        row |= {"steady_best": wins, "steady_best_tied": ties, "steady_judged": n}
         rows.append(row | {c.id: judge(c, T)[0] for c in CLAIMS})
     R = pd.DataFrame(rows)
     A, L, changes = np.array(A), np.array(L), R.changes.to_numpy()
     log_tie = log_error(errs, len(keys), feats)
     pick = choose(A, L, changes, log_tie)
+    R["plausible"] = np.isin(np.arange(len(R)), pick.pop("tied_readings")).astype(int)
+    names = {bits: name for name, bits in named_bits(base, changes, steer).items()}
+    R["named"] = [names.get(tuple(int(x) for x in r), "") for r in R[NAMES].itertuples(index=False)]
+    R.loc[pick["chosen"], "named"] = (
+        "best_fit" if not R.loc[pick["chosen"], "named"] else R.loc[pick["chosen"], "named"] + " best_fit"
+    )
     cv = held_out(A, L, changes, log_tie)
     cv = pd.concat([cv, pd.DataFrame([{"train": "all", "test": "-", **pick}])], ignore_index=True)
     bits = tuple(int(R.loc[pick["chosen"], n]) for n in NAMES)
