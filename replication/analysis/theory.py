@@ -291,6 +291,7 @@ def _step2(rec: np.ndarray, T1: float) -> dict:
         "t_zeta": float(tz),
         "at_T1": float(big[i]),
         "after_zeta": float(settle_time(t, big, T1_TOL) - tz),
+        "tol": T1_TOL,
     }
 
 

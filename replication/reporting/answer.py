@@ -3,19 +3,20 @@ the glance figures, the accuracy split and the best-fit rule's outcome, from res
 
 from __future__ import annotations
 
-import math
+import json
 from collections import Counter
+from pathlib import Path
 
 import pandas as pd
 
 from ..analysis.claims import SPLIT
-from ..analysis.readings import FACTORS, deciding, generalises, load_cv
+from ..analysis.readings import FACTORS, generalises, load_cv
 from ..analysis.scorecard import STATUSES
 from ..paper import N_CELL_METRICS as N
 from ..paper import STRATEGIES
 from .blocks import SHORT, cell
 
-BOTTOM_WORDS = 150
+BOTTOM_WORDS = 190
 CV_COLUMNS = {
     "train": "chosen on",
     "test": "scored on",
@@ -25,7 +26,7 @@ CV_COLUMNS = {
     "chosen_agree": "held-out agreement: chosen",
     "default_agree": "defaults",
     "median_agree": "median reading",
-    "chosen_log": "held-out median abs log ratio: chosen",
+    "chosen_log": "held-out fit (worst strategy's median abs log ratio): chosen",
     "default_log": "defaults",
     "median_log": "median reading",
 }
@@ -43,41 +44,43 @@ def _chosen(R: pd.DataFrame, cv: pd.DataFrame) -> pd.Series:
     return R.loc[int(cv[cv.train == "all"].chosen.iloc[0])]
 
 
-def _off(med_log: float) -> str:
-    """A median |log ratio| as the typical relative distance: exp(x) - 1."""
-    return f"{100 * math.expm1(med_log):.0f} %"
-
-
-def top_deciders(R: pd.DataFrame, k: int = 3) -> list[tuple[str, int]]:
-    """The k factors that decide the most claims (readings.deciding), with how many."""
-    from ..analysis.claims import CLAIMS
-
-    n = Counter(name for c in CLAIMS for name, _ in deciding(R, FACTORS, c.id))
-    return n.most_common(k)
+def _t1_worst(theory: dict) -> dict:
+    """The paper's own start where e_x, e_theta are farthest from 0 at t_zeta + T1 (theory.paper_starts)."""
+    return max(theory["T1_starts"], key=lambda r: r["at_T1"])
 
 
 def bottom_line_block() -> str:
+    """The answer in one paragraph: what holds in every reading judged, the signed offset from the paper's
+    tables (per strategy), then the claims by status and, for those that depend on the reading, what the
+    plausible readings (results/readings.csv plausible: as close to the paper as the best fit) say."""
     S, R, cv, A = _load()
+    theory = json.loads(Path("results/theory.json").read_text())
     count = Counter(S.status)
     default = R[R.changes == 0].iloc[0]
-    best = _chosen(R, cv)
-    gen = generalises(cv[cv.train != "all"])
-    flips = ", ".join(f.name for f in FACTORS if int(best[f.name])) or "the defaults"
-    lowest = A[A.strategy == "proposed"].set_index("part").lowest
-    parts = list(SPLIT)
-    dec = ", ".join(f"{name} ({n} claims)" for name, n in top_deciders(R))
+    judged = R[R.C1 != "n/a"]
+    t1 = _t1_worst(theory)
+    t2 = next(r for r in theory["T2_readings"] if r["vc_printed"])
+    steady = A[(A.strategy == "proposed") & (A.part == list(SPLIT)[1])].iloc[0]
+    whole = A[(A.strategy == "proposed") & (A.part == list(SPLIT)[0])].iloc[0]
+    dep = S[S.status == STATUSES[2]]
+    pl = int(R.plausible.sum())
+    pl_all = int((dep.plausible_holds == dep.plausible_judged).sum())
+    pl_none = int((dep.plausible_holds == 0).sum())
+    below = 100 * (1 - default.med_ratio)
+    per = ", ".join(f"{SHORT[s]} {default[f'ratio_{s}']:.2f}" for s in STRATEGIES)
     text = (
-        f"**Bottom line.** Of the paper's {len(S)} claims in our ledger, {count[STATUSES[0]]} replicate (hold in "
-        f"every reading judged), {count[STATUSES[1]]} do not (hold in none), {count[STATUSES[2]]} depend on the "
-        f"reading of the paper's open choices (of the {len(R)} readings searched) and {count[STATUSES[3]]} are not "
-        f"supported by the paper's own Tables 3-8. Our RMS values are typically {_off(default.med_log)} from the "
-        f"paper's (median |log(ours/paper)| {default.med_log:.3f}; {100 * default.within_20pct:.0f} % of the 108 cells "
-        f"within 20 %); the best-fit reading ({flips}) gives {best.med_log:.3f} and "
-        f"{100 * best.within_20pct:.0f} %, and {'generalises' if gen else 'does not generalise'} out of sample. "
-        f"Choices deciding most verdicts: {dec}. The proposed law is lowest in {lowest[parts[0]]}/{N} cell-metrics "
-        f"over the whole run but in {lowest[parts[1]]}/{N} after convergence and {lowest[parts[2]]}/{N} inside the "
-        "disturbance window"
-        + (": much of its lead is the initial transient." if lowest[parts[1]] < lowest[parts[0]] else ".")
+        f"**Bottom line.** In every reading we judged: Theorem 1's T1 fails at the paper's own starting poses "
+        f"(from {t1['start']}, max(|e_x|, |e_theta|) is {t1['at_T1']:.3g} at t_zeta + T1 and stays below "
+        f"{t1['tol']:g} only {t1['after_zeta']:.1f} s after zeta = 0); T2 holds only with the corrected v_c (as "
+        f"printed, zeta misses T2 from {t2['late']} of {t2['cases']} starts); after convergence the proposed law "
+        f"is lowest in at most {int(judged.steady_best.max())} of {N} cell-metrics in any of the {len(judged)} "
+        f"readings (defaults: {steady.lowest}, against {whole.lowest} over the whole run); and it settles into a "
+        f"limit cycle (Figures 8, 13, 18). Our RMS values are typically {below:.0f} % below the paper's (median "
+        f"ours/paper {default.med_ratio:.2f}: {per}; {100 * default.below:.0f} % of the 108 cells below, "
+        f"{100 * default.within_20pct:.0f} % within 0.8-1.2). Of the paper's {len(S)} claims in our ledger, "
+        f"{count[STATUSES[0]]} replicate, {count[STATUSES[1]]} do not, {count[STATUSES[3]]} are not supported by "
+        f"its own Tables 3-8 and {count[STATUSES[2]]} depend on the reading; of these, in the {pl} readings that "
+        f"fit the paper as well as the best fit, {pl_all} hold in all and {pl_none} in none."
     )
     words = len(text.split())
     assert words <= BOTTOM_WORDS, f"the bottom line has {words} words (at most {BOTTOM_WORDS})"
@@ -135,7 +138,8 @@ def best_fit_block() -> str:
     lines = [
         f"On all cells: {int(allrow.candidates)} of the {len(R)} readings are candidates (step 1), "
         f"{int(allrow.tied)} of them tie on magnitude (step 2), and step 3 chooses "
-        f"**{allrow.chosen_flips}** (agree {best.agree}/{N}, {best.agree_tied} tied; median |log ratio| "
+        f"**{allrow.chosen_flips}** (agree {best.agree}/{N}, {best.agree_tied} tied; fit {best.worst_med_log:.3f}, "
+        f"the worst strategy's ({SHORT[best.worst_strategy]}) median |log ratio|; over all 108 cells "
         f"{best.med_log:.3f}). Held out:",
         "",
         "| " + " | ".join(CV_COLUMNS.values()) + " |",
@@ -146,14 +150,10 @@ def best_fit_block() -> str:
         lines.append("| " + " | ".join(cells) + " |")
     lines += [
         "",
-        f"Generalises (in every fold its held-out median |log ratio| below both the defaults' and the median "
-        f"reading's, and its held-out agreement at least the defaults'): **{'yes' if gen else 'no'}**. "
-        + (
-            "Tables 3-8 show it beside the default reading."
-            if gen
-            else "Tables 3-8 therefore show the default reading only; the best-fit reading stays a profile "
-            "(`reading=best_fit`) and a line of Figure A."
-        ),
+        f"Generalises (in every fold its held-out fit below both the defaults' and the median reading's, and its "
+        f"held-out agreement at least the defaults'): **{'yes' if gen else 'no'}**. Tables 3-8 show the default "
+        "reading only (the core reads nothing of the search); the best-fit reading is a profile "
+        "(`reading=best_fit`) and a set of points of Figure A.",
     ]
     return "\n".join(lines) + "\n"
 

@@ -58,9 +58,9 @@ def ledger_block() -> str:
     """The compact ledger: one row per claim, its verdicts and status; the evidence is appendix A's."""
     S, L = _scorecard(), pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
     lines = [
-        "| id | source | claim | ours (default) | stricter reading | readings where it holds | paper's tables "
-        "(without suspect cells) | status | test |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| id | source | claim | ours (default) | stricter reading | literal | best fit | readings where it holds "
+        "| plausible readings where it holds | paper's tables (without suspect cells) | status | test |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in (*THEORY_CLAIMS, *CLAIMS, *STUDY_CLAIMS):
         if c.id not in S.index:
@@ -68,12 +68,14 @@ def ledger_block() -> str:
         r = S.loc[c.id]
         strict = L.loc[c.id, "strict_verdict"] if c.id in L.index and L.loc[c.id, "strict_verdict"] else "-"
         flag = "" if c.id not in EXPECTED or r.default == EXPECTED[c.id][0] else " (not the expected verdict!)"
-        across = f"{r.readings_holds}/{r.readings_judged}" if r.readings_judged > 1 else "-"
+        across = f"{r.readings_holds}/{r.readings_judged}" if r.readings_judged > 1 else "one reading judged"
+        plausible = f"{r.plausible_holds}/{r.plausible_judged}" if r.plausible_judged else "-"
         paper = "-" if r.paper in ("-", NOT_IN_TABLES) else r.paper
         if r.paper_clean not in ("", "-"):
             paper += f" ({r.paper_clean})"
         status = r.status + (f": {r.deciding}" if r.status == "depends on reading" and r.deciding else "")
-        row = [c.id, c.source, c.text, f"**{r.default}**{flag}", strict, across, paper, cell(status), f"`{c.test}`"]
+        row = [c.id, c.source, c.text, f"**{r.default}**{flag}", strict, r.in_literal, r.in_best_fit, across]
+        row += [plausible, paper, cell(status), f"`{c.test}`"]
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
@@ -319,17 +321,18 @@ def readings_block() -> str:
     R, factors, _ = _readings()
     lines = [
         f"The first ten readings in the rule's order (agree: our lowest strategy is the paper's, of {N} cell-metrics; "
-        "best: the proposed strategy lowest; med: median |log(ours / paper)| over the 108 cells and per strategy):",
+        "best: the proposed strategy lowest; fit: the worst strategy's median |log(ours / paper)|, the rule's "
+        "score; med: the median over the 108 cells and per strategy):",
         "",
-        "| rank | choices flipped from the defaults | agree | best | med | "
+        "| rank | choices flipped from the defaults | agree | best | fit | med | "
         + " | ".join(f"med {SHORT[s]}" for s in STRATEGIES)
         + " |",
-        "|---|---|---|---|---|" + "---|" * len(STRATEGIES),
+        "|---|---|---|---|---|---|" + "---|" * len(STRATEGIES),
     ]
     for i, (_, r) in enumerate(ranked(R).head(10).iterrows(), 1):
         lines.append(
             f"| {i} | {cell(flipped(r, factors))} | {r.agree}{f' (+{r.agree_tied})' if r.agree_tied else ''} | "
-            f"{r.best}{f' (+{r.best_tied})' if r.best_tied else ''} | {r.med_log:.3f} | "
+            f"{r.best}{f' (+{r.best_tied})' if r.best_tied else ''} | {r.worst_med_log:.3f} | {r.med_log:.3f} | "
             + " | ".join(f"{r[f'med_log_{s}']:.3f}" for s in STRATEGIES)
             + " |"
         )
@@ -393,17 +396,21 @@ def digital_block() -> str:
         for s, g in m.groupby("strategy", sort=False)
     )
     links = ", ".join(f"[Table {n}](tables/digital_1khz/table{n}.md)" for n in sorted(TABLES.values()))
-    B = pd.read_csv("results/bands.csv").set_index(["reading", "family"]).loc[("digital_1khz", "RMS")]
+    E = _relative_errors(pd.read_csv("results/digital_1khz/band.csv"))
     sim = load_cell("results/digital_1khz/runs", *table_cells()[0]).config["sim"]  # the runs' step and integrator
-    if not np.isclose(B.step, sim["step"], rtol=1e-9, atol=0):
-        raise SystemExit(f"error: results/bands.csv has the digital band at h = {B.step:g} s, not its runs' h")
+    if not np.allclose(E.step, sim["step"], rtol=1e-9, atol=0):
+        raise SystemExit("error: results/digital_1khz/band.csv was measured at another step than its runs")
+    rms = E[E.feature == "RMS_xy"]
     ties = int((D.loc[[c.id for c in CLAIMS], "verdict"] == "tie").sum())
     lines += [
         "",
         f"The profile's runs: h = {sim['step']:g} s, the {sim.get('integrator', 'rk4')} integrator. "
-        f"The profile's own band (section 4): step error {pct(B.step_err)} against h/8 (largest at {B.step_cell}; "
-        f"order {B.order:.2f}) and seed spread {pct(B.seed_err)} (largest at {B.seed_cell}): these runs are not "
-        f"reproducible to better than that, so {ties} of the {len(CLAIMS)} verdicts are ties. "
+        f"Their own band (section 4), RMS_xy over the {len(rms)} runs: step error against h/"
+        f"{int(E.refinement.iloc[0])} median {pct(rms.rel_step.median())}, largest {pct(rms.rel_step.max())} "
+        f"({_cell_of(rms.loc[rms.rel_step.fillna(np.inf).idxmax()])}); {K_SD:g} sd over seeds median "
+        f"{pct(rms.rel_seed.median())}, largest {pct(rms.rel_seed.max())} "
+        f"({_cell_of(rms.loc[rms.rel_seed.fillna(np.inf).idxmax()])}); {ties} of the {len(CLAIMS)} verdicts are "
+        "ties. "
         f"{len(changed)} of {len(CLAIMS)} verdicts change. RMS_xy digital / continuous over the "
         f"{len(m) // len(STRATEGIES)} runs of each strategy, median: {ratio}. Tables: {links}.",
     ]

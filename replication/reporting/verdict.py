@@ -30,8 +30,9 @@ import pandas as pd  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 from .. import style  # noqa: E402
-from ..analysis.band import load_band  # noqa: E402
+from ..analysis.band import BAND_CSV, PAPER_BAND, load_errors  # noqa: E402
 from ..analysis.claim_functions import cells_of  # noqa: E402
+from ..analysis.claims import measured_table  # noqa: E402
 from ..analysis.features import paper_features  # noqa: E402
 from ..analysis.readings import CELL_METRICS, cell_scores  # noqa: E402
 from ..outputs import save_figure  # noqa: E402
@@ -63,9 +64,10 @@ def _x(i: int, s: str, n: bool) -> float:
     return i + SPREAD * (k / (2 * len(STRATEGIES) - 1) - 0.5) * 2
 
 
-def cells_figure(F: pd.DataFrame, B: pd.DataFrame | None, P: pd.DataFrame, band):
-    """F: our features (default reading), B: the best-fit reading's RMS (or None), P: the paper's."""
-    agree = dict(zip(CELL_METRICS, cell_scores(cells_of(F), cells_of(P), band)[0]))
+def cells_figure(F: pd.DataFrame, B: pd.DataFrame | None, P: pd.DataFrame, errors: pd.DataFrame):
+    """F: our features (default reading), B: the best-fit reading's RMS (or None), P: the paper's, errors: F's
+    measured errors (results/band.csv)."""
+    agree = dict(zip(CELL_METRICS, cell_scores(measured_table(F, errors), cells_of(P, PAPER_BAND))[0]))
     fig, axes = plt.subplots(len(METRICS), len(PATHS), figsize=(style.WIDTH, 4.4), layout="constrained", sharey=True)
     ratios = [10 ** _log_ratio(X, P, m) for X in (F, B) if X is not None for m in METRICS]
     lim = style.log_ratio_range(np.concatenate([r.to_numpy() for r in ratios]), 0.25)
@@ -180,8 +182,7 @@ def main(argv: list[str] | None = None) -> int:
     plt.rcParams.update(style.STYLE)
     F = pd.read_csv("results/features.csv")
     B = pd.read_csv("results/readings_best_fit.csv")
-    band = load_band("default", dt=0.0)  # the cells compare RMS values only, never settling times
-    save_figure(cells_figure(F, B, paper_features(), band), f"{a.out}/verdict_cells")
+    save_figure(cells_figure(F, B, paper_features(), load_errors(BAND_CSV)), f"{a.out}/verdict_cells")
     save_figure(claims_figure(pd.read_csv("results/scorecard.csv", keep_default_na=False)), f"{a.out}/verdict_claims")
     S = pd.read_csv("results/sensitivity.csv", keep_default_na=False)
     save_figure(sensitivity_figure(S), f"{a.out}/verdict_sensitivity")
