@@ -311,3 +311,13 @@ def test_a_claim_with_nothing_to_compare_is_not_judged_not_held(cid):
     empty = lambda p, s, v, n, f: float("nan")  # noqa: E731
     verdict_, evidence = judge(BY_ID[cid], features_table(empty))
     assert verdict_ == "n/a", (cid, verdict_, evidence)
+
+
+def test_the_ledger_records_the_counts_a_verdict_rests_on():
+    """The counts behind a verdict are fields of the ledger (what reads it reads numbers, not the text)."""
+    from replication.analysis.claims import ledger
+
+    F = table(lambda p, s, v, n: BASE[s] * (1 + v) if (p, v) != ("circle", 0.5) else BASE["group2"] * 2)
+    L = ledger(Cells(F)).set_index("id")
+    assert (L.loc["C1", "wins"], L.loc["C1", "ties"], L.loc["C1", "compared"]) == (16, 2, 18), L.loc["C1"]
+    assert L.loc["C3", "compared"] == 3 * 18 and L.loc["C1", "verdict"] == "tie"

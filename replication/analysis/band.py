@@ -202,6 +202,17 @@ def _counts(wins: int, ties: int, n: int) -> str:
     return f"{wins}/{n}" + (f" ({ties} tied)" if ties else "")
 
 
+class Evidence(str):
+    """A claim's evidence: its text, with the counts its verdict rests on as fields (``wins`` comparisons
+    that go the claim's way, ``ties``, ``n`` compared; None where a claim counts otherwise), so that what
+    reads the ledger reads numbers, not the text."""
+
+    def __new__(cls, text: str, wins: int | None = None, ties: int | None = None, n: int | None = None):
+        e = super().__new__(cls, text)
+        e.wins, e.ties, e.n = wins, ties, n
+        return e
+
+
 def errors_of(E: pd.DataFrame) -> Errors:
     """{cell: {feature: (step, floor, seeds, spread)}} for claim_functions.Cells from error rows (floor: one
     record interval for a settling time).  A seed that diverged is inf (errors.measure), so its cell's sd is

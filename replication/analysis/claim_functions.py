@@ -18,7 +18,7 @@ import statistics
 import pandas as pd
 
 from ..paper import PATHS, STRATEGIES
-from .band import EXACT, TIE, TIMES, Band, Errors, Measured, _counts, _verdict, cmp, mean
+from .band import EXACT, TIE, TIMES, Band, Errors, Evidence, Measured, _counts, _verdict, cmp, mean
 from .features import IMPACT, NESO_TOL, POS_TOL
 
 BASELINES = tuple(s for s in STRATEGIES if s != "proposed")
@@ -104,7 +104,9 @@ def _lowest(F, neso, band: Band, values=("RMS_xy", "RMS_theta"), what: str = "ce
     """The proposed strategy's value lowest of the three in every cell (neso: False, True or None for both) of
     ``paths`` (all if None), for each of ``values``."""
     wins, ties, n = lowest_counts(cells_of(F, band), values, neso, paths)
-    return _verdict(wins, ties, n - wins - ties), f"proposed lowest in {_counts(wins, ties, n)} {what}"
+    return _verdict(wins, ties, n - wins - ties), Evidence(
+        f"proposed lowest in {_counts(wins, ties, n)} {what}", wins, ties, n
+    )
 
 
 def c_lowest_without(F, band=EXACT):
@@ -155,7 +157,7 @@ def c_neso_reduces(F, band=EXACT):
     """Every strategy's RMS lower with NESO, beyond the band, in a majority of its comparisons (a cell
     missing on either side, as in the paper's tables without the D-TABLES cells, is left out)."""
     T = cells_of(F, band)
-    parts, ok = [], True
+    parts, ok, total = [], True, [0, 0, 0]
     for c in STRATEGIES:
         cs = []
         for p, v, _ in T.cells(False):
@@ -166,7 +168,8 @@ def c_neso_reduces(F, band=EXACT):
         lower, tied = cs.count(-1), cs.count(0)
         ok &= lower > len(cs) / 2
         parts.append(f"{c} {_counts(lower, tied, len(cs))}")
-    return ok, "RMS lower with NESO: " + ", ".join(parts)
+        total = [total[0] + lower, total[1] + tied, total[2] + len(cs)]
+    return ok, Evidence("RMS lower with NESO: " + ", ".join(parts), *total)
 
 
 def c_neso_window(F, band=EXACT):
@@ -211,9 +214,8 @@ def c_speed(F, band=EXACT):
                 n += 1
                 rising += all(s > 0 for s in steps)
                 tied += min(steps) == 0 and -1 not in steps
-    return _verdict(
-        rising, tied, n - rising - tied
-    ), f"RMS_xy increases with speed in {_counts(rising, tied, n)} series"
+    text = f"RMS_xy increases with speed in {_counts(rising, tied, n)} series"
+    return _verdict(rising, tied, n - rising - tied), Evidence(text, rising, tied, n)
 
 
 def c_fastest(F, band=EXACT, then_group1=("circle",)):
@@ -231,11 +233,11 @@ def c_fastest(F, band=EXACT, then_group1=("circle",)):
         wins += c1 < 0 and c2 < 0
         tied += c1 <= 0 and c2 <= 0 and 0 in (c1, c2)
     which = ", ".join(then_group1)
-    return (
-        _verdict(wins, tied, n - wins - tied),
+    text = (
         f"proposed fastest to {POS_TOL} m in {first}/{n} runs; as claimed (Group 1 second on the {which}) in "
-        f"{_counts(wins, tied, n)}",
+        f"{_counts(wins, tied, n)}"
     )
+    return _verdict(wins, tied, n - wins - tied), Evidence(text, wins, tied, n)
 
 
 def c_fastest_every_path(F, band=EXACT):
@@ -249,7 +251,8 @@ def c_velocity_fastest(F, band=EXACT):
         n += 1
         c = cmp(T("t_vel", p, "proposed", v, ne), T.best_other("t_vel", p, v, ne))
         k, tied = k + (c < 0), tied + (c == 0)
-    return _verdict(k, tied, n - k - tied), f"proposed velocity errors settle first in {_counts(k, tied, n)} runs"
+    text = f"proposed velocity errors settle first in {_counts(k, tied, n)} runs"
+    return _verdict(k, tied, n - k - tied), Evidence(text, k, tied, n)
 
 
 def _series(T: Cells, feature, path, strategy, neso) -> list[float]:
@@ -277,9 +280,8 @@ def c_square_oscillation(F, band=EXACT, every_step=False):
         parts.append(
             f"NESO {'on' if ne else 'off'}: heading overshoot [rad] by speed " + _shown(T, "overshoot", "square", ne)
         )
-    return _verdict(wins, ties, n - wins - ties), f"{_counts(wins, ties, n)} comparisons as claimed | " + " | ".join(
-        parts
-    )
+    text = f"{_counts(wins, ties, n)} comparisons as claimed | " + " | ".join(parts)
+    return _verdict(wins, ties, n - wins - ties), Evidence(text, wins, ties, n)
 
 
 def c_square_oscillation_every_step(F, band=EXACT):
@@ -295,10 +297,10 @@ def c_group2_square(F, band=EXACT):
         worst.append(max(r, key=lambda s: r[s].x))
         cs.append(cmp(r["group2"], T.best_other("RMS_xy", "square", top, ne, "group2", max)))
     wins, ties = cs.count(1), cs.count(0)
-    return _verdict(wins, ties, 2 - wins - ties), (
-        f"highest RMS_xy on the square at {top} m/s: {worst} (NESO off, on)"
-        + (f"; {ties} within the tie band" if ties else "")
+    text = f"highest RMS_xy on the square at {top} m/s: {worst} (NESO off, on)" + (
+        f"; {ties} within the tie band" if ties else ""
     )
+    return _verdict(wins, ties, 2 - wins - ties), Evidence(text, wins, ties, 2)
 
 
 def c_low_speed_advantage(F, band=EXACT):
@@ -312,7 +314,8 @@ def c_low_speed_advantage(F, band=EXACT):
         wins, ties = wins + all(c < 0 for c in cs), ties + (0 in cs and 1 not in cs)
         parts.append(f"{p} " + "/".join(f"{x:.2f}" for x in r))
     n = len(T.paths)
-    return _verdict(wins, ties, n - wins - ties), "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
+    text = "proposed / best baseline RMS_xy by speed: " + ", ".join(parts)
+    return _verdict(wins, ties, n - wins - ties), Evidence(text, wins, ties, n)
 
 
 def c_group2_early_oscillation(F, band=EXACT):
@@ -330,7 +333,8 @@ def c_group2_early_oscillation(F, band=EXACT):
         ]  # converges last
         n, wins, ties = n + len(cs), wins + cs.count(1), ties + cs.count(0)
     shown = "early heading back-and-forth [rad] by speed: " + _shown(T, "osc_early", "circle", False)
-    return _verdict(wins, ties, n - wins - ties), f"{_counts(wins, ties, n)} comparisons as claimed | " + shown
+    text = f"{_counts(wins, ties, n)} comparisons as claimed | " + shown
+    return _verdict(wins, ties, n - wins - ties), Evidence(text, wins, ties, n)
 
 
 def c_second_turn(F, band=EXACT):
@@ -342,10 +346,11 @@ def c_second_turn(F, band=EXACT):
     ]
     wins, ties = cs.count(1), cs.count(0)
     top = T.speeds["square"][-1]
-    return _verdict(wins, ties, len(cs) - wins - ties), (
+    text = (
         f"Group 2 highest after the second turn in {_counts(wins, ties, len(cs))} runs; at {top} m/s "
         "without NESO [m]: " + ", ".join(f"{c} {T('turn2_err', 'square', c, top, False):.3f}" for c in STRATEGIES)
     )
+    return _verdict(wins, ties, len(cs) - wins - ties), Evidence(text, wins, ties, len(cs))
 
 
 def c_corner_response(F, band=EXACT):
@@ -358,11 +363,14 @@ def c_corner_response(F, band=EXACT):
         n, wins, ties = n + 2, wins + cs.count(-1), ties + cs.count(0)
     top = T.speeds["square"][-1]
     at = lambda f, c: T(f, "square", c, top, False)  # noqa: E731
-    return _verdict(wins, ties, n - wins - ties), (
+    return _verdict(wins, ties, n - wins - ties), Evidence(
         f"{_counts(wins, ties, n)} comparisons as claimed; at {top} m/s without NESO, corner peak |u| [V] "
         + ", ".join(f"{c} {at('u_corner', c):.3g}" for c in STRATEGIES)
         + "; mean recovery [s] "
-        + ", ".join(f"{c} {at('t_recover', c):.2f}" for c in STRATEGIES)
+        + ", ".join(f"{c} {at('t_recover', c):.2f}" for c in STRATEGIES),
+        wins,
+        ties,
+        n,
     )
 
 
@@ -391,9 +399,10 @@ def c_neso_where(F, band=EXACT, every=False):
             n, wins, ties = n + 1, wins + (cm > 0), ties + (cm == 0)
     shown = ", ".join(f"{c} " + "/".join(f"{100 * x.x:.2g}" for x in gain["square", c]) for c in STRATEGIES)
     verdict = _verdict(wins, ties, n - wins - ties) if every else _majority(wins, ties, n - wins - ties)
-    return verdict, (
+    text = (
         f"{_counts(wins, ties, n)} comparisons as claimed; NESO's RMS_xy reduction [%] on the square by speed: {shown}"
     )
+    return verdict, Evidence(text, wins, ties, n)
 
 
 def c_neso_where_all(F, band=EXACT):
@@ -410,8 +419,11 @@ def c_neso_estimates(F, band=EXACT):
         return None, "no disturbance inside the window"
     ok = sum(x < NESO_TOL for x in known.values())
     (p, s, v, ne), worst = max(known.items(), key=lambda kv: kv[1])
-    return ok == len(known), (
+    return ok == len(known), Evidence(
         f"relative RMS error of x3^ below {NESO_TOL:g} in {ok}/{len(known)} runs; "
         f"median {statistics.median(known.values()):.3g}, worst {worst:.3g} "
-        f"({p} {s} {v} m/s, NESO {'on' if ne else 'off'})"
+        f"({p} {s} {v} m/s, NESO {'on' if ne else 'off'})",
+        ok,
+        0,
+        len(known),
     )

@@ -279,6 +279,11 @@ def judge(claim: Claim, F, band: Band = EXACT) -> tuple[str, str]:
     return ({None: "n/a", TIE: TIE, True: "holds", False: "fails"}[ok]), evidence
 
 
+def counts(evidence) -> dict:
+    """The counts a verdict rests on (band.Evidence: wins, ties, compared), empty where it has none."""
+    return {k: getattr(evidence, a, None) for k, a in (("wins", "wins"), ("ties", "ties"), ("compared", "n"))}
+
+
 def strictly(claim: Claim) -> Claim:
     """The claim judged by its stricter reading."""
     return replace(claim, evaluate=claim.strict)
@@ -304,6 +309,7 @@ def ledger(T: Cells, paper: pd.DataFrame | None = None) -> pd.DataFrame:
     for c in CLAIMS:
         verdict, evidence = judge(c, T)
         row = {"id": c.id, "source": c.source, "claim": c.text, "verdict": verdict, "evidence": evidence}
+        row |= counts(evidence)
         row["strict_verdict"], row["strict_evidence"] = judge(strictly(c), T) if c.strict else ("", "")
         if paper is not None:
             row["paper_verdict"], row["paper_evidence"] = judge(c, paper, PAPER_BAND)

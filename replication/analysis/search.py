@@ -251,16 +251,16 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         row |= {"steady_best": wins, "steady_best_tied": ties, "steady_judged": n}
         rows.append(row | {c.id: judge(c, T)[0] for c in CLAIMS})
     R = pd.DataFrame(rows)
-    A, L, changes = np.array(A), np.array(L), R.changes.to_numpy()
+    A, L, n_changes = np.array(A), np.array(L), R.changes.to_numpy()
     log_tie = log_error(errs, len(keys), feats)
-    pick = choose(A, L, changes, log_tie)
+    pick = choose(A, L, n_changes, log_tie)
     R["plausible"] = np.isin(np.arange(len(R)), pick.pop("tied_readings")).astype(int)
     names = {bits: name for name, bits in named_bits(base, changes, steer).items()}
     R["named"] = [names.get(tuple(int(x) for x in r), "") for r in R[NAMES].itertuples(index=False)]
     R.loc[pick["chosen"], "named"] = (
         "best_fit" if not R.loc[pick["chosen"], "named"] else R.loc[pick["chosen"], "named"] + " best_fit"
     )
-    cv = held_out(A, L, changes, log_tie)
+    cv = held_out(A, L, n_changes, log_tie)
     cv = pd.concat([cv, pd.DataFrame([{"train": "all", "test": "-", **pick}])], ignore_index=True)
     bits = tuple(int(R.loc[pick["chosen"], n]) for n in NAMES)
     on = {i for i, b in enumerate(bits) if b}

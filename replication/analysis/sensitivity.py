@@ -89,6 +89,9 @@ def main(argv: list[str] | None = None) -> int:
                     "claim": r.id,
                     "verdict": r.verdict,
                     "evidence": r.evidence,
+                    "wins": r.wins,
+                    "ties": r.ties,
+                    "compared": r.compared,
                 }
             )
         print(f"{dev:9s} {desc:40s} " + " ".join(f"{r.id}:{r.verdict}" for r in L.itertuples()), flush=True)

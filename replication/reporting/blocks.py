@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import csv
 import json
-import re
 from pathlib import Path
 
 import numpy as np
@@ -101,9 +100,9 @@ def evidence_block() -> str:
     return "\n".join(lines) + "\n"
 
 
-def _score(evidence: str) -> str:
-    m = re.search(r"\d+/\d+", str(evidence))
-    return f" {m.group(0)}" if m else ""
+def _score(r) -> str:
+    """ " wins/compared" of a ledger row (its counts fields), or nothing."""
+    return f" {int(float(r.wins))}/{int(float(r.compared))}" if str(r.compared) not in ("", "nan", "None") else ""
 
 
 def sensitivity_block() -> str:
@@ -118,7 +117,7 @@ def sensitivity_block() -> str:
             v = g.loc[i, "verdict"]
             base = S[(S.choice == "defaults") & (S.claim == i)].verdict.iloc[0]
             mark = "**" if (v != base and choice != "defaults") else ""
-            cells.append(f"{mark}{v}{_score(g.loc[i, 'evidence']) if i in ('C1', 'C2') else ''}{mark}")
+            cells.append(f"{mark}{v}{_score(g.loc[i]) if i in ('C1', 'C2') else ''}{mark}")
         lines.append(f"| {dev} | {cell(choice)} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -189,10 +188,12 @@ def disturbance_block() -> str:
         g = S[S.choice == ch].set_index("claim")
         f = V[V.choice == ch]
         div = int(f.RMS_xy.isna().sum())
-        c3 = re.findall(r"(\d+)/(\d+)", str(g.loc["C3", "evidence"]))
-        neso = f"{sum(int(a) for a, _ in c3)}/{sum(int(b) for _, b in c3)}" if c3 else "-"
-        best = [re.search(r"\d+/\d+( \(\d+ tied\))?", str(g.loc[c, "evidence"])) for c in ("C1", "C2")]
-        shown = ", ".join(b.group(0) for b in best if b) or "-"
+        neso = _score(g.loc["C3"]).strip() or "-"
+        shown = ", ".join(
+            _score(g.loc[c]).strip()
+            + (f" ({int(float(g.loc[c, 'ties']))} tied)" if _score(g.loc[c]) and float(g.loc[c, "ties"]) else "")
+            for c in ("C1", "C2")
+        )
         lines.append(f"| {cell(ch)} | {shown} (without, with NESO) | {neso} | {div} |")
     return "\n".join(lines) + "\n"
 
@@ -262,18 +263,21 @@ def _study_parts(study: str) -> tuple[str, str]:
     return body.rstrip() + "\n", (FAILED_TABLE.lstrip("\n") + failed) if failed else ""
 
 
-def _jobs_line(body: str) -> str:
-    m = re.search(r"Jobs: (\d+) \((\d+) failed\)", body)
-    return f"{m.group(1)} ({m.group(2)} failed)" if m else "-"
+def _jobs_line(study: str) -> str:
+    """Jobs (failed) of a study, from its tidy table (results/ablations/<study>.csv: a row per job, status)."""
+    f = Path(f"results/ablations/{study}.csv")
+    if not f.exists():
+        return "-"
+    jobs = pd.read_csv(f, usecols=["status"])
+    return f"{len(jobs)} ({int((jobs.status != 'ok').sum())} failed)"
 
 
 def ablations_block() -> str:
     """Section 10, compact: one row per study (appendix I: each study's figure, caption and finding)."""
     lines = ["| study | config | jobs (failed) | figure |", "|---|---|---|---|"]
     for study in studies():
-        body = _study_parts(study)[0]
         lines.append(
-            f"| {cell(study_title(study))} | `conf/study/{study}.yaml` | {_jobs_line(body)} | "
+            f"| {cell(study_title(study))} | `conf/study/{study}.yaml` | {_jobs_line(study)} | "
             f"[PNG](figures/ablations/{study}.png), [PDF](figures/ablations/{study}.pdf) |"
         )
     return "\n".join(lines) + "\n"
