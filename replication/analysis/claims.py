@@ -366,7 +366,7 @@ def main(argv: list[str] | None = None) -> int:
     T = measured_table(F, load_errors(a.band), a.band)
     L = ledger(T, paper_features())
     write_text(a.out, L.to_csv(index=False))
-    write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.6g"))
+    write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.9g"))
     write_text(Path(a.out).with_name("accuracy.csv"), accuracy(T).to_csv(index=False, float_format="%.6g"))
     for r in L.itertuples():
         print(f"{r.id:4s} {r.verdict:6s} (paper's tables: {r.paper_verdict}) {r.claim} -- {r.evidence}")

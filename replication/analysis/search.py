@@ -121,6 +121,13 @@ def simulate(base, changes, runs, workers: int) -> dict:
 STEADY = ("steady_xy", "steady_theta")  # the RMS after convergence, outside the window (features.py)
 
 
+def steady_ratio(T: Cells) -> float:
+    """The median over the cells of the proposed law's position RMS after convergence over the lower of the
+    baselines' (above 1: its position error after convergence is larger)."""
+    r = [T("steady_xy", p, "proposed", v, n).x / T.best_other("steady_xy", p, v, n).x for p, v, n in T.cells()]
+    return float(np.nanmedian(r)) if r else math.nan
+
+
 def run_errors(keys, runs, feats) -> dict[tuple, dict]:
     """{(cell index, active factors): {feature: (step, floor, seeds, spread)}}: the errors of every distinct
     run, measured on the run itself where it was (the defaults: results/band.csv; a factor alone:
@@ -249,6 +256,9 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         row = {**dict(zip(NAMES, bits)), "changes": len(on), **summary(agree, best, logs)}
         wins, ties, n = lowest_counts(T, STEADY)
         row |= {"steady_best": wins, "steady_best_tied": ties, "steady_judged": n}
+        wins, ties, n = lowest_counts(T, STEADY[:1])
+        row |= {"steady_xy_best": wins, "steady_xy_best_tied": ties, "steady_xy_judged": n}
+        row["steady_xy_ratio"] = steady_ratio(T)
         rows.append(row | {c.id: judge(c, T)[0] for c in CLAIMS})
     R = pd.DataFrame(rows)
     A, L, n_changes = np.array(A), np.array(L), R.changes.to_numpy()

@@ -60,7 +60,7 @@ def bottom_line_block() -> str:
     judged = R[R.C1 != "n/a"]
     t1 = _t1_worst(theory)
     t2 = next(r for r in theory["T2_readings"] if r["vc_printed"])
-    steady = A[(A.strategy == "proposed") & (A.part == list(SPLIT)[1])].iloc[0]
+    larger = "all" if (judged.steady_xy_ratio > 1).all() else str(int((judged.steady_xy_ratio > 1).sum()))
     whole = A[(A.strategy == "proposed") & (A.part == list(SPLIT)[0])].iloc[0]
     dep = S[S.status == STATUSES[2]]
     pl = int(R.plausible.sum())
@@ -72,10 +72,13 @@ def bottom_line_block() -> str:
         f"**Bottom line.** In every reading we judged: Theorem 1's T1 fails at the paper's own starting poses "
         f"(from {t1['start']}, max(|e_x|, |e_theta|) is {t1['at_T1']:.3g} at t_zeta + T1 and stays below "
         f"{t1['tol']:g} only {t1['after_zeta']:.1f} s after zeta = 0); T2 holds only with the corrected v_c (as "
-        f"printed, zeta misses T2 from {t2['late']} of {t2['cases']} starts); after convergence the proposed law "
-        f"is lowest in at most {int(judged.steady_best.max())} of {N} cell-metrics in any of the {len(judged)} "
-        f"readings (defaults: {steady.lowest}, against {whole.lowest} over the whole run); and it settles into a "
-        f"limit cycle (Figures 8, 13, 18). Our RMS values are typically {below:.0f} % below the paper's (median "
+        f"printed, zeta misses T2 from {t2['late']} of {t2['cases']} starts); after convergence the proposed "
+        f"law's position error is larger than the better baseline's in {larger} of the {len(judged)} readings "
+        f"(a median {judged.steady_xy_ratio.min():.1f}-{judged.steady_xy_ratio.max():.1f} times it; lowest in at "
+        f"most {int(judged.steady_xy_best.max())} of {int(judged.steady_xy_judged.max())} cells; defaults: "
+        f"{default.steady_xy_ratio:.1f} times, lowest in {int(default.steady_xy_best)}, while over the whole run "
+        f"it is lowest in {whole.lowest} of {N} cell-metrics); and it settles into a limit cycle "
+        f"(Figures 8, 13, 18). Our RMS values are typically {below:.0f} % below the paper's (median "
         f"ours/paper {default.med_ratio:.2f}: {per}; {100 * default.below:.0f} % of the 108 cells below, "
         f"{100 * default.within_20pct:.0f} % within 0.8-1.2). Of the paper's {len(S)} claims in our ledger, "
         f"{count[STATUSES[0]]} replicate, {count[STATUSES[1]]} do not, {count[STATUSES[3]]} are not supported by "
