@@ -68,22 +68,21 @@ def bottom_line_block() -> str:
     pl_none = int((dep.plausible_holds == 0).sum())
     below = 100 * (1 - default.med_ratio)
     per = ", ".join(f"{SHORT[s]} {default[f'ratio_{s}']:.2f}" for s in STRATEGIES)
+    every = "in every reading" if larger == "all" else f"in {larger} of the {len(judged)} readings"
     text = (
-        f"**Bottom line.** In every reading we judged: Theorem 1's T1 fails at the paper's own starting poses "
-        f"(from {t1['start']}, max(|e_x|, |e_theta|) is {t1['at_T1']:.3g} at t_zeta + T1 and stays below "
-        f"{t1['tol']:g} only {t1['after_zeta']:.1f} s after zeta = 0); T2 holds only with the corrected v_c (as "
-        f"printed, zeta misses T2 from {t2['late']} of {t2['cases']} starts); after convergence the proposed "
-        f"law's position error is larger than the better baseline's in {larger} of the {len(judged)} readings "
-        f"(a median {judged.steady_xy_ratio.min():.1f}-{judged.steady_xy_ratio.max():.1f} times it; lowest in at "
-        f"most {int(judged.steady_xy_best.max())} of {int(judged.steady_xy_judged.max())} cells; defaults: "
-        f"{default.steady_xy_ratio:.1f} times, lowest in {int(default.steady_xy_best)}, while over the whole run "
-        f"it is lowest in {whole.lowest} of {N} cell-metrics); and it settles into a limit cycle "
-        f"(Figures 8, 13, 18). Our RMS values are typically {below:.0f} % below the paper's (median "
-        f"ours/paper {default.med_ratio:.2f}: {per}; {100 * default.below:.0f} % of the 108 cells below, "
+        f"**Bottom line.** Theorem 1's T1 fails at the paper's own starting poses (from "
+        f"{t1['start']}, max(|e_x|, |e_theta|) is {t1['at_T1']:.3g} at t_zeta + T1 and stays below {t1['tol']:g} "
+        f"only {t1['after_zeta']:.1f} s after zeta = 0) and T2 holds only with the corrected v_c (as printed, "
+        f"zeta misses T2 from {t2['late']} of {t2['cases']} starts). The proposed law settles into a limit cycle "
+        f"(Figures 8, 13, 18); after convergence its position error is larger than the better baseline's {every} "
+        f"(a median {judged.steady_xy_ratio.min():.1f}-{judged.steady_xy_ratio.max():.1f} times it; defaults "
+        f"{default.steady_xy_ratio:.1f}), although over the whole run at the defaults it is lowest in "
+        f"{whole.lowest} of {N} cell-metrics. Our RMS values are typically {below:.0f} % below the paper's (median ours/paper "
+        f"{default.med_ratio:.2f}: {per}; {100 * default.below:.0f} % of the 108 cells below, "
         f"{100 * default.within_20pct:.0f} % within 0.8-1.2). Of the paper's {len(S)} claims in our ledger, "
         f"{count[STATUSES[0]]} replicate, {count[STATUSES[1]]} do not, {count[STATUSES[3]]} are not supported by "
-        f"its own Tables 3-8 and {count[STATUSES[2]]} depend on the reading; of these, in the {pl} readings that "
-        f"fit the paper as well as the best fit, {pl_all} hold in all and {pl_none} in none."
+        f"its own Tables 3-8 and {count[STATUSES[2]]} depend on the reading: of these, {pl_all} hold in all and "
+        f"{pl_none} in none of the {pl} readings that fit the paper as well as the best fit."
     )
     words = len(text.split())
     assert words <= BOTTOM_WORDS, f"the bottom line has {words} words (at most {BOTTOM_WORDS})"
