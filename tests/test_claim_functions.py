@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from replication.analysis.band import PAPER_BAND, Band
-from replication.analysis.claim_functions import Cells
+from replication.analysis.cells import Cells
 from replication.analysis.claims import CLAIMS, NOT_IN_TABLES, judge, strictly, suspect_cells
 from replication.analysis.features import paper_features
 from replication.paper import cells

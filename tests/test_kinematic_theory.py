@@ -17,16 +17,8 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from replication.analysis.theory import (
-    T1_TOL,
-    ZETA_TOL,
-    _start_text,
-    initial_errors,
-    kinematic_run,
-    paper_starts,
-    t2_grid,
-    with_kinematic,
-)
+from replication.analysis.reduced_loops import initial_errors, kinematic_run, with_kinematic
+from replication.analysis.theory import T1_TOL, ZETA_TOL, _start_text, paper_starts, t2_grid
 from replication.model.gains import lemma1_settling_time, predefined_time_gains
 from replication.model.metrics import settle_time
 

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from replication.analysis.theory import kinematic_loop, pose_for_error, velocity_loop, with_dynamic
+from replication.analysis.reduced_loops import kinematic_loop, pose_for_error, velocity_loop, with_dynamic
 from replication.engine.simulation import initial_state, integrate
 from replication.model.disturbance import noise_sequence
 from replication.model.gains import lemma1_settling_time

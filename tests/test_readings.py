@@ -9,7 +9,7 @@ import pytest
 import yaml
 
 from replication.analysis.band import PAPER_BAND
-from replication.analysis.claim_functions import cells_of
+from replication.analysis.cells import cells_of
 from replication.analysis.features import paper_features
 from replication.analysis.readings import FACTORS, NAMES, best_fit_yaml, choose, generalises, held_out, score
 from replication.analysis.search import combine, distinct_runs, steering

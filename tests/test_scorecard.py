@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from replication.analysis.band import Band
-from replication.analysis.claim_functions import cells_of
+from replication.analysis.cells import cells_of
 from replication.analysis.claims import SPLIT, accuracy
 from replication.analysis.scorecard import STATUSES, classify
 from replication.paper import STRATEGIES, cells

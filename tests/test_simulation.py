@@ -42,7 +42,7 @@ def test_sat_tends_to_sign(compose_cfg, traj):
 @pytest.mark.parametrize("c4", [0.5, 2.0])
 def test_sat_removes_chattering_of_S(params_of, c4):
     """On the ideal reduced model, sign(S) makes S zig-zag about 0 once reached; sat(S/phi) does not."""
-    from replication.analysis.theory import velocity_loop
+    from replication.analysis.reduced_loops import velocity_loop
 
     h, n = 1e-4, 20000
     tv = {}

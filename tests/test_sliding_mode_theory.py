@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import pytest
 
-from replication.analysis.theory import reach_times, t3_grid
+from replication.analysis.reduced_loops import reach_times
+from replication.analysis.theory import t3_grid
 
 
 @pytest.mark.parametrize("T3", t3_grid())

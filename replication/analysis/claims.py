@@ -35,7 +35,7 @@ from ..outputs import write_text
 from ..paper import STRATEGIES
 from . import claim_functions as cf
 from .band import BAND_CSV, EXACT, KEY, PAPER_BAND, TIE, Band, cmp, errors_of, load_errors
-from .claim_functions import Cells
+from .cells import Cells
 from .features import feature_table, load_results, paper_features
 
 

@@ -29,7 +29,7 @@ import pandas as pd
 from ..paper import METRICS, PATHS, STRATEGIES, cells
 from ..paper import N_CELL_METRICS as N
 from .band import Measured, cmp
-from .claim_functions import Cells
+from .cells import Cells
 from .claims import CLAIMS, judge
 
 # the 36 cell-metrics (path, speed, neso, metric) where the three strategies are compared, and the 108 cells

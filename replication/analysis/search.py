@@ -43,7 +43,8 @@ from ..paper import METRICS, STRATEGIES
 from ..paper import N_CELL_METRICS as N
 from ..running.compose import cell_key, compose_all, table_overrides
 from .band import ALTERNATIVES_CSV, BAND_CSV, K_SD, KEY, PAPER_BAND, errors_of, load_errors, seed_sd
-from .claim_functions import Cells, cells_of, lowest_counts
+from .cells import Cells, cells_of
+from .claim_functions import lowest_counts
 from .claims import CLAIMS, judge
 from .features import feature_frame, paper_features
 from .readings import FACTORS, NAMES, best_fit_yaml, cell_scores, choose, generalises, held_out, summary

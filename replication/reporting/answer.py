@@ -12,8 +12,8 @@ import pandas as pd
 from ..analysis.claims import SPLIT
 from ..analysis.readings import FACTORS, generalises, load_cv
 from ..analysis.scorecard import STATUSES
+from ..paper import METRICS, STRATEGIES
 from ..paper import N_CELL_METRICS as N
-from ..paper import STRATEGIES
 from .blocks import SHORT, cell
 
 BOTTOM_WORDS = 190
@@ -77,8 +77,8 @@ def bottom_line_block() -> str:
         f"(Figures 8, 13, 18); after convergence its position error is larger than the better baseline's {every} "
         f"(a median {judged.steady_xy_ratio.min():.1f}-{judged.steady_xy_ratio.max():.1f} times it; defaults "
         f"{default.steady_xy_ratio:.1f}), although over the whole run at the defaults it is lowest in "
-        f"{whole.lowest} of {N} cell-metrics. Our RMS values are typically {below:.0f} % below the paper's (median ours/paper "
-        f"{default.med_ratio:.2f}: {per}; {100 * default.below:.0f} % of the 108 cells below, "
+        f"{whole.lowest} of {N} cell-metrics. Our RMS values are typically {below:.0f} % below the paper's "
+        f"(median ours/paper {default.med_ratio:.2f}: {per}; {100 * default.below:.0f} % of the 108 cells below, "
         f"{100 * default.within_20pct:.0f} % within 0.8-1.2). Of the paper's {len(S)} claims in our ledger, "
         f"{count[STATUSES[0]]} replicate, {count[STATUSES[1]]} do not, {count[STATUSES[3]]} are not supported by "
         f"its own Tables 3-8 and {count[STATUSES[2]]} depend on the reading: of these, {pl_all} hold in all and "
@@ -181,5 +181,6 @@ def facts() -> dict[str, str]:
         "n_factors": str(len(F)),
         "n_cell_metrics": str(N),
         "n_runs": str(len(cells())),
+        "n_cells": str(len(cells()) * len(METRICS)),
         "pole": f"{electrical_pole():,.0f}",
     }

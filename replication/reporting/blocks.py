@@ -10,18 +10,17 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..analysis.band import ALTERNATIVES_CSV, BAND_CSV, K_SD, PAPER_BAND, SEED_COLS
+from ..analysis.band import PAPER_BAND
 from ..analysis.claims import CLAIMS, EXPECTED, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from ..analysis.readings import DECIDES, FACTORS, MATCH_RATIO, common, deciding, flipped, ranked
 from ..engine.result import load_cell
 from ..layout import studies, study_title
-from ..paper import FIGURES, STRATEGIES, STRATEGY_LABEL, TABLES, figure_stem
+from ..paper import FIGURES, STRATEGIES, TABLES, figure_stem
 from ..paper import N_CELL_METRICS as N
 from ..paper import cells as table_cells
 from .captions import caption
+from .numerics import K_SD, SHORT, _cell_of, _relative_errors, pct
 
-# the strategies as the report's prose names them (the proposed law is the paper's "This Paper")
-SHORT = {s: ("proposed" if s == "proposed" else STRATEGY_LABEL[s].split(" (")[0]) for s in STRATEGIES}
 DEVIATIONS = Path("report/deviations.csv")  # the hand-written deviations (REPORT.md section 3)
 FAILED_TABLE = "\n| failed job |"  # where a study's summary lists its failed jobs (moved to the appendix)
 
@@ -29,12 +28,6 @@ FAILED_TABLE = "\n| failed job |"  # where a study's summary lists its failed jo
 def cell(text: str) -> str:
     """Text safe inside a Markdown table cell."""
     return str(text).replace("|", "\\|")
-
-
-def pct(x: float, digits: int = 2) -> str:
-    """100 x in per cent with ``digits`` significant digits, never in exponent notation."""
-    v = 100 * x
-    return f"{v:.0f} %" if abs(v) >= 10**digits else f"{v:.{digits}g} %"
 
 
 def tables_block() -> str:
@@ -57,9 +50,9 @@ def ledger_block() -> str:
     """The compact ledger: one row per claim, its verdicts and status; the evidence is appendix A's."""
     S, L = _scorecard(), pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
     lines = [
-        "| id | source | claim | ours (default) | stricter reading | literal | best fit | readings where it holds "
-        "| plausible readings where it holds | paper's tables (without suspect cells) | status | test |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| id | claim | ours (default) | stricter reading | literal | best fit | readings where it holds "
+        "| plausible readings | paper's tables (without suspect cells) | status |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in (*THEORY_CLAIMS, *CLAIMS, *STUDY_CLAIMS):
         if c.id not in S.index:
@@ -73,8 +66,8 @@ def ledger_block() -> str:
         if r.paper_clean not in ("", "-"):
             paper += f" ({r.paper_clean})"
         status = r.status + (f": {r.deciding}" if r.status == "depends on reading" and r.deciding else "")
-        row = [c.id, c.source, c.text, f"**{r.default}**{flag}", strict, r.in_literal, r.in_best_fit, across]
-        row += [plausible, paper, cell(status), f"`{c.test}`"]
+        row = [c.id, c.text, f"**{r.default}**{flag}", strict, r.in_literal, r.in_best_fit, across]
+        row += [plausible, paper, cell(status)]
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
@@ -83,8 +76,11 @@ def evidence_block() -> str:
     """Appendix A: every claim's evidence, our numbers and the paper's tables'."""
     L = pd.read_csv("results/claims.csv", keep_default_na=False)
     theory = json.loads(Path("results/theory.json").read_text())
-    lines = ["| id | evidence (our numbers, default reading) | the paper's own Tables 3-8 |", "|---|---|---|"]
-    lines += [f"| {c.id} | {cell(theory[c.id][1])} | - |" for c in THEORY_CLAIMS]
+    lines = [
+        "| id | source | evidence (our numbers, default reading) | the paper's own Tables 3-8 | test |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [f"| {c.id} | {c.source} | {cell(theory[c.id][1])} | - | `{c.test}` |" for c in THEORY_CLAIMS]
     for r in L.itertuples():
         ev = cell(r.evidence) + (f" Stricter reading: {cell(r.strict_evidence)}" if r.strict_verdict else "")
         paper = "-" if r.paper_verdict == NOT_IN_TABLES else f"{r.paper_verdict}: {cell(r.paper_evidence)}"
@@ -92,11 +88,11 @@ def evidence_block() -> str:
             paper += (
                 f"; without the {r.suspect_rows} suspect rows: {r.paper_verdict_clean}: {cell(r.paper_evidence_clean)}"
             )
-        lines.append(f"| {r.id} | {ev} | {paper} |")
+        lines.append(f"| {r.id} | {r.source} | {ev} | {paper} | `{r.test}` |")
     for c in STUDY_CLAIMS:
         f = Path(f"results/ablations/{c.judged_by}_claim.json")
         if f.exists():
-            lines.append(f"| {c.id} | {cell(json.loads(f.read_text())['evidence'])} | - |")
+            lines.append(f"| {c.id} | {c.source} | {cell(json.loads(f.read_text())['evidence'])} | - | `{c.test}` |")
     return "\n".join(lines) + "\n"
 
 
@@ -195,63 +191,6 @@ def disturbance_block() -> str:
             for c in ("C1", "C2")
         )
         lines.append(f"| {cell(ch)} | {shown} (without, with NESO) | {neso} | {div} |")
-    return "\n".join(lines) + "\n"
-
-
-def _relative_errors(E: pd.DataFrame) -> pd.DataFrame:
-    """Per row of error rows (errors.py): the relative step error and K_SD seed sd's over the seeds run."""
-    seeds = E[[c for c in SEED_COLS if c in E]]
-    ref = E.value.abs().replace(0, np.nan)
-    return E.assign(rel_step=E.step_err / ref, rel_seed=K_SD * seeds.std(axis=1, ddof=1) / ref)
-
-
-def _cell_of(r) -> str:
-    return f"{r.trajectory} {SHORT[r.strategy]} {r.speed:g} m/s NESO {'on' if r.neso else 'off'}"
-
-
-def bands_block() -> str:
-    """Section 4: the per-cell errors of the 54 table runs (results/band.csv), per compared feature: the median
-    and the largest over the cells of the relative step error against h/8 and of K_SD seed sd's, and where the
-    largest is; then the same summary for the cells of every alternative reading (results/band_alternatives.csv)."""
-    E = _relative_errors(pd.read_csv(BAND_CSV))
-    seeds = int(E[[c for c in SEED_COLS if c in E]].notna().sum(axis=1).max())
-    lines = [
-        f"| compared value | cells | step error vs h/{int(E.refinement.iloc[0])}: median | largest (where) | "
-        f"{K_SD:g} sd over {seeds} seeds: median | largest (where) |",
-        "|---|---|---|---|---|---|",
-    ]
-    for f, g in E.groupby("feature", sort=False):
-        g = g.dropna(subset=["value"])
-        if g.empty:
-            continue
-        i, j = g.rel_step.fillna(np.inf).idxmax(), g.rel_seed.fillna(np.inf).idxmax()
-        lines.append(
-            f"| {f} | {len(g)} | {pct(g.rel_step.median())} | {pct(g.rel_step[i])} ({_cell_of(g.loc[i])}) | "
-            f"{pct(g.rel_seed.median())} | {pct(g.rel_seed[j])} ({_cell_of(g.loc[j])}) |"
-        )
-    A = _relative_errors(pd.read_csv(ALTERNATIVES_CSV))
-    rms = A[A.feature.isin(["RMS_xy", "RMS_theta"])]
-    lines += [
-        "",
-        f"The cells of the {A.alternative.nunique()} alternative readings (each alone; {len(rms) // 2} runs): the "
-        f"whole-run RMS values' step error median {pct(rms.rel_step.median())}, largest {pct(rms.rel_step.max())}; "
-        f"{K_SD:g} sd over seeds median {pct(rms.rel_seed.median())}, largest {pct(rms.rel_seed.max())}.",
-    ]
-    return "\n".join(lines) + "\n"
-
-
-def convergence_block() -> str:
-    df = pd.read_csv("results/convergence.csv")
-    steps = sorted(df.step.unique(), reverse=True)
-    lines = ["| h [s] | h/2 [s] | worst relative RMS change | run |", "|---|---|---|---|"]
-    for a, b in zip(steps[:-1], steps[1:]):
-        d = df[df.step == a].set_index("run")
-        worst = d[["rel_change_RMS_xy", "rel_change_RMS_theta"]].max(axis=1)
-        diverged = df[df.step.isin([a, b]) & df.diverged].run.tolist()
-        if diverged:
-            lines.append(f"| {a:g} | {b:g} | diverged | {', '.join(sorted(set(diverged)))} |")
-        else:
-            lines.append(f"| {a:g} | {b:g} | {100 * worst.max():.3f} % | {worst.idxmax()} |")
     return "\n".join(lines) + "\n"
 
 

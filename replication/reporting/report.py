@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from ..outputs import write_text
-from . import answer, blocks, speed
+from . import answer, blocks, numerics, speed
 
 MARK = re.compile(r"<!-- generated: (\w+) -->")
 FACT = re.compile(r"\{\{(\w+)\}\}")
@@ -30,8 +30,9 @@ BLOCKS = {
     "deviations": blocks.deviations_block,
     "deviations_full": blocks.deviations_full_block,
     "disturbance": blocks.disturbance_block,
-    "bands": blocks.bands_block,
-    "convergence": blocks.convergence_block,
+    "bands": numerics.bands_block,
+    "bands_full": numerics.bands_full_block,
+    "convergence": numerics.convergence_block,
     "theory": blocks.theory_block,
     "ledger": blocks.ledger_block,
     "evidence": blocks.evidence_block,

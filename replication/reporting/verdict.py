@@ -31,7 +31,7 @@ from matplotlib.patches import Rectangle  # noqa: E402
 
 from .. import style  # noqa: E402
 from ..analysis.band import BAND_CSV, PAPER_BAND, load_errors  # noqa: E402
-from ..analysis.claim_functions import cells_of  # noqa: E402
+from ..analysis.cells import cells_of  # noqa: E402
 from ..analysis.claims import measured_table  # noqa: E402
 from ..analysis.features import paper_features  # noqa: E402
 from ..analysis.readings import CELL_METRICS, cell_scores  # noqa: E402
