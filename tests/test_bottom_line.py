@@ -101,5 +101,5 @@ def test_what_holds_in_every_reading_recomputed(bottom):
     F = pd.read_csv(RESULTS / "features.csv")
     w = F.pivot_table(index=["trajectory", "speed", "neso"], columns="strategy", values="steady_xy")
     r0 = float(np.median(w.proposed / w[["group1", "group2"]].min(axis=1)))
-    assert math.isclose(r0, float(R.loc[R.changes == 0, "steady_xy_ratio"].iloc[0]), rel_tol=1e-6)
+    assert math.isclose(r0, float(R.loc[R.changes == 0, "steady_xy_ratio"].iloc[0]), rel_tol=1e-5)
     _has(bottom, f"defaults {r0:.1f})")

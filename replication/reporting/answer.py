@@ -16,7 +16,7 @@ from ..paper import METRICS, STRATEGIES
 from ..paper import N_CELL_METRICS as N
 from .blocks import SHORT, cell
 
-BOTTOM_WORDS = 190
+BOTTOM_WORDS = 200
 CV_COLUMNS = {
     "train": "chosen on",
     "test": "scored on",
@@ -105,10 +105,9 @@ def glance_block() -> str:
         f"tied within the band are not marked). ([PDF](figures/verdict_cells.pdf))\n\n"
         "![claims scorecard](figures/verdict_claims.png)\n\n"
         f"**Figure B.** The scorecard: each claim's verdict on our default reading, the share of the {len(R)} "
-        "searched readings in which it holds (judged readings only: a reading with a diverged run is n/a), the same "
-        "claim function on the paper's own Tables 3-8 as printed and without the cells D-TABLES suspects were "
-        "never rerun with NESO, and the digital 1 kHz profile (section 11). Green: holds, pink: fails, grey: tie, "
-        "pale: not judged; the share column runs from pink (none) to green (all). "
+        "searched readings in which it holds (readings with a diverged run are n/a), the same claim function on "
+        "the paper's Tables 3-8 (as printed; without the D-TABLES cells), and the digital 1 kHz profile "
+        "(section 11). Green holds, pink fails, grey tie, pale not judged. "
         "([PDF](figures/verdict_claims.pdf))\n"
     )
 

@@ -65,7 +65,8 @@ def ledger_block() -> str:
         paper = "-" if r.paper in ("-", NOT_IN_TABLES) else r.paper
         if r.paper_clean not in ("", "-"):
             paper += f" ({r.paper_clean})"
-        status = r.status + (f": {r.deciding}" if r.status == "depends on reading" and r.deciding else "")
+        top = r.deciding.split(", ")[0] if r.deciding else ""  # the choice that moves it most (all: section 9)
+        status = r.status + (f": {top}" if r.status == "depends on reading" and top else "")
         row = [c.id, c.text, f"**{r.default}**{flag}", strict, r.in_literal, r.in_best_fit, across]
         row += [plausible, paper, cell(status)]
         lines.append("| " + " | ".join(row) + " |")
@@ -124,9 +125,9 @@ def _variants() -> tuple[pd.DataFrame, pd.DataFrame]:
     return S, V
 
 
-def _effect(S: pd.DataFrame, V: pd.DataFrame, choice: str) -> str:
-    """A variant's measured effect: the verdicts it changes and the proposed law's RMS_xy against the
-    defaults' (median and range of the ratio over its 18 runs)."""
+def _effect(S: pd.DataFrame, V: pd.DataFrame, choice: str, full: bool = True) -> str:
+    """A variant's measured effect: the verdicts it changes (``full``: which, else how many) and the proposed
+    law's RMS_xy against the defaults' (median and range of the ratio over its 18 runs)."""
     key = ["trajectory", "strategy", "speed", "neso"]
     base = S[S.choice == "defaults"].set_index("claim").verdict
     mine = S[S.choice == choice].set_index("claim").verdict
@@ -139,17 +140,21 @@ def _effect(S: pd.DataFrame, V: pd.DataFrame, choice: str) -> str:
     return (
         f"{choice}: {rms}"
         + (f", {n_div} runs diverged" if n_div else "")
-        + ("; verdicts: " + ", ".join(changed) if changed else "; no verdict changes")
+        + (
+            ("; verdicts: " + ", ".join(changed) if full else f"; {len(changed)} verdicts change")
+            if changed
+            else "; no verdict changes"
+        )
     )
 
 
-def _deviation_rows() -> list[tuple[dict, str]]:
+def _deviation_rows(full: bool = True) -> list[tuple[dict, str]]:
     """(hand-written row of report/deviations.csv, measured effect of the other reading) per deviation."""
     S, V = _variants()
     out = []
     for r in csv.DictReader(DEVIATIONS.open()):
         choices = list(dict.fromkeys(S[S.deviation == r["id"]].choice))
-        out.append((r, "<br>".join(cell(_effect(S, V, ch)) for ch in choices) or "-"))
+        out.append((r, "<br>".join(cell(_effect(S, V, ch, full)) for ch in choices) or "-"))
     return out
 
 
@@ -159,7 +164,8 @@ def deviations_block() -> str:
         "| id | our reading (config) | measured effect of the other reading (sensitivity study, section 9) |",
         "|---|---|---|",
     ]
-    lines += [f"| {r['id']} | {cell(r['our reading (config)'])} | {effect} |" for r, effect in _deviation_rows()]
+    rows = _deviation_rows(full=False)
+    lines += [f"| {r['id']} | {cell(r['our reading (config)'])} | {effect} |" for r, effect in rows]
     return "\n".join(lines) + "\n"
 
 
