@@ -51,7 +51,9 @@ ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv resul
 READINGS := results/readings.csv results/readings_factors.csv results/readings_cv.csv results/readings_best_fit.csv $(GENERATED_CONF)
 READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
-VERDICT := results/scorecard.csv results/accuracy.csv
+VERDICT := results/scorecard.csv
+BAND := results/band.csv
+ALT_BAND := results/band_alternatives.csv
 VERDICT_FIGS := $(foreach k,cells claims sensitivity,$(foreach e,pdf png,figures/verdict_$(k).$(e)))
 LAUNCHER ?= batch
 ABL_OUT := $(foreach s,$(STUDIES),results/ablations/$(s).md results/ablations/$(s).csv figures/ablations/$(s).pdf figures/ablations/$(s).png)
@@ -63,7 +65,8 @@ DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/dig
 # and a target older than its sources reruns.  Hence no .DELETE_ON_ERROR, and every target is .PRECIOUS.
 .PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
   $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv \
-  $(VERDICT) $(VERDICT_FIGS) $(BAND) $(ALT_BAND) $(DIGITAL)/band.csv results/sensitivity_features.csv
+  $(VERDICT) $(VERDICT_FIGS) $(BAND) $(ALT_BAND) $(DIGITAL)/band.csv results/sensitivity_features.csv \
+  results/claims.csv results/features.csv results/accuracy.csv results/theory.json results/readings.csv
 
 .PHONY: all help test test-all bench results figures tables ledger report studies ablations readings digital clean venv lint FORCE
 FORCE:
@@ -120,16 +123,14 @@ $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 ALL_CONF := $(filter-out $(GENERATED_CONF) conf/study/% conf/hydra/%,$(wildcard conf/*.yaml conf/*/*.yaml conf/*/*/*.yaml))
 # The core: Tables 3-8, Figures 4-18 and the claims ledger read the 54 table runs and the band measured on
 # them alone (each cell at h/8 and on the seeds of analysis/band.py SEEDS: analysis/errors.py).
-BAND := results/band.csv
 $(BAND): $(SRC_analysis.errors) $(CONF_TABLE) | $(WARM)
 	@echo "[make] the tie band: the 54 table runs at h/8 and on 7 more seeds (about a minute on 2 cores)"
 	$(PY) -m $(M).analysis.errors
-results/claims.csv results/features.csv &: $(RESULTS) $(SRC_analysis.claims) $(BAND)
+results/claims.csv results/features.csv results/accuracy.csv &: $(RESULTS) $(SRC_analysis.claims) $(BAND)
 	$(PY) -m $(M).analysis.claims
 ledger: results/claims.csv ## The claims ledger of the 54 table runs within their own measured band
 # The exploration reads the core and never feeds it: the band of the cells each alternative reading changes
 # (the search's factors and the sensitivity table's variants, each alone) for the search and the sensitivity.
-ALT_BAND := results/band_alternatives.csv
 $(ALT_BAND): $(SRC_analysis.errors) $(ALL_CONF) | $(WARM)
 	$(PY) -m $(M).analysis.errors --alternatives
 results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
@@ -148,7 +149,7 @@ $(DIGITAL)/.done: $(CONF_DIGITAL) $(SRC_running.batch) | $(WARM)
 	touch $@
 $(DIGITAL)/band.csv: $(SRC_analysis.errors) $(CONF_DIGITAL) | $(WARM)
 	$(PY) -m $(M).analysis.errors --reading digital_1khz
-$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(DIGITAL)/band.csv
+$(DIGITAL)/claims.csv $(DIGITAL)/features.csv $(DIGITAL)/accuracy.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(DIGITAL)/band.csv
 	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv --band $(DIGITAL)/band.csv
 $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
