@@ -23,6 +23,7 @@ from ..layout import controllers
 from ..model.command_filter import CommandFilterParams
 from ..model.disturbance import DisturbanceParams
 from ..model.kinematic import ClassicalKinematicParams, Theorem1Params
+from ..model.metrics import RMSParams
 from ..model.observer import ObserverParams
 from ..model.paths import PATHS
 from ..model.paths import code as path_code
@@ -181,6 +182,8 @@ class SimParams:
     # fixed RK4 step, chosen by the convergence study (D-STEP)
     step: float = param(1e-3, gt=0, le=0.01, unit="s", label="step $h$")
     laps: float = param(1.0, gt=0)  # run duration in laps of the reference (D-TSIM)
+    # a fixed T_sim instead (a Simulink stop time, the same at every speed); 0: sim.laps laps (D-TSIM)
+    stop_time: float = param(0.0, ge=0, unit="s")
     record_dt: float = param(0.01, gt=0, unit="s")  # output sample period of the recorded signals
     # armature-voltage limit; none in the paper
     u_max: float = param(
@@ -193,6 +196,12 @@ class SimParams:
     integrator: Literal["rk4", "exponential"] = "rk4"
 
     def check(self, prefix: str) -> None:
+        require(
+            self.stop_time == 0 or self.laps == 1,
+            f"{prefix}.laps",
+            self.laps,
+            f"cannot be set with {prefix}.stop_time = {self.stop_time} s (a fixed T_sim): set one of them",
+        )
         ratio = self.record_dt / self.step
         require(
             abs(ratio - round(ratio)) < 1e-6 and ratio >= 1,
@@ -213,6 +222,7 @@ class RunParams:
     disturbance: DisturbanceParams = block(DisturbanceParams)
     command_filter: CommandFilterParams = block(CommandFilterParams)
     sim: SimParams = block(SimParams)
+    rms: RMSParams = block(RMSParams)
     digital: DigitalParams = block(DigitalParams)
     speed: float = param(0.5, gt=0, le=5.0, unit="m/s")
     neso: bool = True  # NESO feedforward (-x3^) on/off; the observer always runs
@@ -244,11 +254,17 @@ class RunParams:
         """Cross-block checks (run by build after each block checked itself)."""
         h = self.sim.step
         n_steps = round(self.duration / h)
+        length = ("sim.stop_time", self.sim.stop_time) if self.sim.stop_time > 0 else ("sim.laps", self.sim.laps)
         require(
             n_steps >= round(self.sim.record_dt / h),
-            "sim.laps",
-            self.sim.laps,
+            *length,
             f"must give at least one record_dt of simulated time (one lap is {self.lap_time:.4g} s)",
+        )
+        require(
+            self.rms.start + self.sim.record_dt <= self.duration,
+            "rms.start",
+            self.rms.start,
+            f"must leave at least one record_dt of the run (T_sim = {self.duration:.4g} s) to take the RMS over",
         )
         n_rec = n_steps // round(self.sim.record_dt / h) + 1
         size = n_rec * (len(STATE_NAMES) + len(OUT_NAMES)) * 8
@@ -359,7 +375,8 @@ class RunParams:
     @property
     def duration(self) -> float:
         """Simulated time T_sim [s], a whole number of steps."""
-        n = round(self.sim.laps * self.lap_time / self.sim.step)
+        T = self.sim.stop_time if self.sim.stop_time > 0 else self.sim.laps * self.lap_time
+        n = round(T / self.sim.step)
         return n * self.sim.step
 
     def kernel(self):

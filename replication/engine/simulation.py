@@ -21,7 +21,7 @@ import numba as nb
 import numpy as np
 
 from ..model.disturbance import noise_sequence
-from ..model.metrics import rms
+from ..model.metrics import rms_metrics
 from ..model.paths import reference
 from ..model.state import N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
 from .closed_loop import closed_loop, digital_update, inputs, rhs
@@ -284,5 +284,6 @@ def run_params(params, label: str = "", progress: bool = False):
     signals = {"t": t}
     signals.update({n: rec_state[:, i] for i, n in enumerate(STATE_NAMES)})
     signals.update({n: rec_out[:, i] for i, n in enumerate(OUT_NAMES)})
-    metrics = {"RMS_xy": rms(sq_xy, T), "RMS_theta": rms(sq_th, T), "T_sim": T, "steps": n_steps}
+    rms_xy, rms_th = rms_metrics(signals, T, sq_xy, sq_th, params.rms)
+    metrics = {"RMS_xy": rms_xy, "RMS_theta": rms_th, "T_sim": T, "steps": n_steps}
     return SimResult(signals=signals, metrics=metrics, config=params.as_dict())

@@ -7,6 +7,18 @@ x_e^2 + y_e^2 is the same in the world and the robot frame (R of (14) is a rotat
 used; theta_e is the wrapped heading error.  The integrals are accumulated by the simulation at every
 integration step (trapezoid rule); ``rms_of_signal`` recomputes them from recorded samples.
 
+The extraction lost the square roots and bars of (44), and the paper says neither how it evaluated it nor
+over which time (D-RMS), so the definition is a block of the run, ``rms`` (RMSParams), whose defaults are the
+formula above; ``rms_metrics`` evaluates the others from the recorded signals:
+    source    integral: Int_start^T e^2 dt / (T - start) (the step-level integral where it is recorded, the
+              trapezoid over the record otherwise); record: the mean of e^2 over the recorded samples (rms()
+              of a logged signal)
+    start     the RMS over [start, T] [s] instead of [0, T] (after a start-up interval)
+    position  norm: sqrt(mean(e_x^2 + e_y^2)); sum: RMS(e_x) + RMS(e_y), robot frame (14); sum_world:
+              RMS(x_ref - x) + RMS(y_ref - y); mean_norm: mean(sqrt(e_x^2 + e_y^2)) (the root inside the integral)
+    heading   wrapped: theta_e of (14), wrapped to (-pi, pi] (what the laws see); unwrapped: theta_ref - theta
+              with theta_ref made continuous (both equal while |theta_ref - theta| <= pi)
+
 The disturbance window of a run and the RMS over parts of it (from the recorded running integrals).
 
 Settling time (one definition for the theory checks, the claims and the studies): the first recorded time
@@ -17,8 +29,12 @@ sample is still outside.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
+
+from ..schema import param
 
 
 def rms(integral_of_square: float, T: float) -> float:
@@ -30,6 +46,45 @@ def rms_of_signal(t: np.ndarray, *components: np.ndarray) -> float:
     """RMS over [t0, t_end] of the Euclidean norm of the given error components (trapezoid rule)."""
     sq = sum(np.asarray(c, float) ** 2 for c in components)
     return rms(float(np.trapezoid(sq, t)), float(t[-1] - t[0]))
+
+
+@dataclass(frozen=True)
+class RMSParams:
+    """The definition of RMS_xy [m] and RMS_theta [rad] (eq. 44, D-RMS; the module docstring lists the options)."""
+
+    source: Literal["integral", "record"] = "integral"
+    start: float = param(0.0, ge=0, unit="s")  # the RMS over [start, T_sim]
+    position: Literal["norm", "sum", "sum_world", "mean_norm"] = "norm"
+    heading: Literal["wrapped", "unwrapped"] = "wrapped"
+
+
+def rms_metrics(s: dict, T: float, sq_xy: float, sq_th: float, d: RMSParams) -> tuple[float, float]:
+    """(RMS_xy [m], RMS_theta [rad]) of a run of T_sim = T [s] with recorded signals ``s`` (every record_dt) and
+    step-level integrals sq_xy = Int_0^T (e_x^2 + e_y^2) dt, sq_th = Int_0^T e_theta^2 dt, by definition ``d``."""
+    if d == RMSParams():
+        return rms(sq_xy, T), rms(sq_th, T)
+    t = s["t"]
+
+    def mean(q, running=None, total=0.0):
+        if d.source == "record":
+            return float(np.mean(q[t >= d.start]))
+        if running is not None:  # the step-level integral, recorded as it runs
+            return (total - float(np.interp(d.start, t, running))) / (T - d.start)
+        keep = t > d.start
+        ts, qs = np.r_[d.start, t[keep]], np.r_[np.interp(d.start, t, q), q[keep]]
+        return float(np.trapezoid(qs, ts)) / (ts[-1] - ts[0])
+
+    if d.position == "norm":
+        xy = math.sqrt(mean(s["e_x"] ** 2 + s["e_y"] ** 2, s["int_e_xy2"], sq_xy))
+    elif d.position == "mean_norm":
+        xy = mean(np.hypot(s["e_x"], s["e_y"]))
+    else:
+        ex, ey = (s["e_x"], s["e_y"]) if d.position == "sum" else (s["x_ref"] - s["x"], s["y_ref"] - s["y"])
+        xy = math.sqrt(mean(ex**2)) + math.sqrt(mean(ey**2))
+    th2 = mean(s["e_theta"] ** 2, s["int_e_th2"], sq_th)
+    if d.heading == "unwrapped":  # the difference to the wrapped square, over the record: 0 where they agree
+        th2 += mean((np.unwrap(s["theta_ref"]) - s["theta"]) ** 2 - s["e_theta"] ** 2)
+    return xy, math.sqrt(max(th2, 0.0))
 
 
 def settle_time(t: np.ndarray, y: np.ndarray, tol: float) -> float:
