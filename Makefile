@@ -132,6 +132,13 @@ results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
 # after the search (order only): most of its runs are the search's, found in the run store
 results/sensitivity.csv results/sensitivity_features.csv &: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BANDS) | $(WARM) results/readings.csv
 	$(PY) -m $(M).analysis.sensitivity
+# the systematic offset (REPORT section 9.4): the table runs under each candidate, the factors alone (run store)
+offset: results/offset.csv ## The offset against the paper's tables under each candidate explanation
+.PHONY: offset
+.PRECIOUS: results/offset.csv
+results/offset.csv: $(SRC_analysis.offset) $(ALL_CONF) data/paper_tables.csv | $(WARM)
+	$(PY) -m $(M).analysis.offset
+REPORT.md: results/offset.csv
 results/convergence.csv: $(SRC_analysis.convergence) $(CONF_TABLE) | $(WARM)
 	@echo "[make] the step convergence study: the 54 table runs at 5 steps (about 85 s on 2 cores)"
 	$(PY) -m $(M).analysis.convergence

@@ -196,12 +196,8 @@ class SimParams:
     integrator: Literal["rk4", "exponential"] = "rk4"
 
     def check(self, prefix: str) -> None:
-        require(
-            self.stop_time == 0 or self.laps == 1,
-            f"{prefix}.laps",
-            self.laps,
-            f"cannot be set with {prefix}.stop_time = {self.stop_time} s (a fixed T_sim): set one of them",
-        )
+        fixed = f"cannot be set with {prefix}.stop_time = {self.stop_time} s (a fixed T_sim): set one of them"
+        require(self.stop_time == 0 or self.laps == 1, f"{prefix}.laps", self.laps, fixed)
         ratio = self.record_dt / self.step
         require(
             abs(ratio - round(ratio)) < 1e-6 and ratio >= 1,

@@ -16,6 +16,7 @@ import re
 import sys
 from pathlib import Path
 
+from ..analysis.offset import offset_block
 from ..outputs import write_text
 from . import answer, blocks, speed
 
@@ -46,6 +47,7 @@ BLOCKS = {
     "digital": blocks.digital_block,
     "digital_evidence": blocks.digital_evidence_block,
     "speed": speed.speed_block,
+    "offset": offset_block,
 }
 
 
