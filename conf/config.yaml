@@ -24,6 +24,10 @@ disturbance:      # Section 4.1 (D-DIST): where it enters, when, and how often t
   sample_time: ${reading.disturbance_sample_time}
 command_filter:   # source of V_c, dV_c/dt, d2V_c/dt2 (D-VCDOT)
   start: ${reading.filter_start}   # D-INIT
+sim:
+  laps: ${reading.laps}   # D-TSIM
+rms:              # how eq. (44) is evaluated (D-RMS; the options: model/metrics.py)
+  position: ${reading.rms_position}
 
 # The table cell a run belongs to. Only the table runner (replication batch, what make uses) writes
 # ${out_dir}/${run_name}/; a single run writes ${out_dir}/${run_name}_<hash of its resolved config>/ and a

@@ -308,3 +308,49 @@ def test_combination_takes_per_family_the_active_value_closest_to_the_paper():
     T = pd.DataFrame(rows, columns=["family", "candidate", "moved", "median_log"])
     T = T.assign(kind="candidate", removed=1 - T.median_log / log)
     assert offset.combination(T, threshold=0.01) == ["a2", "d1"]
+
+
+def _table(factors: dict[str, tuple[str, str, float]]) -> pd.DataFrame:
+    """An offset table of synthetic rows: {label: (kind, family, ours / paper in every cell)}."""
+    P = offset.paper_features()
+    rows = []
+    D = None
+    for label, (kind, family, f) in factors.items():
+        O, _ = _ours(lambda s, m, f=f: f)
+        row = offset.statistics(offset.ratios(O, P), D["median_log"] if D else math.nan)
+        D = D or row
+        rows.append({"kind": kind, "family": family, "deviation": "-", "candidate": label, **row})
+    return pd.DataFrame(rows).assign(moved=[offset.moved(r, D) for r in rows])
+
+
+@pytest.mark.parametrize("explained", [True, False])
+def test_the_report_block_says_what_the_table_says(tmp_path, explained):
+    rows = {
+        "defaults": ("default", "-", 0.8),
+        "seed = 1": ("numerical", "numerical", 0.8 * 1.0001),
+        "x = 1": ("candidate", "x", 1.0 if explained else 0.85),
+        "y = 1": ("candidate", "y", 0.8 * 1.005),  # moves 0.5 %: below the 1 % floor
+        "z = 1": ("candidate", "z", 0.5),  # away from the paper
+    }
+    T = _table(rows)
+    assert offset.combination(T, offset.ACTIVE_FLOOR) == ["x = 1"]
+    f = tmp_path / "offset.csv"
+    T.to_csv(f, index=False)
+    text = offset.offset_block(str(f))
+    assert "| **x = 1** |" in text and "| y = 1 |" in text and "| **z = 1** |" in text
+    assert "Inactive: y = 1." in text and "towards the paper: x = 1;" in text and "away from it: z = 1." in text
+    assert "at most 0.01 %" in text and "more than 1 %" in text
+    assert ("Explained" in text and "by: x = 1" in text) != ("None explains the offset" in text) == (not explained)
+    assert "0.800 and 100 % lie below" in text
+
+
+@pytest.mark.parametrize(
+    "override,key,want",
+    [("reading.laps=0.5", ("sim", "laps"), 0.5), ("reading.rms_position=sum_world", ("rms", "position"), "sum_world")],
+)
+def test_reading_keys_of_the_active_candidates_reach_their_fields(params_of, override, key, want):
+    """The search's factors are reading keys: D-TSIM's laps and D-RMS's position arrive in the run's blocks."""
+    got = params_of("trajectory=square", override)
+    for k in key:
+        got = getattr(got, k)
+    assert got == want

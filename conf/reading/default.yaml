@@ -17,3 +17,5 @@ disturbance_window: fraction   # D-DIST   disturbance.window: fraction (of the r
 disturbance_t1: 0.4         # D-DIST    disturbance.t1: window start (fraction, or [s])
 disturbance_t2: 0.6         # D-DIST    disturbance.t2: window end
 disturbance_sample_time: 0.1   # D-DIST disturbance.sample_time: the noise's hold [s] (Simulink's default 0.1)
+laps: 1.0                   # D-TSIM    sim.laps: the run's length in laps of the reference (0.5: half a lap)
+rms_position: norm          # D-RMS     rms.position: norm (eq. 44) | sum | sum_world (RMS(e_x) + RMS(e_y)) | mean_norm

@@ -222,74 +222,73 @@ def _pct(x: float) -> str:
     return f"{100 * x:.0f} %"
 
 
-def _list(T: pd.DataFrame) -> str:
-    """The rows as "label (median ratio a -> b, removes c)"."""
-    return "; ".join(f"{r.candidate} ({r.median_ratio:.3f}, removes {_pct(r.removed)})" for r in T.itertuples())
+def _names(T: pd.DataFrame) -> str:
+    return ", ".join(T.candidate) or "none"
 
 
 def offset_block(path: str = OUT) -> str:
-    """REPORT.md section 9.4: the offset table and what it says (every number from results/offset.csv)."""
+    """REPORT.md section 9.4: the offset table (the defaults, the candidates, their combination) and what it
+    says; every number from results/offset.csv (which also holds the numerical rows, the factors' and the
+    medians per path)."""
     T = pd.read_csv(path)
     D = T[T.kind == "default"].iloc[0]
     noise = float(T.moved[T.kind == "numerical"].max())
     threshold = max(noise, ACTIVE_FLOOR)
-    strat = [f"median_ratio_{s}" for s in STRATEGIES]
-    head = ["row", "median ours/paper", f"{BAND[0]:g} <= r <= {BAND[1]:g}", "below", *STRATEGY_LABEL.values()]
+    cols = ["median_ratio", *(f"median_ratio_{s}" for s in STRATEGIES), *(f"median_ratio_{m}" for m in METRICS)]
+    head = ["candidate", "median ours/paper", f"{BAND[0]:g} <= r <= {BAND[1]:g}", "below", *STRATEGY_LABEL.values()]
     head += [*METRICS, "log offset removed"]
     lines = ["| " + " | ".join(head) + " |", "|---" * len(head) + "|"]
-    for r in T.itertuples():
-        name = r.candidate if r.kind in ("default", "candidate") else f"{r.kind}: {r.candidate}"
-        mark = "**" if r.kind in ("candidate", "combination") and r.moved > threshold else ""
-        vals = [f"{getattr(r, c):.3f}" for c in ("median_ratio", *strat, *(f"median_ratio_{m}" for m in METRICS))]
+    shown = T[T.kind.isin(["default", "candidate", "combination"])]
+    for r in shown.itertuples():
+        bold = "**" if r.kind != "default" and r.moved > threshold else ""
+        name = f"{bold}{'combination: ' if r.kind == 'combination' else ''}{r.candidate}{bold}".replace("|", "\\|")
+        vals = [f"{getattr(r, c):.3f}" for c in cols]
         removed = "-" if r.kind == "default" else _pct(r.removed)
         lines.append(
-            f"| {mark}{name}{mark} | {vals[0]} | {_pct(r.in_band)} | {_pct(r.below)} | "
-            + " | ".join(vals[1:])
-            + f" | {removed} |"
+            f"| {name} | {vals[0]} | {_pct(r.in_band)} | {_pct(r.below)} | {' | '.join(vals[1:])} | {removed} |"
         )
     C = T[T.kind == "candidate"]
-    active, combo = C[C.moved > threshold], T[T.kind == "combination"]
+    active = C[C.moved > threshold]
+    towards = active[(active.removed > 0) & (active.removed < 2)]
     theta = " / ".join(f"{D[f'median_ratio_{s}_RMS_theta']:.2f}" for s in STRATEGIES)
     text = [
-        f"At the defaults the median ratio ours / paper over the {D.cells:.0f} cells is {D.median_ratio:.3f}; "
-        f"{_pct(D.below)} of the cells lie below the paper's, {_pct(D.in_band)} within [{BAND[0]:g}, {BAND[1]:g}]; "
-        f"RMS_theta's median ratio by strategy ({', '.join(STRATEGIES)}) is {theta}. The numerical rows move a "
-        f"median ratio (overall or a strategy's) by at most {100 * noise:.2g} %; a row moving one by more than "
-        f"{100 * threshold:.2g} % is active (bold).",
-        f"Active candidates: {_list(active) if len(active) else 'none'}. "
-        f"Inactive: {', '.join(C[C.moved <= threshold].candidate) or 'none'}.",
+        f"At the defaults the median ratio over the {D.cells:.0f} cells is {D.median_ratio:.3f} and {_pct(D.below)} "
+        f"lie below the paper's; RMS_theta's median ratio by strategy ({', '.join(STRATEGIES)}) is {theta}. Other "
+        f"seeds and half the step move a median ratio (overall or a strategy's) by at most {100 * noise:.2g} %; "
+        f"bold: a candidate that moves one by more than {100 * threshold:.2g} % (active). Inactive: "
+        f"{_names(C[C.moved <= threshold])}. Active towards the paper: {_names(towards)}; away from it: "
+        f"{_names(active[active.removed <= 0])}."
     ]
+    combo = T[T.kind == "combination"]
     if len(combo):
         c = combo.iloc[0]
-        per = " / ".join(f"{c[s]:.3f}" for s in strat)
         text.append(
-            f"The active candidates that move the median towards the paper, combined ({c.candidate}), give a median "
-            f"ratio of {c.median_ratio:.3f} ({per} by strategy), {_pct(c.in_band)} of the cells within "
-            f"[{BAND[0]:g}, {BAND[1]:g}], and remove {_pct(c.removed)} of the defaults' log offset."
+            f"Combined, one value per family, they give {c.median_ratio:.3f} ({_pct(c.removed)} of the defaults' log "
+            f"offset removed{': past the paper' if c.removed > 1 else ''})."
         )
-    else:
-        text.append("No active candidate moves the median towards the paper, so there is no combination.")
     found = T[T.kind.isin(["candidate", "combination"])]
     found = found[[explains(r) for r in found.to_dict("records")]]
     if len(found):
         text.append(
-            f"Explained (the median ratio and every strategy's within a factor {EXPLAINS:g} of 1) by: {_list(found)}."
+            f"Explained (the median and every strategy's within a factor {EXPLAINS:g} of 1) by: {_names(found)}."
         )
     else:
         best = C.loc[C.median_log.abs().idxmin()]
+        worst = max(STRATEGIES, key=lambda s: abs(math.log(best[f"median_ratio_{s}"])))
+        top = C.loc[C.median_ratio_RMS_theta.idxmax()]
         text.append(
-            f"**None explains the offset** (no candidate, nor the combination, brings the median ratio and every "
-            f"strategy's within a factor {EXPLAINS:g} of 1): the best single candidate, {best.candidate}, leaves the "
-            f"median ratio at {best.median_ratio:.3f} (removes {_pct(best.removed)})."
+            f"**None explains the offset** (the median and every strategy's within a factor {EXPLAINS:g} of 1): the "
+            f"closest, {best.candidate}, gives {best.median_ratio:.3f} but {best[f'median_ratio_{worst}']:.3f} for "
+            f"{worst}, and no candidate lifts RMS_theta's median above {top.median_ratio_RMS_theta:.3f} "
+            f"({top.candidate})."
         )
     F = T[T.kind == "factor"]
     if len(F):
         f = F.loc[F.median_log.abs().idxmin()]
         text.append(
-            f"Of the search's factors alone, {f.candidate} ({f.deviation}) comes closest: median ratio "
-            f"{f.median_ratio:.3f}, removes {_pct(f.removed)}."
+            f"Of the search's factors alone (`results/offset.csv`), {f.candidate} comes closest: {f.median_ratio:.3f}."
         )
-    return "\n".join(lines) + "\n\n" + "\n\n".join(text) + "\n"
+    return "\n".join(lines) + "\n\n" + " ".join(text) + "\n"
 
 
 def main(argv: list[str] | None = None) -> int:
