@@ -276,11 +276,13 @@ def offset_block(path: str = OUT) -> str:
         best = C.loc[C.median_log.abs().idxmin()]
         worst = max(STRATEGIES, key=lambda s: abs(math.log(best[f"median_ratio_{s}"])))
         top = C.loc[C.median_ratio_RMS_theta.idxmax()]
+        quotient = lambda r: r.median_ratio_RMS_theta / r.median_ratio_RMS_xy  # noqa: E731
         text.append(
             f"**None explains the offset** (the median and every strategy's within a factor {EXPLAINS:g} of 1): the "
             f"closest, {best.candidate}, gives {best.median_ratio:.3f} but {best[f'median_ratio_{worst}']:.3f} for "
-            f"{worst}, and no candidate lifts RMS_theta's median above {top.median_ratio_RMS_theta:.3f} "
-            f"({top.candidate})."
+            f"{worst}; no candidate lifts RMS_theta's median above {top.median_ratio_RMS_theta:.3f} "
+            f"({top.candidate}), and RMS_theta's median over RMS_xy's, {quotient(D):.2f} at the defaults, stays at "
+            f"most {max(map(quotient, towards.itertuples()), default=math.nan):.2f} under those towards the paper."
         )
     F = T[T.kind == "factor"]
     if len(F):
