@@ -27,8 +27,9 @@ data/paper_tables.csv):
 The numerical rows (other seeds of the disturbance noise, half the step) change no reading: how far they move
 the median ratios is the statistic's numerical error.  A candidate is *active* when it moves the median ratio
 or a strategy's by more than that error and ACTIVE_FLOOR.  The combination applies, from each family of
-candidates, the active value that removes the most offset (if any removes some).  A row *explains* the
-offset when its median ratio and every strategy's lie within EXPLAINS of 1.
+candidates, the active value that leaves the median log ratio closest to 0 among those that move it towards
+0 (0 < removed < 2), if any does.  A row *explains* the offset when its median ratio and every strategy's
+lie within a factor EXPLAINS of 1.
 """
 
 from __future__ import annotations
