@@ -16,6 +16,7 @@ import re
 import sys
 from pathlib import Path
 
+from ..analysis.offset import offset_block
 from ..outputs import write_text
 from . import answer, blocks, numerics, speed
 
@@ -47,6 +48,7 @@ BLOCKS = {
     "digital": blocks.digital_block,
     "digital_evidence": blocks.digital_evidence_block,
     "speed": speed.speed_block,
+    "offset": offset_block,
 }
 
 
