@@ -3,6 +3,8 @@ the scores on inputs with known answers, and the generated best-fit profile."""
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -30,6 +32,8 @@ EXPECTED_SCOPE = {
     "dist_force": (None, None),
     "window_seconds": (None, None),
     "noise_step": (None, None),
+    "half_lap": (None, None),
+    "rms_sum_world": "post hoc",  # changes how every run is measured, not a run
 }
 
 
@@ -44,16 +48,46 @@ def steer():
 def test_each_choice_steers_exactly_the_runs_that_use_it(steer, factor):
     keys, st, _, _ = steer
     i = NAMES.index(factor)
-    strategy, path = EXPECTED_SCOPE[factor]
+    scope = EXPECTED_SCOPE[factor]
+    strategy, path = (None, None) if scope == "post hoc" else scope
     want = {k for k in keys if (strategy is None or k[1] == strategy) and (path is None or k[0] == path)}
+    want = set() if scope == "post hoc" else want
     got = {k for k, s in zip(keys, st) if i in s}
     assert got == want, f"{factor}: steers {len(got)} cells, expected {len(want)}: {sorted(got ^ want)[:4]}"
 
 
-def test_distinct_runs_are_every_subset_of_each_cells_steering_factors(steer):
-    assert len(distinct_runs(None, [(0, 2), (1,), ()])) == 4 + 2 + 1
+def test_distinct_runs_are_the_designs_projections_on_each_cells_steering_factors(steer):
+    """Under a full factorial a cell runs every subset of its steering factors; under the search's half fraction
+    half_lap is set by four factors that steer every cell, so no cell runs more than its other factors ask
+    (12096 runs, as the full factorial of the other twelve)."""
+    full = list(itertools.product((0, 1), repeat=len(NAMES)))
+    assert len(distinct_runs(None, [(0, 2), (1,), ()], full)) == 4 + 2 + 1
     st = steer[1]
-    assert len(distinct_runs(None, st)) == sum(2 ** len(s) for s in st) == 12096
+    assert len(distinct_runs(None, st, full)) == sum(2 ** len(s) for s in st)
+    h = NAMES.index("half_lap")
+    assert all(h in s for s in st)
+    assert len(distinct_runs(None, st)) == sum(2 ** (len(s) - 1) for s in st) == 12096
+
+
+def test_the_design_is_a_resolution_five_half_fraction_with_the_defaults_and_the_literal_reading():
+    from replication.analysis.readings import GENERATORS, aliases, defining_words, design, resolution
+
+    D = np.array(design())
+    assert D.shape == (2 ** (len(NAMES) - len(GENERATORS)), len(NAMES)) and len({tuple(r) for r in D}) == len(D)
+    assert tuple(D[0]) == (0,) * len(NAMES)
+    for g, of in GENERATORS.items():
+        assert (D[:, NAMES.index(g)] == D[:, [NAMES.index(n) for n in of]].sum(axis=1) % 2).all()
+    assert resolution() == 5 and [len(w) for w in defining_words()] == [5]
+    # resolution V: no main effect or two-factor interaction is aliased with another of either
+    effects = [frozenset([a]) for a in NAMES] + [frozenset(p) for p in itertools.combinations(NAMES, 2)]
+    for e in effects:
+        assert all(len(a) >= 3 for a in aliases(e)), (e, aliases(e))
+    # each column balanced, each pair of columns a full 2^2 (the main effects orthogonal)
+    assert (D.mean(axis=0) == 0.5).all()
+    for i, j in itertools.combinations(range(len(NAMES)), 2):
+        assert len({(a, b) for a, b in D[:, [i, j]]}) == 4
+    literal = [int(n in ("aitsmc_printed", "vc_printed")) for n in NAMES]
+    assert any((r == literal).all() for r in D)
 
 
 def test_combined_parameters_are_the_composed_ones(steer):
@@ -166,3 +200,16 @@ def test_the_fit_cannot_hide_one_strategy():
     assert np.median(np.abs(logs[1])) < np.median(np.abs(logs[2]))
     assert fit(logs).tolist() == [0.5, 1.0, pytest.approx(0.3)]
     assert choose(agree, logs, np.array([0, 1, 1]), log_tie=0.005)["chosen"] == 2
+
+
+def test_a_post_hoc_factor_reads_what_the_run_so_configured_measures():
+    """rms_sum_world reads the feature RMS_xy_sum_world of the defaults' run in RMS_xy's place: exactly the
+    RMS_xy of the same run configured with rms.position = sum_world (the dynamics are the same)."""
+    from replication.analysis.features import features
+    from replication.running.batch import run_many
+
+    o = ["trajectory=circle", "controller=proposed", "speed_level=1", "sim.laps=0.2"]
+    a, b = run_many(compose_all([o, [*o, "reading.rms_position=sum_world"]]))
+    assert features(a)["RMS_xy_sum_world"] == b.metrics["RMS_xy"] != a.metrics["RMS_xy"]
+    (f,) = [f for f in FACTORS if f.post_hoc]
+    assert f.post_hoc == (("RMS_xy", "RMS_xy_sum_world"),) and f.overrides == ("reading.rms_position=sum_world",)

@@ -102,11 +102,15 @@ def reading_cells(reading: str = "default") -> list[tuple[tuple, RunParams]]:
 def alternative_cells() -> list[tuple[str, tuple, RunParams]]:
     """(alternative, cell key, parameters) of every table cell each alternative reading of the sensitivity
     table changes, alone (every factor of the search is one of them)."""
+    from .readings import FACTORS
     from .sensitivity import VARIANTS, variant_sets
 
     base = dict(reading_cells())
+    post_hoc = {f.alternative for f in FACTORS if f.post_hoc}  # measured on the defaults' runs: no run of their own
     out = []
     for v in VARIANTS:
+        if v[1] in post_hoc:
+            continue
         for c in compose_all(variant_sets(v)):
             key, p = cell_key(c), RunParams.from_cfg(c)
             if p != base[key]:

@@ -11,7 +11,7 @@ import numpy as np
 import pandas as pd
 
 from ..engine.result import SimResult, load_cell
-from ..model.metrics import disturbance_window, interval_rms, settle_time
+from ..model.metrics import RMSParams, disturbance_window, interval_rms, rms_metrics, settle_time
 from ..paper import PAPER_TABLES, PATHS, STRATEGIES, cells
 
 POS_TOL = 0.05  # [m]   position error that counts as "converged"
@@ -24,6 +24,8 @@ NESO_TOL = 0.2  # relative RMS estimation error of F_m that counts as "NESO esti
 def features(res: SimResult) -> dict:
     """Per-run features.
 
+    RMS_xy_sum_world  RMS_xy as RMS(x_ref - x) + RMS(y_ref - y) over the record (rms.position = sum_world,
+                  D-RMS): the search's post-hoc factor rms_sum_world reads it in RMS_xy's place [m]
     t_pos, t_vel  settling times of the initial transient, measured before the disturbance window
                   opens (and, on the square, before the first corner) [s]
     overshoot     -min e_theta [rad]: on the square e_theta steps by +pi/2 at each corner, so a negative
@@ -63,6 +65,7 @@ def features(res: SimResult) -> dict:
     steady = [(start, min(t1, T) if start < t1 else start), (max(start, t2), T)]
     out = {
         "RMS_xy": res.metrics["RMS_xy"],
+        "RMS_xy_sum_world": rms_metrics(s, T, math.nan, math.nan, RMSParams(position="sum_world"))[0],
         "RMS_theta": res.metrics["RMS_theta"],
         "t_pos": t_pos,
         "t_vel": max(settle_time(t[pre], s["e_v"][pre], VEL_TOL), settle_time(t[pre], s["e_omega"][pre], VEL_TOL)),

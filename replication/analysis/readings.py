@@ -20,6 +20,7 @@ magnitudes, never proposed wins), cross-validated by held_out().
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -44,6 +45,9 @@ class Factor:
     name: str  # column name in readings.csv
     alternative: str  # the alternative reading, in words (the default: conf/reading/default.yaml)
     overrides: tuple[str, ...]  # reading.<key>=<value>, or a reading fragment (+exponents=remark4)
+    # a choice of how a run is measured, not of how it runs: (feature, the feature that replaces it) of every
+    # run when the factor is on, so it costs no run (features.py computes both from the same record)
+    post_hoc: tuple[tuple[str, str], ...] = ()
 
 
 FACTORS = (
@@ -67,8 +71,63 @@ FACTORS = (
     ),
     # alone it moves no verdict of the sensitivity study, with the force entry it does (sensitivity.VARIANTS)
     Factor("D-DIST", "noise_step", "noise drawn at every integration step instead of every 0.1 s", ("+noise=step",)),
+    # the magnitude choices the offset table finds active (REPORT section 9.4): the run's length and eq. 44's
+    # position error
+    Factor("D-TSIM", "half_lap", "half a lap of the reference (sim.laps = 0.5)", ("reading.laps=0.5",)),
+    Factor(
+        "D-RMS",
+        "rms_sum_world",
+        "RMS position error as RMS(x_ref - x) + RMS(y_ref - y)",
+        ("reading.rms_position=sum_world",),
+        post_hoc=(("RMS_xy", "RMS_xy_sum_world"),),
+    ),
 )
 NAMES = [f.name for f in FACTORS]
+
+# The design of the search: a regular half fraction of the 2^14 readings.  half_lap is set by its generator
+# half_lap = dist_force x window_seconds x noise_step x filter_rest (bits: their sum mod 2), so the defining
+# relation is I = half_lap dist_force window_seconds noise_step filter_rest: a word of five letters, resolution
+# V (every main effect and two-factor interaction estimable, each two-factor interaction aliased with a
+# three-factor one).  The four generators steer every table cell, so half_lap adds no distinct run to any
+# cell (each cell's runs are those of the other factors, half of them half as long).
+GENERATORS = {"half_lap": ("dist_force", "window_seconds", "noise_step", "filter_rest")}
+
+
+def design() -> list[tuple[int, ...]]:
+    """The readings' factor bits (FACTORS order), the defaults first: every combination of the factors no
+    generator sets, each generated factor the sum mod 2 of its generators' bits."""
+    free = [i for i, n in enumerate(NAMES) if n not in GENERATORS]
+    rows = []
+    for bits in itertools.product((0, 1), repeat=len(free)):
+        row = dict(zip(free, bits))
+        for g, of in GENERATORS.items():
+            row[NAMES.index(g)] = sum(row[NAMES.index(n)] for n in of) % 2
+        rows.append(tuple(row[i] for i in range(len(NAMES))))
+    return rows
+
+
+def defining_words() -> list[frozenset[str]]:
+    """The defining relation's words (every product of the generators' words)."""
+    words = [frozenset((g, *of)) for g, of in GENERATORS.items()]
+    out = []
+    for n in range(1, len(words) + 1):
+        for combo in itertools.combinations(words, n):
+            w = frozenset()
+            for x in combo:
+                w = w ^ x
+            out.append(w)
+    return out
+
+
+def resolution() -> int:
+    """The design's resolution: the shortest word of its defining relation (a full factorial: infinite)."""
+    words = defining_words()
+    return min(len(w) for w in words) if words else math.inf
+
+
+def aliases(effect: frozenset[str]) -> list[frozenset[str]]:
+    """The effects aliased with ``effect`` (a set of factor names): effect x each word."""
+    return [effect ^ w for w in defining_words()]
 
 
 def _lowest_set(values: dict[str, Measured]) -> set[str]:

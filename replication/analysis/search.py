@@ -47,7 +47,18 @@ from .cells import Cells, cells_of
 from .claim_functions import lowest_counts
 from .claims import CLAIMS, judge
 from .features import feature_frame, paper_features
-from .readings import FACTORS, NAMES, best_fit_yaml, cell_scores, choose, generalises, held_out, summary
+from .readings import (
+    FACTORS,
+    NAMES,
+    best_fit_yaml,
+    cell_scores,
+    choose,
+    design,
+    generalises,
+    held_out,
+    resolution,
+    summary,
+)
 from .store import features_of
 
 
@@ -94,23 +105,41 @@ def combine(base, diffs: list[dict]):
     return _apply(base, merged)
 
 
+RUN_FACTORS = [i for i, f in enumerate(FACTORS) if not f.post_hoc]  # the factors that change how a run runs
+
+
 def steering(cells_overrides: list[list[str]]) -> tuple[list, list[dict[int, dict]]]:
-    """For each cell, its validated parameters and {index of a factor that changes them: the change}."""
+    """For each cell, its validated parameters and {index of a factor that changes them: the change} (the
+    post-hoc factors change how a run is measured, not the run: none)."""
     base = [RunParams.from_cfg(c) for c in compose_all(cells_overrides)]
     changes = []
     for o, b in zip(cells_overrides, base):
-        alone = [RunParams.from_cfg(c) for c in compose_all([o + list(f.overrides) for f in FACTORS])]
-        changes.append({i: diff(b, p) for i, p in enumerate(alone) if p != b})
+        alone = [RunParams.from_cfg(c) for c in compose_all([o + list(FACTORS[i].overrides) for i in RUN_FACTORS])]
+        changes.append({i: diff(b, p) for i, p in zip(RUN_FACTORS, alone) if p != b})
     return base, changes
 
 
-def distinct_runs(cells_overrides, steer) -> list[tuple[int, tuple[int, ...]]]:
-    """(cell index, active factors) for every subset of each cell's steering factors."""
+def distinct_runs(cells_overrides, steer, readings=None) -> list[tuple[int, tuple[int, ...]]]:
+    """(cell index, active factors) of every run the readings (design() rows) ask of each cell: the readings'
+    bits projected on the cell's steering factors."""
+    readings = design() if readings is None else readings
     runs = []
     for k, s in enumerate(steer):
-        for n in range(len(s) + 1):
-            runs += [(k, sub) for sub in itertools.combinations(s, n)]
+        subs = sorted({tuple(i for i in s if bits[i]) for bits in readings}, key=lambda sub: (len(sub), sub))
+        runs += [(k, sub) for sub in subs]
     return runs
+
+
+def measured_as(features: dict, errors: dict, on: set[int]) -> tuple[dict, dict]:
+    """A run's features and errors as the post-hoc factors in ``on`` measure it (each replaces a feature by
+    another computed from the same record)."""
+    maps = [m for i in on for m in FACTORS[i].post_hoc]
+    if not maps:
+        return features, errors
+    features, errors = dict(features), dict(errors)
+    for f, g in maps:
+        features[f], errors[f] = features[g], errors[g]
+    return features, errors
 
 
 def simulate(base, changes, runs, workers: int) -> dict:
@@ -217,12 +246,12 @@ def named_bits(base, changes, steer) -> dict[str, tuple[int, ...]]:
     return out
 
 
-def every_reading(n_factors: int) -> Iterator[tuple[int, ...]]:
-    """The readings' factor bits (the defaults first) as they are scored, with a progress line: a line per
-    tenth and, while one takes long, every HEARTBEAT_S seconds (the scoring takes minutes after the runs)."""
+def every_reading() -> Iterator[tuple[int, ...]]:
+    """The readings' factor bits (design(): the defaults first) as they are scored, with a progress line: a line
+    per tenth and, while one takes long, every HEARTBEAT_S seconds (the scoring takes minutes after the runs)."""
     from ..running.batch import Progress
 
-    readings = list(itertools.product((0, 1), repeat=n_factors))
+    readings = design()
     with Progress(len(readings), unit="readings scored", label="readings", failures=False) as bar:
         for bits in readings:
             yield bits
@@ -239,18 +268,20 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
     steer = [tuple(sorted(c)) for c in changes]
     runs = distinct_runs(cells_overrides, steer)
     print(
-        f"[readings] {len(FACTORS)} factors, {2 ** len(FACTORS)} readings, {len(runs)} distinct runs", file=sys.stderr
+        f"[readings] {len(FACTORS)} factors, {len(design())} readings (resolution {resolution()}), {len(runs)} "
+        "distinct runs",
+        file=sys.stderr,
     )
     feats = simulate(base, changes, runs, workers)
     errs = run_errors(keys, runs, feats)
     P = cells_of(paper_features(), PAPER_BAND)
     rows, A, B, L = [], [], [], []
-    for bits in every_reading(len(FACTORS)):  # the defaults first
+    for bits in every_reading():  # the defaults first
         on = {i for i, b in enumerate(bits) if b}
         sub = [tuple(i for i in steer[k] if i in on) for k in range(len(keys))]
+        measured = [measured_as(feats[(k, sub[k])], errs[(k, sub[k])], on) for k in range(len(keys))]
         T = Cells.of(
-            [(key, feats[(k, sub[k])]) for k, key in enumerate(keys)],
-            errors={key: errs[(k, sub[k])] for k, key in enumerate(keys)},
+            [(key, m[0]) for key, m in zip(keys, measured)], errors={key: m[1] for key, m in zip(keys, measured)}
         )
         agree, best, logs = cell_scores(T, P)
         A.append(agree), B.append(best), L.append(logs)
@@ -275,14 +306,19 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
     cv = pd.concat([cv, pd.DataFrame([{"train": "all", "test": "-", **pick}])], ignore_index=True)
     bits = tuple(int(R.loc[pick["chosen"], n]) for n in NAMES)
     on = {i for i, b in enumerate(bits) if b}
-    best_fit = [(key, feats[(k, tuple(i for i in steer[k] if i in on))]) for k, key in enumerate(keys)]
+    best_fit = [
+        (key, measured_as(feats[(k, sub)], errs[(k, sub)], on)[0])
+        for k, key in enumerate(keys)
+        for sub in [tuple(i for i in steer[k] if i in on)]
+    ]
     factors = pd.DataFrame(
         {
             "factor": f.name,
             "deviation": f.id,
             "alternative": f.alternative,
             "overrides": " ".join(f.overrides),
-            "cells": sum(i in s for s in steer),
+            "cells": len(keys) if f.post_hoc else sum(i in s for s in steer),
+            "how": "post hoc (the same runs, measured otherwise)" if f.post_hoc else "the runs it changes",
             "strategies": " ".join(
                 c for c in STRATEGIES if any(i in s and keys[k][1] == c for k, s in enumerate(steer))
             ),

@@ -67,6 +67,9 @@ def evaluate(variant, default: pd.DataFrame, alternatives: pd.DataFrame) -> tupl
     changed = set(map(tuple, mine[KEY].itertuples(index=False)))
     kept = default[[tuple(k) not in changed for k in default[KEY].itertuples(index=False)]]
     E = pd.concat([mine, kept], ignore_index=True)
+    for f, g in next((fa.post_hoc for fa in FACTORS if fa.alternative == variant[1]), ()):
+        # a post-hoc factor's runs are the defaults', measured otherwise: their errors of the feature it reads
+        E = pd.concat([E[E.feature != f], E[E.feature == g].assign(feature=f)], ignore_index=True)
     return F, ledger(measured_table(F, E, f"the band of '{variant[1]}' ({ALTERNATIVES_CSV})"))
 
 
