@@ -251,15 +251,34 @@ def _readings():
     return R, FACTORS, pd.read_csv("results/readings_factors.csv", keep_default_na=False)
 
 
+def design_text() -> str:
+    """The search's design in words (readings.GENERATORS, its defining relation and resolution)."""
+    from ..analysis.readings import GENERATORS, defining_words, design, resolution
+
+    n, p = len(FACTORS), len(GENERATORS)
+    if not p:
+        return f"a full factorial: all {2**n} readings, every main effect and interaction estimable"
+    gens = "; ".join(f"{g} = {' x '.join(of)}" for g, of in GENERATORS.items())
+    words = ", ".join(" ".join(sorted(w)) for w in defining_words())
+    return (
+        f"a regular 2^({n}-{p}) fraction: {len(design())} readings, {gens} (defining relation I = {words}), "
+        f"resolution {resolution()}: every main effect and two-factor interaction is estimable, each two-factor "
+        f"interaction aliased with a three-factor interaction (its product with the word) and each main effect "
+        f"with a four-factor one"
+    )
+
+
 def factors_block() -> str:
-    """Section 9: the factors of the search and the cells each steers."""
+    """Section 9: the design, the factors of the search and the cells each steers."""
     _, _, F = _readings()
     lines = [
-        "| factor | deviation | alternative (default: conf/reading/default.yaml) | cells | strategies | paths |",
-        "|---|---|---|---|---|---|",
+        f"The design: {design_text()}.",
+        "",
+        "| factor | deviation | alternative (default: conf/reading/default.yaml) | cells | how | strategies | paths |",
+        "|---|---|---|---|---|---|---|",
     ]
     lines += [
-        f"| {r.factor} | {r.deviation} | {cell(r.alternative)} | {r.cells} | {r.strategies} | {r.paths} |"
+        f"| {r.factor} | {r.deviation} | {cell(r.alternative)} | {r.cells} | {r.how} | {r.strategies} | {r.paths} |"
         for r in F.itertuples()
     ]
     return "\n".join(lines) + "\n"
