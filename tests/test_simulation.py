@@ -69,6 +69,40 @@ def test_divergence_limit_is_honoured(compose_cfg):
     assert max(abs(v) for v in info.value.state.values()) > 2.0
 
 
+def test_the_accumulators_never_make_a_tracking_run_diverge(compose_cfg):
+    """The heading and the wheel angles grow with the distance driven (a run of 2,300 laps at 5 m/s took its
+    wheel angles past 1e6 rad and was called diverged): a limit far below what they reach in one lap leaves
+    a run that tracks alone, while every other state stays under it; a limit below the position (y passes
+    2 m) still stops it."""
+    from replication.engine.simulation import UNBOUNDED
+
+    res = run(compose_cfg("sim.divergence_limit=60", "speed=1.0"))
+    s = res.signals
+    assert all(np.abs(s[n]).max() > 60 for n in ("phi_r", "phi_l")), {n: np.abs(s[n]).max() for n in UNBOUNDED}
+    bounded = ("x", "y", "v", "omega", "i_r", "i_l", "z", "v_c", "omega_c", "gamma_v", "gamma_w")
+    assert all(np.abs(s[n]).max() < 60 for n in bounded), {n: np.abs(s[n]).max() for n in bounded}
+    assert res.metrics["T_sim"] == pytest.approx(res.params.duration)  # the whole run, tracking to the end
+    assert np.hypot(s["e_x"][-1], s["e_y"][-1]) < 0.05
+    with pytest.raises(SimulationDiverged):
+        run(compose_cfg("sim.divergence_limit=2.0"))
+
+
+def test_a_non_finite_accumulator_still_diverges():
+    """An accumulator is exempt from the limit, not from finiteness: inf or NaN in a wheel angle stops it."""
+    from replication.engine.simulation import BOUNDED, STATE_NAMES, _unsafe
+
+    x = np.zeros(len(STATE_NAMES))
+    for name in ("phi_r", "theta"):
+        i = STATE_NAMES.index(name)
+        assert BOUNDED[i] == 0.0
+        for v, bad in ((1e12, False), (np.inf, True), (np.nan, True)):
+            x[i] = v
+            assert _unsafe(x, 1e6) == bad, (name, v)
+        x[i] = 0.0
+    x[STATE_NAMES.index("v")] = 2e6
+    assert _unsafe(x, 1e6)
+
+
 @pytest.mark.parametrize("ctrl", ["proposed", "group2"])
 def test_rms_matches_recorded_signals(compose_cfg, ctrl):
     """RMS accumulated at the step equals the RMS of eq. (44) recomputed from the 10 ms record (to 1 %)."""

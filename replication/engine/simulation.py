@@ -7,7 +7,9 @@ its error is measured by ``analysis/convergence.py`` (halving h).  The held nois
 boundaries (sample_time is a whole multiple of h), so RK4 never straddles a jump.
 RMS integrals are accumulated at every step (trapezoid rule); signals are recorded every
 ``record_dt``.  A run whose state leaves [-divergence_limit, divergence_limit] or turns non-finite
-stops and raises ``SimulationDiverged`` with the time and state.  The loops work on borrowed views of
+stops and raises ``SimulationDiverged`` with the time and state; the accumulators (UNBOUNDED: the heading
+and the wheel angles, which grow with the distance travelled in a run that tracks) count only when they
+turn non-finite, so a long run is never called diverged for having driven far.  The loops work on borrowed views of
 their arrays and call closed_loop's right-hand side rhs() with data pointers (views.py): numba's reference
 counting of the arrays took a large share of each step.
 """
@@ -60,12 +62,20 @@ def rk4_update(x, k1, k2, k3, k4, h):
         x[q] += h / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
 
 
+# States that grow without bound in a run that tracks: the heading and the wheel angles (and their encoder
+# counts) integrate the distance travelled (a circle's heading is omega t, a wheel turns v / r per second).
+UNBOUNDED = ("theta", "phi_r", "phi_l", "enc_r", "enc_l")
+# 1 for a state the divergence limit applies to, 0 for an accumulator (a numba compile-time constant)
+BOUNDED = np.array([0.0 if n in UNBOUNDED else 1.0 for n in STATE_NAMES])
+
+
 @nb.njit(cache=True, nogil=True)
 def _unsafe(x, limit):
-    """True if any |x_i| > limit or x_i is NaN; no early exit, so the loop vectorises (it runs every step)."""
+    """True if any bounded |x_i| > limit or any x_i is not finite (0 * inf and 0 * NaN are NaN, so an
+    accumulator counts then only); no early exit, so the loop vectorises (it runs every step)."""
     bad = False
-    for v in x:
-        bad |= not (abs(v) <= limit)  # also true for NaN
+    for q in range(x.shape[0]):
+        bad |= not (abs(x[q]) * BOUNDED[q] <= limit)  # also true for NaN
     return bad
 
 
