@@ -1,18 +1,24 @@
 """The one result type: recorded signals, metrics, and the resolved config that produced them; and the
 files of the table runner (one per cell of Tables 3-8), found by cell and checked on loading.
 
-Saved as a single ``.npz`` (signals as arrays, metrics and config as JSON), written to a temporary name
-and renamed, so an interrupted run never leaves a file that looks complete.  In the spirit of
-python-control's ``TimeResponseData``: named signals with units (state.py), ``params`` (the validated
+Saved as a single ``.npz`` (signals as arrays, metrics, config and provenance as JSON), written to a
+temporary name and renamed, so an interrupted run never leaves a file that looks complete.  In the spirit
+of python-control's ``TimeResponseData``: named signals with units (state.py), ``params`` (the validated
 RunParams of the run) and ``to_pandas()``.
+
+The config is the run's parameters plus what the writers record beside them (RECORDS: the table runner's
+reading and overrides, a sweep job's overrides and swept values).  The provenance (the package's source
+hash and the Python, numpy and numba versions) has no date: the same sources in the same environment
+write the same bytes.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import platform
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache, cached_property
 from pathlib import Path
 
@@ -21,23 +27,45 @@ import numpy as np
 from ..model.state import UNITS
 
 UNREADABLE = (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile)  # a truncated or foreign file
+PROVENANCE = "__provenance__"  # the file's entry of what wrote it (provenance())
+TABLE_RECORD = "table"  # config key of a table cell's record: {"reading": {...}, "overrides": [...]}
+OVERRIDES, SWEPT = "overrides", "swept"  # config keys of a sweep job's record (running/sweep.py write_result)
+RECORDS = (TABLE_RECORD, OVERRIDES, SWEPT)  # what the writers add to a run's parameters in its config
+
+
+@cache
+def provenance() -> dict[str, str]:
+    """What wrote a result file: the package's source hash (replication.source_hash) and the versions of
+    Python, numpy and numba (numba's from its metadata: a reader of results does not import it)."""
+    from importlib.metadata import version
+
+    from .. import source_hash
+
+    return {
+        "source": source_hash(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "numba": version("numba"),
+    }
 
 
 @dataclass
 class SimResult:
     signals: dict[str, np.ndarray]  # "t" [s] plus every state and output signal, sampled at record_dt
     metrics: dict[str, float]  # RMS_xy [m], RMS_theta [rad], T_sim [s], steps
-    config: dict  # the resolved parameters (RunParams.as_dict())
+    config: dict  # the resolved parameters (RunParams.as_dict()) and the writers' RECORDS
+    provenance: dict = field(default_factory=dict)  # of a loaded file: what wrote it (empty in older files)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.signals[name]
 
     @cached_property
     def params(self):
-        """The run's validated RunParams, rebuilt from the stored config."""
+        """The run's validated RunParams, rebuilt from the stored config (the writers' RECORDS left out)."""
         import importlib  # by name: readers of result files never load the parameter classes (and numba)
 
-        return importlib.import_module(".params", __package__).RunParams.from_cfg(self.config)
+        run = {k: v for k, v in self.config.items() if k not in RECORDS}
+        return importlib.import_module(".params", __package__).RunParams.from_cfg(run)
 
     def to_pandas(self):
         """The signals as a DataFrame indexed by t [s]; ``df.attrs["units"]`` maps each column to its unit."""
@@ -51,7 +79,7 @@ class SimResult:
         return df
 
     def save(self, path: str | os.PathLike) -> Path:
-        """Write the .npz atomically (outputs.atomic_write)."""
+        """Write the .npz atomically (outputs.atomic_write), with this process's provenance()."""
         from ..outputs import atomic_write
 
         def write(tmp: Path) -> None:
@@ -60,6 +88,7 @@ class SimResult:
                     fh,
                     __metrics__=json.dumps(self.metrics, sort_keys=True),
                     __config__=json.dumps(self.config, sort_keys=True),
+                    **{PROVENANCE: json.dumps(provenance(), sort_keys=True)},
                     **self.signals,
                 )
 
@@ -72,7 +101,8 @@ class SimResult:
         try:
             with np.load(path, allow_pickle=False) as z:
                 signals = {k: z[k] for k in z.files if not k.startswith("__")}
-                return cls(signals, json.loads(str(z["__metrics__"])), json.loads(str(z["__config__"])))
+                made = json.loads(str(z[PROVENANCE])) if PROVENANCE in z.files else {}
+                return cls(signals, json.loads(str(z["__metrics__"])), json.loads(str(z["__config__"])), made)
         except FileNotFoundError:
             raise
         except UNREADABLE as exc:
@@ -98,7 +128,6 @@ def run_file(root: str | Path, path: str, strategy: str, speed: float, neso: boo
     return Path(root) / run_name(path, strategy, speed, neso) / "result.npz"
 
 
-TABLE_RECORD = "table"  # config key of a table cell's record: {"reading": {...}, "overrides": [...]}
 REBUILD = "run `make results` (or the `python -m replication batch` command that wrote its folder)"
 
 
@@ -173,10 +202,10 @@ def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bo
     res = SimResult.load(f, rebuild=rebuild_hint(f))
     c = res.config
     got = (c["trajectory"]["name"], c["controller"]["name"], float(c["speed"]), bool(c["neso"]))
-    if got != (path, strategy, float(speed), bool(neso)) or "overrides" in c or TABLE_RECORD not in c:
+    if got != (path, strategy, float(speed), bool(neso)) or OVERRIDES in c or TABLE_RECORD not in c:
         why = (
             "written by a sweep"
-            if "overrides" in c
+            if OVERRIDES in c
             else f"it holds {got}"
             if TABLE_RECORD in c
             else "it has no record of the table runner's reading and overrides"
@@ -195,3 +224,4 @@ def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bo
     else:
         _one_configuration(str(Path(root).resolve()))
     return res
+
