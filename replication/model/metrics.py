@@ -61,3 +61,13 @@ def interval_rms(t: np.ndarray, integral: np.ndarray, intervals) -> float:
             total += float(np.interp(b, t, integral) - np.interp(a, t, integral))
             length += b - a
     return math.sqrt(max(total, 0.0) / length) if length > 0 else math.nan
+
+
+def excursion(s: dict) -> dict:
+    """How far a run strayed (``s``: its recorded signals): the largest and the final position error [m],
+    the largest |v| [m/s], and the path's half extent R [m] (half the larger side of the reference's bounding
+    box: the circle's radius).  A run whose error ever exceeds R has left the path; its RMS then measures the
+    excursion, not tracking."""
+    e = np.hypot(s["e_x"], s["e_y"])
+    half = 0.5 * max(np.ptp(s["x_ref"]), np.ptp(s["y_ref"]))
+    return {"e_max": float(e.max()), "e_end": float(e[-1]), "v_peak": float(np.abs(s["v"]).max()), "path_R": half}

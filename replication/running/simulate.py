@@ -10,26 +10,32 @@ uses); a multirun job writes into ``<sweep dir>/<sweep subdir>`` (no timestamps,
 multirun a job that fails (bad config, diverged simulation) writes ``failed.json`` with the reason
 instead and the sweep goes on.  ``run(cfg)`` is pure: config in, SimResult out.
 
+A single run prints, beside its RMS, its peak |u|, |i| and |v| and warns (stderr) about what the RMS hides
+(run_report): the robot left the path, the voltages exceed the motors' supply, the disturbance window
+misses the run or is cut by its end.
+
 Exit status: 0 done, 1 a run diverged, 2 bad input (one line, Hydra's own errors included), 3 a sweep in
 which some jobs failed, 130 interrupted (Ctrl-C; every finished job keeps its files).
 """
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 from pathlib import Path
 
 import hydra
+import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from hydra.types import RunMode
 from omegaconf import DictConfig, open_dict
 
-from ..engine.keys import ENTRY_MEANING
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import SimResult
 from ..engine.simulation import SimulationDiverged, run_params
 from ..layout import CONF_DIR
+from ..model.metrics import disturbance_window, excursion
 from ..outputs import require_writable
 from .batch import compile_first
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
@@ -45,29 +51,86 @@ def run(cfg) -> SimResult:
     return run_params(params, label=str(cfg.get("run_name", "")))
 
 
+def window_of(params: RunParams) -> tuple[float, float, float, float]:
+    """(t1, t2) of the disturbance window in seconds as configured, and the part of it inside the run."""
+    d, T = params.disturbance, params.duration
+    a, b = disturbance_window(d, math.inf if d.window == "seconds" else T, when_off=True)
+    inside = disturbance_window(d, T, when_off=True)
+    return a, b, *inside
+
+
 def entry_note(params: RunParams) -> str:
-    """What disturbance.mean and variance are under the run's entry reading, when a user may not expect it."""
+    """What disturbance.mean and variance are under the run's entry reading, when a user may not expect it
+    (none when no disturbance reaches the run)."""
     d = params.disturbance
-    if not d.enabled or d.entry != "lumped":
+    *_, a, b = window_of(params)
+    if not d.enabled or d.entry != "lumped" or b <= a:
         return ""
     return (
-        f"note: disturbance.entry = lumped: f ~ N({d.mean:g}, {d.variance:g}) is {ENTRY_MEANING['lumped']} "
-        "(it enters through the voltages, u + B_m^-1 f); for a force on the robot set disturbance.entry=force "
-        f"({ENTRY_MEANING['force']})"
+        f"note: f ~ N({d.mean:g}, {d.variance:g}) in [{a:g}, {b:g}) s is added at the jerk level of (7) "
+        "[m/s^3, rad/s^3] (disturbance.entry=lumped); a force on the robot [N]: disturbance.entry=force"
     )
 
 
+def motor_supply() -> float:
+    """The robot's motor supply [V]: the Qbot 2's +-12 V, as the embedded setting declares it
+    (conf/reading/digital_1khz.yaml, sim.u_max)."""
+    from ..layout import option
+
+    return float(option("reading", "digital_1khz")["sim"]["u_max"])
+
+
+def run_report(res: SimResult, params: RunParams) -> tuple[str, list[str]]:
+    """What a single run says beyond its RMS: its peaks (|u| [V], |i| [A], |v| [m/s]) on one line, and a
+    warning for each thing a user would not see in the RMS: the robot left the path (its position error
+    exceeded the path's half extent), the voltages exceed the motors' supply, the disturbance window misses
+    the run (none applied) or is cut by its end."""
+    s = res.signals
+    u = float(max(np.abs(s["u_r"]).max(), np.abs(s["u_l"]).max()))
+    i = float(max(np.abs(s["i_r"]).max(), np.abs(s["i_l"]).max()))
+    ex = excursion(s)
+    peaks = f"peaks: |u| = {u:.4g} V, |i| = {i:.4g} A, |v| = {ex['v_peak']:.4g} m/s"
+    warn = []
+    if ex["e_max"] > ex["path_R"]:
+        warn.append(
+            f"the robot left the path: its position error reached {ex['e_max']:.3g} m, more than the path's half "
+            f"extent {ex['path_R']:.3g} m (RMS_xy measures the excursion, not tracking)"
+        )
+    supply = motor_supply()
+    if u > supply:
+        warn.append(
+            f"peak |u| = {u:.4g} V exceeds the motors' +-{supply:g} V supply: a robot could not apply it (slower "
+            f"gains, or sim.u_max={supply:g} to clip the voltages)"
+        )
+    d, T = params.disturbance, params.duration
+    a, b, a_in, b_in = window_of(params)
+    if d.enabled and b_in <= a_in:
+        warn.append(
+            f"the disturbance window [{a:g}, {b:g}) s lies outside the run (0 to {T:.4g} s): no disturbance was "
+            "applied (a longer run, sim.laps, or a window inside it)"
+        )
+    elif d.enabled and (a_in, b_in) != (a, b):
+        warn.append(
+            f"the run ends at {T:.4g} s, inside the disturbance window [{a:g}, {b:g}) s: only [{a_in:g}, "
+            f"{b_in:g}) was applied"
+        )
+    return peaks, warn
+
+
 @hydra.main(version_base="1.3", config_path=str(CONF_DIR), config_name="config")
-def job(cfg: DictConfig) -> None:
+def job(cfg: DictConfig) -> dict:
     """One job (a single run, or a job of the joblib/submitit launchers); hydra/launcher=batch runs the
-    same jobs through replication.sweep, which writes the same files."""
+    same jobs through replication.sweep, which writes the same files.  Returns the job's outcome
+    ({"status": "ok" | "failed" | "refused", "out", "error", "reason"}), from which the sweeper of Hydra's
+    own launchers sets the sweep's exit status (hydra_plugins/replication_launcher)."""
     hc = HydraConfig.get()
     out = Path(hc.runtime.output_dir)
     overrides = list(hc.overrides.task)  # what this job of a sweep changed
     single = hc.mode != RunMode.MULTIRUN
     if not single and is_table_cell(out):  # a job of Hydra's own launchers: the cell's file is left alone
-        print(f"error: {table_cell_message(out, overrides)}", file=sys.stderr, flush=True)
-        return
+        message = table_cell_message(out, overrides)
+        print(f"error: {message}", file=sys.stderr, flush=True)
+        return {"status": "refused", "out": str(out), "error": "TableCell", "reason": message}
     try:
         params = RunParams.from_cfg(cfg)
         if single:
@@ -80,14 +143,20 @@ def job(cfg: DictConfig) -> None:
             sys.exit(2 if isinstance(exc, ConfigError) else 1)
         write_failure(out, exc, overrides, swept_or_none(overrides, cfg))
         print(f"{cfg.get('run_name', '')}: FAILED ({type(exc).__name__}) {exc}")
-        return
+        return {"status": "failed", "out": str(out), "error": type(exc).__name__, "reason": str(exc)}
     path = write_result(out, res, overrides, swept_or_none(overrides, cfg))
     print(
         f"{cfg.run_name}: RMS_xy = {res.metrics['RMS_xy']:.5f} m, "
         f"RMS_theta = {res.metrics['RMS_theta']:.5f} rad -> {path}"
     )
-    if single and (note := entry_note(params)):
-        print(note)
+    if single:
+        peaks, warnings = run_report(res, params)
+        print(peaks)
+        if note := entry_note(params):
+            print(note)
+        for w in warnings:
+            print(f"warning: {w}", file=sys.stderr)
+    return {"status": "ok", "out": str(path.parent)}
 
 
 def precheck(argv: list[str]) -> None:

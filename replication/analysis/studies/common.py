@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ...engine.result import SimResult
-from ...model.metrics import settle_time
+from ...model.metrics import excursion, settle_time
 from ...paper import STRATEGIES
 from ...style import name
 from ..features import features, initial_period
@@ -68,15 +68,6 @@ def pt_features(res: SimResult) -> dict:
 
 def _scalar(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
-
-
-def excursion(s: dict) -> dict:
-    """How far a run strayed: the largest and the final position error [m], the largest |v| [m/s], and the
-    path's half extent R [m] (half the larger side of the reference's bounding box: the circle's radius).
-    A run whose error ever exceeds R has left the path; its RMS then measures the excursion, not tracking."""
-    e = np.hypot(s["e_x"], s["e_y"])
-    half = 0.5 * max(np.ptp(s["x_ref"]), np.ptp(s["y_ref"]))
-    return {"e_max": float(e.max()), "e_end": float(e[-1]), "v_peak": float(np.abs(s["v"]).max()), "path_R": half}
 
 
 def left_path(df: pd.DataFrame) -> pd.Series:
