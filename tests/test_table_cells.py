@@ -179,3 +179,48 @@ def test_the_rebuild_hint_names_the_stamp_of_a_stamped_run_folder(tmp_path):
     plain = tmp_path / "results" / "runs" / "cell"
     plain.mkdir(parents=True)
     assert rebuild_hint(plain / "result.npz") == REBUILD
+
+
+def _batch_main(capsys, *args: str) -> tuple[int, str, str]:
+    """batch.main in this process: (exit status, stdout, stderr)."""
+    from replication.running import batch
+
+    try:
+        code = batch.main(list(args))
+    except SystemExit as stop:
+        code = stop.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_the_table_runner_refuses_when_no_run_is_a_table_cell(tmp_path, capsys):
+    """``batch --experiment circle speed=0.7`` printed nothing, wrote nothing and exited 0."""
+    code, out, err = _batch_main(capsys, "--experiment", "circle", "speed=0.7", f"out_dir={tmp_path}")
+    assert code == 2 and len(err.strip().splitlines()) == 1, (code, err)
+    assert "none of the 18 runs" in err and "speed 0.7 m/s is none of the paper's on the circle" in err, err
+    assert not list(tmp_path.rglob("result.npz"))
+
+
+def test_the_table_runner_says_what_it_drops_and_why(tmp_path, capsys):
+    """``trajectory.speeds=[0.3,0.5,1.0]`` wrote 12 of the 18 runs without a word about the other 6."""
+    code, out, err = _batch_main(
+        capsys, "--experiment", "circle", "trajectory.speeds=[0.3,0.5,1.0]", "sim.laps=0.002", f"out_dir={tmp_path}"
+    )
+    assert code == 0, err
+    assert len(list(tmp_path.glob("*/result.npz"))) == 12
+    assert "6 of the 18 runs" in err and "speed 0.3 m/s is none of the paper's on the circle (0.25, 0.5, 1)" in err, err
+
+
+def test_the_default_cells_are_refused_when_conf_no_longer_makes_every_one(tmp_path, monkeypatch, capsys):
+    """An edit of a path's speeds in conf/: the default table cells the conf no longer makes were never
+    rewritten (make reran forever, Figure 4 read the stale ones).  Here the paper asks for a cell conf does
+    not make (a speed of 0.3 m/s on the circle), as after such an edit."""
+    from replication.running import batch
+
+    extra, cells = ("circle", "proposed", 0.3, True), batch.paper_cells()
+    monkeypatch.setattr(batch, "paper_cells", lambda: [*cells, extra])
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as stop:
+        batch.table_cells([], "circle")
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "1 cells of Tables 3-8 are not run" in err and "0.3 m/s" in err, err

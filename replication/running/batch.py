@@ -30,8 +30,11 @@ from ..engine.result import TABLE_RECORD, SimResult, table_root
 from ..engine.simulation import SimulationDiverged, compile_loop, run_params
 from ..layout import ROOT
 from ..outputs import require_writable
+from ..paper import PATHS as PAPER_PATHS
 from ..paper import STRATEGIES
-from .compose import compose_all, experiment_overrides, table_overrides
+from ..paper import cells as paper_cells
+from ..paper import speeds as paper_speeds
+from .compose import cell_key, compose_all, experiment_overrides
 from .errors import CONFIG_ERRORS, explained, one_line, refuse
 
 HEARTBEAT_S = 10.0  # a long batch or sweep says how far it is at least this often
@@ -219,12 +222,28 @@ def configuration_changes(overrides: list[str]) -> list[str]:
     return [o for o in overrides if o.split("=", 1)[0].lstrip("+~") != "out_dir"]
 
 
-def table_configs(overrides: list[str], experiment: str) -> list:
-    """The composed table runs of ``experiment`` with ``overrides``, refused in one line (exit 2) if they do
-    not compose, if overrides other than out_dir would write into the default reading's cells, or if the
-    overrides make two runs of one cell."""
+def _why_not_a_cell(cfg) -> str:
+    """Why a composed run is no cell of Tables 3-8: its controller, path, speed or NESO setting."""
+    path, strategy, speed, neso = cell_key(cfg)
+    if strategy not in STRATEGIES:
+        return f"controller {strategy} is none of the paper's ({', '.join(STRATEGIES)})"
+    if path not in PAPER_PATHS:
+        return f"trajectory {path} is none of the paper's ({', '.join(PAPER_PATHS)})"
+    if speed not in paper_speeds(path):
+        paper = ", ".join(f"{v:g}" for v in paper_speeds(path))
+        return f"speed {speed:g} m/s is none of the paper's on the {path} ({paper})"
+    return f"neso = {neso} is no table's"  # pragma: no cover  (the tables have both)
+
+
+def table_cells(overrides: list[str], experiment: str) -> list:
+    """The composed runs of ``experiment`` with ``overrides`` that are cells of Tables 3-8 (the experiment
+    runs every controller conf/ declares; the tables compare the paper's design only).  What is dropped is
+    said on stderr, one line per reason; refused (exit 2) if nothing is left, and, for the default reading's
+    table cells, if a cell of the experiment's paths is not among them (an edit of a path's speeds: make
+    would rerun forever, the figures reading stale cells)."""
     try:
-        cfgs = compose_all(table_overrides(overrides, experiment))
+        jobs = experiment_overrides(experiment, overrides)
+        cfgs = compose_all(jobs)
     except CONFIG_ERRORS as exc:
         try:
             jobs = experiment_overrides(experiment, overrides)
@@ -236,6 +255,39 @@ def table_configs(overrides: list[str], experiment: str) -> list:
             except CONFIG_ERRORS as err:
                 refuse(f"{explained(err, job)} (in the table run {' '.join(job)})")
         refuse(one_line(exc))
+    cells = set(paper_cells())
+    kept = [c for c in cfgs if cell_key(c) in cells]
+    dropped = Counter(_why_not_a_cell(c) for c in cfgs if cell_key(c) not in cells)
+    what = f"conf/experiment/{experiment}.yaml" + (f" with {' '.join(overrides)}" if overrides else "")
+    if not kept:
+        refuse(
+            f"none of the {len(cfgs)} runs of {what} is a cell of Tables 3-8 ({'; '.join(dropped)}): the table "
+            "runner runs the paper's cells only; run others with `python -m replication simulate -m ...`"
+        )
+    for why, n in dropped.items():
+        print(
+            f"[batch] {n} of the {len(cfgs)} runs of {what} are no cell of Tables 3-8, not run: {why}", file=sys.stderr
+        )
+    changes = configuration_changes(overrides)
+    default_root = {table_root().resolve(), (ROOT / table_root()).resolve()}
+    if not changes and any(Path(str(c.out_dir)).resolve() in default_root for c in kept):
+        paths = {cell_key(c)[0] for c in cfgs}
+        missing = sorted(set(c for c in cells if c[0] in paths) - {cell_key(c) for c in kept})
+        if missing:
+            path, strategy, speed, neso = missing[0]
+            refuse(
+                f"{len(missing)} cells of Tables 3-8 are not run by {what} (e.g. {path}, {strategy}, {speed:g} m/s, "
+                f"neso {neso}): conf/ no longer makes them (conf/trajectory/{path}.yaml speeds, or a controller "
+                "removed); restore it (git checkout conf/), or run an edited design with out_dir=<another folder>"
+            )
+    return kept
+
+
+def table_configs(overrides: list[str], experiment: str) -> list:
+    """The composed table runs of ``experiment`` with ``overrides`` (table_cells), refused in one line
+    (exit 2) if they do not compose, if overrides other than out_dir would write into the default reading's
+    cells, or if the overrides make two runs of one cell."""
+    cfgs = table_cells(overrides, experiment)
     changes = configuration_changes(overrides)
     cells = {table_root().resolve(), (ROOT / table_root()).resolve()}  # from here, and the repository's
     for out in sorted({str(c.out_dir) for c in cfgs}):
