@@ -221,6 +221,16 @@ lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject
 bench: $(VENV)/.installed ## Benchmark: per step against a plain numba port, 54 runs wall time, ratio against solve_ivp, each make stage's wall time
 	$(PY) -m $(M).bench
 
-clean: ## Remove everything `make all` makes (keeps .venv)
-	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build $(GENERATED_CONF) tables/digital_1khz
+# The outputs git tracks (the figures, tables, REPORT.md and best_fit.yaml of the last commit) are kept: a
+# newcomer's `make clean` must not leave a tree that differs from the commit (the next `make all` rewrites
+# them anyway); the untracked ones in their folders go.  Outside a git checkout they are all kept.
+COMMITTED_OUTPUTS := figures tables REPORT.md $(GENERATED_CONF)
+RESTORE := \`git checkout -- $(COMMITTED_OUTPUTS)\` restores the committed versions of any that a build changed
+clean: ## Remove what `make all` made (keeps .venv and the committed figures, tables, REPORT.md, best_fit.yaml)
+	rm -rf results .numba_cache .build
+	@if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then \
+	  git ls-files -z --others -- $(COMMITTED_OUTPUTS) | xargs -0 -r rm -f --; \
+	  find figures tables -depth -type d -empty -delete 2>/dev/null; \
+	  echo "[make] clean: kept the committed outputs ($(COMMITTED_OUTPUTS)); $(RESTORE)"; \
+	else echo "[make] clean: not a git checkout: kept $(COMMITTED_OUTPUTS) (they may be the committed outputs)"; fi
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +

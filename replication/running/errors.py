@@ -52,7 +52,14 @@ def one_line(exc: BaseException) -> str:
     cause = exc.__cause__
     if isinstance(cause, OmegaConfBaseException) and str(cause).strip():
         text += f" ({str(cause).strip().splitlines()[0]})"
+    for option, (made_by, file) in GENERATED.items():
+        if f"Could not find '{option}'" in text:
+            text += f"; {file} is written by `{made_by}`, and a clone has it committed: `git checkout -- {file}`"
     return text
+
+
+# config options that a make target writes (the Makefile's GENERATED_CONF): a missing one says how to get it
+GENERATED = {"reading/best_fit": ("make readings", "conf/reading/best_fit.yaml")}
 
 
 def unknown_key(exc: BaseException) -> str | None:
