@@ -187,3 +187,62 @@ def test_make_s_aggregation_refuses_a_job_the_study_did_not_make(tmp_path, forei
     msg = str(stop.value)
     assert "zz_foreign" in msg and named in msg and "make studies" in msg, (foreign, msg)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["eps"], (foreign, sorted(tmp_path.iterdir()))
+
+
+@pytest.fixture(scope="module")
+def eps_study(tmp_path_factory):
+    """make's eps study (15 jobs of one lap), swept in this process into a root of its own."""
+    from replication.running.simulate import main
+
+    root = tmp_path_factory.mktemp("ablations")
+    assert main(["-m", "+study=eps", f"hydra.sweep.dir={root / 'eps'}"]) == 0
+    return root
+
+
+def test_the_sweep_records_what_it_was_asked_for_and_aggregate_checks_it(eps_study, tmp_path, capsys):
+    """The record holds the study's 15 jobs and its parameters as conf/study/eps.yaml has them; the complete
+    folder aggregates; a folder that lacks two jobs (it aggregated 13 of 15 into the committed figure), one
+    swept from another definition, one without a record and one that does not exist are refused with one
+    line and exit 2, before anything is written."""
+    import json
+    import shutil
+
+    from replication.analysis.studies.aggregate import main, study_params
+
+    record = json.loads((eps_study / "eps" / "jobs.json").read_text())
+    assert len(record["jobs"]) == 15 and record["study"] == "eps" and record["params"] == study_params("eps")
+    assert {frozenset(j) for j in record["jobs"]} == {frozenset(j) for j in experiment_overrides("eps", group="study")}
+    args = ["--root", str(tmp_path), "--figures", str(tmp_path / "figures")]
+    shutil.copytree(eps_study / "eps", tmp_path / "eps")
+    assert main(["eps", *args]) == 0 and (tmp_path / "eps.csv").exists()
+    capsys.readouterr()
+
+    def refused(*said):
+        written = sorted(p.name for p in tmp_path.iterdir())
+        assert main(["eps", *args]) == 2
+        err = capsys.readouterr().err
+        assert len(err.strip().splitlines()) == 1 and all(s in err for s in said), (said, err)
+        assert sorted(p.name for p in tmp_path.iterdir()) == written
+
+    for job in sorted((tmp_path / "eps").iterdir())[:2]:
+        shutil.rmtree(job)
+    refused("not the whole study eps", "2 of the 15 jobs asked have no outcome", "make studies")
+    shutil.rmtree(tmp_path / "eps")
+    shutil.copytree(eps_study / "eps", tmp_path / "eps")
+    record["params"]["trajectory"] = "circle,eight"
+    (tmp_path / "eps" / "jobs.json").write_text(json.dumps(record))
+    refused("swept as the study eps", "conf/study/eps.yaml has it now")
+    (tmp_path / "eps" / "jobs.json").unlink()
+    refused("no sweep record")
+    shutil.rmtree(tmp_path / "eps")
+    refused("does not exist", "make studies")
+
+
+@pytest.mark.parametrize("study", studies())
+def test_a_study_s_recorded_parameters_are_its_file_s(study):
+    """What the sweeper records (the composed hydra.sweeper.params) reads as aggregate reads the file."""
+    from replication.analysis.studies.aggregate import study_params
+
+    cfg = compose_all([[f"+study={study}"]], return_hydra_config=True)[0]
+    recorded = {str(k): str(v) for k, v in dict(cfg.hydra.sweeper.params).items()}
+    assert recorded == study_params(study), study

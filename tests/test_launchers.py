@@ -5,6 +5,7 @@ failed.json while the rest of the sweep runs."""
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -74,3 +75,19 @@ def test_a_job_that_does_not_compose_fails_alone(tmp_path):
     assert len(df) == 4 and (df.status == "ok").sum() == 2, df[["job", "status"]]
     assert df[df.status == "failed"].job.str.contains("speed_level=5").all()
     assert "2 ok, 2 failed" in done.stdout, done.stdout[-500:]
+
+
+def test_the_joblib_launcher_says_when_a_job_failed_or_every_job_was_refused(tmp_path):
+    """It exited 0 when a job diverged, and when every job was refused (README: 3 and 2)."""
+    base = [sys.executable, "-m", "replication.running.simulate", "-m", "hydra/launcher=local"]
+    cmd = [*base, "+study=step", "sim.step=2e-3,1e-3", "controller=group1", "trajectory=circle", "sim.laps=0.02"]
+    done = subprocess.run([*cmd, f"hydra.sweep.dir={tmp_path / 'diverged'}"], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 3, (done.returncode, done.stderr[-2000:])
+    assert "1 ok, 1 failed" in done.stdout and "SimulationDiverged" in done.stdout, done.stdout[-1000:]
+    cell = tmp_path / "results" / "runs" / "circle_group1_v1.0_nesoFalse"
+    cmd = [*base, "seed=1,2", "controller=group1", "trajectory=circle", "speed_level=2", "neso=false"]
+    cmd += ["sim.laps=0.01", "hydra.sweep.dir=results/runs", f"hydra.sweep.subdir={cell.name}"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp_path, env=env)
+    assert done.returncode == 2, (done.returncode, done.stderr[-2000:])
+    assert "table cell" in done.stderr and not list((tmp_path / "results").rglob("result.npz")), done.stderr[-1000:]

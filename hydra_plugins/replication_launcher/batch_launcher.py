@@ -151,6 +151,35 @@ class ReplicationLauncher(Launcher):
 
 
 FAILED_JOBS_EXIT = 3  # exit status of a sweep in which some jobs failed (each has its failed.json)
+REFUSED_EXIT = 2  # exit status of a sweep whose every job was refused (bad input: nothing ran)
+
+
+def finish_returns(returns: Sequence[JobReturn], sweep_dir) -> None:
+    """The end of a sweep of Hydra's own launchers (joblib, submitit): the summary of its jobs, each job's
+    outcome its return value (replication/running/simulate.py job), and the exit status: 3 if a job
+    failed, 2 if every job was refused (a job folder that is a table cell's), 0 otherwise."""
+    from replication.running.sweep import Outcome, summary
+
+    outcomes, refused = [], 0
+    for r in returns:
+        got = r.return_value if isinstance(r.return_value, dict) else {}
+        status = got.get("status", "failed")
+        refused += status == "refused"
+        error = got.get("error", "" if status == "ok" else "NoOutcome")
+        outcomes.append(
+            Outcome(
+                Path(got.get("out", r.working_dir or "")),
+                status == "ok",
+                error,
+                got.get("reason", ""),
+                list(r.overrides or []),
+            )
+        )
+    print(summary(outcomes, sweep_dir), flush=True)
+    if outcomes and refused == len(outcomes):
+        raise SystemExit(REFUSED_EXIT)
+    if any(not o.ok for o in outcomes):
+        raise SystemExit(FAILED_JOBS_EXIT)
 
 
 def _finish(launcher: ReplicationLauncher, outcomes, sweep_dir) -> list[JobReturn]:

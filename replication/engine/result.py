@@ -225,3 +225,104 @@ def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bo
         _one_configuration(str(Path(root).resolve()))
     return res
 
+
+# ------------------------------------------------------------------ what a sweep asked for
+SWEEP_RECORD = "jobs.json"  # in a sweep's folder, beside Hydra's multirun.yaml: written before the first job
+
+
+def job_identity(overrides) -> frozenset[str]:
+    """A sweep job as its files record it: the set of its task overrides (Hydra's own ``hydra.*`` left out)."""
+    return frozenset(o for o in overrides if not str(o).startswith(("hydra.", "hydra/")))
+
+
+def write_sweep_record(folder: str | Path, jobs, arguments, study: str | None, params: dict | None) -> Path:
+    """``<folder>/jobs.json``: the overrides of every job of the sweep about to run (as each job records
+    them), the command line's overrides, and for a study its name and the sweep parameters it was run
+    with (as conf/study/<study>.yaml writes them), so that the readers can check a folder against what
+    was asked without parsing Hydra's grammar (aggregate, summarize)."""
+    from ..outputs import write_text
+
+    record = {
+        "arguments": list(arguments),
+        "study": study,
+        "params": None if params is None else {str(k): str(v) for k, v in params.items()},
+        "jobs": [sorted(job_identity(o)) for o in jobs],
+    }
+    return write_text(Path(folder) / SWEEP_RECORD, json.dumps(record, indent=0) + "\n")
+
+
+def recorded_overrides(job: Path) -> frozenset[str] | None:
+    """The overrides a job folder's outcome records (result.npz or failed.json); None if it has none (a job
+    that did not finish) or if they were not recorded (a table runner's cell)."""
+    if (job / "result.npz").exists():
+        try:
+            with np.load(job / "result.npz", allow_pickle=False) as z:
+                got = json.loads(str(z["__config__"])).get(OVERRIDES)
+        except UNREADABLE as exc:
+            raise UnreadableResult(job / "result.npz", exc, "rerun the sweep that wrote it") from None
+    elif (job / "failed.json").exists():
+        got = json.loads((job / "failed.json").read_text()).get(OVERRIDES)
+    else:
+        return None
+    return None if got is None else job_identity(got)
+
+
+@dataclass
+class Asked:
+    """A sweep folder against its record: how many jobs were asked, those without a folder (their
+    overrides), the folders no job of the record made (another sweep's, a single run's), and the folders of
+    asked jobs that have no outcome (did not finish)."""
+
+    record: dict
+    missing: list[list[str]]
+    foreign: list[str]
+    unfinished: list[str]
+
+    @property
+    def complete(self) -> bool:
+        return not (self.missing or self.foreign or self.unfinished)
+
+    def problems(self) -> list[str]:
+        """One sentence per way the folder differs from what was asked."""
+        n, out = len(self.record["jobs"]), []
+        if self.missing:
+            out.append(
+                f"{len(self.missing)} of the {n} jobs asked have no outcome here (e.g. {' '.join(self.missing[0])}): "
+                "the sweep stopped, or their folders were deleted"
+            )
+        if self.unfinished:
+            out.append(
+                f"{len(self.unfinished)} job folders have no result.npz or failed.json (e.g. {self.unfinished[0]})"
+            )
+        if self.foreign:
+            out.append(
+                f"{len(self.foreign)} folders are no job of the last sweep into this folder (e.g. "
+                f"{self.foreign[0]}): an earlier sweep or a single run wrote them"
+            )
+        return out
+
+
+def asked(folder: str | Path) -> Asked | None:
+    """The sweep folder ``folder`` checked against its SWEEP_RECORD; None if it has none (a sweep made
+    before the record existed, or by another sweeper)."""
+    folder = Path(folder)
+    try:
+        record = json.loads((folder / SWEEP_RECORD).read_text())
+    except FileNotFoundError:
+        return None
+    except ValueError as exc:
+        raise SystemExit(
+            f"error: {folder / SWEEP_RECORD} is not a sweep record ({exc}): delete it and rerun the sweep"
+        ) from None
+    want = {frozenset(j) for j in record["jobs"]}
+    found, foreign, unfinished = set(), [], []
+    for job in sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        got = recorded_overrides(job)
+        if got is None and not ((job / "result.npz").exists() or (job / "failed.json").exists()):
+            unfinished.append(job.name)
+        elif got in want:
+            found.add(got)
+        else:
+            foreign.append(job.name)
+    missing = [sorted(j) for j in want - found]
+    return Asked(record, sorted(missing), foreign, unfinished)
