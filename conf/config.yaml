@@ -51,8 +51,6 @@ hydra:
       Exit status: 0 done, 1 diverged, 2 bad input, 3 a sweep in which some jobs failed.
     template: |
       ${hydra.help.header}
-      == Configuration groups (group=option) ==
-      $APP_CONFIG_GROUPS
       ${parameters_help:}
 
       Every key is checked before any simulation; REPORT.md section 3 explains the D-... choices.

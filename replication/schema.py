@@ -207,26 +207,38 @@ def to_dict(obj) -> dict:
     return out
 
 
-def describe(cls, prefix: str) -> list[str]:
-    """One line per config key of block ``cls``: key, default, unit, allowed values (for --help)."""
+def allowed_text(cls, f: dataclasses.Field) -> str:
+    """What field ``f`` of block ``cls`` allows, in words (--help): its options, true or false, any text,
+    a list of n numbers and their range, or its range."""
+    d = _default(f)
+    rng: Range = f.metadata.get("range", Range())
+    opts = choices(cls, f.name)
+    if opts:
+        return f"one of {', '.join(opts)}"
+    if isinstance(d, bool):
+        return "true or false"
+    if isinstance(d, str):
+        return "any text"
+    words = rng.describe(f.name).removeprefix("must satisfy ").removeprefix("must be ")
+    if isinstance(d, tuple):
+        each = "" if words in ("a finite number", "a number") else f", each {words}"
+        return f"a list of {len(d)} numbers{each}"
+    return words
+
+
+def describe(cls, prefix: str, values: Mapping[str, Any] | None = None) -> list[str]:
+    """One line per config key of block ``cls``: key, value (``values``' if given: the composed config's,
+    else the field's default), unit, allowed values (for --help)."""
     lines = []
     for f in fields(cls):
         d = _default(f)
         if not f.init or dataclasses.is_dataclass(d):
             continue
-        rng: Range = f.metadata.get("range", Range())
-        opts = choices(cls, f.name)
-        allowed = (
-            f"one of {', '.join(opts)}"
-            if opts
-            else "true or false"
-            if isinstance(d, bool)
-            else rng.describe(f.name).removeprefix("must satisfy ").removeprefix("must be ")
-        )
+        v = (values or {}).get(f.name, d)
         unit = f.metadata.get("unit", "")
         lines.append(
-            f"  {_join(prefix, f.name):34s} {str(list(d) if isinstance(d, tuple) else d):18s} "
-            f"{('[' + unit + ']') if unit else '':12s} {allowed}"
+            f"  {_join(prefix, f.name):34s} {str(list(v) if isinstance(v, tuple) else v):18s} "
+            f"{('[' + unit + ']') if unit else '':12s} {allowed_text(cls, f)}"
         )
     return lines
 

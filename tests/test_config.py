@@ -4,6 +4,7 @@ the YAML defaults and the dataclass defaults agree; same config and seed give bi
 from __future__ import annotations
 
 import dataclasses
+import re
 from pathlib import Path
 
 import numpy as np
@@ -59,6 +60,9 @@ BAD = [
     ("trajectory.speeds=[]", "trajectory.speeds", "at least one speed"),
     ("disturbance.t1=0.6", "disturbance.t2", "window is empty"),
     ("sim.laps=1e-6", "sim.laps", "at least one record_dt"),
+    # the run's length has three makers: the message named sim.laps only (issue: "the wrong key is named")
+    ("sim.record_dt=100", "sim.record_dt", "1 laps of 31.42 s"),
+    ("trajectory.radius=1e-4", "sim.record_dt", "laps of 0.001257 s (the lap of this path: trajectory.*"),
     ("sim.laps=1e5", "sim.laps", "GB"),
     ("trajectory.initial_pose=[0,true,0]", "trajectory.initial_pose[1]", "must be a number"),
     ("trajectory.initial_pose=[0,abc,0]", "trajectory.initial_pose[1]", "must be a number"),
@@ -337,3 +341,21 @@ def test_command_filter_start_D_INIT(start):
     want = (s["v_c_raw"][0], s["omega_c_raw"][0]) if start == "command" else (0.0, 0.0)
     assert (s["v_c"][0], s["omega_c"][0]) == want, (start, s["v_c"][0], s["omega_c"][0], want)
     assert s["dv_c"][0] == s["domega_c"][0] == 0.0
+
+
+def test_help_shows_the_composed_values_and_only_the_groups_a_user_can_choose():
+    """--help showed a controller's laws' defaults (kx 10 for a controller whose YAML sets 14), "a finite
+    number" for a string key, and the groups law and path, which cannot be chosen."""
+    from replication.engine.keys import help_text
+    from replication.running.compose import _parameters_help, compose_all
+
+    mine = compose_all([["controller=group1", "controller.kinematic.kx=14", "trajectory.radius=3"]])[0]
+    text = help_text([mine], [mine])
+    assert re.search(r"controller\.kinematic\.kx +14(\.0)? ", text), text
+    assert re.search(r"trajectory\.radius +3(\.0)? ", text), text
+    out = _parameters_help()
+    groups = out[: out.index("== Parameters")]
+    assert not re.search(r"^\+?(law|path):", groups, re.M), groups
+    for g in ("controller", "trajectory", "reading", "+study", "+experiment", "+window"):
+        assert re.search(rf"^{re.escape(g)}: ", groups, re.M), (g, groups)
+    assert re.search(r"trajectory\.name +circle +any text", out), "a string key says what it allows"

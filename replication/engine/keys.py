@@ -48,31 +48,62 @@ def field_of(key: str, laws: tuple[str, str] = ("theorem1", "ptnftsmc"), path: s
     return {f.name: f for f in dataclasses.fields(cls)}.get(name) if cls else None
 
 
-def help_text(controller_laws: dict[str, tuple[str, str]], path_speeds: dict[str, list]) -> str:
-    """The config keys with their defaults (the dataclasses'), units and allowed values: the keys every run
-    has, the readings, then each path's and each controller's own keys under it (``controller_laws``:
-    controller -> (kinematic law, dynamic law); ``path_speeds``: path -> its speed levels)."""
+def groups_text() -> list[str]:
+    """The config groups a user can choose (the folders of conf/), those of conf/config.yaml's defaults as
+    ``group=option``, the others (added, not replaced) as ``+group=option``; the groups Hydra's own listing
+    adds (``law``, ``path``: the blocks' defaults, conf/controller and conf/trajectory use them) are not
+    choices."""
+    import yaml
+
+    from ..layout import CONF_DIR, options
+
+    defaults = yaml.safe_load((CONF_DIR / "config.yaml").read_text())["defaults"]
+    chosen = {next(iter(d)) for d in defaults if isinstance(d, dict)}
+    folders = sorted(p.name for p in CONF_DIR.iterdir() if p.is_dir() and p.name != "hydra" and options(p.name))
+    lines = ["== Configuration groups (group=option; +group=option for a group the defaults do not set) =="]
+    for g in sorted(folders, key=lambda g: (g not in chosen, g)):
+        lines.append(f"{'' if g in chosen else '+'}{g}: {', '.join(options(g))}")
+    return lines
+
+
+def help_text(controllers: list, paths: list) -> str:
+    """The config keys with their values without overrides, units and allowed values: the keys every run
+    has, the readings, then each path's and each controller's own keys under it.  ``controllers``: one
+    composed config per controller, ``paths``: one per path; the values are theirs (a controller's gains as
+    its YAML sets them, not its laws' defaults), the other blocks' those of the first controller's config."""
+    from omegaconf import OmegaConf
+
     from ..layout import option
     from ..schema import describe
 
-    lines = [
-        "== Parameters (key, default, unit, allowed) ==",
+    def plain(node) -> dict:
+        return OmegaConf.to_container(node, resolve=True)
+
+    top = plain(controllers[0])
+    lines = groups_text() + [
+        "",
+        "== Parameters (key, value without overrides, unit, allowed) ==",
         "Top level:",
         f"  {'speed_level':34s} {'1':18s} {'':12s} index into trajectory.speeds (the path's speed levels)",
         f"  {'out_dir':34s} {'results/runs':18s} {'':12s} the root folder of the run folders",
         f"  {'run_name':34s} {'<cell>':18s} {'':12s} the run's folder: <path>_<controller>_v<speed>_neso<on>",
     ]
-    lines += describe(RunParams, "")
+    lines += describe(RunParams, "", top)
     for f in dataclasses.fields(RunParams):
         if f.metadata.get("block"):
             lines.append(f"{f.name}:")
-            lines += describe(type(f.default_factory()), f.name) + BLOCK_NOTES.get(f.name, [])
+            lines += describe(type(f.default_factory()), f.name, top.get(f.name)) + BLOCK_NOTES.get(f.name, [])
     lines.append("reading (the paper's open choices: conf/reading/default.yaml; reading=literal, best_fit, ...):")
     lines += [f"  {'reading.' + k:34s} {str(v):18s}" for k, v in option("reading", "default").items()]
-    for name, speeds in path_speeds.items():
-        lines.append(f"trajectory={name} (trajectory.*; speed levels {speeds} m/s):")
-        lines += describe(PATHS[name][0], "trajectory") if name in PATHS else ["  (no path function registered)"]
-    for name, (kin, dyn) in controller_laws.items():
-        lines.append(f"controller={name} (laws {kin} + {dyn}: controller.kinematic.*, controller.dynamic.*):")
-        lines += describe(LAWS[kin], "controller.kinematic") + describe(LAWS[dyn], "controller.dynamic")
+    for cfg in paths:
+        t = plain(cfg.trajectory)
+        lines.append(f"trajectory={t['name']} (trajectory.*; speed levels {t['speeds']} m/s):")
+        known = t["name"] in PATHS
+        lines += describe(PATHS[t["name"]][0], "trajectory", t) if known else ["  (no path function registered)"]
+    for cfg in controllers:
+        c = plain(cfg.controller)
+        kin, dyn = c["kinematic"]["law"], c["dynamic"]["law"]
+        lines.append(f"controller={c['name']} (laws {kin} + {dyn}: controller.kinematic.*, controller.dynamic.*):")
+        lines += describe(LAWS[kin], "controller.kinematic", c["kinematic"])
+        lines += describe(LAWS[dyn], "controller.dynamic", c["dynamic"])
     return "\n".join(lines)

@@ -244,12 +244,13 @@ class RunParams:
         """Cross-block checks (run by build after each block checked itself)."""
         h = self.sim.step
         n_steps = round(self.duration / h)
-        require(
-            n_steps >= round(self.sim.record_dt / h),
-            "sim.laps",
-            self.sim.laps,
-            f"must give at least one record_dt of simulated time (one lap is {self.lap_time:.4g} s)",
-        )
+        if n_steps < round(self.sim.record_dt / h):  # three keys make the run's length: each is named
+            raise ConfigError(
+                f"config keys 'sim.laps' = {self.sim.laps!r} and 'sim.record_dt' = {self.sim.record_dt!r} are not "
+                f"allowed together: {self.sim.laps:g} laps of {self.lap_time:.4g} s (the lap of this path: "
+                f"trajectory.* and speed) are {self.duration:.4g} s, and a run must give at least one record_dt of "
+                "simulated time: a smaller sim.record_dt, more sim.laps or a longer lap"
+            )
         n_rec = n_steps // round(self.sim.record_dt / h) + 1
         size = n_rec * (len(STATE_NAMES) + len(OUT_NAMES)) * 8
         require(

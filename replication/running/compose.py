@@ -30,7 +30,6 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import DictConfig, OmegaConf, open_dict
 
 from ..layout import CONF_DIR, controllers, paths
-from ..layout import speeds as speeds_of
 from ..paper import cells as paper_cells
 
 
@@ -85,8 +84,9 @@ def controller_laws() -> dict[str, tuple[str, str]]:
 def _parameters_help() -> str:
     from ..engine.keys import help_text
 
-    speeds = {p: list(speeds_of(p)) for p in paths()}
-    return help_text(controller_laws(), speeds)
+    n = len(controllers())
+    cfgs = compose_all([[f"controller={c}"] for c in controllers()] + [[f"trajectory={p}"] for p in paths()])
+    return help_text(cfgs[:n], cfgs[n:])
 
 
 register_resolvers()
