@@ -5,6 +5,7 @@ Figures carry no timestamps, so a rebuild is byte-identical."""
 
 from __future__ import annotations
 
+import errno
 import os
 from collections.abc import Callable
 from pathlib import Path
@@ -20,10 +21,23 @@ def atomic_write(path: str | os.PathLike, write: Callable[[Path], None]) -> Path
     try:
         write(tmp)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         tmp.unlink(missing_ok=True)
+        if isinstance(exc, OSError) and exc.filename in (None, str(tmp)):  # a write through a handle names none
+            exc.filename = str(path)
         raise
     return path
+
+
+# what a failed write says (a full disk, a read-only tree, a quota): cannot_write gives it one line
+WRITE_ERRORS = (errno.ENOSPC, errno.EROFS, errno.EACCES, errno.EPERM, errno.EDQUOT, errno.EFBIG)
+
+
+def cannot_write(exc: BaseException, what: str = "free space or choose a writable folder, and rerun") -> str | None:
+    """``error: cannot write <file>: <reason>: <what to do>`` for a failed write, None for any other error."""
+    if not isinstance(exc, OSError) or exc.errno not in WRITE_ERRORS:
+        return None
+    return f"error: cannot write {exc.filename or 'a file'}: {exc.strerror or exc}: {what}"
 
 
 def require_writable(folder: str | os.PathLike, key: str = "out_dir") -> Path:
@@ -34,6 +48,11 @@ def require_writable(folder: str | os.PathLike, key: str = "out_dir") -> Path:
     if not str(folder).strip():
         raise ConfigError(f"config key '{key}' is empty: name a folder, e.g. {key}=results/mine")
     folder = Path(folder)
+    if folder.is_symlink() and not folder.exists():  # mkdir says only "File exists"
+        raise ConfigError(
+            f"config key '{key}' = '{folder}' is a symbolic link to {os.readlink(folder)}, which does not exist: "
+            "create that folder, or name another"
+        )
     try:
         folder.mkdir(parents=True, exist_ok=True)
         usable = folder.is_dir() and os.access(folder, os.W_OK)

@@ -120,6 +120,11 @@ class ReplicationLauncher(Launcher):
                 }
                 sub = str(cfg.hydra.sweep.subdir)
                 del cfg["hydra"]
+            if not (sweep_dir / sub).resolve().is_relative_to(sweep_dir.resolve()):  # this job fails, named
+                raise ConfigError(
+                    f"the job's folder {sweep_dir / sub} is outside hydra.sweep.dir = {sweep_dir} (hydra.sweep.subdir"
+                    f" = '{sub}'; run_name or the subdir climbs out with '..'): name a folder inside it"
+                )
             return sweep_dir / sub
 
         # Two jobs, one folder: stopped before the first job runs.  Folders named by override_dirname differ

@@ -124,6 +124,19 @@ def run_name(path: str, strategy: str, speed: float, neso: bool) -> str:
     return f"{path}_{strategy}_v{speed}_neso{neso}"
 
 
+def folder_name(name: str, key: str = "run_name") -> str:
+    """``name`` if it names one folder (the run's, inside out_dir), else ConfigError naming ``key``:
+    ``run_name=../x`` wrote outside out_dir."""
+    from ..schema import ConfigError
+
+    if not name.strip() or "/" in name or os.sep in name or name in (".", ".."):
+        raise ConfigError(
+            f"config key '{key}' = '{name}' is not allowed: must be one folder name (no '/', not '.' or '..'), the "
+            "run's folder inside out_dir"
+        )
+    return name
+
+
 def run_file(root: str | Path, path: str, strategy: str, speed: float, neso: bool) -> Path:
     return Path(root) / run_name(path, strategy, speed, neso) / "result.npz"
 

@@ -9,6 +9,7 @@ line style (style.py); the signals of a panel by grey level.
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -20,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from ..engine.result import SimResult  # noqa: E402
 from ..model.metrics import disturbance_window  # noqa: E402
 from ..model.state import UNITS  # noqa: E402
-from ..outputs import save_figure  # noqa: E402
+from ..outputs import cannot_write, save_figure  # noqa: E402
 from ..style import GREYS, INK, LINES, STYLE, WIDTH, WINDOW, plot  # noqa: E402
 
 
@@ -72,12 +73,32 @@ def main(argv: list[str] | None = None) -> int:
     f = Path(a.result)
     f = f / "result.npz" if f.is_dir() else f
     if not f.exists():
-        print(f"error: no result file at {f}", file=sys.stderr)
+        failed = f.parent / "failed.json"
+        if failed.exists():  # a job that failed: why, instead of "no result file"
+            why = json.loads(failed.read_text())
+            print(
+                f"error: {f.parent} holds no result: the run failed ({why.get('error')}: "
+                f"{' '.join(str(why.get('reason', '')).split())[:300]}); nothing to draw",
+                file=sys.stderr,
+            )
+        else:
+            print(f"error: no result file at {f} (a run folder or its result.npz)", file=sys.stderr)
         return 2
-    with plt.rc_context(STYLE):
-        fig = draw(SimResult.load(f))
-        out = save_figure(fig, a.out or f.parent / "run")
-        plt.close(fig)
+    try:
+        with plt.rc_context(STYLE):
+            fig = draw(SimResult.load(f))
+            out = save_figure(fig, a.out or f.parent / "run")
+            plt.close(fig)
+    except SystemExit as exc:  # a result file that cannot be read: one line
+        if not isinstance(exc.code, str):
+            raise
+        print(exc.code, file=sys.stderr)
+        return 2
+    except OSError as exc:
+        if (message := cannot_write(exc, "use --out in a writable folder")) is None:
+            raise
+        print(message, file=sys.stderr)
+        return 2
     print(" ".join(str(p) for p in out))
     return 0
 

@@ -33,7 +33,7 @@ import pandas as pd  # noqa: E402
 from ..analysis.studies.common import collect  # noqa: E402
 from ..analysis.studies.plotting import METRIC_LABEL, axis_label, default_of, failure_strip, grid  # noqa: E402
 from ..engine.result import asked, recorded_overrides  # noqa: E402
-from ..outputs import save_figure, write_text  # noqa: E402
+from ..outputs import cannot_write, save_figure, write_text  # noqa: E402
 from ..paper import STRATEGIES  # noqa: E402
 from ..style import DEFAULT, FACTOR_MARKERS, INK, LINES, STYLE, top_legend  # noqa: E402
 from ..style import plot as line  # noqa: E402
@@ -167,10 +167,9 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         raise
     except OSError as exc:  # a folder that cannot be written (read-only, disk full)
-        print(
-            f"error: cannot write {exc.filename}: {exc.strerror}: use --csv and --out in a writable folder",
-            file=sys.stderr,
-        )
+        if (message := cannot_write(exc, "use --csv and --out in a writable folder")) is None:
+            raise
+        print(message, file=sys.stderr)
         return 2
 
 

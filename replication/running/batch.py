@@ -26,10 +26,10 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 from ..engine.params import ConfigError, RunParams
-from ..engine.result import TABLE_RECORD, SimResult, table_root
+from ..engine.result import TABLE_RECORD, SimResult, folder_name, table_root
 from ..engine.simulation import SimulationDiverged, compile_loop, run_params
 from ..layout import ROOT
-from ..outputs import require_writable
+from ..outputs import cannot_write, require_writable
 from ..paper import PATHS as PAPER_PATHS
 from ..paper import STRATEGIES
 from ..paper import cells as paper_cells
@@ -289,6 +289,11 @@ def table_configs(overrides: list[str], experiment: str) -> list:
     cells, or if the overrides make two runs of one cell."""
     cfgs = table_cells(overrides, experiment)
     changes = configuration_changes(overrides)
+    try:
+        for c in cfgs:
+            folder_name(str(c.run_name))
+    except ConfigError as exc:
+        refuse(str(exc))
     cells = {table_root().resolve(), (ROOT / table_root()).resolve()}  # from here, and the repository's
     for out in sorted({str(c.out_dir) for c in cfgs}):
         if changes and Path(out).resolve() in cells:
@@ -340,6 +345,11 @@ def main(argv: list[str] | None = None) -> int:
     except (ConfigError, SimulationDiverged) as exc:  # every config is validated before the first run
         print(f"error: {exc}", file=sys.stderr)
         return 2 if isinstance(exc, ConfigError) else 1
+    except OSError as exc:  # a full disk, a read-only out_dir: the cells written so far are complete
+        if (message := cannot_write(exc, "free space or choose a writable out_dir, and rerun")) is None:
+            raise
+        print(message, file=sys.stderr)
+        return 2
     return 0
 
 

@@ -32,17 +32,18 @@ from hydra.types import RunMode
 from omegaconf import DictConfig, open_dict
 
 from ..engine.params import ConfigError, RunParams
-from ..engine.result import SimResult
+from ..engine.result import SimResult, folder_name
 from ..engine.simulation import SimulationDiverged, run_params
 from ..layout import CONF_DIR
 from ..model.metrics import disturbance_window, excursion
-from ..outputs import require_writable
+from ..outputs import cannot_write, require_writable
 from .batch import compile_first
 from .compose import register_resolvers  # noqa: F401  (the YAML's resolvers, also in launcher workers)
-from .errors import CONFIG_ERRORS, deleted, explained, first_job, refuse
+from .errors import BAD_INPUT, CONFIG_ERRORS, deleted, explained, first_job, refuse
 from .sweep import is_table_cell, swept_or_none, table_cell_message, write_failure, write_result
 
 INTERRUPTED = 130  # the shell's status of a process ended by Ctrl-C
+WRITE_HELP = "free space or choose a writable folder, and rerun (each job's files are replaced as it finishes)"
 
 
 def run(cfg) -> SimResult:
@@ -144,7 +145,15 @@ def job(cfg: DictConfig) -> dict:
         write_failure(out, exc, overrides, swept_or_none(overrides, cfg))
         print(f"{cfg.get('run_name', '')}: FAILED ({type(exc).__name__}) {exc}")
         return {"status": "failed", "out": str(out), "error": type(exc).__name__, "reason": str(exc)}
-    path = write_result(out, res, overrides, swept_or_none(overrides, cfg))
+    try:
+        path = write_result(out, res, overrides, swept_or_none(overrides, cfg))
+    except OSError as exc:  # inside Hydra's job runner, which would print the job's overrides and a traceback
+        if (message := cannot_write(exc, WRITE_HELP)) is None:
+            raise
+        print(message, file=sys.stderr, flush=True)
+        if single:
+            sys.exit(BAD_INPUT)
+        return {"status": "failed", "out": str(out), "error": type(exc).__name__, "reason": message}
     print(
         f"{cfg.run_name}: RMS_xy = {res.metrics['RMS_xy']:.5f} m, "
         f"RMS_theta = {res.metrics['RMS_theta']:.5f} rad -> {path}"
@@ -181,6 +190,7 @@ def precheck(argv: list[str]) -> None:
         with open_dict(cfg):
             del cfg["hydra"]
         RunParams.from_cfg(cfg)
+        folder_name(str(cfg.run_name))
         out_dir = str(cfg.get("out_dir") or "")
         require_writable(out_dir)
         if Path(run_dir or ".") != Path(out_dir):
@@ -207,6 +217,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("interrupted: every job that finished has its files; rerun to complete", file=sys.stderr)
         return INTERRUPTED
+    except OSError as exc:  # a full disk, a read-only folder: the jobs that finished keep their files
+        if (message := cannot_write(exc, WRITE_HELP)) is None:
+            raise
+        print(message, file=sys.stderr, flush=True)
+        return BAD_INPUT
     return 0
 
 

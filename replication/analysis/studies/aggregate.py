@@ -29,7 +29,7 @@ import pandas as pd  # noqa: E402
 
 from ...engine.result import asked  # noqa: E402
 from ...layout import option, studies  # noqa: E402
-from ...outputs import save_figure, write_text  # noqa: E402
+from ...outputs import cannot_write, save_figure, write_text  # noqa: E402
 from ...style import STYLE  # noqa: E402
 from . import summarizer  # noqa: E402
 from .common import FAILED_SHOWN, check_jobs, collect  # noqa: E402
@@ -113,7 +113,9 @@ def main(argv: list[str] | None = None) -> int:
         print(exc.code, file=sys.stderr)
         return 2
     except OSError as exc:  # a tree that cannot be written (read-only, disk full)
-        print(f"error: cannot write {exc.filename}: {exc.strerror}", file=sys.stderr)
+        if (message := cannot_write(exc, "use --root and --figures in a writable folder")) is None:
+            raise
+        print(message, file=sys.stderr)
         return 2
 
 
