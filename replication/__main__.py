@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ast
 import importlib
+import re
 import sys
 
 from .imports import PKG, module_file, modules
@@ -31,14 +32,24 @@ def commands() -> dict[str, str]:
     return out
 
 
+def summary(doc: str) -> str:
+    """The first sentence of a docstring's first paragraph, whatever its line breaks (a description cut at
+    the end of the docstring's first line stopped mid-sentence)."""
+    first = " ".join(doc.split("\n\n")[0].split())
+    m = re.match(r"(.+?[.!?])(\s|$)", first)
+    return m.group(1) if m else first
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     found = commands()
     if not argv or argv[0] not in found:
         print("usage: python -m replication <command> [arguments]; commands:", file=sys.stderr)
         for name, m in sorted(found.items()):
-            doc = (ast.get_docstring(ast.parse(module_file(m).read_text())) or "").splitlines()
-            print(f"  {name:16s} {doc[0] if doc else ''}", file=sys.stderr)
+            print(
+                f"  {name:16s} {summary(ast.get_docstring(ast.parse(module_file(m).read_text())) or '')}",
+                file=sys.stderr,
+            )
         return 0 if not argv else 2
     module = importlib.import_module(f"{PKG.name}.{found[argv[0]]}")
     sys.argv = [f"{PKG.name} {argv[0]}", *argv[1:]]

@@ -223,3 +223,18 @@ def test_ctrl_c_stops_a_sweep_of_100000_jobs_within_seconds_and_memory_stays_fla
     assert not list(tmp_path.rglob("*.tmp"))
     for f in list(tmp_path.glob("*/result.npz"))[:20]:
         assert np.load(f)["t"].size > 0
+
+
+def test_the_command_list_gives_each_command_s_first_sentence_whole():
+    """`python -m replication` cut each description at the end of its docstring's first line, mid-sentence."""
+    import ast
+
+    from replication.__main__ import commands, summary
+    from replication.imports import module_file
+
+    for name, m in commands().items():
+        doc = ast.get_docstring(ast.parse(module_file(m).read_text())) or ""
+        first = doc.split("\n\n")[0]
+        said = summary(doc)
+        assert said and said[-1] in ".!?:" and " ".join(first.split()).startswith(said), (name, said)
+    assert summary("Tabulate a sweep: one\nline and more. Then the rest.") == "Tabulate a sweep: one line and more."

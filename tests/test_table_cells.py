@@ -209,6 +209,10 @@ def test_the_table_runner_says_what_it_drops_and_why(tmp_path, capsys):
     assert code == 0, err
     assert len(list(tmp_path.glob("*/result.npz"))) == 12
     assert "6 of the 18 runs" in err and "speed 0.3 m/s is none of the paper's on the circle (0.25, 0.5, 1)" in err, err
+    import re
+
+    lines = out.splitlines()  # one line per cell, whole: two threads' print()s glued theirs together
+    assert len(lines) == 12 and all(re.fullmatch(r"\S+ +RMS_xy = [\d.]+  RMS_theta = [\d.]+", x) for x in lines), out
 
 
 def test_the_default_cells_are_refused_when_conf_no_longer_makes_every_one(tmp_path, monkeypatch, capsys):

@@ -333,12 +333,16 @@ def main(argv: list[str] | None = None) -> int:
         refuse(f"--workers = {a.workers} is not allowed: must be an integer >= 1")
     cfgs = table_configs(a.overrides, a.experiment)
     changes = configuration_changes(a.overrides)
+    said = threading.Lock()
 
     def save(i, res):
         cfg = cfgs[i]
         res.config[TABLE_RECORD] = {"reading": OmegaConf.to_container(cfg.reading, resolve=True), "overrides": changes}
         res.save(Path(cfg.out_dir) / cfg.run_name / "result.npz")
-        print(f"{cfg.run_name:40s} RMS_xy = {res.metrics['RMS_xy']:.5f}  RMS_theta = {res.metrics['RMS_theta']:.5f}")
+        line = f"{cfg.run_name:40s} RMS_xy = {res.metrics['RMS_xy']:.5f}  RMS_theta = {res.metrics['RMS_theta']:.5f}\n"
+        with said:  # one write per line: print() from two threads glued their lines together in make's log
+            sys.stdout.write(line)
+            sys.stdout.flush()
 
     try:
         run_many(cfgs, a.workers, on_result=save)
