@@ -250,12 +250,16 @@ class RunParams:
         """Cross-block checks (run by build after each block checked itself)."""
         h = self.sim.step
         n_steps = round(self.duration / h)
-        length = ("sim.stop_time", self.sim.stop_time) if self.sim.stop_time > 0 else ("sim.laps", self.sim.laps)
-        require(
-            n_steps >= round(self.sim.record_dt / h),
-            *length,
-            f"must give at least one record_dt of simulated time (one lap is {self.lap_time:.4g} s)",
-        )
+        if n_steps < round(self.sim.record_dt / h):  # the keys that make the run's length: each is named
+            length = (
+                f"'sim.stop_time' = {self.sim.stop_time!r}" if self.sim.stop_time > 0 else f"'sim.laps' = {self.sim.laps!r}"
+            )
+            raise ConfigError(
+                f"config keys {length} and 'sim.record_dt' = {self.sim.record_dt!r} are not allowed together: "
+                f"the run is {self.duration:.4g} s (one lap of this path, trajectory.* and speed, is "
+                f"{self.lap_time:.4g} s), and a run must give at least one record_dt of simulated time: a smaller "
+                "sim.record_dt, a longer run or a longer lap"
+            )
         require(
             self.rms.start + self.sim.record_dt <= self.duration,
             "rms.start",

@@ -1,18 +1,24 @@
 """The one result type: recorded signals, metrics, and the resolved config that produced them; and the
 files of the table runner (one per cell of Tables 3-8), found by cell and checked on loading.
 
-Saved as a single ``.npz`` (signals as arrays, metrics and config as JSON), written to a temporary name
-and renamed, so an interrupted run never leaves a file that looks complete.  In the spirit of
-python-control's ``TimeResponseData``: named signals with units (state.py), ``params`` (the validated
+Saved as a single ``.npz`` (signals as arrays, metrics, config and provenance as JSON), written to a
+temporary name and renamed, so an interrupted run never leaves a file that looks complete.  In the spirit
+of python-control's ``TimeResponseData``: named signals with units (state.py), ``params`` (the validated
 RunParams of the run) and ``to_pandas()``.
+
+The config is the run's parameters plus what the writers record beside them (RECORDS: the table runner's
+reading and overrides, a sweep job's overrides and swept values).  The provenance (the package's source
+hash and the Python, numpy and numba versions) has no date: the same sources in the same environment
+write the same bytes.
 """
 
 from __future__ import annotations
 
 import json
 import os
+import platform
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cache, cached_property
 from pathlib import Path
 
@@ -21,23 +27,45 @@ import numpy as np
 from ..model.state import UNITS
 
 UNREADABLE = (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile)  # a truncated or foreign file
+PROVENANCE = "__provenance__"  # the file's entry of what wrote it (provenance())
+TABLE_RECORD = "table"  # config key of a table cell's record: {"reading": {...}, "overrides": [...]}
+OVERRIDES, SWEPT = "overrides", "swept"  # config keys of a sweep job's record (running/sweep.py write_result)
+RECORDS = (TABLE_RECORD, OVERRIDES, SWEPT)  # what the writers add to a run's parameters in its config
+
+
+@cache
+def provenance() -> dict[str, str]:
+    """What wrote a result file: the package's source hash (replication.source_hash) and the versions of
+    Python, numpy and numba (numba's from its metadata: a reader of results does not import it)."""
+    from importlib.metadata import version
+
+    from .. import source_hash
+
+    return {
+        "source": source_hash(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "numba": version("numba"),
+    }
 
 
 @dataclass
 class SimResult:
     signals: dict[str, np.ndarray]  # "t" [s] plus every state and output signal, sampled at record_dt
     metrics: dict[str, float]  # RMS_xy [m], RMS_theta [rad], T_sim [s], steps
-    config: dict  # the resolved parameters (RunParams.as_dict())
+    config: dict  # the resolved parameters (RunParams.as_dict()) and the writers' RECORDS
+    provenance: dict = field(default_factory=dict)  # of a loaded file: what wrote it (empty in older files)
 
     def __getitem__(self, name: str) -> np.ndarray:
         return self.signals[name]
 
     @cached_property
     def params(self):
-        """The run's validated RunParams, rebuilt from the stored config."""
+        """The run's validated RunParams, rebuilt from the stored config (the writers' RECORDS left out)."""
         import importlib  # by name: readers of result files never load the parameter classes (and numba)
 
-        return importlib.import_module(".params", __package__).RunParams.from_cfg(self.config)
+        run = {k: v for k, v in self.config.items() if k not in RECORDS}
+        return importlib.import_module(".params", __package__).RunParams.from_cfg(run)
 
     def to_pandas(self):
         """The signals as a DataFrame indexed by t [s]; ``df.attrs["units"]`` maps each column to its unit."""
@@ -51,7 +79,7 @@ class SimResult:
         return df
 
     def save(self, path: str | os.PathLike) -> Path:
-        """Write the .npz atomically (outputs.atomic_write)."""
+        """Write the .npz atomically (outputs.atomic_write), with this process's provenance()."""
         from ..outputs import atomic_write
 
         def write(tmp: Path) -> None:
@@ -60,6 +88,7 @@ class SimResult:
                     fh,
                     __metrics__=json.dumps(self.metrics, sort_keys=True),
                     __config__=json.dumps(self.config, sort_keys=True),
+                    **{PROVENANCE: json.dumps(provenance(), sort_keys=True)},
                     **self.signals,
                 )
 
@@ -72,7 +101,8 @@ class SimResult:
         try:
             with np.load(path, allow_pickle=False) as z:
                 signals = {k: z[k] for k in z.files if not k.startswith("__")}
-                return cls(signals, json.loads(str(z["__metrics__"])), json.loads(str(z["__config__"])))
+                made = json.loads(str(z[PROVENANCE])) if PROVENANCE in z.files else {}
+                return cls(signals, json.loads(str(z["__metrics__"])), json.loads(str(z["__config__"])), made)
         except FileNotFoundError:
             raise
         except UNREADABLE as exc:
@@ -94,11 +124,23 @@ def run_name(path: str, strategy: str, speed: float, neso: bool) -> str:
     return f"{path}_{strategy}_v{speed}_neso{neso}"
 
 
+def folder_name(name: str, key: str = "run_name") -> str:
+    """``name`` if it names one folder (the run's, inside out_dir), else ConfigError naming ``key``:
+    ``run_name=../x`` wrote outside out_dir."""
+    from ..schema import ConfigError
+
+    if not name.strip() or "/" in name or os.sep in name or name in (".", ".."):
+        raise ConfigError(
+            f"config key '{key}' = '{name}' is not allowed: must be one folder name (no '/', not '.' or '..'), the "
+            "run's folder inside out_dir"
+        )
+    return name
+
+
 def run_file(root: str | Path, path: str, strategy: str, speed: float, neso: bool) -> Path:
     return Path(root) / run_name(path, strategy, speed, neso) / "result.npz"
 
 
-TABLE_RECORD = "table"  # config key of a table cell's record: {"reading": {...}, "overrides": [...]}
 REBUILD = "run `make results` (or the `python -m replication batch` command that wrote its folder)"
 
 
@@ -173,10 +215,10 @@ def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bo
     res = SimResult.load(f, rebuild=rebuild_hint(f))
     c = res.config
     got = (c["trajectory"]["name"], c["controller"]["name"], float(c["speed"]), bool(c["neso"]))
-    if got != (path, strategy, float(speed), bool(neso)) or "overrides" in c or TABLE_RECORD not in c:
+    if got != (path, strategy, float(speed), bool(neso)) or OVERRIDES in c or TABLE_RECORD not in c:
         why = (
             "written by a sweep"
-            if "overrides" in c
+            if OVERRIDES in c
             else f"it holds {got}"
             if TABLE_RECORD in c
             else "it has no record of the table runner's reading and overrides"
@@ -195,3 +237,105 @@ def load_cell(root: str | Path, path: str, strategy: str, speed: float, neso: bo
     else:
         _one_configuration(str(Path(root).resolve()))
     return res
+
+
+# ------------------------------------------------------------------ what a sweep asked for
+SWEEP_RECORD = "jobs.json"  # in a sweep's folder, beside Hydra's multirun.yaml: written before the first job
+
+
+def job_identity(overrides) -> frozenset[str]:
+    """A sweep job as its files record it: the set of its task overrides (Hydra's own ``hydra.*`` left out)."""
+    return frozenset(o for o in overrides if not str(o).startswith(("hydra.", "hydra/")))
+
+
+def write_sweep_record(folder: str | Path, jobs, arguments, study: str | None, params: dict | None) -> Path:
+    """``<folder>/jobs.json``: the overrides of every job of the sweep about to run (as each job records
+    them), the command line's overrides, and for a study its name and the sweep parameters it was run
+    with (as conf/study/<study>.yaml writes them), so that the readers can check a folder against what
+    was asked without parsing Hydra's grammar (aggregate, summarize)."""
+    from ..outputs import write_text
+
+    record = {
+        "arguments": list(arguments),
+        "study": study,
+        "params": None if params is None else {str(k): str(v) for k, v in params.items()},
+        "jobs": [sorted(job_identity(o)) for o in jobs],
+    }
+    return write_text(Path(folder) / SWEEP_RECORD, json.dumps(record, indent=0) + "\n")
+
+
+def recorded_overrides(job: Path) -> frozenset[str] | None:
+    """The overrides a job folder's outcome records (result.npz or failed.json); None if it has none (a job
+    that did not finish) or if they were not recorded (a table runner's cell)."""
+    if (job / "result.npz").exists():
+        try:
+            with np.load(job / "result.npz", allow_pickle=False) as z:
+                got = json.loads(str(z["__config__"])).get(OVERRIDES)
+        except UNREADABLE as exc:
+            raise UnreadableResult(job / "result.npz", exc, "rerun the sweep that wrote it") from None
+    elif (job / "failed.json").exists():
+        got = json.loads((job / "failed.json").read_text()).get(OVERRIDES)
+    else:
+        return None
+    return None if got is None else job_identity(got)
+
+
+@dataclass
+class Asked:
+    """A sweep folder against its record: how many jobs were asked, those without a folder (their
+    overrides), the folders no job of the record made (another sweep's, a single run's), and the folders of
+    asked jobs that have no outcome (did not finish)."""
+
+    record: dict
+    missing: list[list[str]]
+    foreign: list[str]
+    unfinished: list[str]
+
+    @property
+    def complete(self) -> bool:
+        return not (self.missing or self.foreign or self.unfinished)
+
+    def problems(self) -> list[str]:
+        """One sentence per way the folder differs from what was asked."""
+        n, out = len(self.record["jobs"]), []
+        if self.missing:
+            out.append(
+                f"{len(self.missing)} of the {n} jobs asked have no outcome here (e.g. {' '.join(self.missing[0])}): "
+                "the sweep stopped, or their folders were deleted"
+            )
+        if self.unfinished:
+            out.append(
+                f"{len(self.unfinished)} job folders have no result.npz or failed.json (e.g. {self.unfinished[0]})"
+            )
+        if self.foreign:
+            out.append(
+                f"{len(self.foreign)} folders are no job of the last sweep into this folder (e.g. "
+                f"{self.foreign[0]}): an earlier sweep or a single run wrote them"
+            )
+        return out
+
+
+def asked(folder: str | Path) -> Asked | None:
+    """The sweep folder ``folder`` checked against its SWEEP_RECORD; None if it has none (a sweep made
+    before the record existed, or by another sweeper)."""
+    folder = Path(folder)
+    try:
+        record = json.loads((folder / SWEEP_RECORD).read_text())
+    except FileNotFoundError:
+        return None
+    except ValueError as exc:
+        raise SystemExit(
+            f"error: {folder / SWEEP_RECORD} is not a sweep record ({exc}): delete it and rerun the sweep"
+        ) from None
+    want = {frozenset(j) for j in record["jobs"]}
+    found, foreign, unfinished = set(), [], []
+    for job in sorted(p for p in folder.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        got = recorded_overrides(job)
+        if got is None and not ((job / "result.npz").exists() or (job / "failed.json").exists()):
+            unfinished.append(job.name)
+        elif got in want:
+            found.add(got)
+        else:
+            foreign.append(job.name)
+    missing = [sorted(j) for j in want - found]
+    return Asked(record, sorted(missing), foreign, unfinished)
