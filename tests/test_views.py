@@ -42,3 +42,26 @@ def test_a_pointer_indexes_the_array(i):
     expect[i] = 7.25
     assert _through_pointer(a, i, 7.25) == 7.25 + expect[0], f"index {i}"
     np.testing.assert_array_equal(a, expect, err_msg=f"a write through the pointer at {i} is not in the array")
+
+
+@nb.njit
+def _read_through_pointer(a, i):
+    return pointer(a)[i]
+
+
+def test_a_pointer_is_refused_for_a_strided_view():
+    """A column of a C array has a stride of a whole row: a pointer to it would read the row's neighbours
+    (p[1] of the column [1, 4, 7] read 2.0, the element after 1.0 in memory, not 4.0).  numba types such a
+    view with layout "A", and pointer() refuses it at compile time, naming the layout (every array of the
+    loops is C-contiguous: the other tests of the engine run through it)."""
+    a = np.arange(1.0, 10.0).reshape(3, 3)
+    column = a[:, 0]
+    assert column[1] == 4.0 and not column.flags.c_contiguous
+    with pytest.raises(
+        nb.core.errors.TypingError, match=r"pointer\(\) needs a C-contiguous array, got array\(float64, 1d, A\)"
+    ):
+        _read_through_pointer(column, 1)
+    every_other = np.arange(1.0, 10.0)[::2]
+    with pytest.raises(nb.core.errors.TypingError, match="needs a C-contiguous array"):
+        _read_through_pointer(every_other, 1)
+    assert _read_through_pointer(np.ascontiguousarray(column), 1) == 4.0  # the way the message names

@@ -36,8 +36,20 @@ def borrowed(typingctx, arr):
 @intrinsic
 def pointer(typingctx, arr):
     """The data pointer of a C-contiguous array, for a function that only indexes it (x[i], x[i] = v): a
-    pointer argument has no reference count to take or drop at all.  Only while the array is alive."""
+    pointer argument has no reference count to take or drop at all.  Only while the array is alive.
+
+    A pointer has no strides: p[i] is the i-th element of the memory from the array's first element on,
+    which is the array's i-th element only if the array is contiguous.  So only arrays numba knows to be
+    C-contiguous (layout "C") are accepted, at compile time; a column or a strided slice (layout "A")
+    would read its neighbours' data, and is refused."""
     from numba.core import types
+    from numba.core.errors import TypingError
+
+    if not isinstance(arr, types.Array) or arr.layout != "C":
+        raise TypingError(
+            f"pointer() needs a C-contiguous array, got {arr} (a strided view has no data pointer to index: "
+            "pass np.ascontiguousarray(...) or the array itself)"
+        )
 
     def codegen(context, builder, signature, args):
         return context.make_array(signature.args[0])(context, builder, args[0]).data
