@@ -5,7 +5,6 @@ resolved configs are identical, and what Hydra rejects is rejected with Hydra's 
 from __future__ import annotations
 
 import pytest
-from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 from replication.layout import studies
@@ -51,11 +50,39 @@ def test_fast_compose_equals_hydra(overrides):
 
 
 @pytest.mark.parametrize(
-    "bad", [["controler.dynamic.q1=0.5"], ["+seed=3"], ["~not_there"], ["seed=1,2"], ["controller=pid"]]
+    "bad",
+    [
+        ["controler.dynamic.q1=0.5"],
+        ["+seed=3"],
+        ["~not_there"],
+        ["~seed=4"],  # seed is 0
+        ["seed=1,2"],
+        ["controller=pid"],
+        ["controller.dynamic.q1=[1,2"],
+        ["sim@x=1"],
+        ["+sim.step={a: 1}", "sim.step.b=2"],
+    ],
 )
 def test_fast_compose_rejects_what_hydra_rejects(bad):
+    """The same exception type and the same message as Hydra's compose (the one line the CLI prints)."""
     with pytest.raises(Exception) as want:
         hydra_compose(bad)
-    with pytest.raises(type(want.value)):
+    with pytest.raises(type(want.value)) as got:
         Composer()(bad)
-    assert isinstance(want.value, (ConfigCompositionException, Exception))
+    assert str(got.value) == str(want.value), bad
+    assert type(got.value.__cause__) is type(want.value.__cause__), bad
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        ["~seed=0", "+seed=5"],  # deleted only at its own value, then added
+        ["++seed=9", "++new_key.leaf=[1,2]"],  # ++ sets an existing key and adds a new one
+        ["+trajectory.initial_pose=[1.0,2.0,0.0]"],  # + merges a list into an existing key
+        ["+plant={extra: 1}"],  # + merges a dict into an existing block
+        ["~controller.dynamic.eps"],  # a nested key
+    ],
+)
+def test_fast_compose_applies_every_override_form_as_hydra(overrides):
+    want = OmegaConf.to_container(hydra_compose(overrides), resolve=False)
+    assert OmegaConf.to_container(Composer()(overrides), resolve=False) == want

@@ -74,3 +74,28 @@ def test_a_job_that_does_not_compose_fails_alone(tmp_path):
     assert len(df) == 4 and (df.status == "ok").sum() == 2, df[["job", "status"]]
     assert df[df.status == "failed"].job.str.contains("speed_level=5").all()
     assert "2 ok, 2 failed" in done.stdout, done.stdout[-500:]
+
+
+@pytest.mark.parametrize("subdir", ["${hydra.job.num}", "job${hydra:job.num}"])
+@pytest.mark.parametrize("launcher", ["batch", "batch_slurm", "local"])
+def test_hydra_s_job_interpolations_work_in_every_launcher(tmp_path, launcher, subdir):
+    """Hydra's default subdir ${hydra.job.num}, the resolver form ${hydra:job.num}, and a run value that reads
+    it (seed=${hydra:job.num}): each job in its numbered folder with its number as its seed, exit 0."""
+    from replication.engine.result import SimResult
+
+    out = tmp_path / launcher
+    cmd = [sys.executable, "-m", "replication.running.simulate", "-m", "controller=proposed,group1", "sim.laps=0.01"]
+    cmd += ["seed=${hydra:job.num}", f"hydra.sweep.subdir={subdir}", f"hydra.sweep.dir={out}"]
+    cmd += [f"hydra/launcher={launcher}"]
+    if launcher == "batch_slurm":
+        cmd += ["hydra.launcher.cluster=local", "hydra.launcher.workers=1"]
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr[-2000:]
+    prefix = subdir.partition("$")[0]
+    assert sorted(p.name for p in out.iterdir() if p.is_dir() and not p.name.startswith(".")) == [
+        f"{prefix}0",
+        f"{prefix}1",
+    ]
+    for num, controller in enumerate(["proposed", "group1"]):
+        res = SimResult.load(out / f"{prefix}{num}" / "result.npz")
+        assert (res.config["seed"], res.config["controller"]["name"]) == (num, controller), res.config["seed"]

@@ -1,7 +1,7 @@
 """Hydra launchers of this project for ``python -m replication simulate -m ...`` sweeps.
 
 ``hydra/launcher=batch`` (the default, conf/config.yaml): all jobs of a sweep in this process on the
-compiled batch runner's threads (replication/sweep.py), writing per job what the joblib launcher's jobs
+compiled batch runner's threads (replication/running/sweep.py), writing per job what the joblib launcher's jobs
 write; a progress line and an end summary.  Milliseconds of overhead per job instead of about 70 ms.
 Exit status: 0 if every job succeeded, 3 if some failed (each has its failed.json; the others ran).
 
@@ -23,7 +23,7 @@ from hydra.core.config_store import ConfigStore
 from hydra.core.utils import JobReturn, JobStatus
 from hydra.plugins.launcher import Launcher
 from hydra.types import HydraContext, TaskFunction
-from omegaconf import DictConfig, OmegaConf, open_dict
+from omegaconf import DictConfig
 
 log = logging.getLogger(__name__)
 
@@ -69,16 +69,14 @@ class ReplicationLauncher(Launcher):
         self.config, self.hydra_context = config, hydra_context
 
     def _jobs(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int):
-        """(sweep folder, (folder, config or its composition error, overrides) per job as they are
-        composed), with Hydra's folder naming; refused in one line if the launcher's settings or the sweep
-        folder are not usable."""
-        from hydra._internal.config_loader_impl import get_overrides_dirname
-        from hydra.core.override_parser.overrides_parser import OverridesParser
-
+        """(the sweep (replication.running.sweep.Sweep), (folder, config or its composition error,
+        overrides) per job as they are composed), with Hydra's folder naming and job numbers; refused in one
+        line if the launcher's settings or the sweep folder are not usable."""
         from replication.outputs import require_writable
         from replication.running.compose import short_name
         from replication.running.errors import refuse
-        from replication.running.sweep import compose_jobs, shared_folder
+        from replication.running.jobs import Sweep, compose_jobs
+        from replication.running.sweep import shared_folder
         from replication.schema import ConfigError
 
         assert self.config is not None
@@ -87,53 +85,25 @@ class ReplicationLauncher(Launcher):
                 refuse(
                     f"config key 'hydra.launcher.{key}' = {self.params[key]!r} is not allowed: must be an integer >= 1"
                 )
-        hc = self.config.hydra
         try:
-            sweep_dir = require_writable(str(hc.sweep.dir), "hydra.sweep.dir")
+            sweep = Sweep.of(self.config, require_writable(str(self.config.hydra.sweep.dir), "hydra.sweep.dir"))
         except ConfigError as exc:
             refuse(str(exc))
-        raw_subdir = OmegaConf.to_container(hc.sweep, resolve=False)["subdir"]
-        od = hc.job.config.override_dirname
-        parser = OverridesParser.create()
-        jobs = [list(o) for o in job_overrides]
-        index = {tuple(o): initial_job_idx + i for i, o in enumerate(jobs)}
+        jobs = [(initial_job_idx + i, list(o)) for i, o in enumerate(job_overrides)]
         if len(jobs) > 10_000:
             print(f"[batch] naming the folders of {len(jobs):,} jobs (about {len(jobs) / 2500:.0f} s)", file=sys.stderr)
-        dirnames = {  # Hydra's override_dirname of each job (of its task overrides, as Hydra names them)
-            tuple(o): get_overrides_dirname(
-                [p for p in parser.parse_overrides(o) if not p.is_hydra_override()],
-                list(od.exclude_keys),
-                od.item_sep,
-                od.kv_sep,
-            )
-            for o in jobs
-        }
-
-        def out_of(cfg, overrides) -> Path:
-            name = dirnames[tuple(overrides)]
-            if isinstance(cfg, BaseException):
-                return sweep_dir / short_name(name or f"job{index[tuple(overrides)]}")
-            with open_dict(cfg):  # resolve hydra.sweep.subdir for this job as Hydra would
-                cfg["hydra"] = {
-                    "job": {"override_dirname": name, "num": index[tuple(overrides)]},
-                    "sweep": {"subdir": str(raw_subdir).replace("${hydra:", "${hydra.")},
-                }
-                sub = str(cfg.hydra.sweep.subdir)
-                del cfg["hydra"]
-            return sweep_dir / sub
-
         # Two jobs, one folder: stopped before the first job runs.  Folders named by override_dirname differ
         # when it differs (checked here at once); other namings are resolved job by job first.
-        if "override_dirname" in str(raw_subdir):
+        if "override_dirname" in sweep.subdir:
             seen: dict[str, list[str]] = {}
-            for o in jobs:
-                if (name := dirnames[tuple(o)]) in seen:
-                    refuse(shared_folder(seen[name], o, sweep_dir / short_name(name)))
+            for _, o in jobs:
+                if (name := sweep.dirname(o)) in seen:
+                    refuse(shared_folder(seen[name], o, sweep.dir / short_name(name)))
                 seen[name] = o
         else:
-            for _ in compose_jobs(jobs, out_of):
+            for _ in compose_jobs(jobs, sweep):
                 pass
-        return sweep_dir, compose_jobs(jobs, out_of)
+        return sweep, compose_jobs(jobs, sweep)
 
     def _returns(self, outcomes) -> list[JobReturn]:
         """What Hydra's sweeper expects back: one completed JobReturn per job (the configs are not kept)."""
@@ -167,22 +137,24 @@ class BatchLauncher(ReplicationLauncher):
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int) -> Sequence[JobReturn]:
         from replication.running.sweep import run_jobs
 
-        sweep_dir, jobs = self._jobs(job_overrides, initial_job_idx)
+        sweep, jobs = self._jobs(job_overrides, initial_job_idx)
         n = len(job_overrides)
-        log.info(f"batch launcher: {n} jobs in this process on {self.params['workers']} threads -> {sweep_dir}")
+        log.info(f"batch launcher: {n} jobs in this process on {self.params['workers']} threads -> {sweep.dir}")
         outcomes = run_jobs(jobs, n, int(self.params["workers"]), bool(self.params["progress"]))
-        return _finish(self, outcomes, sweep_dir)
+        return _finish(self, outcomes, sweep.dir)
 
 
 class BatchSlurmLauncher(ReplicationLauncher):
     def launch(self, job_overrides: Sequence[Sequence[str]], initial_job_idx: int) -> Sequence[JobReturn]:
         import submitit
 
-        from replication.running.sweep import Outcome, run_chunk
+        from replication.running.jobs import run_chunk
+        from replication.running.sweep import Outcome
 
-        sweep_dir, jobs = self._jobs(job_overrides, initial_job_idx)
+        sweep, jobs = self._jobs(job_overrides, initial_job_idx)
         p = self.params
-        specs = [(str(out), list(o)) for out, _, o in jobs]
+        specs = [(str(out), list(o)) for out, _, o in jobs]  # every folder named (and checked) here, once
+        numbered = [(initial_job_idx + i, list(o)) for i, o in enumerate(job_overrides)]
         n = int(p["chunk_size"])
         chunks = [specs[i : i + n] for i in range(0, len(specs), n)]
         ex = submitit.AutoExecutor(
@@ -197,9 +169,10 @@ class BatchSlurmLauncher(ReplicationLauncher):
                 slurm_setup=list(p["setup"]),
             )
         ex.update_parameters(**{k: v for k, v in kw.items() if v is not None})
-        log.info(f"batch_slurm launcher: {len(specs)} jobs in {len(chunks)} array tasks of <= {n} -> {sweep_dir}")
-        tasks = ex.map_array(run_chunk, chunks, [int(p["workers"])] * len(chunks))
+        log.info(f"batch_slurm launcher: {len(specs)} jobs in {len(chunks)} array tasks of <= {n} -> {sweep.dir}")
+        job_chunks = [numbered[i : i + n] for i in range(0, len(numbered), n)]
+        tasks = ex.map_array(run_chunk, [sweep] * len(chunks), job_chunks, [int(p["workers"])] * len(chunks))
         outcomes = []
         for task, chunk in zip(tasks, chunks):
             outcomes += [Outcome(Path(f), ok, err, overrides=o) for (f, o), (ok, err) in zip(chunk, task.result())]
-        return _finish(self, outcomes, sweep_dir)
+        return _finish(self, outcomes, sweep.dir)

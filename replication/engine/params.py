@@ -57,7 +57,8 @@ def _resolve(cfg) -> dict:
     from omegaconf.errors import OmegaConfBaseException
 
     if "speed_level" in cfg and "trajectory" in cfg and "speeds" in cfg.trajectory:
-        lvl, n = cfg._get_node("speed_level")._value(), len(cfg.trajectory.speeds)
+        lvl = OmegaConf.select(cfg, "speed_level", throw_on_missing=False, throw_on_resolution_failure=False)
+        n = len(cfg.trajectory.speeds)
         require(n > 0, "trajectory.speeds", [], "must list at least one speed [m/s]")
         require(
             isinstance(lvl, int) and not isinstance(lvl, bool) and 0 <= lvl < n,
@@ -69,7 +70,13 @@ def _resolve(cfg) -> dict:
         return OmegaConf.to_container(cfg, resolve=True)
     except OmegaConfBaseException as exc:
         key = getattr(exc, "full_key", None) or "?"
-        raise ConfigError(f"config key '{key}' could not be resolved: {str(exc).splitlines()[0]}") from None
+        why = str(exc).splitlines()[0]
+        if "HydraConfig was not set" in why or "Interpolation key 'hydra." in why:
+            why += (
+                " (a run's value reads Hydra's job context as ${hydra:job.num}, and only in a run or sweep of "
+                "`python -m replication simulate`)"
+            )
+        raise ConfigError(f"config key '{key}' could not be resolved: {why}") from None
 
 
 # -------------------------------------------------------------------------------------- controllers

@@ -12,8 +12,11 @@ Fast compose.  A Hydra compose costs about 0.1 s, almost all of it in building t
 merging the YAML files, which depends only on the config-group overrides (``controller=group1``,
 ``+experiment=circle``, ``hydra/launcher=batch``).  ``Composer`` composes once per combination of group
 overrides and applies the value overrides (``seed=3``, ``controller.dynamic.q1=0.5``, ``+a.b=1``,
-``~a.b``) to a copy with Hydra's own override code (same grammar, types, struct rules and errors).
-tests/test_compose.py checks the result against Hydra's compose for every experiment and study job.
+``~a.b``) to a copy: parsed by Hydra's override parser (same grammar and types) and applied with
+OmegaConf's public API under the rules Hydra states for them (``apply_overrides``: struct mode, ``+`` only
+for a new key, ``++`` for either, ``~`` for an existing one; the same exception types).
+tests/test_compose.py checks the result against Hydra's compose for every experiment and study job, and
+the refusals against Hydra's.
 """
 
 from __future__ import annotations
@@ -23,11 +26,13 @@ import itertools
 import pickle
 
 from hydra import compose, initialize_config_dir
-from hydra._internal.config_loader_impl import ConfigLoaderImpl, get_overrides_dirname
 from hydra.core.config_store import ConfigStore
 from hydra.core.global_hydra import GlobalHydra
 from hydra.core.override_parser.overrides_parser import OverridesParser
+from hydra.core.override_parser.types import Override
+from hydra.errors import ConfigCompositionException
 from omegaconf import DictConfig, OmegaConf, open_dict
+from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
 from ..layout import CONF_DIR, controllers, paths
 from ..layout import speeds as speeds_of
@@ -103,6 +108,58 @@ def hydra_compose(overrides: list[str], return_hydra_config: bool = False) -> Di
         GlobalHydra.instance().clear()
 
 
+def override_dirname(overrides: list[Override], exclude_keys: list[str], item_sep: str, kv_sep: str) -> str:
+    """``hydra.job.override_dirname`` of a job (Hydra's rule: its override lines but the excluded keys, sorted,
+    joined by ``item_sep``, each ``=`` replaced by ``kv_sep``)."""
+    lines = sorted(o.input_line for o in overrides if o.key_or_group not in exclude_keys)
+    return item_sep.join(lines).replace("=", kv_sep)
+
+
+def apply_overrides(overrides: list[Override], cfg: DictConfig) -> None:
+    """Apply parsed value overrides to a composed ``cfg`` in place, as Hydra's compose does: ``key=v`` sets
+    an existing key (struct mode refuses a new one), ``+key=v`` adds a new key (or merges a dict or list
+    into one), ``++key=v`` adds or sets, ``~key`` (``~key=v``: only if its value is v) deletes an existing
+    one.  An error is Hydra's ConfigCompositionException, with the OmegaConf error as its cause."""
+    for o in overrides:
+        key, value, line = o.key_or_group, o.value(), o.input_line
+        if o.package is not None:
+            raise ConfigCompositionException(
+                f"Override {line} looks like a config group override, but config group '{key}' does not exist."
+            )
+        try:
+            if o.is_delete():
+                current = OmegaConf.select(cfg, key, throw_on_missing=False)
+                if current is None:
+                    raise ConfigCompositionException(f"Could not delete from config. '{key}' does not exist.")
+                if value is not None and value != current:
+                    raise ConfigCompositionException(
+                        f"Could not delete from config. The value of '{key}' is {current} and not {value}."
+                    )
+                parent, _, leaf = key.rpartition(".")
+                with open_dict(cfg):
+                    del (OmegaConf.select(cfg, parent) if parent else cfg)[leaf]
+            elif o.is_add():
+                if OmegaConf.select(cfg, key, throw_on_missing=False) is not None and not isinstance(
+                    value, (dict, list)
+                ):
+                    raise ConfigCompositionException(
+                        f"Could not append to config. An item is already at '{key}'.\nEither remove + prefix: "
+                        f"'{line[1:]}'\nOr add a second + to add or override '{key}': '+{line}'\n"
+                    )
+                OmegaConf.update(cfg, key, value, merge=True, force_add=True)
+            elif o.is_force_add():
+                OmegaConf.update(cfg, key, value, merge=True, force_add=True)
+            else:
+                try:
+                    OmegaConf.update(cfg, key, value, merge=True)
+                except (ConfigAttributeError, ConfigKeyError) as exc:
+                    raise ConfigCompositionException(
+                        f"Could not override '{key}'.\nTo append to your config use +{line}"
+                    ) from exc
+        except OmegaConfBaseException as exc:
+            raise ConfigCompositionException(f"Error merging override {line}") from exc
+
+
 class Composer:
     """``compose(overrides)`` equal to Hydra's, with the composition of the group overrides cached."""
 
@@ -134,16 +191,14 @@ class Composer:
         if key not in self._bases:
             self._bases[key] = pickle.dumps(hydra_compose(list(groups), return_hydra_config))
         cfg = pickle.loads(self._bases[key])
-        ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
+        apply_overrides(values, cfg)
         if return_hydra_config:  # what Hydra records about the overrides of this composition
             task = [o for o in parsed if not o.is_hydra_override()]
             od = cfg.hydra.job.config.override_dirname
             with open_dict(cfg.hydra):
                 cfg.hydra.overrides.task = [o.input_line for o in task]
                 cfg.hydra.overrides.hydra = [o.input_line for o in parsed if o.is_hydra_override()]
-                cfg.hydra.job.override_dirname = get_overrides_dirname(
-                    task, list(od.exclude_keys), od.item_sep, od.kv_sep
-                )
+                cfg.hydra.job.override_dirname = override_dirname(task, list(od.exclude_keys), od.item_sep, od.kv_sep)
         return cfg
 
 

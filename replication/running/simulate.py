@@ -109,6 +109,7 @@ def precheck(argv: list[str]) -> None:
         refuse(explained(exc, overrides))
     try:
         run_dir = str(cfg.hydra.run.dir)
+        HydraConfig.instance().set_config(cfg)  # ${hydra:job.name} and the like resolve as in the run
         with open_dict(cfg):
             del cfg["hydra"]
         RunParams.from_cfg(cfg)

@@ -1,6 +1,6 @@
 """A sweep's jobs in one process: what ``hydra/launcher=batch`` (and ``batch_slurm`` per array task) runs.
 
-Each job is (output folder, overrides).  The jobs are composed (the fast composer of compose.py) and
+Each job is (output folder, overrides).  The jobs are composed and named as Hydra's launchers do (jobs.py) and
 validated one after the other in the main thread while the threads simulate the earlier ones, so memory
 stays flat and Ctrl-C stops within a run at any number of jobs; a job whose composition or validation
 fails gets its ``failed.json`` at once.  The valid ones run on ``workers`` threads (the compiled loop
@@ -17,7 +17,7 @@ import math
 import os
 import threading
 from collections import Counter
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from functools import cache, lru_cache
 from pathlib import Path
@@ -38,39 +38,50 @@ class Outcome:
 
 
 def swept(overrides: list[str], cfg=None) -> dict:
-    """What a job's overrides set, as the aggregation of its study reads it (no override strings to parse
-    there): {key: {"value": the value as Hydra reads it, "default": the key's value without the overrides,
-    "unit", "label": from the parameter's declaration}} (default, unit and label where they exist; the
-    unit and label of a law's or path's key are those of the job's law or path, from its config ``cfg``)."""
-    from omegaconf import DictConfig
-
-    laws, path = ("theorem1", "ptnftsmc"), "circle"
-    if isinstance(cfg, DictConfig):
-        laws = (str(cfg.controller.kinematic.law), str(cfg.controller.dynamic.law))
-        path = str(cfg.trajectory.name)
-    return dict(e for o in overrides if (e := _swept_one(o, laws, path)) is not None)
-
-
-@lru_cache(maxsize=10_000)  # bounded: a sweep of many distinct values (seed=range(...)) repeats none
-def _swept_one(line: str, laws: tuple[str, str], path: str):
-    """(key, entry) of one override line (cached: a sweep repeats its lines); None for hydra.* and ~key."""
-    from hydra.core.override_parser.overrides_parser import OverridesParser
+    """What a job's overrides set, read from the job's composed config ``cfg`` (what the aggregation of its
+    study reads; no value is parsed back from an override string): {key: {"value": the key's value in the
+    config (a config group's option by name), "default": its value without the overrides, "unit", "label":
+    from the parameter's declaration}} (default, unit and label where they exist; those of a law's or
+    path's key are the job's law's or path's).  Without a config (a job that does not compose) each value
+    is the override's text, as given."""
     from omegaconf import DictConfig, ListConfig, OmegaConf
 
     from ..engine.keys import field_of
+    from .compose import Composer
+
+    composed = isinstance(cfg, DictConfig)
+    laws, path = ("theorem1", "ptnftsmc"), "circle"
+    if composed:
+        laws = (str(cfg.controller.kinematic.law), str(cfg.controller.dynamic.law))
+        path = str(cfg.trajectory.name)
+    out = {}
+    for o in map(parse_override, overrides):
+        if o.is_hydra_override() or o.is_delete():
+            continue
+        key = o.key_or_group
+        if not composed or Composer.is_group(o):  # a group's option is a name; no config: the text given
+            value = o.get_value_element_as_str()
+        else:
+            v = OmegaConf.select(cfg, key, throw_on_missing=False)
+            value = OmegaConf.to_container(v, resolve=True) if isinstance(v, (DictConfig, ListConfig)) else v
+        entry = {"value": value}
+        d = OmegaConf.select(_base(), key, default=None, throw_on_missing=False)
+        if d is not None and not isinstance(d, (DictConfig, ListConfig)):
+            entry["default"] = d
+        f = field_of(key, laws, path)
+        if f is not None:
+            entry.update(unit=f.metadata.get("unit", ""), label=f.metadata.get("label") or f.name)
+        out[key] = entry
+    return out
+
+
+@lru_cache(maxsize=10_000)  # bounded: a sweep of many distinct values (seed=range(...)) repeats none
+def parse_override(line: str):
+    """One override line parsed for its key and kind (cached: a sweep repeats its lines)."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
 
     (o,) = OverridesParser.create().parse_overrides([line])
-    if o.is_hydra_override() or o.is_delete():
-        return None
-    key, v = o.key_or_group, o.value()
-    entry = {"value": OmegaConf.to_container(v) if isinstance(v, (DictConfig, ListConfig)) else v}
-    d = OmegaConf.select(_base(), key, default=None, throw_on_missing=False)
-    if d is not None and not isinstance(d, (DictConfig, ListConfig)):
-        entry["default"] = d
-    f = field_of(key, laws, path)
-    if f is not None:
-        entry.update(unit=f.metadata.get("unit", ""), label=f.metadata.get("label") or f.name)
-    return key, entry
+    return o
 
 
 @cache
@@ -228,35 +239,6 @@ def table_cell_message(folder: Path, overrides: list[str]) -> str:
     )
 
 
-def compose_jobs(job_overrides: Iterable[list[str]], out_of) -> Iterator[tuple[Path, object, list[str]]]:
-    """(folder, config or composition error, task overrides) per job, one job at a time; ``out_of(cfg,
-    overrides)`` names the folder (given the exception instead of a config, a name from the overrides
-    alone).  A job that does not compose, or whose folder name does not resolve, keeps its exception: it
-    becomes failed.json.  Two jobs that would share a folder stop the sweep before the second one runs."""
-    from .compose import compose_all
-
-    seen: dict[Path, list[str]] = {}
-    for overrides in job_overrides:
-        try:
-            cfg = compose_all([list(overrides)])[0]
-            out = out_of(cfg, overrides)
-        except Exception as exc:  # Hydra's and OmegaConf's errors have no common base class
-            cfg, out = exc, out_of(exc, overrides)
-        if out in seen:  # one result would silently replace the other
-            raise ConfigError(shared_folder(seen[out], overrides, out))
-        if is_table_cell(out):  # it would replace the cell's result: only the table runner writes there
-            raise ConfigError(table_cell_message(out, overrides))
-        seen[out] = list(overrides)
-        yield out, cfg, [o for o in overrides if not o.startswith(("hydra.", "hydra/"))]
-
-
-def run_chunk(specs: list[tuple[str, list[str]]], workers: int = 1) -> list[tuple[bool, str]]:
-    """One array task of ``hydra/launcher=batch_slurm``: jobs given as (folder, overrides); (ok, error) each."""
-    folders = {tuple(o): Path(f) for f, o in specs}
-    jobs = compose_jobs([o for _, o in specs], lambda cfg, o: folders[tuple(o)])
-    return [(o.ok, o.error) for o in run_jobs(jobs, len(specs), workers, progress=False)]
-
-
 OWN_SWEEP_GROUPS = ("study", "experiment")  # config groups whose options carry their own sweep
 
 
@@ -272,7 +254,7 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int, par
     (``results/ablations/<study>+<overrides>``), never into the folder that make reads (refused if
     hydra.sweep.dir names it)."""
     from hydra.core.override_parser.overrides_parser import OverridesParser
-    from omegaconf import open_dict
+    from omegaconf import OmegaConf, open_dict
 
     from ..layout import study_folder
     from ..outputs import require_writable
@@ -288,7 +270,8 @@ def plan_sweep(config, arguments: list[str], overrides: list, max_jobs: int, par
                 + (" one after the other (make studies runs them all)" if o.key_or_group == "study" else "")
             )
     hc = config.hydra
-    explicit_dir = any(line.split("=", 1)[0] == "hydra.sweep.dir" for line in hc.overrides.hydra)
+    hydra_lines = OmegaConf.to_container(hc.overrides.hydra, resolve=False)  # the text: ${hydra.job.num} unresolved
+    explicit_dir = any(line.split("=", 1)[0] == "hydra.sweep.dir" for line in hydra_lines)
     study = hc.runtime.choices.get("study")
     own = [o for o in given if o.key_or_group != "study"]
     launch = list(arguments)
