@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ast
 import importlib
+import os
 import sys
 
 from .imports import PKG, module_file, modules
@@ -31,8 +32,15 @@ def commands() -> dict[str, str]:
     return out
 
 
+# Parallelism comes from jobs (threads of the batch runner, launcher workers); idle BLAS threads would only
+# spin against them.  Set before a command imports numpy (a user's own setting wins).
+SINGLE_THREADED_BLAS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    for var in SINGLE_THREADED_BLAS:
+        os.environ.setdefault(var, "1")
     found = commands()
     if not argv or argv[0] not in found:
         print("usage: python -m replication <command> [arguments]; commands:", file=sys.stderr)

@@ -75,7 +75,7 @@ def conf_variables() -> list[str]:
 
 def make_variables() -> str:
     """Make variable definitions (the Makefile includes them, so it never types these lists)."""
-    from . import cache_dir
+    from .jit import cache_dir
 
     lines = [
         f"STRATEGIES := {' '.join(STRATEGIES)}",

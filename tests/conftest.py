@@ -3,7 +3,6 @@ replication.compose)."""
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import time
@@ -12,10 +11,6 @@ import pytest
 
 from replication.engine.params import RunParams
 from replication.running.compose import compose_all
-
-# `make test` exports the build's stage log (the Makefile's REPLICATION_STAGE_LOG): the commands the tests
-# start are not stages of the build, and would stand in make bench's report as if they were
-os.environ.pop("REPLICATION_STAGE_LOG", None)
 
 
 @pytest.fixture

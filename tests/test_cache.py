@@ -1,4 +1,4 @@
-"""The compiled loop's cache is keyed on every source file of the package (replication/__init__.py).
+"""The compiled loop's cache is keyed on every source file of the package (replication/jit.py).
 
 numba alone decides staleness from the timestamp of the file that defines a function, so an edited law
 (sliding_mode.py) would stay compiled into ``closed_loop`` (closed_loop.py).  Here a law is edited in a
@@ -47,7 +47,7 @@ def _run(tmp: Path) -> str:
 
 def test_source_hash_covers_every_module(tmp_path):
     pkg = _copy(tmp_path)
-    code = "import replication; print(replication.source_hash())"
+    code = "import replication.jit as j; print(j.source_hash())"
     env = dict(os.environ, PYTHONPATH=str(tmp_path))
     h = lambda: subprocess.run(
         [sys.executable, "-c", code],
@@ -92,8 +92,8 @@ def _cli(tmp: Path, cache: Path) -> subprocess.CompletedProcess:
 
 def test_an_unusable_cache_folder_never_falls_back_to_numba_s_in_tree_cache(tmp_path):
     """With REPLICATION_CACHE_DIR impossible to create (a path under a file), numba would cache in the
-    package's __pycache__, keyed on file timestamps: an edited law would then run the old code (issue 19:
-    RMS_xy 0.04442 after an edit of sig_pair, the old code's number).  The run must say that it compiles
+    package's __pycache__, keyed on each file alone: an edited law would then run the old code (RMS_xy
+    0.04442 after an edit of sig_pair, the old code's number).  The run must say that it compiles
     without a persistent cache, write nothing into the tree, and give the edited law's numbers."""
     pkg = _copy(tmp_path)
     (tmp_path / "not_a_folder").write_text("")
@@ -115,12 +115,13 @@ def test_an_unusable_cache_folder_never_falls_back_to_numba_s_in_tree_cache(tmp_
 def test_the_first_compilation_says_so(tmp_path, capsys, monkeypatch):
     """A run that compiles (about a minute, once per source tree) says so before it starts; one that loads
     the compiled loop from the cache does not."""
+    from replication import jit
     from replication.engine import simulation
     from replication.running import batch
 
     monkeypatch.setattr(simulation, "integrate", type("Uncompiled", (), {"signatures": []})())
     monkeypatch.setattr(batch, "compile_loop", lambda params: None)
-    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(jit, "_folder", lambda: (tmp_path, None))
     batch.compile_first(None)
     assert "[compile] compiling the closed loop" in capsys.readouterr().err
     (tmp_path / "x").mkdir()
@@ -133,7 +134,7 @@ def test_the_first_compilation_says_so(tmp_path, capsys, monkeypatch):
 def test_an_empty_cache_variable_is_unset_not_the_working_folder(tmp_path, value):
     """REPLICATION_CACHE_DIR set but empty put the cache folder (<hash>/) in whatever folder the command ran
     from; it now means unset, and a relative root is made absolute (one folder for every working folder)."""
-    code = "import replication; print(replication.cache_dir())"
+    code = "import replication.jit as j; print(j.cache_dir())"
     env = {**os.environ, "PYTHONPATH": str(ROOT), "REPLICATION_CACHE_DIR": value}
     run = lambda env: subprocess.run(  # noqa: E731
         [sys.executable, "-c", code], env=env, cwd=tmp_path, capture_output=True, text=True, check=True

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-import replication
+from replication.jit import cache_dir
 
 pytestmark = pytest.mark.slow  # see pyproject.toml: make test leaves these out, make test-all (CI) runs them
 
@@ -41,13 +41,13 @@ def _tree(tmp: Path) -> list[str]:
 
 
 def _make(tmp: Path, *args: str) -> subprocess.CompletedProcess:
-    env = dict(os.environ, REPLICATION_CACHE_DIR=str(replication.cache_dir().parent))
+    env = dict(os.environ, REPLICATION_CACHE_DIR=str(cache_dir().parent))
     return subprocess.run(["make", *args], cwd=tmp, env=env, capture_output=True, text=True, timeout=900)
 
 
 def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(tmp_path):
     tracked = _tree(tmp_path)
-    env = dict(os.environ, REPLICATION_CACHE_DIR=str(replication.cache_dir().parent))
+    env = dict(os.environ, REPLICATION_CACHE_DIR=str(cache_dir().parent))
     subprocess.run(
         [".venv/bin/python", "-m", "replication", "batch"], cwd=tmp_path, env=env, check=True, capture_output=True
     )

@@ -21,11 +21,11 @@ import json
 import sys
 import time
 
-import numba as nb
 import numpy as np
 
 from ..engine.params import FTNFTSMC, PTNFTSMC, ControllerParams, PTNFTSMCParams, RunParams, Theorem1Params
 from ..engine.simulation import RK4_C2, RK4_C3, RK4_C4, interruptible_compilation, rk4_stage, rk4_update
+from ..jit import njit
 from ..model.gains import lemma1_settling_time
 from ..model.kinematic import pose_error, theorem1
 from ..model.metrics import settle_time
@@ -67,7 +67,7 @@ def pose_for_error(e, kernel, t: float = 0.0) -> np.ndarray:
     return np.array([xr - (c * e[0] - s * e[1]), yr - (s * e[0] + c * e[1]), th])
 
 
-@nb.njit(cache=True)
+@njit()
 def _kinematic_rhs(t, x, u, p, dx, out):
     """Theorem 1 closed loop with ideal velocity tracking (V = V_c): state (x, y, theta, z)."""
     xr, yr, thr, vr, wr = reference(t, p)
@@ -80,7 +80,7 @@ def _kinematic_rhs(t, x, u, p, dx, out):
     out[0], out[1], out[2], out[3] = ex, ey, eth, zeta
 
 
-@nb.njit(cache=True)
+@njit()
 def _velocity_rhs(t, x, u, p, dx, out):
     """Dynamic law on the ideal reduced model (7) tracking V_c(t): state (v, omega, dv, domega)."""
     vc, wc = 0.5 + 0.1 * np.sin(t), 0.2 * np.cos(t)
@@ -106,7 +106,7 @@ def _velocity_rhs(t, x, u, p, dx, out):
 KINEMATIC, VELOCITY = 0, 1  # which reduced loop _rk4_record integrates
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def _rhs(which, t, x, u, p, dx, out):
     if which == KINEMATIC:
         _kinematic_rhs(t, x, u, p, dx, out)
@@ -116,7 +116,7 @@ def _rhs(which, t, x, u, p, dx, out):
         raise ValueError("unknown reduced loop")
 
 
-@nb.njit(cache=True)
+@njit()
 def _rk4_record(which, x, p, h, n_steps):
     """Fixed-step RK4 (simulation.py's nodes and weights) of reduced loop ``which`` (no input),
     recording rows (t, out[0..3]) at every step."""

@@ -17,9 +17,9 @@ t + h only, and t + h is the next step's t, so the loop evaluates it twice per s
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from ..jit import njit
 from ..model.command_filter import filter_accel
 from ..model.disturbance import entry
 from ..model.kinematic import classical, pose_error, theorem1
@@ -32,14 +32,14 @@ from .params import AITSMC, CLASSICAL, DVDT_DIFFERENCE, DVDT_MEASURED, DVDT_NESO
 from .views import pointer
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def inputs(t, f1, f2, p):
     """The closed loop's exogenous input at t [s]: disturbance sample (f1, f2) and reference(t)."""
     xr, yr, thr, vr, wr = reference(t, p)
     return (f1, f2, xr, yr, thr, vr, wr)
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
     """The controller of Figure 2: kinematic law -> command filter -> dynamic law (+ NESO feedforward).
 
@@ -97,13 +97,13 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
     return u_r, u_l, (ex, ey, eth)
 
 
-@nb.njit(cache=True, nogil=True)
+@njit(nogil=True)
 def closed_loop(t, x, u, p, dx, out):
     """rhs() on arrays x, dx, out (N_STATE, N_STATE, N_OUT): what Python calls; the loops call rhs()."""
     rhs(t, pointer(x), u, p, pointer(dx), pointer(out))
 
 
-@nb.njit(cache=True, nogil=True)
+@njit(nogil=True)
 def rhs(t, x, u, p, dx, out):
     """d/dt of the closed-loop state into dx; recorded signals into out; u = inputs(t, f1, f2, p); x, dx and
     out are data pointers (views.pointer) of the state, its derivative and the signals.
@@ -150,7 +150,7 @@ def rhs(t, x, u, p, dx, out):
     out[Y.dv], out[Y.domega] = vdot, wdot
 
 
-@nb.njit(cache=True, nogil=True)
+@njit(nogil=True)
 def digital_update(t, x, u, noise, p, dxc, out):
     """One sample of the digital controller at t [s], in place on x: measure, run control(), advance the
     controller's states by forward Euler over the period, hold the voltages.  noise = 3 standard-normal

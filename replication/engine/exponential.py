@@ -49,9 +49,9 @@ angles off the block moved the encoder counts, 7e-4 against 9e-7 with them in it
 
 from __future__ import annotations
 
-import numba as nb
 import numpy as np
 
+from ..jit import njit
 from ..model.state import X
 
 E, E2, Q, P = range(4)  # the coefficient table's layers: e^(hA), e^(hA/2), (h/2) phi1(hA/2), h phi1(hA)
@@ -117,7 +117,7 @@ def step_table(params) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return block(params), A, coefficients(A, params.sim.step)
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def held_input(k, blk, A, x, n):
     """n = k_S - A x_S: the block's input, constant over the step (k = f(t, x))."""
     m = blk.shape[0]
@@ -128,7 +128,7 @@ def held_input(k, blk, A, x, n):
         n[a] = s
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def exact_block(co, le, lp, x, blk, n, xs):
     """xs_S = co[le] x_S + co[lp] n: the block's exact value (le, lp = E, P: at t + h; E2, Q: at t + h/2)."""
     m = blk.shape[0]

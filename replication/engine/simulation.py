@@ -15,11 +15,10 @@ counting of the arrays took a large share of each step.
 from __future__ import annotations
 
 import threading
-import time
 
-import numba as nb
 import numpy as np
 
+from ..jit import njit
 from ..model.disturbance import noise_sequence
 from ..model.metrics import rms
 from ..model.paths import reference
@@ -27,7 +26,7 @@ from ..model.state import N_OUT, N_STATE, OUT_NAMES, STATE_NAMES, X, Y
 from .closed_loop import closed_loop, digital_update, inputs, rhs
 from .exponential import E2, E, P, Q, exact_block, held_input, step_table
 from .views import borrowed, pointer
-from .watch import NS_PER_STEP, TALLY, _progress, interruptible_compilation  # noqa: F401  (also imported from here)
+from .watch import NS_PER_STEP, _progress, interruptible_compilation  # noqa: F401  (also imported from here)
 
 
 class SimulationDiverged(RuntimeError):
@@ -46,21 +45,21 @@ class SimulationDiverged(RuntimeError):
 RK4_C2, RK4_C3, RK4_C4 = 0.5, 0.5, 1.0  # integrate() relies on c3 = c2 and c4 = 1 (shared inputs)
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def rk4_stage(x, k, c, h, xs):
     """xs = x + c h k: the state at which the next RK4 stage is evaluated."""
     for q in range(x.shape[0]):
         xs[q] = x[q] + c * h * k[q]
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def rk4_update(x, k1, k2, k3, k4, h):
     """x += h (k1 + 2 k2 + 2 k3 + k4) / 6, in place."""
     for q in range(x.shape[0]):
         x[q] += h / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q])
 
 
-@nb.njit(cache=True, nogil=True)
+@njit(nogil=True)
 def _unsafe(x, limit):
     """True if any |x_i| > limit or x_i is NaN; no early exit, so the loop vectorises (it runs every step)."""
     bad = False
@@ -69,7 +68,7 @@ def _unsafe(x, limit):
     return bad
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def step_start(i, h, x, ref, p, noise, hold_steps, meas_noise, sample_steps, rec, k1, k4, out, acc):
     """The start of step i, shared by both integrators: the held disturbance draw, the controller sample
     (sampled runs, every sample_steps steps; k4 is its scratch), closed_loop at (t, x) into k1 and out, the
@@ -97,7 +96,7 @@ def step_start(i, h, x, ref, p, noise, hold_steps, meas_noise, sample_steps, rec
     return f1, f2, (sq_xy, sq_th, cur_xy, cur_th)
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def _buffers(x0, n_steps, rec_every):
     """One run's arrays: the records (rows at steps 0, rec_every, ...), the state, 8 work rows (RK4's k1..k4,
     stage states) and the signal rows (out, scratch; zeros: a sampled run leaves the controller's entries to
@@ -106,7 +105,7 @@ def _buffers(x0, n_steps, rec_every):
     return np.empty((n_rec, n)), np.empty((n_rec, N_OUT)), x0.copy(), np.empty((8, n)), np.zeros((2, N_OUT))
 
 
-@nb.njit(cache=True, nogil=True, inline="always")
+@njit(nogil=True, inline="always")
 def _borrow(bufs, noise, meas_noise):
     """Borrowed views (views.py) of a run's arrays, alive while the loop that borrows them runs: they are its
     arguments.  (rec, x, work, out, scratch, noise, meas_noise); rec = (rec_state, rec_out)."""
@@ -116,7 +115,7 @@ def _borrow(bufs, noise, meas_noise):
     return rec, borrowed(x), borrowed(work), o[0], o[1], borrowed(noise), borrowed(meas_noise)
 
 
-@nb.njit(cache=True, nogil=True)
+@njit(nogil=True)
 def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sample_steps):
     """Fixed-step RK4 of closed_loop; with sample_steps > 0 a digital_update every sample_steps steps
     (at the start of the step, so the held voltages stay constant over whole RK4 steps), meas_noise
@@ -133,7 +132,7 @@ def integrate(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sampl
     return status, n_done, bufs[0], bufs[1], sq_xy, sq_th, bufs[2]
 
 
-@nb.njit(cache=True, nogil=True)
+@njit(nogil=True)
 def _rk4_loop(bufs, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sample_steps):
     """integrate()'s steps on borrowed views of its arrays ``bufs`` (_buffers), advanced in place; returns
     (status, n_done, sq_xy, sq_th)."""
@@ -162,7 +161,7 @@ def _rk4_loop(bufs, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sam
     return 0, n_steps, acc[0], acc[1]
 
 
-@nb.njit(cache=True, nogil=True)
+@njit(nogil=True)
 def integrate_exponential(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sample_steps, blk, A, co):
     """integrate() of a sampled run (same arguments, records, returns) with the linear part A on the states blk
     solved exactly over each step, the rest by RK4 (exponential.py); (blk, A, co) = step_table(params)."""
@@ -173,7 +172,7 @@ def integrate_exponential(x0, p, noise, hold_steps, h, n_steps, rec_every, meas_
     return status, n_done, bufs[0], bufs[1], sq_xy, sq_th, bufs[2]
 
 
-@nb.njit(cache=True, nogil=True)
+@njit(nogil=True)
 def _exponential_loop(bufs, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sample_steps, table):
     """integrate_exponential()'s steps on borrowed views of its arrays (as _rk4_loop)."""
     (rec_state, rec_out), x, w, out, scratch, noise, meas_noise = _borrow(bufs, noise, meas_noise)
@@ -269,14 +268,12 @@ def run_params(params, label: str = "", progress: bool = False):
     loop, table = (
         (integrate_exponential, step_table(params)) if params.sim.integrator == "exponential" else (integrate, ())
     )
-    t0 = time.thread_time()  # CPU of this thread: the loop runs in it (under load, wall time would count waiting)
     try:
         status, n_done, rec_state, rec_out, sq_xy, sq_th, x_end = loop(
             x0, kernel, noise, hold, h, n_steps, rec_every, meas_noise, sample_steps, *table
         )
     finally:
         done.set()
-    TALLY.add(n_done, time.thread_time() - t0)
     if status != 0:
         raise SimulationDiverged(n_done * h, dict(zip(STATE_NAMES, x_end)), label)
     T = n_steps * h

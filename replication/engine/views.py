@@ -7,8 +7,8 @@ with a debugger on NRT_incref/NRT_decref). An array whose meminfo is NULL is not
 NRT_decref return at once), and a data pointer has no count at all: the loops work on ``borrowed`` views and
 call the closed loop's right-hand side with data pointers (``pointer``). Both are only for arrays that stay alive while
 they are used: arguments of the function that borrows them (a caller holds its arguments until the call
-returns), never a local that numba may release after its last use. make bench's port ratio measures what
-this saves; the results are bit-identical.
+returns), never a local that numba may release after its last use. The results are bit-identical to those
+of counted arrays.
 """
 
 from __future__ import annotations

@@ -1,6 +1,5 @@
-"""Watching the compiled loop: the progress line of a long run, Ctrl-C during numba's first compilation,
-and the process's tally of simulated steps (simulation.py uses all three; the stage log of ``make bench``
-reads the tally at exit, replication/__init__.py)."""
+"""Watching the compiled loop: the progress line of a long run and Ctrl-C during numba's first compilation
+(simulation.py uses both)."""
 
 from __future__ import annotations
 
@@ -10,24 +9,7 @@ import threading
 import time
 from contextlib import contextmanager
 
-NS_PER_STEP = 800  # about what one RK4 step costs here (make bench): the progress display's estimate
-
-
-class Tally:
-    """Integration steps done and CPU seconds spent inside the compiled loops by this process, summed over its
-    threads (core-seconds; each loop's thread CPU time, so waiting for a core under load is not counted).
-    What separates simulation from the Python around it in a stage's time (stages.py)."""
-
-    def __init__(self) -> None:
-        self.steps, self.seconds = 0, 0.0
-        self._lock = threading.Lock()
-
-    def add(self, steps: int, seconds: float) -> None:
-        with self._lock:
-            self.steps, self.seconds = self.steps + steps, self.seconds + seconds
-
-
-TALLY = Tally()
+NS_PER_STEP = 800  # about what one RK4 step costs (make bench): the progress display's estimate
 
 
 def _progress(n_steps: int, done, stream=sys.stderr) -> None:

@@ -18,8 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-import numba as nb
-
+from ..jit import njit
 from ..schema import param
 
 
@@ -33,7 +32,7 @@ class CommandFilterParams:
     start: Literal["command", "rest"] = "command"
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def filter_accel(raw, vf, dvf, wf):
     """d2Vf/dt2 for one channel."""
     return wf * wf * (raw - vf) - 2.0 * wf * dvf

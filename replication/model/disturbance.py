@@ -21,9 +21,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-import numba as nb
 import numpy as np
 
+from ..jit import njit
 from ..schema import code, param, require
 from .metrics import disturbance_window
 from .plant import B_m_solve
@@ -85,7 +85,7 @@ def noise_sequence(params, duration: float) -> np.ndarray:
     return f
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def entry(f1, f2, p):
     """(F1 [N], F2 [N m], du_r [V], du_l [V]) for disturbance sample (f1, f2) at entry level p.disturbance.entry."""
     if p.disturbance.entry == ENTRY_FORCE:

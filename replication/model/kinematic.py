@@ -34,9 +34,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-import numba as nb
 import numpy as np
 
+from ..jit import njit
 from ..schema import code, param
 from .gains import LEMMA1, lemma1_gain
 from .nonlinearities import sig_pair, switch
@@ -78,7 +78,7 @@ class ClassicalKinematicParams:
 VC_EXACT, VC_PRINTED = (code(Theorem1Params, "vc_form", f) for f in ("exact", "printed"))
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def pose_error(x, y, th, xr, yr, thr):
     """(e_x, e_y, e_th) of eq. (14) in the robot frame [m, m, rad]; e_th wrapped to (-pi, pi]."""
     dx, dy = xr - x, yr - y
@@ -89,7 +89,7 @@ def pose_error(x, y, th, xr, yr, thr):
     return c * dx + s * dy, -s * dx + c * dy, d
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def theorem1(ex, ey, eth, z, vr, wr, k):
     """Theorem 1 with block k (params.Theorem1Params): (v_c [m/s], omega_c [rad/s], zeta [m], dz/dt [m/s])
     for integral state z [m]."""
@@ -110,7 +110,7 @@ def theorem1(ex, ey, eth, z, vr, wr, k):
     return v_ff + phi_x + reach, w_c, zeta, phi_x
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def classical(ex, ey, eth, vr, wr, k):
     """Groups 1 and 2 with block k (params.ClassicalKinematicParams): (v_c [m/s], omega_c [rad/s])."""
     return vr * np.cos(eth) + k.kx * ex, wr + vr * k.ky * ey + vr * k.ktheta * np.sin(eth)

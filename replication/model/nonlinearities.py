@@ -23,10 +23,10 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
+from ..jit import njit
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def power(ax, a):
     """ax^a for ax >= 0 (sqrt instead of pow for a = 1/2 and 3/2)."""
     if a == 0.5:
@@ -36,7 +36,7 @@ def power(ax, a):
     return ax**a
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def sig(x, a):
     """sgn(x) |x|^a (eq. 13); 0 at x = 0 for every a > 0."""
     if x > 0.0:
@@ -46,7 +46,7 @@ def sig(x, a):
     return 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def sig_pair(x, a):
     """(sig(x)^(1-a), sig(x)^(1+a)) for 0 < a < 1 from one power |x|^a; (0, 0) at x = 0."""
     if x == 0.0:
@@ -55,7 +55,7 @@ def sig_pair(x, a):
     return x / r, x * r
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def switch(x, phi):
     """sgn(x) when phi == 0, else sat(x / phi) (Remark 5)."""
     if phi <= 0.0:
@@ -64,7 +64,7 @@ def switch(x, phi):
     return 1.0 if y > 1.0 else (-1.0 if y < -1.0 else y)
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def fal(e, a, sigma, scale):
     """fal(e, a, sigma) of eq. (25): power law outside |e| <= sigma, linear inside, continuous;
     scale = sigma^(1 - a) (ObserverParams.fal_scale, computed once per run)."""

@@ -20,10 +20,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 from scipy.linalg import solve_continuous_lyapunov
 
+from ..jit import njit
 from ..schema import param
 from .gains import bandwidth_gains
 from .nonlinearities import fal
@@ -53,7 +53,7 @@ def lyapunov_P(A: np.ndarray, Q: np.ndarray | None = None) -> np.ndarray:
     return solve_continuous_lyapunov(A.T, -Q)
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def neso_rhs(V, xh1, xh2, xh3, bu, g, k):
     """One channel of (24) with block k (params.ObserverParams): (dx1^, dx2^, dx3^) for measured V,
     B_m u (bu) and g_m (g)."""

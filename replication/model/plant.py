@@ -45,9 +45,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 
+from ..jit import njit
 from ..schema import param
 from .state import X
 
@@ -86,7 +86,7 @@ def reduced_matrices(p) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return A, B, C
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def acceleration(x, F1, F2, p):
     """Measured body acceleration dV/dt = Mbar^-1 (Ebar N k_tau i - F) [m/s^2, rad/s^2] of the true
     robot (mass p.run.m_true, inertia p.run.I_true; the model's m, I unless mismatch is configured)."""
@@ -96,7 +96,7 @@ def acceleration(x, F1, F2, p):
     return vdot, wdot
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def plant_rhs(x, u_r, u_l, F1, F2, p, dx):
     """d/dt of the full-order state (x, y, th, v, w, i_r, i_l) into dx[:N_PLANT].
 
@@ -113,27 +113,27 @@ def plant_rhs(x, u_r, u_l, F1, F2, p, dx):
     dx[X.i_l] = (u_l - pl.R_m * x[X.i_l] - emf * (v - pl.R * w)) / pl.L_m
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def g_m(v, w, vdot, wdot, p):
     """g_m(V, dV/dt) = A_m dV/dt + C_m V of eq. (7) [m/s^3, rad/s^3]."""
     pl = p.plant
     return pl.A_m * vdot + pl.C_v * v, pl.A_m * wdot + pl.C_w * w
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def B_m_times(u_r, u_l, p):
     """B_m u of eq. (7)."""
     return p.plant.B_v * (u_r + u_l), p.plant.B_w * (u_r - u_l)
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def B_m_solve(a1, a2, p):
     """u = B_m^-1 (a1, a2): the voltages [V] that produce d2V/dt2 contribution (a1, a2)."""
     s, d = a1 / p.plant.B_v, a2 / p.plant.B_w  # u_r + u_l, u_r - u_l
     return 0.5 * (s + d), 0.5 * (s - d)
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def reduced_rhs(x, u_r, u_l, Fm1, Fm2, p, dx):
     """d/dt of the reduced state (x, y, th, v, w, dv/dt, dw/dt) under eq. (7) into dx[0:7]."""
     th, v, w = x[2], x[3], x[4]

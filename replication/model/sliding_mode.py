@@ -39,8 +39,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-import numba as nb
-
+from ..jit import njit
 from ..schema import code, param, require
 from .gains import LEMMA1, lemma1_gain
 from .nonlinearities import power, sig, sig_pair, switch
@@ -112,7 +111,7 @@ AITSMC_DAMPED, AITSMC_PRINTED = (code(AITSMCParams, "surface", s) for s in ("dam
 ADAPT_LEAKY, ADAPT_INTEGRAL = (code(AITSMCParams, "adaptive_law", a) for a in ("leaky", "integral"))
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def ptnftsmc(e, de, k):
     """Theorem 2, one channel, block k (params.PTNFTSMCParams): (w, S).
 
@@ -133,7 +132,7 @@ def ptnftsmc(e, de, k):
     raise ValueError("unknown reaching code")
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def ftnftsmc(e, de, k):
     """Group 1, one channel, block k (params.FTNFTSMCParams): (w, S).
 
@@ -146,7 +145,7 @@ def ftnftsmc(e, de, k):
     return eq + k.Kp * sig(S, k.c1) + k.Kd * sig(S, k.c2), S
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def aitsmc(e, de, zi, gam, k):
     """Group 2, one channel, block k (params.AITSMCParams), with integral state zi and adaptive gain gam:
     (w, S, dzi/dt, dgam/dt)."""

@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from ..outputs import write_text
-from . import answer, blocks, speed
+from . import answer, blocks
 
 MARK = re.compile(r"<!-- generated: (\w+) -->")
 FACT = re.compile(r"\{\{(\w+)\}\}")
@@ -45,7 +45,6 @@ BLOCKS = {
     "failures": blocks.failures_block,
     "digital": blocks.digital_block,
     "digital_evidence": blocks.digital_evidence_block,
-    "speed": speed.speed_block,
 }
 
 

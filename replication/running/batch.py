@@ -107,14 +107,14 @@ class Progress:
 def compile_first(params: RunParams) -> None:
     """compile_loop, in the main thread, announced when it compiles rather than loads (about a minute, once
     per source tree) and when the cache folder could not be used."""
-    from .. import CACHE_PROBLEM, cache_dir
     from ..engine.simulation import integrate
+    from ..jit import cache_dir, cache_folder, cache_problem
 
     if not integrate.signatures:
-        folder = Path(os.environ.get("NUMBA_CACHE_DIR", cache_dir()))
-        if CACHE_PROBLEM:
+        folder = cache_folder()
+        if cache_problem():
             print(
-                f"[compile] the compilation cache {cache_dir()} cannot be written ({CACHE_PROBLEM}): compiling "
+                f"[compile] the compilation cache {cache_dir()} cannot be written ({cache_problem()}): compiling "
                 "without a persistent cache (about a minute, every run); set REPLICATION_CACHE_DIR to a "
                 "writable folder",
                 file=sys.stderr,

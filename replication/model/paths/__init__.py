@@ -10,6 +10,7 @@ from __future__ import annotations
 import numba as nb
 from numba.extending import overload
 
+from ...jit import njit
 from ...registry import import_all
 from .base import PATHS, PathParams, code
 
@@ -50,7 +51,7 @@ def _reference(t, p):
     return _chain(tuple(fn for _, fn in PATHS.values()), 0)
 
 
-@nb.njit(cache=True)
+@njit()
 def reference_at(t, p):
     """reference(t, p) callable from Python."""
     return reference(t, p)

@@ -9,9 +9,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 
+from ...jit import njit
 from ...schema import param
 from .base import PathParams, register
 
@@ -32,7 +32,7 @@ class CircleParams(PathParams):
 
 
 @register(CircleParams)
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def circle(t, p):
     k, w = p.circle, p.run.rate
     return (k.radius * np.sin(w * t), k.center_y - k.radius * np.cos(w * t), w * t, k.radius * w, w)

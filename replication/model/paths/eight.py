@@ -11,9 +11,9 @@ import math
 from dataclasses import dataclass
 from typing import Literal
 
-import numba as nb
 import numpy as np
 
+from ...jit import njit
 from ...schema import param
 from .base import PathParams, register
 
@@ -51,7 +51,7 @@ class EightParams(PathParams):
 
 
 @register(EightParams)
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def eight(t, p):
     k, a = p.eight, p.run.rate
     c1, s1 = np.cos(a * t), np.sin(a * t)

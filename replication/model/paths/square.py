@@ -10,9 +10,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 
+from ...jit import njit
 from ...schema import param
 from .base import PathParams, register
 
@@ -32,7 +32,7 @@ class SquareParams(PathParams):
 
 
 @register(SquareParams)
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def square(t, p):
     k, speed = p.square, p.run.speed
     s = speed * t
