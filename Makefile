@@ -1,7 +1,10 @@
 # Replication of Zhao et al. (2025). `make help` lists the targets.
 # results -> figures, tables, claims -> REPORT.md. The first target that needs Python creates .venv.
-# The lists (strategies, paths, speeds, run files, figures, studies, each rule's sources) are not typed
-# here: `python -m replication.make` writes them to .build/targets.mk from the package and conf/.
+# No list is typed here.  targets.mk (committed: read it) lists the targets of the paper's design, the 54
+# run files, Figures 4-18, Tables 3-8 and the studies; .build/deps.mk what each rule reads, the source
+# files of each module and the conf/ files of each target's runs.  `python -m replication make` writes both
+# from the package and conf/, and make rewrites them when those change (about a second); make -n and
+# make -q write nothing (they read the lists as they are).
 SHELL := /bin/bash
 # A supported interpreter (3.11-3.13: Hydra 1.3.8 and the pinned numba); PYTHON=... chooses another.
 PYTHON ?= $(firstword $(foreach v,3.11 3.12 3.13,$(shell command -v python$(v) 2>/dev/null)))
@@ -21,28 +24,32 @@ export MPLBACKEND := Agg
 export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
-# every python -m replication.<module> of a recipe appends its wall time here (make bench prints the stages)
-export REPLICATION_STAGE_LOG := $(CURDIR)/.build/stages.tsv
 
 M := replication
-TARGETS_MK := .build/targets.mk
-NO_TARGETS := clean help venv lint
-ifeq ($(filter-out $(NO_TARGETS),$(or $(MAKECMDGOALS),all)),)
-else
-include $(TARGETS_MK)
-endif
-# (re)generated whenever the package or the configuration changes; make then restarts with it.  Not on the
-# configuration that make itself writes (best_fit.yaml: the reading search's output), or a fresh clone would
-# run the search just to read the target lists.
+include targets.mk
+DEPS_MK := .build/deps.mk
+-include $(DEPS_MK)
+# The lists are rewritten when the package or conf/ changes (make then restarts with them), except for the
+# targets that need no list and under make -n or -q, which must not write anything.  Not on the
+# configuration that make itself writes (best_fit.yaml: the reading search's output).
 GENERATED_CONF := conf/reading/best_fit.yaml
-$(TARGETS_MK): $(filter-out $(GENERATED_CONF),$(shell find $(M) -name '*.py') $(wildcard conf/*.yaml conf/*/*.yaml)) | $(VENV)/.installed
+DRY_RUN := $(findstring n,$(firstword -$(MAKEFLAGS)))$(findstring q,$(firstword -$(MAKEFLAGS)))
+NO_LISTS := clean help venv lint
+ifeq ($(DRY_RUN),)
+ifneq ($(filter-out $(NO_LISTS),$(or $(MAKECMDGOALS),all)),)
+LIST_INPUTS := $(filter-out $(GENERATED_CONF),$(shell find $(M) -name '*.py') $(wildcard conf/*.yaml conf/*/*.yaml))
+targets.mk: $(LIST_INPUTS) | $(VENV)/.installed
+	$(PY) -m $(M).make targets > $@.tmp && mv $@.tmp $@
+$(DEPS_MK): $(LIST_INPUTS) | $(VENV)/.installed
 	@mkdir -p $(@D)
-	$(PY) -m $(M).make > $@.tmp && mv $@.tmp $@
+	$(PY) -m $(M).make deps --previous $@ > $@.tmp && mv $@.tmp $@
+endif
+endif
 
 BASE_CONF := conf/config.yaml conf/reading/default.yaml $(wildcard conf/plant/*.yaml conf/controller/*.yaml)
 # One compilation per source tree (the numba cache folder is named by a hash of the package's sources),
 # filled by a single recipe before any parallel one reads it.
-WARM := $(CACHE_DIR)/.warm
+WARM := $(or $(CACHE_DIR),.numba_cache)/.warm
 RESULTS := $(foreach p,$(PATHS),$(RUNS_$(p)))
 fig = figures/$(FIGURE_$(1)).pdf figures/$(FIGURE_$(1)).png
 FIGURES := $(foreach n,$(FIGURE_NUMBERS),$(call fig,$(n)))
@@ -61,7 +68,7 @@ DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/dig
 # recipe writes its files under a temporary name and renames them when complete (replication/outputs.py;
 # stamps are touched last), so a failed or interrupted recipe leaves the previous complete file in place,
 # and a target older than its sources reruns.  Hence no .DELETE_ON_ERROR, and every target is .PRECIOUS.
-.PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
+.PRECIOUS: targets.mk $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
   $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv \
   $(VERDICT) $(VERDICT_FIGS) $(BANDS) results/bands_best_fit.csv results/sensitivity_features.csv
 
@@ -146,7 +153,7 @@ $(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis
 $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
-# ---- figures (issue 17): the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----
+# ---- figures: the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----
 # The voltage figures draw the 54 table runs recorded every 1 ms (the same runs: checked on loading) and
 # measure the oscillation again in the same runs at h/2, also recorded every 1 ms (is the cycle the law's or
 # the integrator's?); the numerical floor of the error figures comes from the runs at h/2 recorded at 100 Hz
@@ -187,7 +194,7 @@ $(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(RE
 	$(PY) -m $(M).reporting.verdict
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md report/deviations.csv $(wildcard report/bench.json) $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
+REPORT.md: report/REPORT.src.md report/deviations.csv $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
 	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)
@@ -218,7 +225,7 @@ lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject
 	$(PY) -m ruff check replication tests hydra_plugins
 	$(PY) -m ruff format --check replication tests hydra_plugins
 
-bench: $(VENV)/.installed ## Benchmark: per step against a plain numba port, 54 runs wall time, ratio against solve_ivp, each make stage's wall time
+bench: $(VENV)/.installed ## How fast the runs are here: compilation, ns per RK4 step, the 54 runs on 1 and 2 threads (prints; writes nothing)
 	$(PY) -m $(M).bench
 
 clean: ## Remove everything `make all` makes (keeps .venv)

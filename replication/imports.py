@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import ast
 import hashlib
+from functools import cache
 from pathlib import Path
 
 from .layout import ROOT
@@ -25,11 +26,12 @@ def module_file(module: str) -> Path | None:
     return None
 
 
-def imports_of(module: str) -> set[str]:
+@cache  # a module's file is read once per process (make.py asks for every module's sources)
+def imports_of(module: str) -> frozenset[str]:
     """The package's modules that ``module`` imports directly (relative and absolute imports alike)."""
     f = module_file(module)
     if f is None:
-        return set()
+        return frozenset()
     package = module if f.name == "__init__.py" else module.rpartition(".")[0]
     found = set()
     for node in ast.walk(ast.parse(f.read_text())):
@@ -50,7 +52,7 @@ def imports_of(module: str) -> set[str]:
             }
     if f.name == "__init__.py" and _calls_import_all(f):
         found |= {f"{module}.{g.stem}".lstrip(".") for g in f.parent.glob("*.py") if g.name != "__init__.py"}
-    return {m for m in found if module_file(m) is not None and m != module}
+    return frozenset(m for m in found if module_file(m) is not None and m != module)
 
 
 def _calls_import_all(f: Path) -> bool:

@@ -113,7 +113,7 @@ def test_failed_job_is_listed_with_its_reason(tmp_path):
 def test_study_sweep_lands_in_its_own_folder(tmp_path):
     """Without any folder override a study writes to results/ablations/<study>/<overrides>/ (no timestamps);
     with overrides of its own (here all three) to results/ablations/<study>+<overrides>/, never into the
-    folder that make's aggregation reads (issue 19)."""
+    folder that make's aggregation reads."""
     cmd = [
         sys.executable,
         "-m",
@@ -134,7 +134,7 @@ def test_study_sweep_lands_in_its_own_folder(tmp_path):
 
 def test_a_study_run_with_overrides_is_refused_make_s_folder(tmp_path):
     """hydra.sweep.dir naming make's folder of the study (results/ablations/eps) with an override of the
-    user's own (sim.step) is refused in one line before any job: issue 19's run wrote 30 jobs there and
+    user's own (sim.step) is refused in one line before any job: a run once wrote 30 jobs there and
     changed the eps figure without a word."""
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     for folder in ("results/ablations/eps", f"{tmp_path}/results/ablations/eps/"):

@@ -1,4 +1,4 @@
-"""The command line's exit statuses and messages (issue 19): every configuration error, Hydra's own
+"""The command line's exit statuses and messages: every configuration error, Hydra's own
 included, is one line and exit status 2 before any simulation; a sweep is checked before its first job
 (one study per sweep, a usable folder, a size limit with the job count and disk need, the launcher's
 settings); long job folder names are cut with a hash; a single run under the lumped entry says what the

@@ -1,8 +1,18 @@
-"""make never deletes a committed file (issue 19: with .DELETE_ON_ERROR a truncated result file made make
-delete the tracked figures and tables, and a Ctrl-C during the reading search deleted the tracked
-conf/reading/best_fit.yaml).  In a copy of the tree: the 54 table runs, every target marked up to date,
-one result file truncated; make of the figure that reads it (Figure 15) fails with one line naming the
-file and how to rebuild it, and every tracked file is still there.  Every target is .PRECIOUS (kept on Ctrl-C too)."""
+"""The Makefile: its lists are readable without running anything and cheap to rewrite, a dry run writes
+nothing, and make never deletes a committed file.
+
+- targets.mk (committed) is what `python -m replication make targets` writes from the package; a dry run
+  (make -n, make -q) in a fresh copy of the tree, or with stale lists, changes no file; an edit of a value
+  in conf/ keeps the conf lists of .build/deps.mk (no composition), an edit of conf/'s structure composes
+  them again.
+- make never deletes a committed file (with .DELETE_ON_ERROR a truncated result file made make delete
+  the tracked figures and tables, and a Ctrl-C during the reading search deleted the tracked
+  conf/reading/best_fit.yaml).  In a copy of the tree: the 54 table runs, every target marked up to date,
+  one result file truncated; make of the figure that reads it (Figure 15) fails with one line naming the
+  file and how to rebuild it, and every tracked file is still there.  Every target is .PRECIOUS (kept on
+  Ctrl-C too).
+- no tracker issue is named in the code, the Makefile or the tests (the tracker is not in the repository).
+"""
 
 from __future__ import annotations
 
@@ -14,10 +24,10 @@ from pathlib import Path
 
 import pytest
 
+from replication import make
 from replication.jit import cache_dir
 
-pytestmark = pytest.mark.slow  # see pyproject.toml: make test leaves these out, make test-all (CI) runs them
-
+slow = pytest.mark.slow  # see pyproject.toml: make test leaves these out, make test-all (CI) runs them
 ROOT = Path(__file__).resolve().parent.parent
 CORRUPT = "results/runs/square_proposed_v0.6_nesoTrue/result.npz"
 FIG15 = "figures/fig15_square_paths_neso.png"  # drawn from the square's table runs, this one among them
@@ -45,6 +55,7 @@ def _make(tmp: Path, *args: str) -> subprocess.CompletedProcess:
     return subprocess.run(["make", *args], cwd=tmp, env=env, capture_output=True, text=True, timeout=900)
 
 
+@slow
 def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(tmp_path):
     tracked = _tree(tmp_path)
     env = dict(os.environ, REPLICATION_CACHE_DIR=str(cache_dir().parent))
@@ -59,7 +70,7 @@ def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(t
     assert touched.returncode == 0, touched.stderr[-2000:]
     f = tmp_path / CORRUPT
     f.write_bytes(f.read_bytes()[:1000])  # now newer than the square's figures: make redraws them
-    done = _make(tmp_path, FIG15)  # the issue's case: it read the table runs only (no floors, no 1 kHz runs)
+    done = _make(tmp_path, FIG15)  # it reads the table runs only (no floors, no 1 kHz runs)
     assert done.returncode != 0, done.stdout[-2000:]
     python_lines = [line for line in done.stderr.splitlines() if not line.startswith("make")]
     assert "Traceback" not in done.stderr and len(python_lines) == 1, done.stderr[-3000:]
@@ -68,6 +79,7 @@ def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(t
     assert not missing, f"make deleted {len(missing)} committed files: {missing[:5]}"
 
 
+@slow
 def test_every_target_is_precious_and_none_is_deleted_on_error(tmp_path):
     """make's database: no .DELETE_ON_ERROR, and every committed file that a rule makes is .PRECIOUS."""
     tracked = set(_tree(tmp_path))
@@ -102,6 +114,7 @@ def _would_run(tmp: Path, edited: str) -> str:
     return "\n".join(x for x in _make(tmp, "-n", "-W", edited, "all").stdout.splitlines() if ".venv/bin/python" in x)
 
 
+@slow
 def test_a_config_edit_reruns_what_reads_it_and_nothing_else(tmp_path):
     """A target depends on the conf files its compositions read (replication/make.py conf_reads): the
     digital reading's file reruns the digital runs and the targets that compose every reading (tie bands,
@@ -120,3 +133,84 @@ def test_a_config_edit_reruns_what_reads_it_and_nothing_else(tmp_path):
     assert "analysis.convergence" in group2, group2
     sensing = set(re.findall(r"\+study=(\w+)", _would_run(tmp_path, "conf/sensing/qbot2.yaml")))
     assert sensing == {"digital"}, sensing
+
+
+def test_the_committed_target_lists_are_the_package_s():
+    assert (ROOT / "targets.mk").read_text() == make.targets(), "targets.mk is stale: run make (it rewrites it)"
+
+
+def _snapshot(root: Path) -> dict[str, tuple[int, int]]:
+    return {
+        str(f.relative_to(root)): (f.stat().st_mtime_ns, f.stat().st_size)
+        for f in root.rglob("*")
+        if f.is_file() and ".venv" not in f.parts
+    }
+
+
+@pytest.mark.parametrize("venv", [False, True])
+def test_a_dry_run_writes_nothing(tmp_path, venv):
+    """make -n and make -q in a fresh copy of the tree (no .venv, no .build: nothing is built, the venv is
+    not created) and in one with a .venv and stale lists (a source newer than .build/deps.mk: the lists
+    are left as they are) write no file."""
+    _tree(tmp_path)
+    if not venv:
+        (tmp_path / ".venv").unlink()
+    else:
+        (tmp_path / ".build").mkdir()
+        (tmp_path / ".build" / "deps.mk").write_text("# stale\n")
+        os.utime(tmp_path / ".build" / "deps.mk", (0, 0))
+    before = _snapshot(tmp_path)
+    for args in (["-n"], ["-n", "tables"], ["-n", "figures"], ["-q", "all"], ["-n", "-W", "conf/config.yaml"]):
+        done = _make(tmp_path, *args)
+        assert done.returncode in (0, 1) and "Error" not in done.stderr, (args, done.stderr[-1000:])
+        assert _snapshot(tmp_path) == before, f"make {' '.join(args)} wrote {set(_snapshot(tmp_path)) ^ set(before)}"
+    listed = _make(tmp_path, "-n", "tables").stdout
+    assert listed.count("replication.running.batch --experiment") == 3 and "reporting.tables" in listed, listed
+
+
+def test_a_value_edit_keeps_the_conf_lists_and_a_structural_edit_composes_them(tmp_path, monkeypatch):
+    """Which conf/ files a composition reads depends on conf/'s files, defaults lists, sweeps and runs, not
+    on its values: a value edit keeps the conf lists of .build/deps.mk, any of the others composes them."""
+    shutil.copytree(ROOT / "conf", tmp_path / "conf")
+    monkeypatch.setattr(make, "CONF_DIR", tmp_path / "conf")
+    monkeypatch.setattr(make, "GENERATED_CONF", tmp_path / "conf" / "reading" / "best_fit.yaml")
+    base = make.structure()
+    group2, eps = tmp_path / "conf" / "controller" / "group2.yaml", tmp_path / "conf" / "study" / "eps.yaml"
+    text, eps_text = group2.read_text(), eps.read_text()
+    assert "trajectory: circle,eight,square" in eps_text
+    group2.write_text(text.replace("name: group2", "name: group2\nextra_value: 3"))
+    assert make.structure() == base, "a value edit changed the structure"
+    edits = {
+        "a defaults entry": lambda: group2.write_text(text.replace("  - _self_", "  - /sensing/qbot2\n  - _self_")),
+        "a sweep": lambda: eps.write_text(eps_text.replace("trajectory: circle,eight,square", "trajectory: circle")),
+        "a new option": lambda: (tmp_path / "conf" / "controller" / "group3.yaml").write_text(text),
+    }
+    seen = {base}
+    for what, edit in edits.items():
+        edit()
+        assert make.structure() not in seen, f"{what} left the structure unchanged"
+        seen.add(make.structure())
+    # the conf lists are taken over from the previous file when the structure is its own, composed otherwise
+    previous = tmp_path / "deps.mk"
+    previous.write_text(f"CACHE_DIR := x\n# conf structure {make.structure()}\nCONF_TABLE := conf/a.yaml\n")
+    monkeypatch.setattr(make, "conf_lines", lambda: ["CONF_TABLE := composed"])
+    assert make.deps(previous).endswith("CONF_TABLE := conf/a.yaml\n")
+    previous.write_text("# conf structure 0123\nCONF_TABLE := conf/a.yaml\n")
+    assert make.deps(previous).endswith("CONF_TABLE := composed\n")
+
+
+def test_no_tracker_issue_is_named_in_the_code_the_makefile_or_the_tests():
+    pattern = re.compile(r"\b" + "iss" + r"ues?\s+\d+", re.I)  # spelled in parts: this line is not one
+    files = [
+        ROOT / "Makefile",
+        *ROOT.glob("replication/**/*.py"),
+        *ROOT.glob("tests/*.py"),
+        *ROOT.glob("hydra_plugins/**/*.py"),
+    ]
+    named = [
+        f"{f.relative_to(ROOT)}:{i}"
+        for f in files
+        for i, line in enumerate(f.read_text().splitlines(), 1)
+        if pattern.search(line)
+    ]
+    assert not named, named

@@ -1,4 +1,4 @@
-"""Progress where make and the runners were silent (issue 19): a long batch or sweep says how far it is
+"""Progress where make and the runners were silent: a long batch or sweep says how far it is
 at least every HEARTBEAT_S seconds even while no job finishes, the first compilation says so
 (test_cache.py: the compilation recipe is silent otherwise), and the Makefile's long recipes (pip's steps,
 the convergence study, the reading search) announce what they do and about how long."""
@@ -66,7 +66,7 @@ def test_the_long_recipes_say_what_they_do_and_about_how_long():
 
 
 def test_the_reading_search_says_how_far_its_scoring_is(monkeypatch, capsys):
-    """After its runs the search scores every reading (minutes, silent in issue 19): a line per tenth and
+    """After its runs the search scores every reading (minutes, once silent): a line per tenth and
     a heartbeat while one reading takes long, the defaults first and every reading once."""
     from replication.analysis import search
     from replication.running import batch

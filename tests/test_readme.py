@@ -1,4 +1,4 @@
-"""The README for a newcomer (issue 19): how to run Python (activate .venv or prefix) said once and every
+"""The README for a newcomer: how to run Python (activate .venv or prefix) said once and every
 command written the same way; the sweep example runs each path at its own speeds; a user's sweep is
 tabulated with summarize; the result type is imported from the package, with its units."""
 

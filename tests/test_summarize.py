@@ -1,4 +1,4 @@
-"""A user's own sweep tabulated in one command (issue 19: it took a hand-written loop over SimResult.load):
+"""A user's own sweep tabulated in one command (it once took a hand-written loop over SimResult.load):
 ``python -m replication summarize <sweep folder>`` writes a CSV of every job and prints a table of its
 swept values and metrics, and ``--plot METRIC KEY`` draws one metric against one swept key by strategy."""
 

@@ -1,7 +1,7 @@
 """Only the default configuration writes the table cells of results/runs, and a table cell records the
 reading and the overrides it was made with; the readers of table cells refuse a cell of results/runs that
 is not the default reading's, and a folder whose cells were made with different configurations, naming the
-file and the difference (issue 19: `batch --experiment circle reading=literal` replaced the 18 circle
+file and the difference (once `batch --experiment circle reading=literal` replaced the 18 circle
 cells and `make tables` printed the literal reading's numbers as "ours (default)")."""
 
 from __future__ import annotations
