@@ -3,6 +3,7 @@
     python -m replication simulate trajectory=eight speed_level=1     # = python -m replication.running.simulate
     python -m replication batch                                       # the 54 table runs
     python -m replication                                             # lists the commands
+    replication simulate ...                                          # the same (pyproject's console script)
 
 A command is a module of the package with a ``main()``, named by its file name (found, not listed here).
 """

@@ -13,7 +13,7 @@ from replication.imports import imports_of, module_file, modules
 
 FOUNDATION = ("", "schema", "layout", "paper", "outputs", "style", "registry", "imports", "jit")
 LAYERS = {"model": 1, "engine": 2, "running": 3, "analysis": 4, "reporting": 5}
-TOOLS = ("make", "bench", "__main__")
+TOOLS = ("make", "bench", "api", "__main__")
 # the modules that only read result files (the analysis modules that simulate are search, theory,
 # sensitivity, convergence)
 READERS = [
