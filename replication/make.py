@@ -156,8 +156,8 @@ def deps(previous: Path | None = None) -> str:
     if (m := STRUCTURE.search(old)) and m.group(1) == key:
         conf = old[m.end() :].strip("\n").splitlines()
     else:
-        print("[make] composing the jobs of every target for the conf/ files they read (conf/'s structure "
-              "changed; about 15 s)", file=sys.stderr)  # fmt: skip
+        print("[make] conf/'s structure changed: composing every target's jobs for the conf/ files they read "
+              "(tens of seconds)", file=sys.stderr)  # fmt: skip
         conf = conf_lines()
     return "\n".join([*lines, f"# conf structure {key}", *conf]) + "\n"
 

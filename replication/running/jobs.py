@@ -44,9 +44,9 @@ class Sweep:
     ``dir / subdir`` resolved for that job (its number, ``hydra.job.override_dirname`` of its overrides),
     and a job whose values read Hydra's job context (``seed=${hydra:job.num}``; a subdir reading other job
     values than those two) is composed with Hydra's config of that job, set as Hydra's job context
-    (``HydraConfig``) as Hydra's own launchers do, and resolved in it at once.  The others skip
-    that (about 10 ms a job: two minutes of a 10,000-job sweep).  Picklable: batch_slurm's array tasks
-    compose their jobs again."""
+    (``HydraConfig``) as Hydra's own launchers do, and resolved in it at once.  The others skip that
+    (a composition of Hydra's config and two copies of it per job, more than the job's own composition).
+    Picklable: batch_slurm's array tasks compose their jobs again."""
 
     dir: Path
     subdir: str  # hydra.sweep.subdir, unresolved
