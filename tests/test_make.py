@@ -214,3 +214,11 @@ def test_no_tracker_issue_is_named_in_the_code_the_makefile_or_the_tests():
         if pattern.search(line)
     ]
     assert not named, named
+
+
+def test_make_help_names_every_target_it_describes(tmp_path):
+    _tree(tmp_path)
+    lines = _make(tmp_path, "help").stdout.splitlines()
+    names = [line.split()[0] for line in lines]
+    assert {"all", "results", "tables", "figures", "test", "bench", "clean"} <= set(names), lines[:5]
+    assert not (tmp_path / ".build").exists(), "make help wrote the lists"
