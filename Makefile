@@ -34,7 +34,7 @@ DEPS_MK := .build/deps.mk
 # configuration that make itself writes (best_fit.yaml: the reading search's output).
 GENERATED_CONF := conf/reading/best_fit.yaml
 DRY_RUN := $(findstring n,$(firstword -$(MAKEFLAGS)))$(findstring q,$(firstword -$(MAKEFLAGS)))
-NO_LISTS := clean help venv lint
+NO_LISTS := clean help venv lint test test-all bench
 ifeq ($(DRY_RUN),)
 ifneq ($(filter-out $(NO_LISTS),$(or $(MAKECMDGOALS),all)),)
 LIST_INPUTS := $(filter-out $(GENERATED_CONF),$(shell find $(M) -name '*.py') $(wildcard conf/*.yaml conf/*/*.yaml))
