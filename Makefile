@@ -38,6 +38,7 @@ NO_LISTS := clean help venv lint test test-all bench
 ifeq ($(DRY_RUN),)
 ifneq ($(filter-out $(NO_LISTS),$(or $(MAKECMDGOALS),all)),)
 LIST_INPUTS := $(filter-out $(GENERATED_CONF),$(shell find $(M) -name '*.py') $(wildcard conf/*.yaml conf/*/*.yaml))
+.PRECIOUS: targets.mk
 targets.mk: $(LIST_INPUTS) | $(VENV)/.installed
 	$(PY) -m $(M).make targets > $@.tmp && mv $@.tmp $@
 $(DEPS_MK): $(LIST_INPUTS) | $(VENV)/.installed
@@ -68,7 +69,7 @@ DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/dig
 # recipe writes its files under a temporary name and renames them when complete (replication/outputs.py;
 # stamps are touched last), so a failed or interrupted recipe leaves the previous complete file in place,
 # and a target older than its sources reruns.  Hence no .DELETE_ON_ERROR, and every target is .PRECIOUS.
-.PRECIOUS: targets.mk $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
+.PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
   $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv \
   $(VERDICT) $(VERDICT_FIGS) $(BANDS) results/bands_best_fit.csv results/sensitivity_features.csv
 
