@@ -3,6 +3,7 @@
     python -m replication simulate trajectory=eight speed_level=1     # = python -m replication.running.simulate
     python -m replication batch                                       # the 54 table runs
     python -m replication                                             # lists the commands
+    replication simulate ...                                          # the same (pyproject's console script)
 
 A command is a module of the package with a ``main()``, named by its file name (found, not listed here).
 """
@@ -11,6 +12,7 @@ from __future__ import annotations
 
 import ast
 import importlib
+import os
 import re
 import sys
 
@@ -40,8 +42,15 @@ def summary(doc: str) -> str:
     return m.group(1) if m else first
 
 
+# Parallelism comes from jobs (threads of the batch runner, launcher workers); idle BLAS threads would only
+# spin against them.  Set before a command imports numpy (a user's own setting wins).
+SINGLE_THREADED_BLAS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    for var in SINGLE_THREADED_BLAS:
+        os.environ.setdefault(var, "1")
     found = commands()
     if not argv or argv[0] not in found:
         print("usage: python -m replication <command> [arguments]; commands:", file=sys.stderr)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..analysis.offset import offset_block
 from ..outputs import write_text
-from . import answer, blocks, numerics, speed
+from . import answer, blocks, numerics
 
 MARK = re.compile(r"<!-- generated: (\w+) -->")
 FACT = re.compile(r"\{\{(\w+)\}\}")
@@ -47,7 +47,6 @@ BLOCKS = {
     "failures": blocks.failures_block,
     "digital": blocks.digital_block,
     "digital_evidence": blocks.digital_evidence_block,
-    "speed": speed.speed_block,
     "offset": offset_block,
 }
 

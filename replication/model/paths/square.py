@@ -21,9 +21,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 
+from ...jit import njit
 from ...schema import param, require
 from .base import PathParams, register
 
@@ -52,7 +52,7 @@ class SquareParams(PathParams):
 
 
 @register(SquareParams)
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def square(t, p):
     k, speed = p.square, p.run.speed
     s = speed * t
@@ -72,7 +72,7 @@ def square(t, p):
     return cx + along * ux, cy + along * uy, th, speed, 0.0
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def _rounded(s, k, speed):
     """The reference at arc length s [m] with corners rounded to radius k.corner_radius (module docstring)."""
     rho = k.corner_radius
