@@ -146,11 +146,12 @@ $(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis
 $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
-# ---- figures (issue 17): the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----
-# The voltage figures draw the 54 table runs recorded every 1 ms (the same runs: checked on loading) and
-# measure the oscillation again in the same runs at h/2, also recorded every 1 ms (is the cycle the law's or
-# the integrator's?); the numerical floor of the error figures comes from the runs at h/2 recorded at 100 Hz
-# (replication/reporting/floors.py).
+# ---- figures: the table runs recorded at 1 kHz and at half the step, read by Figures 4-18 ----
+# Every figure draws the 54 table runs recorded every 1 ms (the same runs: checked on loading; the tables'
+# 100 Hz record aliases the proposed law's 22-30 Hz limit cycle): the paths' zooms, the error and voltage
+# traces; the voltage figures measure the oscillation again in the same runs at h/2, also recorded every 1 ms
+# (is the cycle the law's or the integrator's?); the numerical floor of the error figures comes from the runs
+# at h/2 recorded at 100 Hz (replication/reporting/floors.py).
 FIG_HIRATE := results/hirate_1khz
 FIG_HIRATE_HALF := results/hirate_halfstep
 FIG_HALFSTEP := results/halfstep
@@ -167,7 +168,8 @@ $(FIG_HIRATE_HALF)/.done: $(CONF_TABLE) $(SRC_running.batch) | $(WARM)
 	touch $@
 $(FIG_FLOORS): $(RESULTS) $(FIG_HALFSTEP)/.done $(SRC_reporting.floors)
 	$(PY) -m $(M).reporting.floors
-$(call figures_of,control): $(FIG_HIRATE)/.done $(FIG_HIRATE_HALF)/.done
+$(FIGURES): $(FIG_HIRATE)/.done
+$(call figures_of,control): $(FIG_HIRATE_HALF)/.done
 $(call figures_of,pose_errors) $(call figures_of,velocity_errors): $(FIG_FLOORS)
 REPORT.md: $(FIG_HIRATE)/.done $(FIG_HIRATE_HALF)/.done $(FIG_FLOORS)
 # ---- end of the figures block ----

@@ -4,10 +4,17 @@ colour literal in a figure module).  The rules:
 
 - a **strategy** is colour + line style together (``LINES``, from conf/controller/*.yaml ``style``), so a
   figure reads in greyscale too; the reference is black dotted;
-- **any other factor** (path, NESO, a swept key, a signal of one run) is shown by marker (``MARKERS``,
-  ``FACTOR_MARKERS``), filled against hollow, grey level (``GREYS``) or panel, never by another colour;
+- **NESO** is always the marker's shape: a circle without NESO, a square with it (``NESO_MARKER``), never
+  the fill, a row or a column alone;
+- **hollow** has one meaning: the same cell under the *comparison* setting a figure names (another reading,
+  step or record rate: ``COMPARE``); every other marker is filled;
+- **any other factor** (path, speed, a swept key, a signal of one run) is shown by marker shape
+  (``MARKERS``, ``FACTOR_MARKERS``), grey level (``GREYS``) or panel, never by another colour;
+- **axis breaks** (a 0 or "none" beside a log axis, the transient beside the rest of a run) are separate
+  axes joined by two slashes (``break_marks``), never a made-up position on one axis;
 - **failures** (diverged, never settled) go to a strip above the axes, as ``FAILED`` crosses in the
-  strategy's colour, never into the data area;
+  strategy's colour, never into the data area; a run that finished but left the path is a ``LOST`` diamond
+  there;
 - **maps**: one diverging map (``DIVERGING``, centred on 1 for a ratio, on 0 for a difference) whose two
   ends (``BETTER``, ``WORSE``) also colour signed bars; over-range cells get ``OVER``;
 - **marks that are not data**: the disturbance window (``WINDOW``), the numerical floor (``FLOOR_BAND``),
@@ -31,13 +38,18 @@ GREYS = ("black", "0.45", "0.7")  # grey levels of a non-strategy factor, darkes
 MUTED = "0.45"  # secondary text and annotations
 WINDOW = dict(color="0.88", lw=0, zorder=0)  # the disturbance window (axvspan keywords)
 FLOOR_BAND = dict(facecolor="white", edgecolor="0.55", hatch="////", lw=0, zorder=0.5)  # below the numerical floor
-LIMIT = dict(color=INK, lw=0.6, ls=(0, (2, 2)))  # a limit line (+-12 V supply, 2x "stops tracking", bound = T)
+BELOW_FLOOR = dict(alpha=0.3)  # a line where it runs inside the numerical floor's band (the integrator's level)
+LIMIT = dict(color=INK, lw=0.6, ls=(0, (4, 2)))  # a limit line (+-12 V supply, 2x "stops tracking", bound = T)
 DEFAULT = dict(color=INK, lw=0.6, ls=":")  # the default value of a swept key
 GUIDE = dict(color=MUTED, lw=0.5, ls="-", zorder=1)  # a guide that is not data (a reference slope), labelled in place
 FAILED = dict(marker="x", ms=4, mew=1.1, ls="")  # a failed run in a failure strip (colour: its strategy's)
-LOST = dict(marker="o", ms=4, mew=1.0, mfc="none", ls="")  # a run that left the path (strip; its strategy's colour)
-MARKERS = {"circle": "o", "eight": "s", "square": "^"}  # paths by marker
-FACTOR_MARKERS = ("o", "s", "^", "D", "v", "P")  # the levels of any other factor, in order
+LOST = dict(marker="d", ms=4, mew=0, ls="")  # a run that left the path (strip; its strategy's colour)
+NESO_MARKER = {False: "o", True: "s"}  # NESO off / on, in every figure that marks the NESO setting
+COMPARE = dict(mfc="none")  # hollow: the comparison setting a figure names (best-fit reading, h/2, 100 Hz record)
+# circles and squares mean NESO off / on only (NESO_MARKER); every other factor takes the other shapes
+MARKERS = {"circle": "^", "eight": "D", "square": "v"}  # paths by marker
+FACTOR_MARKERS = ("^", "D", "v", "P", "h", "*")  # the levels of any other factor, in order
+MARKER_NAMES = {"^": "triangles", "D": "diamonds", "v": "down-triangles", "P": "pluses", "h": "hexagons", "*": "stars"}
 DIVERGING = "PiYG_r"  # low (better, a ratio < 1) to high (worse); shares no hue with LINES
 DIVERGING_WORDS = ("green", "pink")  # its low and high ends, as a caption names them
 OVER = "#3b0a26"  # a cell beyond the map's range
@@ -68,9 +80,23 @@ STYLE = {
     "pdf.fonttype": 42,
     "svg.hashsalt": "replication",
 }
-# Controllers without a ``style`` in their YAML take the first of these (colour, dashes) that no other
-# controller uses: distinct in colour and in greyscale from the paper's three and from the diverging map.
-SPARE_STYLES = (("#7570b3", (3, 1, 1, 1, 1, 1)), ("#e6ab02", (1, 1)), ("#17becf", (8, 2)), ("#8c564b", (2, 3)))
+# Controllers without a ``style`` in their YAML take, in order, the (colour, dashes) pairs of spare_styles():
+# hues apart from the paper's three and from the diverging map, with dash patterns none of them uses.
+SPARE_COLOURS = ("#7570b3", "#e6ab02", "#17becf", "#8c564b", "#e7298a")
+SPARE_DASHES = ((3, 1, 1, 1, 1, 1), (1, 1), (8, 2), (2, 3), (4, 1, 1, 1), (6, 3))
+
+
+def spare_styles():
+    """Every (colour, dashes) pair for controllers without a style of their own, without end and without
+    repeating a pair: the colours and dash patterns in turn (their counts are coprime, so the first
+    5 x 6 pairs are all different), then the same colours with ever longer dashes."""
+    k = 0
+    while True:
+        n = len(SPARE_COLOURS) * len(SPARE_DASHES)
+        colour = SPARE_COLOURS[k % len(SPARE_COLOURS)]
+        dashes = SPARE_DASHES[k % len(SPARE_DASHES)] if k < n else (8 + k // len(SPARE_COLOURS), 2, 1, 2)
+        yield colour, dashes
+        k += 1
 
 
 def _linestyle(dashes) -> object:
@@ -81,9 +107,12 @@ def _lines() -> dict[str, tuple[str, str, object]]:
     """(label, colour, line style) of the reference and of every controller of conf/controller/."""
     out = {"reference": ("reference", INK, (0, (1, 1)))}
     declared = {c: layout.option("controller", c).get("style") for c in layout.controllers()}
-    spare = [s for s in SPARE_STYLES if s[0] not in {d["colour"] for d in declared.values() if d}]
+    taken = {(d["colour"], tuple(d.get("dashes", []))) for d in declared.values() if d}
+    hues, n = {c for c, _ in taken}, len(SPARE_COLOURS) * len(SPARE_DASHES)
+    # a declared colour is skipped among the first n pairs only, so that the spares never run out
+    spare = (s for i, s in enumerate(spare_styles()) if s not in taken and (s[0] not in hues or i >= n))
     for c, style in declared.items():
-        colour, dashes = (style["colour"], style.get("dashes", [])) if style else spare.pop(0)
+        colour, dashes = (style["colour"], style.get("dashes", [])) if style else next(spare)
         out[c] = (layout.label("controller", c), colour, _linestyle(dashes))
     return out
 
@@ -111,11 +140,31 @@ def palette() -> set[str]:
     )
 
 
+def ordered(names) -> list[str]:
+    """Strategy names in the order figures draw them: the paper's three in its tables' column order, then
+    every other controller by name (so a study draws every controller it ran)."""
+    from .paper import STRATEGIES
+
+    names = set(names)
+    return [s for s in STRATEGIES if s in names] + sorted(names - set(STRATEGIES))
+
+
 def plot(ax, x, y, who: str, **kw):
     """A line in the style of ``who`` (a strategy or "reference")."""
     label, c, ls = LINES[who]
     kw.setdefault("label", label)
     return ax.plot(x, y, color=c, linestyle=ls, **kw)
+
+
+def break_marks(left, right, size: float = 6.0) -> None:
+    """The two slashes of an axis break between two axes side by side (``left``'s right spine and
+    ``right``'s left spine hidden), at the top and bottom of the gap; ``size`` in points."""
+    left.spines["right"].set_visible(False)
+    right.spines["left"].set_visible(False)
+    right.tick_params(axis="y", which="both", left=False)
+    kw = dict(marker=[(-1, -1.6), (1, 1.6)], markersize=size, ls="", color=INK, mew=0.8, clip_on=False)
+    left.plot([1, 1], [0, 1], transform=left.transAxes, **kw)
+    right.plot([0, 0], [0, 1], transform=right.transAxes, **kw)
 
 
 def diverging(n: int = 256):

@@ -1,6 +1,7 @@
 # @package _global_
 # Disturbance amplitude (mean of f; paper: 5) and window position (length 0.2 of the run), both entry
-# readings, all strategies, NESO off and on; circle at 1.0 m/s.
+# readings, all strategies, NESO off and on; circle at 1.0 m/s; 4 disturbance seeds (under the force reading
+# one seed's RMS moves by more than most of the differences looked for).
 defaults:
   - /study_defaults
   - _self_
@@ -17,3 +18,4 @@ hydra:
       disturbance.entry: lumped,force
       controller: glob(*)
       neso: false,true
+      seed: range(0,4)

@@ -1,18 +1,21 @@
 # @package _global_
-# Monte Carlo over the disturbance seed: 30 seeds for each of the 54 cells of Tables 3-8 (1,620 runs).
-# Signals are recorded every 0.5 s only (the RMS is still computed at every step).
+# Monte Carlo over the disturbance seed for each cell of Tables 3-8: the default reading's seed band
+# (analysis/errors.py; the caption counts the seeds and cells run).  The paper's three strategies by name,
+# not glob(*): a controller added to conf/controller/ must not enter the paper's band
+# (tests/test_study_summaries.py holds the list to paper.STRATEGIES).  Signals are recorded every 0.5 s only
+# (the RMS is still computed at every step).
 defaults:
   - /study_defaults
   - _self_
 
-study_title: "Monte Carlo over the disturbance seed (30 seeds x 54 cells)"
+study_title: "Monte Carlo over the disturbance seed"
 sim:
   record_dt: 0.5
 hydra:
   sweeper:
     params:
       trajectory: circle,eight,square
-      controller: glob(*)
+      controller: group2,group1,proposed
       speed_level: 0,1,2
       neso: false,true
       seed: range(0,30)

@@ -1,6 +1,7 @@
 # @package _global_
 # NESO bandwidth omega0 (paper: 150 rad/s), all strategies with NESO feedforward, under the "force"
-# disturbance reading (under the default "lumped" reading the disturbance is too small for NESO to matter).
+# disturbance reading (under the default "lumped" reading the disturbance is too small for NESO to matter),
+# over 5 disturbance seeds: under the force reading one seed's RMS moves by more than the bandwidth does.
 defaults:
   - /study_defaults
   - _self_
@@ -15,3 +16,4 @@ hydra:
       observer.omega0: 25,50,100,150,300
       controller: glob(*)
       trajectory: circle,square
+      seed: range(0,5)

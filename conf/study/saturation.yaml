@@ -1,6 +1,7 @@
 # @package _global_
 # Beyond the paper: an armature-voltage limit (the paper's future work). All strategies, NESO on,
-# the three paths at their highest speed; u_max = inf gives the peak voltages each strategy needs.
+# the three paths at their highest speed; u_max = inf gives the peak voltages each strategy needs; the limits
+# double up to the square's corner peaks (the caption gives them), so that a limit falls where each effect lies.
 defaults:
   - /study_defaults
   - _self_
@@ -12,6 +13,6 @@ sim:
 hydra:
   sweeper:
     params:
-      sim.u_max: inf,24.0,12.0,6.0
+      sim.u_max: inf,192.0,96.0,48.0,24.0,12.0,6.0
       controller: glob(*)
       trajectory: circle,eight,square

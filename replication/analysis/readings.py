@@ -9,7 +9,7 @@ band.PAPER_BAND):
     agree, agree_tied    cell-metrics where our lowest strategy is the paper's / the two tie sets overlap
     med_log, med_log_<s> median |log(ours / paper)| over the 108 cells and per strategy (36 each)
     C1 ... C15           the claims ledger's verdicts
-    within_20pct         share of the 108 cells where ours is within 20 % of the paper's
+    within_20pct         share of the 108 cells where ours is within 20 % of the paper's (WITHIN_20)
 The best-fit reading: the rule of choose() below (winners as far as the band tells readings apart, then
 magnitudes, never proposed wins), cross-validated by held_out().
 """
@@ -67,6 +67,15 @@ FACTORS = (
 NAMES = [f.name for f in FACTORS]
 
 
+WITHIN_20 = (0.8, 1.2)  # "within 20 % of the paper": ours / paper in this closed range (Figure A draws it too)
+
+
+def within_20(ratio) -> np.ndarray:
+    """Whether each ours / paper ratio is within 20 % of the paper's value (WITHIN_20)."""
+    r = np.asarray(ratio, dtype=float)
+    return (r >= WITHIN_20[0]) & (r <= WITHIN_20[1])
+
+
 def _lowest_set(values: dict[str, float], band: Band) -> set[str]:
     """The strategies tied with the lowest value."""
     low = min(values, key=values.get)
@@ -76,7 +85,7 @@ def _lowest_set(values: dict[str, float], band: Band) -> set[str]:
 def cell_scores(T: Cells, P: Cells, band: Band) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per cell-metric of the paper's tables (CELL_METRICS order): agreement with the paper's winner (1: the
     same single lowest strategy, 0.5: the two tie sets overlap, 0: not, NaN: a run diverged) and the proposed
-    strategy alone lowest (1, 0.5 tied for lowest, 0); per cell (CELLS order): |log(ours / paper)|."""
+    strategy alone lowest (1, 0.5 tied for lowest, 0); per cell (CELLS order): log(ours / paper), signed."""
     agree, best = np.full(len(CELL_METRICS), np.nan), np.full(len(CELL_METRICS), np.nan)
     for i, (p, v, n, m) in enumerate(CELL_METRICS):
         o = {s: T(m, p, s, v, n) for s in STRATEGIES}
@@ -85,12 +94,14 @@ def cell_scores(T: Cells, P: Cells, band: Band) -> tuple[np.ndarray, np.ndarray,
         lo, lp = _lowest_set(o, band), _lowest_set({s: P(m, p, s, v, n) for s in STRATEGIES}, PAPER_BAND)
         agree[i] = 1.0 if lo == lp and len(lo) == 1 else (0.5 if lo & lp else 0.0)
         best[i] = 1.0 if lo == {"proposed"} else (0.5 if "proposed" in lo else 0.0)
-    logs = np.array([abs(math.log(T(m, p, s, v, n) / P(m, p, s, v, n))) for p, s, v, n, m in CELLS])
+    logs = np.array([math.log(T(m, p, s, v, n) / P(m, p, s, v, n)) for p, s, v, n, m in CELLS])
     return agree, best, logs
 
 
-def summary(agree: np.ndarray, best: np.ndarray, logs: np.ndarray) -> dict:
-    """The figures of merit of one reading from its cell scores (see the module docstring)."""
+def summary(agree: np.ndarray, best: np.ndarray, signed: np.ndarray) -> dict:
+    """The figures of merit of one reading from its cell scores (see the module docstring; ``signed``: the
+    cells' log(ours / paper))."""
+    logs = np.abs(signed)
     row = {
         "best": int(np.sum(best == 1)),
         "best_tied": int(np.sum(best == 0.5)),
@@ -100,7 +111,7 @@ def summary(agree: np.ndarray, best: np.ndarray, logs: np.ndarray) -> dict:
     }
     for s in STRATEGIES:
         row[f"med_log_{s}"] = float(np.nanmedian(logs[[c[1] == s for c in CELLS]]))
-    row["within_20pct"] = float(np.nanmean(logs <= math.log(1.2)))
+    row["within_20pct"] = float(np.mean(within_20(np.exp(signed))))  # a diverged cell (NaN) is not within
     return row
 
 

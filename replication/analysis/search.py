@@ -151,7 +151,7 @@ def search(workers: int = 2) -> tuple[pd.DataFrame, dict, pd.DataFrame]:
         band = band_of(tuple(NAMES[i] for i in sorted(on)))
         T = Cells.of([(key, feats[(k, tuple(i for i in steer[k] if i in on))]) for k, key in enumerate(keys)])
         agree, best, logs = cell_scores(T, P, band)
-        A.append(agree), B.append(best), L.append(logs)
+        A.append(agree), B.append(best), L.append(np.abs(logs))  # the rule compares magnitudes
         row = {**dict(zip(NAMES, bits)), "changes": len(on), **summary(agree, best, logs)}
         rows.append(row | {c.id: judge(c, T, band)[0] for c in CLAIMS})
     R = pd.DataFrame(rows)

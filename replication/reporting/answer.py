@@ -13,6 +13,7 @@ from ..analysis.scorecard import SPLIT, STATUSES
 from ..paper import N_CELL_METRICS as N
 from ..paper import STRATEGIES
 from .blocks import SHORT, cell
+from .verdict import cells_caption, claims_caption  # the glance figures' captions, from the figures' own module
 
 BOTTOM_WORDS = 150
 CV_COLUMNS = {
@@ -84,26 +85,11 @@ def bottom_line_block() -> str:
 
 
 def glance_block() -> str:
-    S, R, cv, _ = _load()
-    best = _chosen(R, cv)
-    flips = ", ".join(f.name for f in FACTORS if int(best[f.name])) or "the defaults"
-    default = R[R.changes == 0].iloc[0]
     return (
         "![ours against the paper, all 108 cells](figures/verdict_cells.png)\n\n"
-        f"**Figure A.** log10(ours / paper) for every cell of Tables 3-8 (one panel per path and metric; strategies "
-        f"by colour and line style as in Figures 4-18; NESO off / on by marker). Filled: the default reading "
-        f"(median |log ratio| {default.med_log:.3f}); hollow: the best-fit reading of the search ({flips}, "
-        f"{best.med_log:.3f}), under the filled marker where it leaves a strategy's runs unchanged. Shaded: within "
-        f"20 % of the paper. A cross on the top edge: the lowest strategy of that cell-metric is not the paper's "
-        f"under the default reading ({N - default.agree - default.agree_tied} of {N}; the {default.agree_tied} "
-        f"tied within the band are not marked). ([PDF](figures/verdict_cells.pdf))\n\n"
+        f"{cells_caption()} ([PDF](figures/verdict_cells.pdf))\n\n"
         "![claims scorecard](figures/verdict_claims.png)\n\n"
-        f"**Figure B.** The scorecard: each claim's verdict on our default reading, the share of the {len(R)} "
-        "searched readings in which it holds (judged readings only: a reading with a diverged run is n/a), the same "
-        "claim function on the paper's own Tables 3-8 as printed and without the cells D-TABLES suspects were "
-        "never rerun with NESO, and the digital 1 kHz profile (section 11). Green: holds, pink: fails, grey: tie, "
-        "pale: not judged; the share column runs from pink (none) to green (all). "
-        "([PDF](figures/verdict_claims.pdf))\n"
+        f"{claims_caption()} ([PDF](figures/verdict_claims.pdf))\n"
     )
 
 

@@ -19,7 +19,7 @@ from ..layout import studies, study_title
 from ..paper import FIGURES, STRATEGIES, STRATEGY_LABEL, TABLES, figure_stem
 from ..paper import N_CELL_METRICS as N
 from ..paper import cells as table_cells
-from .captions import caption
+from .captions import caption, measurements
 
 # the strategies as the report's prose names them (the proposed law is the paper's "This Paper")
 SHORT = {s: ("proposed" if s == "proposed" else STRATEGY_LABEL[s].split(" (")[0]) for s in STRATEGIES}
@@ -43,9 +43,12 @@ def tables_block() -> str:
 
 
 def figures_block() -> str:
+    """Appendix F: each figure, its caption and the table of the measurements the caption draws on."""
     return "\n".join(
         f"**Figure {n}.** {caption(n)}. ([PDF](figures/{figure_stem(n)}.pdf))\n\n"
-        f"![Figure {n}](figures/{figure_stem(n)}.png)\n"
+        f"![Figure {n}](figures/{figure_stem(n)}.png)\n\n"
+        f"| Figure {n}: measured | value |\n|---|---|\n"
+        + "".join(f"| {cell(q)} | {cell(v)} |\n" for q, v in measurements(n))
         for n in sorted(FIGURES)
     )
 

@@ -1,9 +1,12 @@
 """What Figures 4-18 and their captions share: the result files of one path (the table runs, and the same
-runs recorded at 1 kHz), the disturbance window, the panel letters and the shading of the window."""
+runs recorded at 1 kHz), the disturbance window, the panel letters, the shading of the window and the
+min-max envelope the time series are drawn as."""
 
 from __future__ import annotations
 
 from pathlib import Path
+
+import numpy as np
 
 from ..engine.result import SimResult, load_cell
 from ..model.metrics import disturbance_window
@@ -94,3 +97,18 @@ def shade(ax, r: SimResult, label: bool = False) -> None:
 
 def neso_text(neso: bool) -> str:
     return "with NESO" if neso else "without NESO"
+
+
+BIN = 10  # samples of the 1 kHz record per min-max bin of the drawn traces (10 ms)
+
+
+def envelope(t, u, k: int = BIN):
+    """(t, u) reduced to the min and the max of every k samples, in time order within each bin."""
+    n = t.size // k * k
+    tb, ub = t[:n].reshape(-1, k), u[:n].reshape(-1, k)
+    lo, hi = ub.argmin(axis=1), ub.argmax(axis=1)
+    first, second = np.minimum(lo, hi), np.maximum(lo, hi)
+    rows = np.arange(tb.shape[0])
+    ts = np.column_stack([tb[rows, first], tb[rows, second]]).ravel()
+    us = np.column_stack([ub[rows, first], ub[rows, second]]).ravel()
+    return np.append(ts, t[n:]), np.append(us, u[n:])

@@ -4,10 +4,10 @@
     python -m replication figures all
 
 Per trajectory (circle 4-8, eight 9-13, square 14-18), in the paper's order: paths without NESO and with
-NESO (pathplots.py), pose errors and velocity errors on log axes with one floor per group of signals
-(timeseries.py, reading results/numerical_floor.json), armature voltages from the same runs recorded at
-1 kHz with the proposed law's oscillation and the corner spikes measured, the oscillation again at half the
-step (voltages.py).
+NESO, their zooms from the same runs recorded at 1 kHz (pathplots.py), pose errors and velocity errors from
+the 1 kHz record on log axes with one floor per path and group of signals (timeseries.py, reading
+results/numerical_floor.json), armature voltages from the 1 kHz record with the proposed law's oscillation
+and the corner spikes measured, the oscillation again at half the step (voltages.py).
 The style (style.py) is shared with the study figures.  PDF and PNG, written atomically.
 """
 
@@ -35,14 +35,14 @@ from .voltages import control  # noqa: E402
 def draw_kind(kind: str, traj: str, results=RESULTS, hirate=HIRATE, floors_file=floors.FILE, hirate_half=HIRATE_HALF):
     """The figure of ``kind`` (paper.FIGURE_KINDS) for path ``traj``, from the files it reads."""
     runs = Runs(results, traj)
+    hi = Runs(hirate, traj).same_runs_as(runs)  # every figure draws or measures the 1 kHz record somewhere
     if kind in ("paths_noneso", "paths_neso"):
-        return paths(runs, neso=kind == "paths_neso")
+        return paths(runs, kind == "paths_neso", hi)
     if kind == "pose_errors":
-        return pose_errors(runs, floors.load(floors_file))
+        return pose_errors(hi, floors.load(floors_file))
     if kind == "velocity_errors":
-        return velocity_errors(runs, floors.load(floors_file))
+        return velocity_errors(hi, floors.load(floors_file))
     if kind == "control":
-        hi = Runs(hirate, traj).same_runs_as(runs)
         return control(hi, runs, Runs(hirate_half, traj).same_runs_at_another_step(hi))
     raise ValueError(f"no drawing for figure kind {kind!r}")
 

@@ -3,11 +3,13 @@
     python -m replication.reporting.floors [--results results/runs] [--half results/halfstep/runs]
 
 Reads the 54 table runs (h = 1e-3 s) and the same runs at h/2 (``make`` runs them into results/halfstep/).
+Per path and group of signals (pose errors, velocity errors):
 The settled level of a signal is its median |.| over the last fifth of the run (after the disturbance
 window; on the square from 0.05 T after the last corner).  A level is *set by the step* when halving h moves it by
 more than a factor of two: a continuous-time level would move by about 1/16 (RK4).  Per group of signals
-(pose errors, velocity errors) the numerical floor is the highest level set by the step (none: no level is),
-and the figures' one log floor per group is derived from it (``plot_floor``).
+the numerical floor is the highest level set by the step (none: no level is),
+and each figure's log floor per group is derived from its own path's levels (``plot_floor``), so that no
+path's axes spend decades on levels only another path reaches.
 Writes results/numerical_floor.json (atomically); figures and captions read it.
 """
 
@@ -37,39 +39,49 @@ def settled_level(r, name: str) -> float:
 
 
 def measure(results: str | Path, half: str | Path) -> dict:
-    """Per group: every run's settled level at h and h/2, the floor (highest step-set level) and the
-    lowest settled level; the step of each file set."""
+    """Per path and group: every run's settled level at h and h/2, the floor (highest step-set level) and
+    the lowest settled level; the step of each file set."""
     out = {}
     step = half_step = None
-    for group, names in GROUPS.items():
-        rows = []
-        for p in PATHS:
-            for c in STRATEGIES:
-                for v in speeds(p):
-                    for neso in (False, True):
-                        a, b = load_cell(results, p, c, v, neso), load_cell(half, p, c, v, neso)
-                        step, half_step = a.config["sim"]["step"], b.config["sim"]["step"]
-                        for n in names:
-                            la, lb = settled_level(a, n), settled_level(b, n)
-                            moved = la / lb if lb > 0 else math.inf
-                            rows.append(
-                                dict(path=p, strategy=c, speed=v, neso=neso, signal=n, level=la, level_half=lb)
-                                | {"step_set": bool(max(moved, 1 / moved) > STEP_SET)}
-                            )
-        step_set = [r for r in rows if r["step_set"]]
-        top = max(step_set, key=lambda r: r["level"]) if step_set else None
-        per_strategy = {
-            c: max((r for r in step_set if r["strategy"] == c), key=lambda r: r["level"], default=None)
-            for c in STRATEGIES
-        }
-        out[group] = {
+    for p in PATHS:
+        out[p] = {}
+        for group, names in GROUPS.items():
+            step, half_step, out[p][group] = _group(results, half, p, names)
+    return {"step": step, "half_step": half_step, "factor": STEP_SET, "settled_from": SETTLED, "paths": out}
+
+
+def _group(results, half, p: str, names) -> tuple[float, float, dict]:
+    """(h, h/2, the group's levels on path p)."""
+    rows, step, half_step = [], None, None
+    for c in STRATEGIES:
+        for v in speeds(p):
+            for neso in (False, True):
+                a, b = load_cell(results, p, c, v, neso), load_cell(half, p, c, v, neso)
+                step, half_step = a.config["sim"]["step"], b.config["sim"]["step"]
+                for n in names:
+                    la, lb = settled_level(a, n), settled_level(b, n)
+                    moved = la / lb if lb > 0 else math.inf
+                    rows.append(
+                        dict(path=p, strategy=c, speed=v, neso=neso, signal=n, level=la, level_half=lb)
+                        | {"step_set": bool(max(moved, 1 / moved) > STEP_SET)}
+                    )
+    step_set = [r for r in rows if r["step_set"]]
+    top = max(step_set, key=lambda r: r["level"]) if step_set else None
+    per_strategy = {
+        c: max((r for r in step_set if r["strategy"] == c), key=lambda r: r["level"], default=None) for c in STRATEGIES
+    }
+    return (
+        step,
+        half_step,
+        {
             "floor": top["level"] if top else None,
             "floor_run": top,
             "step_set_runs": sorted({(r["path"], r["strategy"], r["speed"], r["neso"]) for r in step_set}),
             "highest_step_set_per_strategy": per_strategy,
             "lowest_level": min(rows, key=lambda r: r["level"] if r["level"] > 0 else math.inf),
-        }
-    return {"step": step, "half_step": half_step, "factor": STEP_SET, "settled_from": SETTLED, "groups": out}
+            "runs": len({(r["strategy"], r["speed"], r["neso"]) for r in rows}),
+        },
+    )
 
 
 def load(path: str | Path = FILE) -> dict:
@@ -79,11 +91,11 @@ def load(path: str | Path = FILE) -> dict:
     return json.loads(f.read_text())
 
 
-def plot_floor(floors: dict, group: str) -> tuple[float, bool]:
-    """(the group's log floor, whether it is a numerical floor).  With a step-set level: the decade above
-    the highest one, so every step-set level lies below it.  Without: the decade of the lowest settled level,
-    so the axes show every settled level and nothing drawn is the integrator's."""
-    g = floors["groups"][group]
+def plot_floor(floors: dict, group: str, path: str) -> tuple[float, bool]:
+    """(the group's log floor on ``path``, whether it is a numerical floor).  With a step-set level: the
+    decade above the highest one, so every step-set level lies below it.  Without: the decade of the lowest
+    settled level, so the axes show every settled level and nothing drawn is the integrator's."""
+    g = floors["paths"][path][group]
     if g["floor"] is not None:
         return 10.0 ** math.ceil(math.log10(g["floor"])), True
     return 10.0 ** math.floor(math.log10(g["lowest_level"]["level"])), False

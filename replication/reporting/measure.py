@@ -1,7 +1,8 @@
 """Measurements that Figures 4-18 draw and their captions state, from result files only: the proposed
 law's voltage oscillation (frequency and peak-to-peak per window of the 1 kHz record), the voltage spikes at
-the square's corners (peak, width, the second kick), the distance of each robot from the reference at a
-zoomed instant, and how much of a run the proposed law's |e_y| is the largest of the three."""
+the square's corners (peak, width, the second kick), the distance of each robot's path from the reference at
+a zoomed instant (point to segment), and how much of a run the proposed law's |e_y| is the largest of the
+three."""
 
 from __future__ import annotations
 
@@ -54,13 +55,14 @@ def slow_left(t, u, f: float) -> tuple[float, float]:
 
 def oscillation(r: SimResult, name: str = "u_r") -> dict[str, np.ndarray]:
     """Per window of WIN s after the transient, outside the disturbance window and AFTER_CORNER s clear of
-    each corner: mid time [s], frequency [Hz], peak-to-peak [V] of ``name`` (about its quadratic trend) and
-    median |e_y| [m]; ``slow`` and ``pp_cycle``: slow_left's two peak-to-peaks (how much of the path's own,
-    slower ``name`` the quadratic detrend leaves in the window, and the peak-to-peak without it)."""
+    each corner: mid time [s], frequency [Hz] (the spectral peak about the quadratic trend), peak-to-peak
+    ``pp`` [V] of ``name`` about its one-period moving average (the cycle alone: slow_left) and median
+    |e_y| [m]; ``pp_detrend``, the peak-to-peak about the quadratic trend, and ``slow``, how much of the
+    path's own, slower ``name`` that detrend leaves in the window (slow_left)."""
     t, u = r["t"], r[name]
     w = window(r)
     cs = corners(r)
-    out = {"t": [], "f": [], "pp": [], "e_y": [], "slow": [], "pp_cycle": []}
+    out = {"t": [], "f": [], "pp": [], "e_y": [], "slow": [], "pp_detrend": []}
     for t0 in np.arange(TRANSIENT, t[-1] - WIN + 1e-9, WIN):
         t1 = t0 + WIN
         if w and t1 > w[0] and t0 < w[1]:
@@ -70,11 +72,11 @@ def oscillation(r: SimResult, name: str = "u_r") -> dict[str, np.ndarray]:
         m = (t >= t0) & (t < t1)
         out["t"].append(t0 + WIN / 2)
         out["f"].append(dominant_frequency(t[m], u[m]))
-        out["pp"].append(float(np.ptp(_detrended(t[m], u[m]))))
+        out["pp_detrend"].append(float(np.ptp(_detrended(t[m], u[m]))))
         out["e_y"].append(float(np.median(np.abs(r["e_y"][m]))))
         slow, cycle = slow_left(t[m], u[m], out["f"][-1])
         out["slow"].append(slow)
-        out["pp_cycle"].append(cycle)
+        out["pp"].append(cycle)
     return {k: np.asarray(v) for k, v in out.items()}
 
 
@@ -133,18 +135,48 @@ def corner_spikes(r: SimResult, name: str = "u_r", limit: float = 12.0) -> list[
     return out
 
 
+def point_to_path(px: float, py: float, x, y) -> float:
+    """[m] the distance of the point (px, py) from the polyline through (x, y): the nearest point of any of
+    its segments, not of its samples (a robot passing between two samples is as near as it passed)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.size == 1:
+        return float(np.hypot(x[0] - px, y[0] - py))
+    ax, ay, dx, dy = x[:-1], y[:-1], np.diff(x), np.diff(y)
+    L2 = dx * dx + dy * dy
+    s = np.clip(np.divide((px - ax) * dx + (py - ay) * dy, L2, out=np.zeros_like(L2), where=L2 > 0), 0.0, 1.0)
+    return float(np.hypot(ax + s * dx - px, ay + s * dy - py).min())
+
+
+def reference_point(runs, v: float, neso: bool, frac: float) -> tuple[float, float]:
+    """[m] the reference's position at ``frac`` of the run."""
+    ref = runs(STRATEGIES[-1], v, neso)
+    i = int(frac * (ref["t"].size - 1))
+    return float(ref["x_ref"][i]), float(ref["y_ref"][i])
+
+
 def distances(runs, v: float, neso: bool, frac: float, around: float = 0.05) -> dict[str, float]:
     """[m] per strategy: how far its path passes from the reference point at ``frac`` of the run (the
-    closest of its samples within ``around`` of the run either side: the cross-track distance)."""
-    ref = runs(STRATEGIES[-1], v, neso)
-    n = ref["t"].size
-    i = int(frac * (n - 1))
-    cx, cy = ref["x_ref"][i], ref["y_ref"][i]
-    lo, hi = max(0, i - int(around * n)), min(n, i + int(around * n) + 1)
+    nearest point of its path, between samples too, within ``around`` of the run either side: the
+    cross-track distance)."""
+    cx, cy = reference_point(runs, v, neso, frac)
     out = {}
     for c in STRATEGIES:
         r = runs(c, v, neso)
-        out[c] = float(np.hypot(r["x"][lo:hi] - cx, r["y"][lo:hi] - cy).min())
+        f = r["t"] / r["t"][-1]
+        m = (f >= frac - around) & (f <= frac + around)
+        out[c] = point_to_path(cx, cy, r["x"][m], r["y"][m])
+    return out
+
+
+def sample_step(runs, v: float, neso: bool, frac: float, around: float = 0.05) -> float:
+    """[m] the longest step between consecutive samples of any strategy's path within ``around`` of
+    ``frac``: the finest detail the record resolves there."""
+    out = 0.0
+    for c in STRATEGIES:
+        r = runs(c, v, neso)
+        f = r["t"] / r["t"][-1]
+        m = (f >= frac - around) & (f <= frac + around)
+        out = max(out, float(np.hypot(np.diff(r["x"][m]), np.diff(r["y"][m])).max()))
     return out
 
 

@@ -1,13 +1,15 @@
 """Figures 4/5, 9/10, 14/15: the paths of the three strategies against the reference, at the three speeds.
 
-The start pose is a hollow circle with the heading as a short arrow beside it (not on the path: the first
+The start pose is a small black dot with the heading as a short arrow beside it (not on the path: the first
 half metre, the proposed law's start-up reversal included, stays visible); an arrowhead on the reference
 gives the direction of travel.  Each zoom (ZOOMS) is centred on the reference point at a fraction of the
-run, sized from the data so that the lines separate (the farthest robot at about 1/ZOOM_FILL of the
-half-width), marked on the panel by a numbered square; a tight zoom at the same point, sized on the robots
-but the farthest, separates the lines that merge in the first.  Lines are drawn widest first (Group 2 under
-Group 1 under the proposed law, each WIDTH_STEP times as wide as the next), so that a path that coincides
-with another still shows on both sides of it.
+run away from any corner, drawn from the same runs recorded at 1 kHz, sized from the data so that the lines
+separate (the farthest robot at about 1/ZOOM_FILL of the half-width, its distance measured point to
+segment), never narrower than ZOOM_STEPS steps of that record (what the data resolve), the same width with
+and without NESO (the two figures compare), marked on the panel by a numbered square; a tight zoom at the
+same point, sized on the robots but the farthest, separates the lines that merge in the first.  Lines are
+drawn widest first (Group 2 under Group 1 under the proposed law, each WIDTH_STEP times as wide as the next),
+so that a path that coincides with another still shows on both sides of it.
 """
 
 from __future__ import annotations
@@ -21,19 +23,22 @@ from matplotlib.patches import Rectangle
 from ..paper import STRATEGIES
 from ..style import INK, WIDTH, plot, top_legend
 from .figbase import PANEL, Runs
-from .measure import distances
+from .measure import distances, reference_point, sample_step
 
 # per path: (fraction of the run whose reference point is zoomed, inset box in axes fractions, tight); a tight
 # zoom is sized on the robots but the farthest from the point (so that lines which merge in the zoom sized on
-# all of them separate) and drawn only in the panels where it is tighter than that zoom
+# all of them separate) and drawn only in the panels where it is tighter than that zoom.  The square's points
+# lie on its sides, a fifth of a side and half a side from the corners (its corners are at 0.25, 0.5 and
+# 0.75 T): at a corner the distance from the reference point measures corner cutting, not tracking.
 ZOOMS = {
     "circle": ((0.5, (0.33, 0.3, 0.34, 0.34), False),),
     "eight": ((0.45, (0.38, 0.64, 0.24, 0.34), False), (0.45, (0.38, 0.03, 0.24, 0.34), True)),
-    "square": ((0.25, (0.52, 0.2, 0.29, 0.29), False), (0.5, (0.18, 0.2, 0.29, 0.29), False)),
+    "square": ((0.45, (0.18, 0.5, 0.29, 0.29), False), (0.875, (0.52, 0.2, 0.29, 0.29), False)),
 }
 ZOOM_FILL = 1.6  # half-width of a zoom / the largest distance of a robot from the zoomed reference point
 ZOOM_MIN = 0.005  # [m] smallest half-width (a robot on the reference)
 TIGHT_MIN = 0.0005  # [m] smallest half-width of a tight zoom
+ZOOM_STEPS = 2  # a zoom's half-width is at least this many sample steps of the record it draws
 MARK = 0.03  # a zoom narrower than this share of the path's width is marked by a square of fixed size
 WIDTH_STEP = 1.7  # each strategy's path line is this many times as wide as the next one drawn over it
 
@@ -44,17 +49,20 @@ def nice_up(x: float) -> float:
     return next(m * 10.0**k for m in (1, 2, 5, 10) if m * 10.0**k >= x * (1 - 1e-12))
 
 
-def zoom_half_width(runs: Runs, v: float, neso: bool, frac: float, tight: bool = False) -> float:
-    """[m] half-width of a zoom: round, the farthest robot at 1/ZOOM_FILL of it (tight: the farthest but one)."""
-    d = sorted(distances(runs, v, neso, frac).values())
+def zoom_half_width(fine: Runs, v: float, frac: float, tight: bool = False) -> float:
+    """[m] half-width of a zoom at ``frac`` in the panels of speed v (one width with and without NESO): round,
+    the farthest robot at 1/ZOOM_FILL of it (tight: the farthest but one), at least ZOOM_STEPS sample steps
+    of the 1 kHz record ``fine`` there."""
+    d = [sorted(distances(fine, v, neso, frac).values()) for neso in (False, True)]
+    resolved = ZOOM_STEPS * max(sample_step(fine, v, neso, frac) for neso in (False, True))
     if tight:
-        return nice_up(max(TIGHT_MIN, ZOOM_FILL * d[-2]))
-    return nice_up(max(ZOOM_MIN, ZOOM_FILL * d[-1]))
+        return nice_up(max(TIGHT_MIN, resolved, ZOOM_FILL * max(x[-2] for x in d)))
+    return nice_up(max(ZOOM_MIN, resolved, ZOOM_FILL * max(x[-1] for x in d)))
 
 
-def tight_drawn(runs: Runs, v: float, neso: bool, frac: float) -> bool:
-    """Whether a tight zoom at frac is drawn in the panel of (v, neso): only where it is the tighter one."""
-    return zoom_half_width(runs, v, neso, frac, tight=True) < zoom_half_width(runs, v, neso, frac)
+def tight_drawn(fine: Runs, v: float, frac: float) -> bool:
+    """Whether a tight zoom at frac is drawn in the panels of speed v: only where it is the tighter one."""
+    return zoom_half_width(fine, v, frac, tight=True) < zoom_half_width(fine, v, frac)
 
 
 def width_text(h: float) -> str:
@@ -62,8 +70,8 @@ def width_text(h: float) -> str:
     return f"{2000 * h:g} mm" if h < 0.005 else f"{200 * h:g} cm" if h < 0.5 else f"{2 * h:g} m"
 
 
-def farthest(runs: Runs, v: float, neso: bool, frac: float) -> str:
-    d = distances(runs, v, neso, frac)
+def farthest(fine: Runs, v: float, neso: bool, frac: float) -> str:
+    d = distances(fine, v, neso, frac)
     return max(d, key=d.get)
 
 
@@ -73,19 +81,23 @@ def width_of(c: str) -> float:
     return WIDTH_STEP ** (len(STRATEGIES) - 1 - STRATEGIES.index(c))
 
 
-def _draw(target, runs: Runs, v: float, neso: bool):
-    for c in STRATEGIES:
-        r = runs(c, v, neso)
-        plot(target, r["x"], r["y"], c, lw=width_of(c))
+def _draw(target, runs: Runs, v: float, neso: bool, part=None):
+    """The paths and the reference; ``part`` = (fraction from, to) of the run (None: all of it)."""
     ref = runs(STRATEGIES[0], v, neso)
-    plot(target, ref["x_ref"], ref["y_ref"], "reference", lw=1.0, zorder=4)
+    for c in [*STRATEGIES, "reference"]:
+        r = runs(c, v, neso) if c != "reference" else ref
+        f = r["t"] / r["t"][-1]
+        m = slice(None) if part is None else (f >= part[0]) & (f <= part[1])
+        x, y = (r["x"], r["y"]) if c != "reference" else (r["x_ref"], r["y_ref"])
+        kw = dict(lw=width_of(c)) if c != "reference" else dict(lw=1.0, zorder=4)
+        plot(target, x[m], y[m], c, **kw)
     return ref
 
 
 def _start(ax, ref) -> None:
     x0, y0, th0 = ref["x"][0], ref["y"][0], ref["theta"][0]
     size = float(max(np.ptp(ref["x_ref"]), np.ptp(ref["y_ref"])))
-    ax.plot(x0, y0, "o", ms=5, mfc="none", mec=INK, mew=0.8, zorder=6, label="start pose (arrow beside it: heading)")
+    ax.plot(x0, y0, "o", ms=3, color=INK, mew=0, zorder=6, label="start pose (arrow beside it: heading)")
     # the heading arrow beside the start, on its right-hand side, so that it hides none of the paths
     off, L = 0.05 * size, 0.1 * size
     bx, by = x0 + off * np.sin(th0), y0 - off * np.cos(th0)
@@ -106,31 +118,39 @@ def _start(ax, ref) -> None:
     )
 
 
-def _point(runs: Runs, v: float, neso: bool, frac: float) -> tuple[float, float]:
-    ref = runs(STRATEGIES[0], v, neso)
-    i = int(frac * (ref["t"].size - 1))
-    return ref["x_ref"][i], ref["y_ref"][i]
-
-
-def _mark(ax, runs: Runs, v: float, neso: bool, frac: float, numbers: list[int]) -> None:
-    """The square on the panel where the zooms at frac (numbered ``numbers``) are, sized as the widest."""
-    ref = runs(STRATEGIES[0], v, neso)
-    cx, cy = _point(runs, v, neso, frac)
-    h = zoom_half_width(runs, v, neso, frac)
-    if 2 * h >= MARK * float(np.ptp(ref["x_ref"])):
+def _mark(ax, fine: Runs, v: float, neso: bool, frac: float, numbers: list[int], start) -> None:
+    """The square on the panel where the zooms at frac (numbered ``numbers``) are, sized as the widest, its
+    number on the side away from the start pose (so that it never sits beside the start's arrow)."""
+    ref = fine(STRATEGIES[0], v, neso)
+    cx, cy = reference_point(fine, v, neso, frac)
+    h = zoom_half_width(fine, v, frac)
+    size = float(np.ptp(ref["x_ref"]))
+    if 2 * h >= MARK * size:
         ax.add_patch(Rectangle((cx - h, cy - h), 2 * h, 2 * h, fill=False, ec=INK, lw=0.6, zorder=7))
     else:  # too small to see at the panel's scale: a square of fixed size marks where it is
         ax.plot(cx, cy, marker="s", ms=5, mfc="none", mec=INK, mew=0.6, ls="", zorder=7)
-    label = ", ".join(f"{n}" for n in numbers)
-    ax.annotate(label, (cx, cy), xytext=(4, 4), textcoords="offset points", fontsize=6, zorder=7)
+    dx, dy = cx - start[0], cy - start[1]
+    if math.hypot(dx, dy) < 0.15 * size:  # near the start: away from it, opposite the heading arrow's side
+        dx, dy = -np.sin(start[2]), np.cos(start[2])
+    k = 7.0 / max(math.hypot(dx, dy), 1e-12)
+    ax.annotate(
+        ", ".join(f"{n}" for n in numbers),
+        (cx, cy),
+        xytext=(k * dx, k * dy),
+        textcoords="offset points",
+        fontsize=6,
+        zorder=7,
+        ha="left" if dx >= 0 else "right",
+        va="bottom" if dy >= 0 else "top",
+    )
 
 
-def _zoom(ax, runs: Runs, v: float, neso: bool, number: int, frac: float, box, tight: bool) -> None:
-    cx, cy = _point(runs, v, neso, frac)
-    h = zoom_half_width(runs, v, neso, frac, tight)
+def _zoom(ax, fine: Runs, v: float, neso: bool, number: int, frac: float, box, tight: bool) -> None:
+    cx, cy = reference_point(fine, v, neso, frac)
+    h = zoom_half_width(fine, v, frac, tight)
     ins = ax.inset_axes(box)
     ins.set_in_layout(False)
-    _draw(ins, runs, v, neso)
+    _draw(ins, fine, v, neso, part=(frac - 0.05, frac + 0.05))
     ins.plot(cx, cy, "+", ms=5, color=INK, mew=0.6, zorder=5)
     ins.set_xlim(cx - h, cx + h)
     ins.set_ylim(cy - h, cy + h)
@@ -141,7 +161,8 @@ def _zoom(ax, runs: Runs, v: float, neso: bool, number: int, frac: float, box, t
     ins.set_title(f"{number}: {width_text(h)} wide", fontsize=5.5, pad=1.5)
 
 
-def paths(runs: Runs, neso: bool):
+def paths(runs: Runs, neso: bool, fine: Runs):
+    """The paths (``runs``: the table runs) with their zooms (``fine``: the same runs recorded at 1 kHz)."""
     fig, axes = plt.subplots(1, 3, figsize=(WIDTH, 2.9), layout="constrained")
     for ax, v, p in zip(axes, runs.speeds(), PANEL):
         ref = _draw(ax, runs, v, neso)
@@ -151,12 +172,13 @@ def paths(runs: Runs, neso: bool):
         _start(ax, ref)
         at: dict[float, list[int]] = {}
         for number, (frac, box, tight) in enumerate(ZOOMS[runs.traj], start=1):
-            if tight and not tight_drawn(runs, v, neso, frac):
+            if tight and not tight_drawn(fine, v, frac):
                 continue
-            _zoom(ax, runs, v, neso, number, frac, box, tight)
+            _zoom(ax, fine, v, neso, number, frac, box, tight)
             at.setdefault(frac, []).append(number)
+        start = (ref["x"][0], ref["y"][0], ref["theta"][0])
         for frac, numbers in at.items():
-            _mark(ax, runs, v, neso, frac, numbers)
+            _mark(ax, fine, v, neso, frac, numbers, start)
     axes[0].set_ylabel("y [m]")
     top_legend(fig, axes[0], ncol=5)
     return fig

@@ -1,13 +1,17 @@
 """Figures 8, 13, 18: the armature voltages, drawn from the table runs recorded at 1 kHz (the same runs,
 checked: figbase.Runs.same_runs_as), with the proposed law's oscillation measured at that rate.
 
-(a-f) u_r and u_l of the three strategies (without NESO, with NESO) on linear axes clipped to the operating
-range; a clipped spike is a triangle on the edge; the traces are min-max envelopes over 10 ms, so no peak
-of the band is lost; the proposed law is drawn first, under the baselines.  (g) frequency and (h)
-peak-to-peak of the proposed law's oscillation per 1 s window (measure.oscillation) over the run, with the
-same runs at half the step on top (small black markers: is the cycle the law's or the integrator's?), (i) the
+(a-f) u_r and u_l of the three strategies (without NESO, with NESO) on a symmetric log axis, linear within
++-LINEAR V (the voltages after the transient, the oscillation undistorted) and logarithmic beyond it (the
+start and the corner spikes, nothing clipped), one range for the whole figure; the time axis broken after
+the transient as in Figures 6-7 (timeseries.split_time); min-max envelopes over 10 ms, so no peak of the band
+is lost; the proposed law drawn first, under the baselines.  (g) frequency and (h) peak-to-peak of the
+proposed law's oscillation per 1 s window (measure.oscillation: about its one-period moving average) over
+the run, without NESO (with NESO every window reads the same: the caption gives by how much), with the same
+runs at half the step as hollow markers (the comparison: is the cycle the law's or the integrator's?), (i) the
 peak-to-peak against |e_y| in the same windows, (j) 0.2 s of u_r at 1 kHz with the 100 Hz samples of the
-tables' record.  Paths whose reference has corners: (k) the spike at a corner, (l) the kick that follows.
+tables' record (hollow).  Paths whose reference has corners: (k) the spike at a corner, (l) the kick that
+follows.
 """
 
 from __future__ import annotations
@@ -16,128 +20,166 @@ import math
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter
+from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter, NullLocator
 
 from ..paper import STRATEGIES
-from ..style import FACTOR_MARKERS, INK, LIMIT, WIDTH, colour, plot, top_legend
+from ..style import COMPARE, FACTOR_MARKERS, INK, LIMIT, WIDTH, plot, top_legend
 from . import measure
-from .figbase import PANEL, Runs, neso_text, shade
-from .timeseries import expanded_time
+from .figbase import PANEL, Runs, envelope, neso_text, shade
+from .pathplots import nice_up
+from .timeseries import break_time, on_both, split_panel, split_time
 
 U_SUPPLY = 12.0  # [V] Qbot 2 supply: drawn for reference, not enforced in the paper's runs (sim.u_max = inf)
-BIN = 10  # samples of the 1 kHz record per min-max bin of the drawn traces (10 ms)
-CLIP = 1.5  # the axes reach CLIP x max(U_SUPPLY, the 99th percentile of |u| of the panel's strategies)
+SETTLED_PCT = 99.0  # the linear part of the voltage axes holds this percentile of |u| after the transient
+HEADROOM = 1.3  # the axes reach this times the largest |u| of the figure (and the linear part its percentile)
 STRETCH = 0.2  # [s] of the 1 kHz record drawn in (j)
-
-
-def envelope(t, u, k: int = BIN):
-    """(t, u) reduced to the min and the max of every k samples, in time order within each bin."""
-    n = t.size // k * k
-    tb, ub = t[:n].reshape(-1, k), u[:n].reshape(-1, k)
-    lo, hi = ub.argmin(axis=1), ub.argmax(axis=1)
-    first, second = np.minimum(lo, hi), np.maximum(lo, hi)
-    rows = np.arange(tb.shape[0])
-    ts = np.column_stack([tb[rows, first], tb[rows, second]]).ravel()
-    us = np.column_stack([ub[rows, first], ub[rows, second]]).ravel()
-    return np.append(ts, t[n:]), np.append(us, u[n:])
+MIN_SPAN = 0.2  # (g) spans at least this share of its median frequency, (h) starts at 0: no magnified scatter
 
 
 def round_ticks(lo: float, hi: float) -> list[float]:
-    """At least two ticks inside [lo, hi] on a log axis: the decades, else 1-3 steps, else 1-2-5, else two
+    """At least two round ticks inside [lo, hi] on a log axis: the decades, else 1-2-5 x 10^k, else two
     values a third of the way in from either end."""
     decades = range(math.floor(math.log10(lo)), math.ceil(math.log10(hi)) + 1)
-    for subs in ((1,), (1, 3), (1, 2, 5)):
+    for subs in ((1,), (1, 2, 5)):
         ticks = [m * 10.0**k for k in decades for m in subs if lo <= m * 10.0**k <= hi]
         if len(ticks) >= 2:
             return ticks
     return [float(f"{v:.2g}") for v in np.geomspace(lo, hi, 4)[1:3]]
 
 
-def axis_limit(rs: dict, name: str) -> float:
-    return max(CLIP * U_SUPPLY, *(CLIP * np.percentile(np.abs(r[name]), 99) for r in rs.values()))
+def voltage_scale(runs: Runs) -> tuple[float, float]:
+    """(LINEAR, TOP) [V] of a figure's voltage axes: the linear part's half-width, a round value at or above
+    the SETTLED_PCT percentile of |u| after the transient over all its runs and both channels, and the axes'
+    half-range, HEADROOM x the largest |u|."""
+    settled, top = 0.0, 0.0
+    for c in STRATEGIES:
+        for v in runs.speeds():
+            for neso in (False, True):
+                r = runs(c, v, neso)
+                after = r["t"] >= break_time(r)
+                for ch in ("u_r", "u_l"):
+                    u = np.abs(r[ch])
+                    settled = max(settled, float(np.percentile(u[after], SETTLED_PCT)))
+                    top = max(top, float(u.max()))
+    linear = nice_up(HEADROOM * settled)
+    return linear, max(HEADROOM * top, 10 * linear)
+
+
+def symlog_axis(ax, linear: float, top: float) -> None:
+    """u on a symmetric log axis: linear within +-linear, ticks at 0, +-linear and the decades beyond."""
+    ax.set_yscale("symlog", linthresh=linear, linscale=2.0)
+    ax.set_ylim(-top, top)
+    decades = [10.0**k for k in range(math.ceil(math.log10(linear * 1.0001)), math.floor(math.log10(top)) + 1)]
+    ticks = sorted({0.0, linear, -linear, *decades, *(-d for d in decades)})
+    ax.yaxis.set_major_locator(FixedLocator(ticks))
+    ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
+    ax.yaxis.set_minor_locator(NullLocator())
 
 
 def _voltages(fig, runs: Runs):
     vs = runs.speeds()
-    axes = fig.subplots(4, 3, sharex="col")
+    linear, top = voltage_scale(runs)
+    gs = fig.add_gridspec(4, 3, wspace=0.08)
+    axes = np.empty((4, 3, 2), dtype=object)
     for block, neso in enumerate((False, True)):
         for col, v in enumerate(vs):
             rs = {c: runs(c, v, neso) for c in STRATEGIES}
+            r0 = rs[STRATEGIES[0]]
+            T, tb = float(r0["t"][-1]), break_time(r0)
             for ch, name in enumerate(("u_r", "u_l")):
-                ax = axes[2 * block + ch, col]
-                shade(ax, rs[STRATEGIES[0]], label=(block, col, ch) == (0, 0, 0))
-                lim = axis_limit(rs, name)
+                row = 2 * block + ch
+                pair = split_panel(gs[row, col])
+                axes[row, col] = pair
+                if row:
+                    for a, above in zip(pair, axes[0, col]):
+                        a.sharex(above)
+                for a in pair:
+                    shade(a, r0, label=(block, col, ch, a is pair[1]) == (0, 0, 0, True))
+                    symlog_axis(a, linear, top)
+                    for sgn in (1, -1):
+                        a.axhline(
+                            sgn * U_SUPPLY, **LIMIT, label="$\\pm$12 V supply (not enforced)" if sgn > 0 else None
+                        )
                 for z, c in enumerate(reversed(STRATEGIES)):  # the proposed law first: its band under the others
                     r = rs[c]
-                    plot(ax, *envelope(r["t"], r[name]), c, lw=0.6, zorder=2 + z)
-                    over = np.abs(r[name]) > lim
-                    if over.any():  # a clipped spike: a caret at the edge it leaves by, one row per strategy
-                        tt, uu = r["t"][over], r[name][over]
-                        keep = np.r_[True, np.diff(tt) > 0.1]  # one per spike
-                        k = STRATEGIES.index(c)
-                        for sgn, marker in ((1, 6), (-1, 7)):
-                            at = tt[keep][np.sign(uu[keep]) == sgn]
-                            y = 0.97 - 0.07 * k if sgn > 0 else 0.03 + 0.07 * k
-                            ax.plot(
-                                at,
-                                np.full(at.size, y),
-                                ls="",
-                                marker=marker,
-                                ms=3.5,
-                                color=colour(c),
-                                transform=ax.get_xaxis_transform(),
-                                zorder=6,
-                                label=f"_{c} clipped",
-                            )
-                ax.set_ylim(-lim, lim)
-                expanded_time(ax, rs[STRATEGIES[0]]["t"][-1])
-                for sgn in (1, -1):
-                    ax.axhline(sgn * U_SUPPLY, **LIMIT, label="$\\pm$12 V supply (not enforced)" if sgn > 0 else None)
+                    on_both(
+                        pair,
+                        tb,
+                        r["t"],
+                        r[name],
+                        lambda ax, t, u, c=c, z=z: plot(ax, *envelope(t, u), c, lw=0.6, zorder=2 + z),
+                    )
+                split_time(pair, T, tb)
                 if ch == 0:
-                    ax.set_title(f"({PANEL[3 * block + col]}) {v} m/s, {neso_text(neso)}")
+                    pair[0].set_title(f"({PANEL[3 * block + col]}) {v} m/s, {neso_text(neso)}", loc="left")
                 if col == 0:
-                    ax.set_ylabel(f"${name[0]}_{name[2]}$ [V]")
-    for ax in axes[-1]:
-        ax.set_xlabel("t [s]")
-    axes[0, 0].add_line(
-        plt.Line2D([], [], ls="", marker=6, ms=4, color=INK, label="spike clipped (peaks in the caption)")
-    )
+                    pair[0].set_ylabel(f"${name[0]}_{name[2]}$ [V]")
+                if row < 3:
+                    for a in pair:
+                        a.tick_params(labelbottom=False)
+    for col in range(3):
+        axes[-1, col, 1].set_xlabel("t [s]")
     return axes
 
 
 def _oscillation_panels(axes, runs: Runs, runs_lo: Runs, runs_half: Runs):
+    """(g)-(j): the oscillation of the runs without NESO (with NESO: the caption's measured difference),
+    speeds by marker; hollow: the same runs at h/2."""
     vs = runs.speeds()
     fa, pa, ea, za = axes
     for k, v in enumerate(vs):
-        for neso in (False, True):
-            r = runs("proposed", v, neso)
-            o = measure.oscillation(r)
-            kw = dict(marker=FACTOR_MARKERS[k], ms=3, lw=0.6, mfc=colour("proposed") if not neso else "none")
-            label = f"{v} m/s, {neso_text(neso)}"
-            # no line across a left-out stretch (the disturbance window, a corner)
-            gaps = np.flatnonzero(np.diff(o["t"]) > 1.5 * measure.WIN) + 1
-            x = np.insert(o["t"] / r["t"][-1], gaps, np.nan)
-            plot(fa, x, np.insert(o["f"], gaps, np.nan), "proposed", label=label, **kw)
-            plot(pa, x, np.insert(o["pp"], gaps, np.nan), "proposed", label=label, **kw)
-            plot(ea, o["e_y"], o["pp"], "proposed", label=label, **{**kw, "lw": 0})
-    for k, v in enumerate(vs):  # the same runs at h/2 on top: small black markers, no line
-        for neso in (False, True):
-            r = runs_half("proposed", v, neso)
-            o = measure.oscillation(r)
-            for a, y in ((fa, o["f"]), (pa, o["pp"])):
-                a.plot(o["t"] / r["t"][-1], y, ls="", marker=FACTOR_MARKERS[k], ms=1.5, mew=0, color=INK, zorder=5)
+        r = runs("proposed", v, False)
+        o = measure.oscillation(r)
+        kw = dict(marker=FACTOR_MARKERS[k], ms=3, lw=0.6)
+        label = f"{v} m/s"
+        # no line across a left-out stretch (the disturbance window, a corner)
+        gaps = np.flatnonzero(np.diff(o["t"]) > 1.5 * measure.WIN) + 1
+        x = np.insert(o["t"] / r["t"][-1], gaps, np.nan)
+        plot(fa, x, np.insert(o["f"], gaps, np.nan), "proposed", label=label, **kw)
+        plot(pa, x, np.insert(o["pp"], gaps, np.nan), "proposed", label=label, **kw)
+        plot(ea, o["e_y"], o["pp"], "proposed", label=label, **{**kw, "lw": 0})
+        rh = runs_half("proposed", v, False)  # the comparison: the same runs at h/2, hollow rings, no line
+        oh = measure.oscillation(rh)
+        for a, y in ((fa, oh["f"]), (pa, oh["pp"])):
+            plot(
+                a,
+                oh["t"] / rh["t"][-1],
+                y,
+                "proposed",
+                ls="",
+                marker=FACTOR_MARKERS[k],
+                ms=5.5,
+                mew=0.6,
+                zorder=5,
+                label="_h/2",
+                **COMPARE,
+            )
     half = runs_half("proposed", vs[0], False).config["sim"]["step"]
-    fa.add_line(
-        plt.Line2D(
-            [], [], ls="", marker="o", ms=2, mew=0, color=INK, label=f"black: the same at h/2 = {1e3 * half:g} ms"
-        )
+    plot(
+        fa,
+        [],
+        [],
+        "proposed",
+        ls="",
+        marker=FACTOR_MARKERS[0],
+        ms=5.5,
+        mew=0.6,
+        label=f"hollow: the same runs at h/2 = {1e3 * half:g} ms",
+        **COMPARE,
     )
+    f_lo, f_hi = fa.dataLim.intervaly
+    mid, half_span = (f_lo + f_hi) / 2, max((f_hi - f_lo) / 2, MIN_SPAN * (f_lo + f_hi) / 4)
+    fa.set_ylim(mid - 1.15 * half_span, mid + 1.15 * half_span)
+    pa.set_ylim(0, 1.15 * pa.dataLim.intervaly[1])
     fa.set_ylabel("frequency [Hz]")
     pa.set_ylabel("peak-to-peak [V]")
     ea.set_xscale("log")
+    lo_x, hi_x = ea.dataLim.intervalx
+    ea.set_xlim(lo_x / 1.3, hi_x * 1.3)
     ea.xaxis.set_major_locator(FixedLocator(round_ticks(*ea.get_xlim())))
     ea.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
     ea.xaxis.set_minor_formatter(NullFormatter())
+    ea.set_ylim(0, 1.15 * ea.dataLim.intervaly[1])
     ea.set_xlabel("median $|e_y|$ in the window [m]")
     ea.set_ylabel("peak-to-peak [V]")
     for a, what in ((fa, "(g) frequency of $u_r$"), (pa, "(h) amplitude of $u_r$"), (ea, "(i) amplitude vs $|e_y|$")):
@@ -151,8 +193,8 @@ def _oscillation_panels(axes, runs: Runs, runs_lo: Runs, runs_half: Runs):
     m = (r["t"] >= t0) & (r["t"] < t0 + STRETCH)
     ml = (lo["t"] >= t0) & (lo["t"] < t0 + STRETCH)
     plot(za, (r["t"][m] - t0) * 1e3, r["u_r"][m], "proposed", lw=0.8, label="_1 kHz")
-    za.plot((lo["t"][ml] - t0) * 1e3, lo["u_r"][ml], ls="", marker="o", ms=3, mfc="none", color=INK, label="_100 Hz")
-    za.set_title("(j) line: 1 kHz, o: 100 Hz")
+    za.plot((lo["t"][ml] - t0) * 1e3, lo["u_r"][ml], ls="", marker="o", ms=3, color=INK, label="_100 Hz", **COMPARE)
+    za.set_title("(j) line: 1 kHz, hollow: 100 Hz")
     za.set_xlabel(f"t - 0.85 T [ms], {v} m/s")
     za.set_ylabel("$u_r$ [V]")
 
@@ -202,7 +244,7 @@ def control(runs: Runs, runs_lo: Runs, runs_half: Runs):
     _oscillation_panels(osc, runs, runs_lo, runs_half)
     if has_corners:
         _corner_panels(blocks[2].subplots(1, 2), runs)
-    top_legend(fig, [top[0, 0]], ncol=3)
+    top_legend(fig, [top[0, 0, 1]], ncol=3)
     blocks[1].legend(
         *osc[0].get_legend_handles_labels(),
         loc="outside upper center",

@@ -15,8 +15,7 @@ import pandas as pd
 
 from ...engine.result import SimResult
 from ...model.metrics import settle_time
-from ...paper import STRATEGIES
-from ...style import name
+from ...style import name, ordered
 from ..features import features, initial_period
 
 
@@ -30,6 +29,12 @@ class StudySummary:
     caption: str
     summary: pd.DataFrame | None = None
     claim: dict | None = None  # a ledger row judged on this study: id, source, claim, verdict, evidence, test
+
+
+def strategies(df: pd.DataFrame) -> list[str]:
+    """Every controller a study table holds (finished or failed), the paper's three first in its tables'
+    order: a study draws and states every controller it ran."""
+    return ordered(df.strategy.dropna().unique()) if "strategy" in df else []
 
 
 def _swept_values(swept: dict) -> dict:
@@ -170,6 +175,28 @@ def check_jobs(folder: Path, study: str) -> None:
             )
 
 
+BEYOND = 2.0  # two means differ when they are further apart than this many standard errors of their difference
+
+
+def seed_means(d: pd.DataFrame, keys: list[str], y: str) -> pd.DataFrame:
+    """Per combination of ``keys``: the mean of y over the seeds, its sample sd, the number of seeds and the
+    standard error of the mean (sd / sqrt(n); NaN with one seed)."""
+    g = d.groupby(keys)[y]
+    out = pd.DataFrame({"mean": g.mean(), "sd": g.std(ddof=1), "n": g.size()})
+    return out.assign(se=out.sd / np.sqrt(out.n)).reset_index()
+
+
+def seed_steps(x, mean, se) -> list[tuple[float, float, float, bool]]:
+    """Per step between neighbouring values of x (sorted): (from, to, change of the mean, whether it
+    exceeds BEYOND standard errors of the difference; never with a single seed, whose error is unknown)."""
+    x, mean, se = (np.asarray(v, dtype=float) for v in (x, mean, se))
+    out = []
+    for i in range(len(x) - 1):
+        diff, err = mean[i + 1] - mean[i], float(np.hypot(se[i], se[i + 1]))
+        out.append((float(x[i]), float(x[i + 1]), float(diff), bool(np.isfinite(err) and abs(diff) > BEYOND * err)))
+    return out
+
+
 FAILED_SHOWN = 10  # failed jobs listed in a study's REPORT section (all are in its CSV)
 
 
@@ -190,8 +217,8 @@ def fixed_text(df: pd.DataFrame) -> str:
     speed per path, NESO, step and disturbance entry (the swept keys are not fixed, so they are left out)."""
     ok = df[df.status == "ok"]
     parts = []
-    strategies = [c for c in STRATEGIES if c in set(ok.strategy)]
-    parts.append(f"{name(strategies[0])} only" if len(strategies) == 1 else f"{'/'.join(name(c) for c in strategies)}")
+    present = ordered(ok.strategy.unique())
+    parts.append(f"{name(present[0])} only" if len(present) == 1 else f"{'/'.join(name(c) for c in present)}")
     if "speed" not in df.attrs.get("swept", {}):
         speeds = ok.groupby("trajectory_name").speed.unique()
         parts.append(", ".join(f"{p} {'/'.join(f'{v:g}' for v in sorted(s))} m/s" for p, s in speeds.items()))

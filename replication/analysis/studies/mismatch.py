@@ -5,16 +5,16 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
-from matplotlib.colors import Normalize
+from matplotlib.colors import TwoSlopeNorm
 from matplotlib.patches import Rectangle
 
-from ...paper import STRATEGIES
 from ...style import DIVERGING_WORDS, INK, MUTED, ON_DARK, WIDTH, diverging, log_ratio_range, name
-from .common import StudySummary, fixed_text, of_each
+from .common import StudySummary, fixed_text, of_each, strategies
 from .plotting import axis_label
 
 MF, IF = "mismatch.m_factor", "mismatch.I_factor"
 DARK = 0.6  # |normalised log ratio| above which a cell's text is white
+LEAST = 0.1  # [decades] each half of the map spans at least this much (a half the data do not reach stays short)
 
 
 RUN = ["controller", "trajectory", "neso"]  # a mismatched run is compared with the nominal run of these
@@ -33,7 +33,8 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     ms, Is = sorted(df[MF].unique()), sorted(df[IF].unique())
     R = ratios(df)
     grids, fails, totals = {}, {}, {}
-    for c in STRATEGIES:
+    present = strategies(df)
+    for c in present:
         grid = np.full((len(Is), len(ms)), np.nan)
         nfail, ntot = np.zeros(grid.shape, dtype=int), np.zeros(grid.shape, dtype=int)
         for i, inertia in enumerate(Is):
@@ -44,10 +45,15 @@ def summarize(df: pd.DataFrame) -> StudySummary:
                 if len(r):  # the geometric mean of the matched ratios
                     grid[i, j] = float(np.exp(np.log(r).mean()))
         grids[c], fails[c], totals[c] = grid, nfail, ntot
-    L = log_ratio_range(np.concatenate([g.ravel() for g in grids.values()]))
-    norm, cmap = Normalize(-L, L), diverging()
-    fig, ax = plt.subplots(1, len(STRATEGIES), figsize=(WIDTH, 2.6), layout="constrained", squeeze=False)
-    for a, c in zip(ax[0], STRATEGIES):
+    values = np.concatenate([g.ravel() for g in grids.values()])
+    values = values[np.isfinite(values)]
+    # each half of the map spans the data on its side of 1x: the better (green) half as far as the best cell,
+    # the worse (pink) half as far as the worst, so that neither half is spent on values no cell has
+    lo = -max(LEAST, log_ratio_range(values[values < 1], 0.1)) if (values < 1).any() else -LEAST
+    hi = max(LEAST, log_ratio_range(values[values > 1], 0.5)) if (values > 1).any() else LEAST
+    norm, cmap = TwoSlopeNorm(0.0, lo, hi), diverging()
+    fig, ax = plt.subplots(1, len(present), figsize=(WIDTH, 2.6), layout="constrained", squeeze=False)
+    for a, c in zip(ax[0], present):
         grid, nfail, ntot = grids[c], fails[c], totals[c]
         im = a.imshow(np.log10(grid), origin="lower", cmap=cmap, norm=norm)
         for i in range(len(Is)):
@@ -64,24 +70,24 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         a.set_ylabel(axis_label(IF, df))
         a.set_title(name(c))
         a.grid(False)
-    ticks = np.arange(-L, L + 1e-9, 0.5 if L <= 1.5 else 1.0)
+    ticks = [lo, 0.0, *np.arange(0.5 if hi <= 1.5 else 1.0, hi + 1e-9, 0.5 if hi <= 1.5 else 1.0)]
     cb = fig.colorbar(im, ax=ax[0].tolist(), shrink=0.85)
-    cb.set_ticks(ticks, labels=[f"{10**t:g}x" for t in ticks])
-    cb.set_label("RMS$_{xy}$ / nominal (log, centred on 1)")
+    cb.set_ticks(ticks, labels=[f"{10**t:.3g}x" for t in ticks])
+    cb.set_label("RMS$_{xy}$ / nominal (log; each side of 1x\nscaled to the data on that side)")
     fails_by = df[df.status == "failed"].groupby([MF, IF]).size()
     mismatched = df[(df[MF] != 1.0) | (df[IF] != 1.0)]
     per_strategy = mismatched.groupby("controller").size()
-    failed_per = {c: int(((mismatched.status == "failed") & (mismatched.controller == c)).sum()) for c in STRATEGIES}
+    failed_per = {c: int(((mismatched.status == "failed") & (mismatched.controller == c)).sum()) for c in present}
     text = (
         f"Diverged jobs by (m_factor, I_factor), {of_each(df.groupby([MF, IF]).size())}: "
         + (", ".join(f"({m:g}, {i:g}): {k}" for (m, i), k in fails_by.items()) or "none")
         + f". Diverged runs per strategy over the {mismatched.groupby([MF, IF]).ngroups} mismatched combinations "
         f"({of_each(per_strategy, 'runs')}): "
-        + ", ".join(f"{name(c)} {failed_per[c]}" for c in STRATEGIES)
+        + ", ".join(f"{name(c)} {failed_per[c]}" for c in present)
         + ". A factor < 1 (the robot lighter than the model) leaves part of the electrical pole uncancelled with "
         "the wrong sign (plant.py). The worst finished run, RMS_xy relative to the same strategy, path and NESO "
         "setting with the nominal model: "
-        + "; ".join(_worst(R, mismatched, c, n) for c in STRATEGIES for n in sorted(df.neso.unique()))
+        + "; ".join(_worst(R, mismatched, c, n) for c in present for n in sorted(df.neso.unique()))
         + "."
     )
     top = max(float(np.nanmax(g)) for g in grids.values())
@@ -89,8 +95,9 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         "Geometric mean over the paths and both NESO settings of RMS_xy relative to the same strategy, path and "
         "NESO setting with the nominal model (the runs that finish), for each true/model ratio of mass (x) and "
         "inertia (y); one panel per strategy; "
-        f"diverging colours centred on 1x ({DIVERGING_WORDS[0]}: better, {DIVERGING_WORDS[1]}: worse) spanning "
-        f"10^-{L:g} to 10^{L:g}, which covers every cell (largest {top:.3g}x); hatched: cells with diverged runs, "
+        f"diverging colours centred on 1x ({DIVERGING_WORDS[0]}: better, {DIVERGING_WORDS[1]}: worse), each side "
+        f"scaled to the cells on it: {10**lo:.3g}x to {10**hi:.3g}x (largest {top:.3g}x, smallest "
+        f"{np.nanmin(values):.3g}x); hatched: cells with diverged runs, "
         f"their count written ({fixed_text(df)}). Finding: {text}"
     )
     return StudySummary(fig, caption)

@@ -1,12 +1,14 @@
-"""NESO bandwidth omega0 under the force disturbance."""
+"""NESO bandwidth omega0 under the force disturbance, over several disturbance seeds: under the force reading
+one seed's RMS moves by more than the bandwidth does (section 4's seed spread), so each point is a mean over
+the seeds with whiskers of +-2 sd, and the finding names the steps between bandwidths that the seeds do not
+explain."""
 
 from __future__ import annotations
 
 import pandas as pd
 
-from ...paper import STRATEGIES
 from ...style import name
-from .common import StudySummary, failures_text, fixed_text
+from .common import BEYOND, StudySummary, failures_text, fixed_text, seed_means, seed_steps, strategies
 from .plotting import by_param, default_of
 
 KEY = "observer.omega0"
@@ -15,22 +17,38 @@ KEY = "observer.omega0"
 def summarize(df: pd.DataFrame) -> StudySummary:
     fig, _ = by_param(df, KEY, logx=True)
     ok = df[df.status == "ok"]
-    g = ok.groupby(["strategy", KEY]).RMS_xy.mean().unstack()
+    seeds = int(ok.groupby(["strategy", "trajectory_name", KEY]).size().min()) if len(ok) else 0
+    parts, beyond, total = [], 0, 0
+    for c in strategies(df):
+        per_path = []
+        for traj in sorted(ok.trajectory_name.unique()):
+            d = seed_means(ok[(ok.strategy == c) & (ok.trajectory_name == traj)], [KEY], "RMS_xy").sort_values(KEY)
+            if not len(d):
+                continue
+            st = seed_steps(d[KEY], d["mean"], d.se)
+            beyond += sum(s[3] for s in st)
+            total += len(st)
+            real = [f"{a:g}->{b:g} ({100 * dm / d['mean'].iloc[0]:+.0f} %)" for a, b, dm, out in st if out]
+            per_path.append(
+                f"{traj} {d['mean'].min():.3f}-{d['mean'].max():.3f} m (2 sd over the seeds "
+                f"{2 * d.sd.min():.3f}-{2 * d.sd.max():.3f} m); beyond the seed band: "
+                + (", ".join(real) if real else "no step")
+            )
+        parts.append(f"{name(c)}: " + "; ".join(per_path))
     failed = df[df.status == "failed"].groupby([KEY, "strategy"]).size()
     runs_per = df.groupby([KEY, "strategy"]).size()
     text = (
-        "Mean RMS_xy over the paths [m] by omega0: "
-        + "; ".join(
-            name(c) + " " + ", ".join(f"{w:g}: {v:.3f}" for w, v in g.loc[c].dropna().items())
-            for c in STRATEGIES
-            if c in g.index
-        )
-        + ". Diverged: "
+        f"Mean RMS_xy over {seeds} seeds per point, range over the bandwidths that finished: "
+        + ". ".join(parts)
+        + f". Of the {total} steps between neighbouring bandwidths, {beyond} move the mean by more than "
+        f"{BEYOND:g} standard errors; the others, and any effect a single seed would show, lie inside the seed "
+        "band. Diverged: "
         + (", ".join(f"{name(c)} at {w:g} ({n} of {runs_per[(w, c)]})" for (w, c), n in failed.items()) or "none")
         + f" ({failures_text(df, 'diverged')})."
     )
     caption = (
-        f"RMS_xy against the NESO bandwidth omega0 (log axis; dotted: the default {default_of(KEY, df):g} rad/s), one "
-        f"panel per path, the strip above each for runs that diverged ({fixed_text(df)}). Finding: {text}"
+        f"RMS_xy against the NESO bandwidth omega0 (log axis; dotted: the default {default_of(KEY, df):g} rad/s), "
+        f"one panel per path: the mean over {seeds} disturbance seeds, whiskers +-2 sd over them (a single run's "
+        f"spread); the strip above each panel for runs that diverged ({fixed_text(df)}). Finding: {text}"
     )
     return StudySummary(fig, caption)

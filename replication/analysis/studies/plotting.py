@@ -1,7 +1,8 @@
 """How the study figures draw (the visual language of style.py): panels, each with a failure strip above it
 where the runs that diverged (or never settled) are crosses in their strategy's colour, one row per
-strategy, the count beside a cross that stands for several runs; lines by strategy; the tested values as
-ticks; the default dotted."""
+strategy, the count beside a cross that stands for several runs; lines by strategy, every controller the
+study ran; the tested values as ticks; the default dotted; a value a log axis cannot hold (0, "none") in a
+narrow panel of its own beside it, the break marked (``side_panel``)."""
 
 from __future__ import annotations
 
@@ -11,10 +12,23 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
-from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter, NullLocator  # noqa: E402
+from matplotlib.ticker import FixedLocator, FuncFormatter, LogLocator, NullFormatter, NullLocator  # noqa: E402
 
-from ...paper import STRATEGIES  # noqa: E402
-from ...style import DEFAULT, FAILED, LOST, MUTED, WIDTH, colour, name, plot, top_legend  # noqa: E402
+from ...style import (  # noqa: E402
+    DEFAULT,
+    FAILED,
+    INK,
+    LOST,
+    MUTED,
+    NESO_MARKER,
+    WIDTH,
+    break_marks,
+    colour,
+    ordered,
+    plot,
+    top_legend,
+)
+from .common import seed_means  # noqa: E402
 
 METRIC_LABEL = {"RMS_xy": "RMS$_{xy}$ [m]", "RMS_theta": r"RMS$_\theta$ [rad]"}
 
@@ -32,6 +46,7 @@ def default_of(key: str, df: pd.DataFrame):
 
 
 STRIP = 0.2  # height of a failure strip relative to its panel
+MARK = "."  # the marker of a study's data points where no factor has the shape (circles and squares: NESO)
 
 
 def readable_log(ax, axis: str = "y") -> None:
@@ -68,21 +83,21 @@ def failure_strip(
     strip, failed: dict[str, list], what: str = "diverged", first: bool = True, rows=None, lost=None
 ) -> None:
     """Crosses at the x of each failed run, in the strip's row of its strategy (``rows``: the study's
-    strategies, default the paper's three); a number beside a mark that stands for more than one run;
-    NONE[what] when the panel has none.  ``lost``: runs that finished but left the path (LOST_WHAT), as
-    hollow circles half a row above the crosses, so that a cross and a circle at one x stay apart."""
-    rows = list(rows or STRATEGIES)
+    strategies, default those of ``failed`` and ``lost``); a number beside a mark that stands for more than
+    one run; NONE[what] when the panel has none.  ``lost``: runs that finished but left the path (LOST_WHAT),
+    as diamonds half a row above the crosses, so that a cross and a diamond at one x stay apart.  The
+    legend has one entry per kind of mark (in black: the colour is the strategy's), given by the first
+    strip."""
+    rows = list(rows or ordered([*failed, *(lost or {})]))
     lift = 0.22 if lost is not None else 0.0
     marks = [(failed, FAILED, what, -lift)] + ([(lost, LOST, LOST_WHAT, lift)] if lost is not None else [])
     for k, c in enumerate(rows):
-        for runs, style, label, dy in marks:
+        for runs, style, _, dy in marks:
             xs = pd.Series(runs.get(c, []), dtype=float)
             if not len(xs):
                 continue
             counts = xs.value_counts().sort_index()
-            strip.plot(
-                counts.index, np.full(len(counts), k + dy), color=colour(c), **style, label=f"{name(c)}: {label}"
-            )
+            strip.plot(counts.index, np.full(len(counts), k + dy), color=colour(c), **style, label="_")
             for x, n in counts.items():
                 if n > 1:
                     strip.annotate(
@@ -105,21 +120,43 @@ def failure_strip(
         strip.spines[side].set_color(MUTED)
         strip.spines[side].set_linewidth(0.4)
     if first:
-        label = what if lost is None else f"{what} (x)\n{LOST_WHAT} (o)"
+        label = what if lost is None else f"{what} (x)\n{LOST_WHAT} (\u25c6)"
         strip.set_ylabel(label, rotation=0, ha="right", va="center", fontsize=6, color=MUTED)
+        strip.plot([], [], color=INK, **FAILED, label=f"{what} (strip above; colour: strategy)")
+        if lost is not None:
+            strip.plot([], [], color=INK, **LOST, label=f"{LOST_WHAT} (strip above; not drawn as data)")
+
+
+def marker_of(df: pd.DataFrame) -> str:
+    """The data marker of a study table's runs: NESO's (circle off, square on) when every run has the same
+    setting, else MARK."""
+    neso = set(df.neso_on.dropna()) if "neso_on" in df else set()
+    return NESO_MARKER[bool(neso.pop())] if len(neso) == 1 else MARK
 
 
 def lines(ax, strip, df, x, y, by="strategy", logx=False, first=True):
-    """One line per strategy over the ok rows of df; failed runs in the strip at their x; the tested values
-    as ticks; the default value dotted."""
+    """One line per strategy over the ok rows of df (the mean over the seeds, whiskers +-2 sd where there are
+    several); failed runs in the strip at their x; the tested values as ticks; the default value dotted."""
     ok = df[df.status == "ok"] if "status" in df else df
     failed = df[df.status == "failed"] if "status" in df else df.iloc[:0]
-    for c in STRATEGIES:
-        d = ok[ok[by] == c].sort_values(x)
+    present = ordered(df[by].dropna().unique())
+    marker = marker_of(ok)
+    for c in present:
+        d = seed_means(ok[ok[by] == c], [x], y).sort_values(x)
         if len(d):
-            plot(ax, d[x], d[y], c, marker="o", ms=3)
-    bad = {c: list(failed[failed[by] == c][x].dropna()) for c in STRATEGIES} if by in failed else {}
-    present = [c for c in STRATEGIES if c in set(df[by].dropna())]
+            plot(ax, d[x], d["mean"], c, marker=marker, ms=3)
+            if (d.n > 1).any():
+                ax.errorbar(
+                    d[x],
+                    d["mean"],
+                    yerr=2 * d.sd.fillna(0),
+                    fmt="none",
+                    ecolor=colour(c),
+                    elinewidth=0.6,
+                    capsize=2,
+                    capthick=0.6,
+                )
+    bad = {c: list(failed[failed[by] == c][x].dropna()) for c in present} if by in failed else {}
     failure_strip(strip, bad, first=first, rows=present)
     if logx:
         ax.set_xscale("log")
@@ -146,3 +183,23 @@ def by_param(df, param, label=None, logx=False, metric="RMS_xy", height=2.6):
             ax[0, j].set_xlabel(label)
     top_legend(fig, list(ax.flat) + list(strips.flat), ncol=4)
     return fig, ax[0]
+
+
+def side_panel(ax, where: str = "left", width: float = 0.13):
+    """A narrow panel beside ``ax`` sharing its y axis, for a value its log x axis cannot hold (a 0 on the
+    left, "none" on the right), the break between them marked; the y label moves to the outer panel."""
+    box = (-width - 0.04, 0, width, 1) if where == "left" else (1.04, 0, width, 1)
+    side = ax.inset_axes(box, sharey=ax)
+    side.set_xlim(-1, 1)
+    side.xaxis.set_major_locator(FixedLocator([0.0]))
+    side.xaxis.set_minor_locator(NullLocator())
+    side.grid(axis="x", visible=False)
+    left, right = (side, ax) if where == "left" else (ax, side)
+    break_marks(left, right)
+    if where == "left":
+        side.set_ylabel(ax.get_ylabel())
+        ax.set_ylabel("")
+        ax.tick_params(axis="y", which="both", labelleft=False)
+    else:
+        side.tick_params(axis="y", which="both", labelleft=False)
+    return side

@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ...paper import STRATEGIES
-from ...style import GUIDE, MUTED, name, plot, top_legend
-from .common import StudySummary, fixed_text
+from ...style import FLOOR_BAND, GUIDE, MUTED, name, plot, top_legend
+from .common import StudySummary, fixed_text, strategies
 from .plotting import axis_label, default_of, failure_strip, grid
 
 KEY = "sim.step"
@@ -27,9 +26,10 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     rms = ok.pivot_table(index=[KEY], columns=["trajectory_name", "strategy"], values="RMS_xy")
     change = (rms - rms.loc[hmin]).abs().drop(index=hmin)
     orders, zero = {}, []
+    present = strategies(df)
     for j, traj in enumerate(trajs):
         a, d = ax[0, j], df[df.trajectory_name == traj]
-        for c in STRATEGIES:
+        for c in present:
             diff = change[(traj, c)].dropna()
             zero += [(traj, c, h) for h in diff.index[diff == 0]]
             diff = diff[diff > 0]
@@ -55,11 +55,15 @@ def summarize(df: pd.DataFrame) -> StudySummary:
             )
         a.set_xscale("log")
         a.set_yscale("log")
+        floor = AT_FLOOR * float(rms.loc[hmin, traj].max())  # the panel's highest "at the floor" threshold
+        bottom = min(a.get_ylim()[0], floor / 10)
+        a.axhspan(bottom, floor, **FLOOR_BAND, label=f"at the floor: a change below {AT_FLOOR:g} of the RMS")
+        a.set_ylim(bottom, None)
         a.set_xticks(hs, [f"{v:g}" for v in hs])
         a.minorticks_off()
         a.set_xlabel(axis_label(KEY, df))
         failed = d[d.status == "failed"]
-        failure_strip(strips[0, j], {c: list(failed[failed.strategy == c][KEY]) for c in STRATEGIES}, first=j == 0)
+        failure_strip(strips[0, j], {c: list(failed[failed.strategy == c][KEY]) for c in present}, first=j == 0)
         strips[0, j].set_title(traj)
     ax[0, 0].set_ylabel(f"|RMS$_{{xy}}$(h) - RMS$_{{xy}}$({hmin:g} s)| [m]")
     top_legend(fig, list(ax.flat) + list(strips.flat), ncol=4)
@@ -75,7 +79,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         + ". Observed order between the two smallest steps above the finest: "
         + "; ".join(
             f"{traj} "
-            + ", ".join(f"{name(c)} {_order_text(orders[traj, c])}" for c in STRATEGIES if (traj, c) in orders)
+            + ", ".join(f"{name(c)} {_order_text(orders[traj, c])}" for c in present if (traj, c) in orders)
             for traj in trajs
         )
         + f" (at the floor: a change below {AT_FLOOR:g} of the RMS, where no order can be read)"
@@ -85,7 +89,8 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     )
     caption = (
         f"Convergence of RMS_xy with the integration step: |RMS_xy(h) - RMS_xy(h = {hmin:g} s)| against h on "
-        f"log-log axes, one panel per path; thin grey lines: slopes {' and '.join(str(p) for p in ORDERS)}; the strip "
+        f"log-log axes, one panel per path; thin grey lines: slopes {' and '.join(str(p) for p in ORDERS)}; hatched: "
+        f"a change below {AT_FLOOR:g} of the panel's largest RMS_xy, where no order is read; the strip "
         f"above each panel for runs that diverged ({fixed_text(df)}). Finding: {text}"
     )
     return StudySummary(fig, caption)
