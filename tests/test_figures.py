@@ -1,8 +1,9 @@
 """What Figures 4-18 measure and how they draw it, on synthetic records whose answer is known: the voltage
 oscillation's frequency and amplitude per window, the corners of a reference and the spike and kick there,
-the min-max envelope, the numerical floor of a group of signals, the expanded time axis, the zoom sizes,
-the failure strip of the study figures; the slow swing a window's detrend leaves, the pairing of the windows
-of one run at two steps, how far two paths are apart, and the tight zoom."""
+the min-max envelope, the numerical floor of a group of signals on each path, the broken time axis, the zoom
+sizes and the point-to-segment distance they are sized on, the symmetric log voltage axis, the failure strip
+of the study figures; the slow swing a window's detrend leaves, the pairing of the windows of one run at two
+steps, how far two paths are apart, and the tight zoom."""
 
 from __future__ import annotations
 
@@ -16,10 +17,11 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 from replication.analysis.studies.plotting import failure_strip  # noqa: E402
+from replication.paper import STRATEGIES  # noqa: E402
 from replication.reporting import floors, measure  # noqa: E402
+from replication.reporting.figbase import envelope  # noqa: E402
 from replication.reporting.pathplots import nice_up  # noqa: E402
-from replication.reporting.timeseries import EXPANDED, expanded_time  # noqa: E402
-from replication.reporting.voltages import envelope  # noqa: E402
+from replication.reporting.timeseries import LEFT, break_time, split_panel, split_time  # noqa: E402
 
 
 class Record:
@@ -48,8 +50,10 @@ def test_the_oscillation_is_measured_per_window_at_its_own_frequency_and_amplitu
     assert not ((o["t"] > 0.4 * t[-1]) & (o["t"] < 0.6 * t[-1])).any(), "a window inside the disturbance window"
     assert np.allclose(o["f"], f, atol=0.05), o["f"]
     # the trend is not the cycle; the peak-to-peak is the window's largest swing, at its end here (within 4 %:
-    # the quadratic detrend takes a little of the partial cycle at the ends of a window)
-    assert np.allclose(o["pp"], 2 * (0.25 + 0.5 * (o["t"] + measure.WIN / 2) / t[-1]), rtol=0.04)
+    # about the one-period mean, one period clear of the window's ends; the quadratic detrend takes a little
+    # of the partial cycle at the ends of a window)
+    for pp in (o["pp"], o["pp_detrend"]):
+        assert np.allclose(pp, 2 * (0.25 + 0.5 * (o["t"] + measure.WIN / 2) / t[-1]), rtol=0.04)
 
 
 def test_a_crossing_count_of_a_sparse_record_can_miss_the_frequency_the_spectrum_finds():
@@ -97,20 +101,32 @@ def test_the_envelope_keeps_every_extreme_in_time_order():
     assert ue.size == 2 * 100 + 3 and np.array_equal(ue[200:], u[1000:])  # the partial last bin as it is
 
 
-def test_the_numerical_floor_is_the_decade_above_the_highest_step_set_level():
+def test_the_numerical_floor_is_the_decade_above_the_highest_step_set_level_of_each_path():
     group = {"floor": 3.15e-8, "lowest_level": {"level": 1e-16}}
-    assert floors.plot_floor({"groups": {"velocity": group}}, "velocity") == (1e-7, True)
     none = {"floor": None, "lowest_level": {"level": 1.25e-10}}
-    assert floors.plot_floor({"groups": {"pose": none}}, "pose") == (1e-10, False)
+    other = {"floor": None, "lowest_level": {"level": 3e-6}}
+    fl = {"paths": {"circle": {"velocity": group, "pose": none}, "eight": {"pose": other}}}
+    assert floors.plot_floor(fl, "velocity", "circle") == (1e-7, True)
+    assert floors.plot_floor(fl, "pose", "circle") == (1e-10, False)
+    assert floors.plot_floor(fl, "pose", "eight") == (1e-6, False)  # its own path's levels, not the circle's
 
 
-def test_the_expanded_time_axis_gives_the_transient_its_share_of_the_width():
-    fig, ax = plt.subplots()
-    T = 63.0
-    expanded_time(ax, T)
-    to_axes = ax.transScale + ax.transLimits  # data -> axes fraction
-    assert to_axes.transform([(measure.TRANSIENT, 1)])[0, 0] == pytest.approx(EXPANDED)
-    assert to_axes.transform([(T, 1)])[0, 0] == pytest.approx(1.0)
+def test_the_time_axis_breaks_after_the_transient_or_before_the_window_and_is_linear_on_both_sides():
+    r = Record(np.linspace(0, 12.2, 1221), window=(0.4, 0.6))  # the window starts at 4.88 s, before 5 s
+    assert break_time(r) == pytest.approx(0.4 * 12.2)
+    late = Record(np.linspace(0, 50.0, 5001), window=(0.4, 0.6))
+    assert break_time(late) == measure.TRANSIENT
+    fig = plt.figure(figsize=(4, 2))
+    pair = split_panel(fig.add_gridspec(1, 1)[0])
+    split_time(pair, 50.0, measure.TRANSIENT)
+    fig.canvas.draw()
+    left, right = pair
+    assert left.get_xlim() == (0.0, measure.TRANSIENT) and right.get_xlim() == (measure.TRANSIENT, 50.0)
+    assert left.get_xscale() == right.get_xscale() == "linear"
+    width = [a.get_position().width for a in pair]
+    assert width[0] / sum(width) == pytest.approx(LEFT, abs=0.03)
+    assert not left.spines["right"].get_visible() and not right.spines["left"].get_visible()  # the break
+    assert len(left.lines) == len(right.lines) == 1  # its two slashes
     plt.close(fig)
 
 
@@ -119,12 +135,19 @@ def test_zoom_widths_are_round():
 
 
 def test_the_failure_strip_puts_each_failure_in_its_strategys_row_with_its_count():
+    from replication.style import colour
+
     fig, strip = plt.subplots()
-    failure_strip(strip, {"group1": [25.0, 25.0, 50.0], "proposed": [25.0]})
-    lines = [line for line in strip.get_lines() if not line.get_label().startswith("_")]
-    got = {line.get_label(): (list(line.get_xdata()), set(line.get_ydata())) for line in lines}
-    assert got == {"Group 1: diverged": ([25.0, 50.0], {1}), "This Paper: diverged": ([25.0], {2})}
+    a, b = STRATEGIES[1], STRATEGIES[2]
+    failure_strip(strip, {a: [25.0, 25.0, 50.0], b: [25.0]}, rows=list(STRATEGIES))
+    drawn = [line for line in strip.get_lines() if len(line.get_xdata())]
+    got = {line.get_color(): (list(line.get_xdata()), set(line.get_ydata())) for line in drawn}
+    assert got == {colour(a): ([25.0, 50.0], {1}), colour(b): ([25.0], {2})}
     assert [t.get_text() for t in strip.texts] == ["2"]
+    # one legend entry per kind of mark, not one per strategy
+    assert [line.get_label() for line in strip.get_lines() if not line.get_label().startswith("_")] == [
+        "diverged (strip above; colour: strategy)"
+    ]
     empty_fig, empty = plt.subplots()
     failure_strip(empty, {})
     assert [t.get_text() for t in empty.texts] == ["none diverged"]
@@ -136,7 +159,7 @@ def test_log_ticks_are_round_and_at_least_two():
     from replication.reporting.voltages import round_ticks
 
     assert round_ticks(8e-4, 0.07) == [1e-3, 1e-2]
-    assert round_ticks(0.0018, 0.025) == [0.003, 0.01]
+    assert round_ticks(0.0018, 0.025) == pytest.approx([0.002, 0.005, 0.01, 0.02])  # 1-2-5, never 1-3
     ticks = round_ticks(0.011, 0.031)  # no round value twice: two values inside the range
     assert len(ticks) == 2 and all(0.011 < t < 0.031 for t in ticks)
 
@@ -162,10 +185,10 @@ def test_windows_are_paired_by_their_mid_time():
 
 
 class Paths:
-    """A Runs stand-in: straight paths along x, strategy c at lateral offset offsets[c](t)."""
+    """A Runs stand-in: straight paths along x at 1 m/s, strategy c at lateral offset offsets[c](t)."""
 
-    def __init__(self, offsets):
-        self.t = np.linspace(0, 10, 1001)
+    def __init__(self, offsets, samples: int = 1001):
+        self.t = np.linspace(0, 10, samples)
         self.offsets = offsets
 
     def __call__(self, c, v, neso):
@@ -182,12 +205,38 @@ def test_two_paths_are_apart_where_they_part_and_one_line_elsewhere():
     assert len(got["stretches"]) == 1 and got["stretches"][0] == pytest.approx([0.2, 0.4], abs=0.01)
 
 
-def test_a_tight_zoom_is_sized_on_the_robots_but_the_farthest():
+def test_a_tight_zoom_is_sized_on_the_robots_but_the_farthest_and_never_below_the_records_steps():
     from replication.reporting import pathplots
 
-    offsets = {"group2": lambda t: 0 * t + 3e-4, "group1": lambda t: 0 * t - 2e-4, "proposed": lambda t: 0 * t + 0.02}
-    runs = Paths(offsets)
-    assert pathplots.zoom_half_width(runs, 1.0, False, 0.5) == 0.05  # 1.6 x 2 cm, rounded up
-    assert pathplots.zoom_half_width(runs, 1.0, False, 0.5, tight=True) == 0.0005  # 1.6 x 0.3 mm, rounded up
-    assert pathplots.tight_drawn(runs, 1.0, False, 0.5) and pathplots.farthest(runs, 1.0, False, 0.5) == "proposed"
+    near, far = STRATEGIES[0], STRATEGIES[-1]
+    offsets = {c: (lambda t: 0 * t + 3e-4) for c in STRATEGIES} | {far: lambda t: 0 * t + 0.02}
+    fine = Paths(offsets, samples=100001)  # steps of 0.1 mm
+    assert pathplots.zoom_half_width(fine, 1.0, 0.5) == 0.05  # 1.6 x 2 cm, rounded up
+    assert pathplots.zoom_half_width(fine, 1.0, 0.5, tight=True) == 0.0005  # 1.6 x 0.3 mm, rounded up
+    assert pathplots.tight_drawn(fine, 1.0, 0.5) and pathplots.farthest(fine, 1.0, False, 0.5) == far
     assert pathplots.width_text(0.0005) == "1 mm" and pathplots.width_text(0.05) == "10 cm"
+    coarse = Paths(offsets)  # steps of 1 cm: a zoom narrower than ZOOM_STEPS of them would show chords only
+    h = pathplots.zoom_half_width(coarse, 1.0, 0.5, tight=True)
+    assert h >= pathplots.ZOOM_STEPS * 0.01 and h == nice_up(h), h
+    assert measure.distances(fine, 1.0, False, 0.5)[near] == pytest.approx(3e-4)
+
+
+def test_the_distance_from_a_path_is_to_its_segments_not_its_samples():
+    x, y = np.array([0.0, 1.0]), np.array([0.0, 0.0])  # two samples 1 m apart
+    assert measure.point_to_path(0.5, 0.004, x, y) == pytest.approx(0.004)  # between them, 4 mm off
+    assert measure.point_to_path(2.0, 0.0, x, y) == pytest.approx(1.0)  # beyond the last: to its end
+    assert measure.point_to_path(0.5, 0.0, np.array([0.0, 0.0]), np.array([0.0, 0.0])) == pytest.approx(0.5)
+
+
+def test_the_voltage_axis_is_linear_within_the_settled_range_and_logarithmic_beyond():
+    from replication.reporting.voltages import symlog_axis
+
+    fig, ax = plt.subplots()
+    symlog_axis(ax, 2.0, 300.0)
+    assert ax.get_yscale() == "symlog" and ax.get_ylim() == (-300.0, 300.0)
+    ticks = list(ax.yaxis.get_major_locator()())
+    assert ticks == [-100.0, -10.0, -2.0, 0.0, 2.0, 10.0, 100.0], ticks
+    to = ax.transScale + ax.transLimits
+    y = [to.transform([(0, v)])[0, 1] for v in (0.0, 1.0, 2.0)]
+    assert y[1] - y[0] == pytest.approx(y[2] - y[1])  # linear inside +-2 V
+    plt.close(fig)

@@ -2,10 +2,18 @@
 
 from __future__ import annotations
 
-import numpy as np
-import pandas as pd
+import matplotlib
 
-from replication.analysis.studies.mismatch import IF, MF, _worst, ratios
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+import pytest  # noqa: E402
+
+from replication import style  # noqa: E402
+from replication.analysis.studies.common import seed_means, seed_steps  # noqa: E402
+from replication.analysis.studies.mismatch import IF, MF, _worst, ratios  # noqa: E402
+from replication.paper import STRATEGIES  # noqa: E402
 
 
 def _runs(rows):
@@ -54,9 +62,10 @@ def test_a_run_that_left_the_path_is_marked_not_drawn_as_data():
     assert abs(out["path_R"] - 2.5) < 1e-3 and abs(out["e_max"] - 3.0) < 1e-9 and out["e_end"] < 1e-9, out
     stay = excursion({**ref, "e_x": 2.0 * bump, "e_y": 0 * t})
     rows = []
-    for c, ex in (("group2", out), ("group1", stay)):
-        rows.append({"strategy": c, "status": "ok", "RMS_xy": 1.0, "u_peak": 9.0, **ex})
-    rows.append({"strategy": "proposed", "status": "failed", "RMS_xy": np.nan})
+    a, b, c = STRATEGIES
+    for who, ex in ((a, out), (b, stay)):
+        rows.append({"strategy": who, "status": "ok", "RMS_xy": 1.0, "u_peak": 9.0, **ex})
+    rows.append({"strategy": c, "status": "failed", "RMS_xy": np.nan})
     df = pd.DataFrame(rows)
     assert left_path(df).tolist() == [True, False, False], df
     study = df.assign(
@@ -68,8 +77,75 @@ def test_a_run_that_left_the_path_is_marked_not_drawn_as_data():
         entry="force",
         window_length=0.2,
     )
-    caption = summarize(study).caption
+    caption = summarize(study.assign(seed=0)).caption
+    A, B, C = (style.name(x) for x in STRATEGIES)
     assert "Left the path (largest position error above R = 2.5 m" in caption, caption
-    assert "Group 2 force mean 5 NESO off, window from 0.4 T: largest error 3 m" in caption, caption
-    assert "back within 0.1 m at the end in 1 of 1" in caption, caption
-    assert "force 5 NESO off: lost/1/n/a" in caption, caption
+    assert f"{A} force mean 5 NESO off: 1 runs, largest error 3 m" in caption, caption
+    assert "back within 0.1 m at the end in 1 (RMS_xy 1 m)" in caption, caption
+    assert f"force 5 NESO off: {A} lost/{B} 1/{C} n/a" in caption, caption
+
+
+def test_seed_means_and_the_steps_the_seeds_do_not_explain():
+    d = pd.DataFrame({"w": [1, 1, 1, 2, 2, 2, 3, 3, 3], "y": [1.0, 1.2, 0.8, 1.05, 1.25, 0.85, 3.0, 3.1, 2.9]})
+    m = seed_means(d, ["w"], "y")
+    assert m["mean"].tolist() == pytest.approx([1.0, 1.05, 3.0]) and m.n.tolist() == [3, 3, 3]
+    assert m.sd.iloc[0] == pytest.approx(0.2) and m.se.iloc[0] == pytest.approx(0.2 / np.sqrt(3))
+    steps = seed_steps(m.w, m["mean"], m.se)
+    assert [s[3] for s in steps] == [False, True]  # 1 -> 2 inside the seed band, 2 -> 3 beyond it
+    single = seed_means(d.groupby("w").head(1), ["w"], "y")
+    assert not any(s[3] for s in seed_steps(single.w, single["mean"], single.se))  # one seed: no effect
+
+
+NEW = "zz_new_law"  # a controller the paper does not have, with a spare style
+
+
+@pytest.fixture
+def new_controller(monkeypatch):
+    colour, dashes = next(style.spare_styles())
+    monkeypatch.setitem(style.LINES, NEW, ("New law (NL)", colour, style._linestyle(dashes)))
+    return colour
+
+
+def _study(key: str, values, controllers, **fixed) -> pd.DataFrame:
+    rows = []
+    for c in controllers:
+        for p in ("circle", "square"):
+            for i, v in enumerate(values):
+                for seed in range(3):
+                    rms = 0.1 * (1 + i) * (1 + controllers.index(c)) + 0.001 * seed
+                    rows.append(
+                        {"status": "ok", "strategy": c, "controller": c, "trajectory_name": p, key: v, "seed": seed}
+                        | {"RMS_xy": rms, "u_peak": 10.0, "neso_on": True, "speed": 0.5, "h": 1e-3, "entry": "force"}
+                        | fixed
+                    )
+    df = pd.DataFrame(rows)
+    df.attrs["swept"] = {key: {"default": values[0], "label": key, "unit": ""}}
+    return df
+
+
+@pytest.mark.parametrize(
+    "study,key,values",
+    [("omega0", "observer.omega0", [50.0, 150.0, 300.0]), ("saturation", "sim.u_max", [float("inf"), 24.0, 12.0])],
+)
+def test_a_study_draws_and_states_every_controller_it_ran(new_controller, study, key, values):
+    """A fourth controller in a study's table is drawn in its own style and named in the caption."""
+    import importlib
+
+    df = _study(key, values, [*STRATEGIES, NEW])
+    with plt.rc_context(style.STYLE):
+        out = importlib.import_module(f"replication.analysis.studies.{study}").summarize(df)
+    colours = {line.get_color() for a in out.figure.axes for line in a.get_lines()}
+    assert new_controller in colours and {style.colour(c) for c in STRATEGIES} <= colours
+    assert "New law" in out.caption, out.caption
+    plt.close(out.figure)
+
+
+def test_the_montecarlo_study_sweeps_the_papers_three_strategies_by_name():
+    """The Monte Carlo study is the default reading's seed band: a controller added to conf/controller/
+    must not enter it (a glob(*) sweep would put it there)."""
+    import yaml
+
+    from replication.layout import STUDY_DIR
+
+    swept = yaml.safe_load((STUDY_DIR / "montecarlo.yaml").read_text())["hydra"]["sweeper"]["params"]
+    assert sorted(str(swept["controller"]).split(",")) == sorted(STRATEGIES)

@@ -111,3 +111,50 @@ def test_the_ratio_map_covers_the_data_symmetrically():
     assert style.log_ratio_range([1.0, 2.0, 440.0]) == 3.0  # log10(440) = 2.64 -> 3 decades
     assert style.log_ratio_range([0.5, 1.0, 1.5]) == 0.5
     assert style.log_ratio_range([0.01, 1.0]) == 2.0
+
+
+def test_every_strategy_is_a_real_hue_not_a_grey():
+    """Group 2 was mid grey, the family reserved for marks that are not data: every strategy's colour is
+    saturated (HSV saturation, the distance from the grey axis)."""
+    from matplotlib.colors import rgb_to_hsv
+
+    for who, (_, c, _) in style.LINES.items():
+        if who != "reference":
+            assert rgb_to_hsv(to_rgb(c))[1] > 0.5, f"{who}'s colour {c} reads as a grey"
+
+
+def test_spare_styles_never_run_out_and_never_repeat():
+    pairs = [p for _, p in zip(range(300), style.spare_styles())]
+    assert len(set((c, tuple(d)) for c, d in pairs)) == len(pairs)
+    assert not {c for c, _ in pairs[: len(style.SPARE_COLOURS)]} & {c for _, c, _ in style.LINES.values()}
+
+
+def test_a_fifth_and_a_fiftieth_controller_without_a_style_get_one(monkeypatch):
+    """conf/controller/ with many controllers that declare no style: style's lines build (no IndexError),
+    each distinct in colour and line style from every other."""
+    from replication import layout
+
+    names = [*layout.controllers(), *(f"extra{k:02d}" for k in range(50))]
+    real = layout.option
+    monkeypatch.setattr(layout, "controllers", lambda: names)
+    monkeypatch.setattr(layout, "option", lambda g, n: {} if n.startswith("extra") else real(g, n))
+    monkeypatch.setattr(layout, "label", lambda g, n: n)
+    lines = style._lines()
+    got = [(c, str(ls)) for k, (_, c, ls) in lines.items() if k != "reference"]
+    assert len(lines) == len(names) + 1 and len(set(got)) == len(got)
+
+
+def test_circles_and_squares_mean_neso_only():
+    """NESO off / on is the marker's shape (circle / square) wherever it is marked; no other factor uses
+    those two shapes, so a circle or a square never means anything else."""
+    neso = set(style.NESO_MARKER.values())
+    assert neso == {"o", "s"}
+    assert not neso & set(style.FACTOR_MARKERS) and not neso & set(style.MARKERS.values())
+    assert style.FAILED["marker"] not in neso and style.LOST["marker"] not in neso
+
+
+def test_strategies_are_ordered_paper_first_then_any_other_by_name():
+    from replication.paper import STRATEGIES
+
+    assert style.ordered(["zeta_law", *reversed(STRATEGIES), "alpha_law"]) == [*STRATEGIES, "alpha_law", "zeta_law"]
+    assert style.ordered([STRATEGIES[-1]]) == [STRATEGIES[-1]]

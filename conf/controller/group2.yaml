@@ -7,7 +7,7 @@ defaults:
 
 name: group2
 label: Group 2 (AITSMC)
-style: {colour: "#9e9e9e", dashes: [5, 2]}
+style: {colour: "#1b9e77", dashes: [5, 2]}   # teal: a hue of its own (greys are for marks that are not data)
 dynamic:
   surface: ${reading.aitsmc_surface}   # D-AITSMC
   adaptive_law: ${reading.adaptive_law}   # D-ADAPT
