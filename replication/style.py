@@ -153,7 +153,30 @@ def plot(ax, x, y, who: str, **kw):
     """A line in the style of ``who`` (a strategy or "reference")."""
     label, c, ls = LINES[who]
     kw.setdefault("label", label)
-    return ax.plot(x, y, color=c, linestyle=ls, **kw)
+    kw["linestyle"] = kw.pop("ls", kw.get("linestyle", ls))  # markers alone: ls="" overrides the strategy's
+    return ax.plot(x, y, color=c, **kw)
+
+
+def break_gap(ax, a: float, b: float, size: float = 6.0) -> None:
+    """An axis break inside one axes: the stretch [a, b] of its width (axes fraction) covered by a white band
+    over the data, the grid and both spines, two slashes at each of its edges, top and bottom; ``size`` in
+    points."""
+    from matplotlib.patches import Rectangle
+
+    ax.add_patch(
+        Rectangle(
+            (a, -0.03),
+            b - a,
+            1.06,
+            transform=ax.transAxes,
+            facecolor=CELL_GAP,
+            edgecolor="none",
+            zorder=20,
+            clip_on=False,
+        )
+    )
+    kw = dict(marker=[(-1, -1.6), (1, 1.6)], markersize=size, ls="", color=INK, mew=0.8, clip_on=False, zorder=21)
+    ax.plot([a, a, b, b], [0, 1, 0, 1], transform=ax.transAxes, label="_break", **kw)
 
 
 def break_marks(left, right, size: float = 6.0) -> None:
@@ -163,8 +186,8 @@ def break_marks(left, right, size: float = 6.0) -> None:
     right.spines["left"].set_visible(False)
     right.tick_params(axis="y", which="both", left=False)
     kw = dict(marker=[(-1, -1.6), (1, 1.6)], markersize=size, ls="", color=INK, mew=0.8, clip_on=False)
-    left.plot([1, 1], [0, 1], transform=left.transAxes, **kw)
-    right.plot([0, 0], [0, 1], transform=right.transAxes, **kw)
+    left.plot([1, 1], [0, 1], transform=left.transAxes, label="_break", **kw)
+    right.plot([0, 0], [0, 1], transform=right.transAxes, label="_break", **kw)
 
 
 def diverging(n: int = 256):

@@ -21,7 +21,7 @@ from replication.paper import STRATEGIES  # noqa: E402
 from replication.reporting import floors, measure  # noqa: E402
 from replication.reporting.figbase import envelope  # noqa: E402
 from replication.reporting.pathplots import nice_up  # noqa: E402
-from replication.reporting.timeseries import LEFT, break_time, split_panel, split_time  # noqa: E402
+from replication.reporting.timeseries import GAP, LEFT, break_time, broken_time  # noqa: E402
 
 
 class Record:
@@ -116,17 +116,17 @@ def test_the_time_axis_breaks_after_the_transient_or_before_the_window_and_is_li
     assert break_time(r) == pytest.approx(0.4 * 12.2)
     late = Record(np.linspace(0, 50.0, 5001), window=(0.4, 0.6))
     assert break_time(late) == measure.TRANSIENT
-    fig = plt.figure(figsize=(4, 2))
-    pair = split_panel(fig.add_gridspec(1, 1)[0])
-    split_time(pair, 50.0, measure.TRANSIENT)
-    fig.canvas.draw()
-    left, right = pair
-    assert left.get_xlim() == (0.0, measure.TRANSIENT) and right.get_xlim() == (measure.TRANSIENT, 50.0)
-    assert left.get_xscale() == right.get_xscale() == "linear"
-    width = [a.get_position().width for a in pair]
-    assert width[0] / sum(width) == pytest.approx(LEFT, abs=0.03)
-    assert not left.spines["right"].get_visible() and not right.spines["left"].get_visible()  # the break
-    assert len(left.lines) == len(right.lines) == 1  # its two slashes
+    fig, ax = plt.subplots()
+    broken_time(ax, 50.0, measure.TRANSIENT)
+    to_axes = ax.transScale + ax.transLimits  # data -> axes fraction
+    x = [to_axes.transform([(t, 1)])[0, 0] for t in (0.0, 2.0, measure.TRANSIENT, 5.0 + 1e-9, 27.5, 50.0)]
+    left, right = LEFT - GAP / 2, LEFT + GAP / 2
+    assert x[0] == pytest.approx(0) and x[2] == pytest.approx(left) and x[3] == pytest.approx(right)
+    assert x[1] == pytest.approx(left * 2 / measure.TRANSIENT)  # linear left of the break
+    assert x[4] == pytest.approx((right + 1) / 2) and x[5] == pytest.approx(1)  # linear right of it
+    gap = [p for p in ax.patches if p.get_width() == pytest.approx(GAP)]
+    assert len(gap) == 1 and gap[0].get_zorder() > 2  # the band over the data at the break
+    assert sum(len(line.get_xdata()) for line in ax.lines if line.get_label() == "_break") == 4  # its slashes
     plt.close(fig)
 
 

@@ -218,15 +218,17 @@ def _velocity_errors(traj: str) -> tuple[str, list]:
         ("hatched band (numerical floor)", f"{floor / 10:g} to {floor:g}"),
         ("This Paper's oscillation in v, peak to peak (1 kHz record)", span(ripple, ".2g", "m/s")),
     ] + _before_window(traj, floor)
+    corner = bool(len(measure.corners(hi("proposed", hi.speeds()[-1], False))))
     text = (
-        f"Velocity errors |e_v| = |v_c - v| and |e_omega| = |omega_c - omega| (v_c, omega_c: the kinematic law's "
-        f"filtered commands, not v_ref, so where v_c falls at a corner v follows it and e_v stays small) and the "
-        f"speed v against v_ref (dotted) in tracking the {PATH_LABEL[traj]} path: (a-c) without NESO, (d-f) with "
-        f"NESO; grey: the disturbance window; {_hirate_text()}; {_time_axis_text(hi)}. Outside the window the errors "
-        f"of {len(g['step_set_runs'])} of this path's {g['runs']} runs sit on settled levels that halving the step "
-        f"moves by more than {fl['factor']:g}x: they are the integrator's. The hatched band, from {floor / 10:g} to "
-        f"{floor:g} (the decade above the highest of them on this path), marks that numerical floor; lines inside "
-        "it are pale, and the axes end at its bottom"
+        "Velocity errors |e_v| = |v_c - v| [m/s] and |e_omega| = |omega_c - omega| [rad/s] (v_c, omega_c: the "
+        "kinematic law's filtered commands, not v_ref"
+        + (", so where v_c falls at a corner v follows it and e_v stays small" if corner else "")
+        + f") and the speed v against v_ref (dotted) in tracking the {PATH_LABEL[traj]} path: (a-c) without "
+        f"NESO, (d-f) with NESO; grey: the disturbance window; {_hirate_text()}; {_time_axis_text(hi)}. Outside "
+        f"the window the errors of {len(g['step_set_runs'])} of this path's {g['runs']} runs sit on settled levels "
+        f"that halving the step moves by more than {fl['factor']:g}x: they are the integrator's. The hatched band, "
+        f"from {floor / 10:g} to {floor:g} (the decade above the highest of them on this path), marks that "
+        "numerical floor; lines inside it are pale, and the axes end at its bottom"
     )
     return text, rows
 

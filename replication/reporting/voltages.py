@@ -27,7 +27,7 @@ from ..style import COMPARE, FACTOR_MARKERS, INK, LIMIT, WIDTH, plot, top_legend
 from . import measure
 from .figbase import PANEL, Runs, envelope, neso_text, shade
 from .pathplots import nice_up
-from .timeseries import break_time, on_both, split_panel, split_time
+from .timeseries import break_time, broken_time
 
 U_SUPPLY = 12.0  # [V] Qbot 2 supply: drawn for reference, not enforced in the paper's runs (sim.u_max = inf)
 SETTLED_PCT = 99.0  # the linear part of the voltage axes holds this percentile of |u| after the transient
@@ -79,46 +79,26 @@ def symlog_axis(ax, linear: float, top: float) -> None:
 def _voltages(fig, runs: Runs):
     vs = runs.speeds()
     linear, top = voltage_scale(runs)
-    gs = fig.add_gridspec(4, 3, wspace=0.08)
-    axes = np.empty((4, 3, 2), dtype=object)
+    axes = fig.subplots(4, 3, sharex="col")
     for block, neso in enumerate((False, True)):
         for col, v in enumerate(vs):
             rs = {c: runs(c, v, neso) for c in STRATEGIES}
             r0 = rs[STRATEGIES[0]]
-            T, tb = float(r0["t"][-1]), break_time(r0)
             for ch, name in enumerate(("u_r", "u_l")):
-                row = 2 * block + ch
-                pair = split_panel(gs[row, col])
-                axes[row, col] = pair
-                if row:
-                    for a, above in zip(pair, axes[0, col]):
-                        a.sharex(above)
-                for a in pair:
-                    shade(a, r0, label=(block, col, ch, a is pair[1]) == (0, 0, 0, True))
-                    symlog_axis(a, linear, top)
-                    for sgn in (1, -1):
-                        a.axhline(
-                            sgn * U_SUPPLY, **LIMIT, label="$\\pm$12 V supply (not enforced)" if sgn > 0 else None
-                        )
+                ax = axes[2 * block + ch, col]
+                shade(ax, r0, label=(block, col, ch) == (0, 0, 0))
+                symlog_axis(ax, linear, top)
+                for sgn in (1, -1):
+                    ax.axhline(sgn * U_SUPPLY, **LIMIT, label="$\\pm$12 V supply (not enforced)" if sgn > 0 else None)
                 for z, c in enumerate(reversed(STRATEGIES)):  # the proposed law first: its band under the others
-                    r = rs[c]
-                    on_both(
-                        pair,
-                        tb,
-                        r["t"],
-                        r[name],
-                        lambda ax, t, u, c=c, z=z: plot(ax, *envelope(t, u), c, lw=0.6, zorder=2 + z),
-                    )
-                split_time(pair, T, tb)
+                    plot(ax, *envelope(rs[c]["t"], rs[c][name]), c, lw=0.6, zorder=2 + z)
+                broken_time(ax, float(r0["t"][-1]), break_time(r0))
                 if ch == 0:
-                    pair[0].set_title(f"({PANEL[3 * block + col]}) {v} m/s, {neso_text(neso)}", loc="left")
+                    ax.set_title(f"({PANEL[3 * block + col]}) {v} m/s, {neso_text(neso)}")
                 if col == 0:
-                    pair[0].set_ylabel(f"${name[0]}_{name[2]}$ [V]")
-                if row < 3:
-                    for a in pair:
-                        a.tick_params(labelbottom=False)
-    for col in range(3):
-        axes[-1, col, 1].set_xlabel("t [s]")
+                    ax.set_ylabel(f"${name[0]}_{name[2]}$ [V]")
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
     return axes
 
 
@@ -244,7 +224,7 @@ def control(runs: Runs, runs_lo: Runs, runs_half: Runs):
     _oscillation_panels(osc, runs, runs_lo, runs_half)
     if has_corners:
         _corner_panels(blocks[2].subplots(1, 2), runs)
-    top_legend(fig, [top[0, 0, 1]], ncol=3)
+    top_legend(fig, [top[0, 0]], ncol=3)
     blocks[1].legend(
         *osc[0].get_legend_handles_labels(),
         loc="outside upper center",

@@ -78,8 +78,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         )
         + ". Observed order between the two smallest steps above the finest: "
         + "; ".join(
-            f"{traj} "
-            + ", ".join(f"{name(c)} {_order_text(orders[traj, c])}" for c in present if (traj, c) in orders)
+            f"{traj} " + ", ".join(f"{name(c)} {_order_text(orders[traj, c])}" for c in present if (traj, c) in orders)
             for traj in trajs
         )
         + f" (at the floor: a change below {AT_FLOOR:g} of the RMS, where no order can be read)"
