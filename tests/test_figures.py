@@ -211,12 +211,12 @@ def test_a_tight_zoom_is_sized_on_the_robots_but_the_farthest_and_never_below_th
     near, far = STRATEGIES[0], STRATEGIES[-1]
     offsets = {c: (lambda t: 0 * t + 3e-4) for c in STRATEGIES} | {far: lambda t: 0 * t + 0.02}
     fine = Paths(offsets, samples=100001)  # steps of 0.1 mm
-    assert pathplots.zoom_half_width(fine, 1.0, 0.5) == 0.05  # 1.6 x 2 cm, rounded up
-    assert pathplots.zoom_half_width(fine, 1.0, 0.5, tight=True) == 0.0005  # 1.6 x 0.3 mm, rounded up
-    assert pathplots.tight_drawn(fine, 1.0, 0.5) and pathplots.farthest(fine, 1.0, False, 0.5) == far
+    assert pathplots.zoom_half_width(fine, 1.0, False, 0.5) == 0.05  # 1.6 x 2 cm, rounded up
+    assert pathplots.zoom_half_width(fine, 1.0, False, 0.5, tight=True) == 0.0005  # 1.6 x 0.3 mm, rounded up
+    assert pathplots.tight_drawn(fine, 1.0, False, 0.5) and pathplots.farthest(fine, 1.0, False, 0.5) == far
     assert pathplots.width_text(0.0005) == "1 mm" and pathplots.width_text(0.05) == "10 cm"
     coarse = Paths(offsets)  # steps of 1 cm: a zoom narrower than ZOOM_STEPS of them would show chords only
-    h = pathplots.zoom_half_width(coarse, 1.0, 0.5, tight=True)
+    h = pathplots.zoom_half_width(coarse, 1.0, False, 0.5, tight=True)
     assert h >= pathplots.ZOOM_STEPS * 0.01 and h == nice_up(h), h
     assert measure.distances(fine, 1.0, False, 0.5)[near] == pytest.approx(3e-4)
 
@@ -240,3 +240,18 @@ def test_the_voltage_axis_is_linear_within_the_settled_range_and_logarithmic_bey
     y = [to.transform([(0, v)])[0, 1] for v in (0.0, 1.0, 2.0)]
     assert y[1] - y[0] == pytest.approx(y[2] - y[1])  # linear inside +-2 V
     plt.close(fig)
+
+
+def test_a_zoom_is_as_wide_with_neso_as_without_so_that_the_two_figures_compare():
+    from replication.reporting import pathplots
+
+    class ByNeso(Paths):
+        def __call__(self, c, v, neso):
+            r = super().__call__(c, v, neso)
+            r.signals["y"] = r.signals["y"] * (10.0 if not neso else 1.0)  # ten times farther without NESO
+            return r
+
+    runs = ByNeso({c: (lambda t: 0 * t + 0.002) for c in STRATEGIES}, samples=100001)
+    widths = {n: pathplots.zoom_half_width(runs, 1.0, n, 0.5) for n in (False, True)}
+    assert widths[False] == widths[True] == nice_up(pathplots.ZOOM_FILL * 0.02)
+    assert pathplots.zoom_half_width(runs, 1.0, True, 0.5, tight=True) < widths[True]  # its own figure's robots

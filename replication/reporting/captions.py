@@ -73,14 +73,14 @@ def _paths(traj: str, neso: bool) -> tuple[str, list]:
     rows, far_text = [], []
     for k, (frac, _, tight) in enumerate(ZOOMS[traj], start=1):
         where = f"zoom {k} ({frac:g} T, {'inside' if win and win[0] <= frac <= win[1] else 'outside'} the window)"
-        drawn = [v for v in vs if not tight or tight_drawn(fine, v, frac)]
+        drawn = [v for v in vs if not tight or tight_drawn(fine, v, neso, frac)]
         if not drawn:
             rows.append((f"{where}, tighter", "no tighter than the zoom before it in any panel: not drawn"))
             continue
         rows.append(
             (
                 f"{where}: width in " + "/".join(f"({PANEL[vs.index(v)]})" for v in drawn),
-                "/".join(width_text(zoom_half_width(fine, v, frac, tight)) for v in drawn),
+                "/".join(width_text(zoom_half_width(fine, v, neso, frac, tight)) for v in drawn),
             )
         )
         d = {v: measure.distances(fine, v, neso, frac) for v in drawn}

@@ -49,20 +49,22 @@ def nice_up(x: float) -> float:
     return next(m * 10.0**k for m in (1, 2, 5, 10) if m * 10.0**k >= x * (1 - 1e-12))
 
 
-def zoom_half_width(fine: Runs, v: float, frac: float, tight: bool = False) -> float:
-    """[m] half-width of a zoom at ``frac`` in the panels of speed v (one width with and without NESO): round,
-    the farthest robot at 1/ZOOM_FILL of it (tight: the farthest but one), at least ZOOM_STEPS sample steps
-    of the 1 kHz record ``fine`` there."""
-    d = [sorted(distances(fine, v, neso, frac).values()) for neso in (False, True)]
-    resolved = ZOOM_STEPS * max(sample_step(fine, v, neso, frac) for neso in (False, True))
+def zoom_half_width(fine: Runs, v: float, neso: bool, frac: float, tight: bool = False) -> float:
+    """[m] half-width of a zoom at ``frac`` in the panel of speed v: round, the farthest robot at 1/ZOOM_FILL
+    of it, at least ZOOM_STEPS sample steps of the 1 kHz record ``fine`` there.  A zoom is as wide with NESO
+    as without (sized on both: the two figures compare); a tight one is sized on its own figure's robots but
+    the farthest, to separate the lines merged in the first."""
+    settings = (neso,) if tight else (False, True)
+    d = [sorted(distances(fine, v, n, frac).values()) for n in settings]
+    resolved = ZOOM_STEPS * max(sample_step(fine, v, n, frac) for n in settings)
     if tight:
         return nice_up(max(TIGHT_MIN, resolved, ZOOM_FILL * max(x[-2] for x in d)))
     return nice_up(max(ZOOM_MIN, resolved, ZOOM_FILL * max(x[-1] for x in d)))
 
 
-def tight_drawn(fine: Runs, v: float, frac: float) -> bool:
-    """Whether a tight zoom at frac is drawn in the panels of speed v: only where it is the tighter one."""
-    return zoom_half_width(fine, v, frac, tight=True) < zoom_half_width(fine, v, frac)
+def tight_drawn(fine: Runs, v: float, neso: bool, frac: float) -> bool:
+    """Whether a tight zoom at frac is drawn in the panel of (v, neso): only where it is the tighter one."""
+    return zoom_half_width(fine, v, neso, frac, tight=True) < zoom_half_width(fine, v, neso, frac)
 
 
 def width_text(h: float) -> str:
@@ -120,19 +122,19 @@ def _start(ax, ref) -> None:
 
 def _mark(ax, fine: Runs, v: float, neso: bool, frac: float, numbers: list[int], start) -> None:
     """The square on the panel where the zooms at frac (numbered ``numbers``) are, sized as the widest, its
-    number on the side away from the start pose (so that it never sits beside the start's arrow)."""
+    number on the side away from the start pose (so that it never sits beside the start's heading arrow)."""
     ref = fine(STRATEGIES[0], v, neso)
     cx, cy = reference_point(fine, v, neso, frac)
-    h = zoom_half_width(fine, v, frac)
+    h = zoom_half_width(fine, v, neso, frac)
     size = float(np.ptp(ref["x_ref"]))
     if 2 * h >= MARK * size:
         ax.add_patch(Rectangle((cx - h, cy - h), 2 * h, 2 * h, fill=False, ec=INK, lw=0.6, zorder=7))
     else:  # too small to see at the panel's scale: a square of fixed size marks where it is
         ax.plot(cx, cy, marker="s", ms=5, mfc="none", mec=INK, mew=0.6, ls="", zorder=7)
-    dx, dy = cx - start[0], cy - start[1]
-    if math.hypot(dx, dy) < 0.15 * size:  # near the start: away from it, opposite the heading arrow's side
-        dx, dy = -np.sin(start[2]), np.cos(start[2])
-    k = 7.0 / max(math.hypot(dx, dy), 1e-12)
+    dx, dy = cx - start[0], cy - start[1]  # away from the start pose and the arrow beside it
+    if math.hypot(dx, dy) < 1e-9 * size:
+        dx, dy = 1.0, 1.0
+    k = 7.0 / math.hypot(dx, dy)
     ax.annotate(
         ", ".join(f"{n}" for n in numbers),
         (cx, cy),
@@ -147,7 +149,7 @@ def _mark(ax, fine: Runs, v: float, neso: bool, frac: float, numbers: list[int],
 
 def _zoom(ax, fine: Runs, v: float, neso: bool, number: int, frac: float, box, tight: bool) -> None:
     cx, cy = reference_point(fine, v, neso, frac)
-    h = zoom_half_width(fine, v, frac, tight)
+    h = zoom_half_width(fine, v, neso, frac, tight)
     ins = ax.inset_axes(box)
     ins.set_in_layout(False)
     _draw(ins, fine, v, neso, part=(frac - 0.05, frac + 0.05))
@@ -172,7 +174,7 @@ def paths(runs: Runs, neso: bool, fine: Runs):
         _start(ax, ref)
         at: dict[float, list[int]] = {}
         for number, (frac, box, tight) in enumerate(ZOOMS[runs.traj], start=1):
-            if tight and not tight_drawn(fine, v, frac):
+            if tight and not tight_drawn(fine, v, neso, frac):
                 continue
             _zoom(ax, fine, v, neso, number, frac, box, tight)
             at.setdefault(frac, []).append(number)

@@ -383,27 +383,21 @@ def sensitivity_figure(V: pd.DataFrame, S: pd.DataFrame):
     framed = [[W[(d, ch, c)] != base[c] and ch != "defaults" for c in claims] for d, ch in choices]
     rows = ["\n".join(textwrap.wrap(f"{d}: {ch}" if d != "-" else ch, 58)) for d, ch in choices]
     lines = sum(r.count("\n") + 1 for r in rows)
-    fig, ax = plt.subplots(figsize=(style.WIDTH, 0.9 + 0.13 * lines + 0.06 * len(rows)), layout="constrained")
+    fig, ax = plt.subplots(figsize=(style.WIDTH, 1.2 + 0.13 * lines + 0.06 * len(rows)), layout="constrained")
     _grid(ax, cells, rows, claims, framed)
     status = dict(zip(S.id, S.status))
+    below = len(rows) + 0.35  # the status of each group of columns, under the grid
     for status_name in dict.fromkeys(status.get(c, "") for c in claims):
         cols = [j for j, c in enumerate(claims) if status.get(c, "") == status_name]
         if not status_name or not cols:
             continue
-        ax.annotate(
-            "",
-            xy=(cols[0] + 0.05, -0.9),
-            xytext=(cols[-1] + 0.95, -0.9),
-            xycoords="data",
-            arrowprops=dict(arrowstyle="-", color=style.MUTED, lw=0.6),
-            annotation_clip=False,
-        )
+        ax.plot([cols[0] + 0.08, cols[-1] + 0.92], [below, below], color=style.MUTED, lw=0.6, clip_on=False)
         ax.text(
             (cols[0] + cols[-1] + 1) / 2,
-            -1.0,
-            status_name,
+            below + 0.15,
+            "\n".join(textwrap.wrap(status_name, 14)),
             ha="center",
-            va="bottom",
+            va="top",
             fontsize=5.6,
             color=style.MUTED,
             clip_on=False,
