@@ -11,8 +11,8 @@ import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
 from replication import style  # noqa: E402
-from replication.analysis.studies.common import seed_means, seed_steps  # noqa: E402
 from replication.analysis.studies.mismatch import IF, MF, _worst, ratios  # noqa: E402
+from replication.analysis.studies.seeds import seed_means, seed_steps  # noqa: E402
 from replication.paper import STRATEGIES  # noqa: E402
 
 

@@ -127,10 +127,8 @@ def _mark(ax, fine: Runs, v: float, neso: bool, frac: float, numbers: list[int],
     cx, cy = reference_point(fine, v, neso, frac)
     h = zoom_half_width(fine, v, neso, frac)
     size = float(np.ptp(ref["x_ref"]))
-    if 2 * h >= MARK * size:
-        ax.add_patch(Rectangle((cx - h, cy - h), 2 * h, 2 * h, fill=False, ec=INK, lw=0.6, zorder=7))
-    else:  # too small to see at the panel's scale: a square of fixed size marks where it is
-        ax.plot(cx, cy, marker="s", ms=5, mfc="none", mec=INK, mew=0.6, ls="", zorder=7)
+    m = max(h, MARK * size / 2)  # a zoom too small to see at the panel's scale: a frame of MARK marks where it is
+    ax.add_patch(Rectangle((cx - m, cy - m), 2 * m, 2 * m, fill=False, ec=INK, lw=0.6, zorder=7))
     dx, dy = cx - start[0], cy - start[1]  # away from the start pose and the arrow beside it
     if math.hypot(dx, dy) < 1e-9 * size:
         dx, dy = 1.0, 1.0

@@ -57,7 +57,7 @@ def broken_time(ax, T: float, tb: float) -> None:
 
     ax.set_xscale("function", functions=(forward, inverse))
     ax.set_xlim(0, T)
-    step = next(s for s in ROUND_STEPS if (T - tb) / s <= 4)
+    step = next(s for s in ROUND_STEPS if (T - tb) / s <= 5)
     late = [x for x in np.arange(0, T + 1e-9, step) if x >= tb + 0.15 * (T - tb)]
     early = [float(k) for k in range(int(tb) + 1) if k <= tb - 0.3 or k == 0]
     ax.xaxis.set_major_locator(FixedLocator(early + late))

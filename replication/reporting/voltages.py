@@ -50,26 +50,30 @@ def round_ticks(lo: float, hi: float) -> list[float]:
 
 def voltage_scale(runs: Runs) -> tuple[float, float]:
     """(LINEAR, TOP) [V] of a figure's voltage axes: the linear part's half-width, a round value at or above
-    the SETTLED_PCT percentile of |u| after the transient over all its runs and both channels, and the axes'
-    half-range, HEADROOM x the largest |u|."""
+    HEADROOM x the SETTLED_PCT percentile of |u| after the transient and clear of the corners (as the
+    oscillation is measured) over all its runs and both channels, and the axes' half-range, HEADROOM x the
+    largest |u| (or the supply, if that is larger: its line is always drawn)."""
     settled, top = 0.0, 0.0
     for c in STRATEGIES:
         for v in runs.speeds():
             for neso in (False, True):
                 r = runs(c, v, neso)
-                after = r["t"] >= break_time(r)
+                t = r["t"]
+                after = t >= break_time(r)
+                for tc in measure.corners(r):  # the spike and the kick after a corner are not the settled u
+                    after &= ~((t >= tc) & (t < tc + measure.AFTER_CORNER))
                 for ch in ("u_r", "u_l"):
                     u = np.abs(r[ch])
                     settled = max(settled, float(np.percentile(u[after], SETTLED_PCT)))
                     top = max(top, float(u.max()))
     linear = nice_up(HEADROOM * settled)
-    return linear, max(HEADROOM * top, 10 * linear)
+    return linear, HEADROOM * max(top, U_SUPPLY, linear)
 
 
 def symlog_axis(ax, linear: float, top: float) -> None:
     """u on a symmetric log axis: linear within +-linear, ticks at 0, +-linear and the decades beyond it by
     TICK_CLEAR or more (closer ones would print on top of it)."""
-    ax.set_yscale("symlog", linthresh=linear, linscale=2.0)
+    ax.set_yscale("symlog", linthresh=linear, linscale=1.5)
     ax.set_ylim(-top, top)
     first = math.ceil(math.log10(TICK_CLEAR * linear * 1.0001))
     decades = [10.0**k for k in range(first, math.floor(math.log10(top)) + 1)]
@@ -160,10 +164,10 @@ def _oscillation_panels(axes, runs: Runs, runs_lo: Runs, runs_half: Runs):
     lo_x, hi_x = ea.dataLim.intervalx
     ea.set_xlim(lo_x / 1.3, hi_x * 1.3)
     ea.xaxis.set_major_locator(FixedLocator(round_ticks(*ea.get_xlim())))
-    ea.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{x:g}"))
+    ea.xaxis.set_major_formatter(FuncFormatter(lambda x, _: f"{1e3 * x:g}"))  # in mm: short labels
     ea.xaxis.set_minor_formatter(NullFormatter())
     ea.set_ylim(0, 1.15 * ea.dataLim.intervaly[1])
-    ea.set_xlabel("median $|e_y|$ in the window [m]")
+    ea.set_xlabel("median $|e_y|$ in the window [mm]")
     ea.set_ylabel("peak-to-peak [V]")
     for a, what in ((fa, "(g) frequency of $u_r$"), (pa, "(h) amplitude of $u_r$"), (ea, "(i) amplitude vs $|e_y|$")):
         a.set_title(what)

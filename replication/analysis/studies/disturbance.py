@@ -7,8 +7,9 @@ import numpy as np
 import pandas as pd
 
 from ...style import FACTOR_MARKERS, INK, colour, name, plot, top_legend
-from .common import BEYOND, StudySummary, fixed_text, left_path, seed_means, strategies
+from .common import StudySummary, fixed_text, left_path, strategies
 from .plotting import METRIC_LABEL, failure_strip, grid, readable_log, side_panel
+from .seeds import BEYOND, seed_means
 
 MEAN, T1, ENTRY = "disturbance.mean", "disturbance.t1", "disturbance.entry"
 # the units of f = (f1, f2) at each entry level (model/disturbance.py): a generalised force, or F_m of (7)

@@ -106,7 +106,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         markerfacecoloralt=INK,
         mec=INK,
         mew=0.6,
-        label="gap between the two lowest means (left half: the lowest's colour)",
+        label="gap between the two lowest means (left half: the lowest's colour; shape: NESO)",
     )
     for neso in (False, True):
         a.plot([], [], ls="", marker=NESO_MARKER[neso], ms=4, color=MUTED, label=f"NESO {'on' if neso else 'off'}")

@@ -8,8 +8,9 @@ from __future__ import annotations
 import pandas as pd
 
 from ...style import name
-from .common import BEYOND, StudySummary, failures_text, fixed_text, seed_means, seed_steps, strategies
+from .common import StudySummary, failures_text, fixed_text, strategies
 from .plotting import by_param, default_of
+from .seeds import BEYOND, seed_means, seed_steps
 
 KEY = "observer.omega0"
 

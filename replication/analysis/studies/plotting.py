@@ -28,7 +28,7 @@ from ...style import (  # noqa: E402
     plot,
     top_legend,
 )
-from .common import seed_means  # noqa: E402
+from .seeds import seed_means  # noqa: E402
 
 METRIC_LABEL = {"RMS_xy": "RMS$_{xy}$ [m]", "RMS_theta": r"RMS$_\theta$ [rad]"}
 

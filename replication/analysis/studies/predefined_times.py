@@ -44,7 +44,6 @@ def summarize(df: pd.DataFrame) -> StudySummary:
                 ls="",
                 marker=FACTOR_MARKERS[k],
                 ms=3,
-                mfc="none",
                 color=colour("proposed"),
                 label=f"{name('proposed')}, start {pose}",
             )

@@ -7,7 +7,7 @@ import pandas as pd
 
 from ...style import FLOOR_BAND, GUIDE, MUTED, name, plot, top_legend
 from .common import StudySummary, fixed_text, strategies
-from .plotting import axis_label, default_of, failure_strip, grid
+from .plotting import axis_label, default_of, failure_strip, grid, marker_of
 
 KEY = "sim.step"
 ORDERS = (1, 4)  # reference slopes drawn: first order and RK4's fourth
@@ -33,7 +33,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
             diff = change[(traj, c)].dropna()
             zero += [(traj, c, h) for h in diff.index[diff == 0]]
             diff = diff[diff > 0]
-            plot(a, diff.index, diff.to_numpy(), c, marker="o", ms=3)
+            plot(a, diff.index, diff.to_numpy(), c, marker=marker_of(ok), ms=3)
             if len(diff) >= 2:
                 h0, h1 = diff.index[:2]
                 floor = AT_FLOOR * float(rms.loc[hmin, (traj, c)])
