@@ -23,7 +23,7 @@ import numpy as np
 from matplotlib.ticker import FixedLocator, FuncFormatter, NullFormatter, NullLocator
 
 from ..paper import STRATEGIES
-from ..style import COMPARE, FACTOR_MARKERS, INK, LIMIT, WIDTH, plot, top_legend
+from ..style import COMPARE, FACTOR_MARKERS, GUIDE, INK, LIMIT, WIDTH, plot, top_legend
 from . import measure
 from .figbase import PANEL, Runs, envelope, neso_text, shade
 from .pathplots import nice_up
@@ -157,6 +157,12 @@ def _oscillation_panels(axes, runs: Runs, runs_lo: Runs, runs_half: Runs):
     f_lo, f_hi = fa.dataLim.intervaly
     mid, half_span = (f_lo + f_hi) / 2, max((f_hi - f_lo) / 2, MIN_SPAN * (f_lo + f_hi) / 4)
     fa.set_ylim(mid - 1.15 * half_span, mid + 1.15 * half_span)
+    h = runs("proposed", vs[0], False).config["sim"]["step"]
+    lo_f, hi_f = fa.get_ylim()
+    first = math.ceil(1 / (hi_f * h))
+    for n in range(first, math.floor(1 / (lo_f * h)) + 1):  # the step grid the frequencies sit on
+        label = f"grey: f = 1 / (n h), h = {1e3 * h:g} ms" if n == first else None
+        fa.axhline(1 / (n * h), **(GUIDE | dict(lw=0.3)), label=label)
     pa.set_ylim(0, 1.15 * pa.dataLim.intervaly[1])
     fa.set_ylabel("frequency [Hz]")
     pa.set_ylabel("peak-to-peak [V]")
