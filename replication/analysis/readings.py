@@ -10,6 +10,7 @@ band.PAPER_BAND):
     med_log, med_log_<s> median |log(ours / paper)| over the 108 cells and per strategy (36 each)
     C1 ... C15           the claims ledger's verdicts
     within_20pct         share of the 108 cells where ours is within 20 % of the paper's (WITHIN_20)
+    diverged             cells whose run diverged (counted as neither agreement nor win)
 The best-fit reading: the rule of choose() below (winners as far as the band tells readings apart, then
 magnitudes, never proposed wins), cross-validated by held_out().
 """
@@ -112,6 +113,7 @@ def summary(agree: np.ndarray, best: np.ndarray, signed: np.ndarray) -> dict:
     for s in STRATEGIES:
         row[f"med_log_{s}"] = float(np.nanmedian(logs[[c[1] == s for c in CELLS]]))
     row["within_20pct"] = float(np.mean(within_20(np.exp(signed))))  # a diverged cell (NaN) is not within
+    row["diverged"] = int(np.isnan(signed).sum())
     return row
 
 

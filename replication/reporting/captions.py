@@ -329,7 +329,8 @@ def _control(traj: str) -> tuple[str, list]:
         f"window after {measure.TRANSIENT:g} s, outside the disturbance window and {measure.AFTER_CORNER:g} s clear "
         f"of corners, without NESO (with NESO every window reads the same to {df:.2f} Hz and {dpp:.2f} V), speeds "
         f"by marker ({', '.join(MARKER_NAMES[FACTOR_MARKERS[k]] for k in range(len(vs)))}); amplitude: the "
-        "peak-to-peak about u_r's one-period moving average; hollow: the same runs at h/2. "
+        "peak-to-peak about u_r's one-period moving average; hollow: the same runs at h/2; grey lines in (g): "
+        "the frequencies whose period is a whole number of steps. "
         + (
             "Neither f nor the amplitude moves with the step: the limit cycle is the law's, not the integrator's. "
             if law

@@ -5,7 +5,9 @@ agreement with the paper and on the proposed-best count (both of 36 cell-metrics
 
 Reads results/readings.csv only.  For two-level factors the main effect of f is mean(y | f on) - mean(y | f
 off); the interaction of f and g is half the difference between f's effect with g on and with g off,
-((y11 - y01) - (y10 - y00)) / 2 over the cell means, as in a 2^k factorial analysis.
+((y11 - y01) - (y10 - y00)) / 2 over the cell means, as in a 2^k factorial analysis.  Every reading enters
+(the design stays balanced); a reading with a diverged run counts those cells as neither agreement nor win,
+so beside each factor's bar the figure gives how many of the readings with it on and with it off have one.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import pandas as pd
 from ..analysis.readings import FACTORS, NAMES
 from ..outputs import save_figure
 from ..paper import N_CELL_METRICS as N
-from ..style import INK, ON_DARK, STYLE, WIDTH, diverging, ends
+from ..style import INK, MUTED, ON_DARK, STYLE, WIDTH, diverging, ends
 
 RESPONSES = {"agree": "winner agrees with the paper", "best": "proposed strategy lowest"}
 
@@ -66,8 +68,32 @@ def draw(R: pd.DataFrame):
         ax.set_xlabel(f"main effect [cell-metrics of {N}]")
         ax.set_title(
             f"({'ac'[row]}) {what}\ndefault reading {int(default[y])}/{N}; readings range {R[y].min()}-{R[y].max()}"
+            + f"; {int((R.diverged > 0).sum())} with a diverged run"
         )
         ax.grid(axis="y", visible=False)
+        bad = R.diverged > 0
+        for p, n in zip(pos, NAMES):
+            on, off = int((bad & (R[n] == 1)).sum()), int((bad & (R[n] == 0)).sum())
+            ax.annotate(
+                f"{on} / {off}",
+                (1.0, p),
+                xycoords=("axes fraction", "data"),
+                xytext=(3, 0),
+                textcoords="offset points",
+                va="center",
+                fontsize=5.5,
+                color=MUTED,
+            )
+        ax.annotate(
+            f"diverged\n(on / off,\nof {len(R) // 2})",
+            (1.0, 1.0),
+            xycoords="axes fraction",
+            xytext=(3, 2),
+            textcoords="offset points",
+            va="bottom",
+            fontsize=5.5,
+            color=MUTED,
+        )
         M = interactions(R, y)
         lim = np.nanmax(np.abs(M.to_numpy())) or 1.0
         ax = axes[row, 1]
