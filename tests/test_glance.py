@@ -20,7 +20,7 @@ from replication.analysis.band import Band  # noqa: E402
 from replication.analysis.readings import CELLS, WITHIN_20, summary, within_20  # noqa: E402
 from replication.analysis.scorecard import STATUSES  # noqa: E402
 from replication.paper import METRICS, PATHS, STRATEGIES, cells  # noqa: E402
-from replication.reporting import verdict  # noqa: E402
+from replication.reporting import verdict, verdict_cells  # noqa: E402
 
 
 def test_within_20_percent_is_0_8_to_1_2_of_the_papers_value():
@@ -51,7 +51,7 @@ def _tables(ratio) -> tuple[pd.DataFrame, pd.DataFrame]:
 def test_cell_summary_gives_each_panels_median_and_counts():
     # circle: every cell at 0.7 (below, outside 20 %); the others at 0.9 except the proposed law at 1.1
     F, P = _tables(lambda p, s, v, n, m: 0.7 if p == PATHS[0] else (1.1 if s == "proposed" else 0.9))
-    summ = verdict.cell_summary(F, P)
+    summ = verdict_cells.cell_summary(F, P)
     k = summ[(PATHS[0], METRICS[0])]
     assert k == {"n": 18, "median": pytest.approx(0.7), "below": 18, "within": 0}
     k = summ[(PATHS[1], METRICS[1])]
@@ -60,17 +60,17 @@ def test_cell_summary_gives_each_panels_median_and_counts():
 
 
 def test_the_ratio_axis_holds_the_default_cells_the_band_and_one():
-    lo, hi = verdict.ratio_range([0.9, 0.95, 1.05])
+    lo, hi = verdict_cells.ratio_range([0.9, 0.95, 1.05])
     assert lo < WITHIN_20[0] and hi > WITHIN_20[1]
-    lo, hi = verdict.ratio_range([0.3, 2.5])
-    assert lo < 0.3 < 2.5 < hi and hi / 2.5 == pytest.approx(verdict.MARGIN)
+    lo, hi = verdict_cells.ratio_range([0.3, 2.5])
+    assert lo < 0.3 < 2.5 < hi and hi / 2.5 == pytest.approx(verdict_cells.MARGIN)
 
 
 def test_figure_a_sizes_on_the_default_and_puts_an_off_scale_best_fit_cell_on_the_edge():
     F, P = _tables(lambda p, s, v, n, m: 0.9)
     B, _ = _tables(lambda p, s, v, n, m: 10.0 if (s, n) == (STRATEGIES[0], False) else 0.9)
     with plt.rc_context(verdict.style.STYLE):
-        fig = verdict.cells_figure(F, B, P, Band(rel=0.01))
+        fig = verdict_cells.cells_figure(F, B, P, Band(rel=0.01))
     ax = fig.axes[0]
     lo, hi = ax.get_ylim()
     assert lo < 0.8 and 1.2 < hi < 2.0  # sized on the default reading, not on the best fit's 10x

@@ -13,7 +13,8 @@ from ..analysis.scorecard import SPLIT, STATUSES
 from ..paper import N_CELL_METRICS as N
 from ..paper import STRATEGIES
 from .blocks import SHORT, cell
-from .verdict import cells_caption, claims_caption  # the glance figures' captions, from the figures' own module
+from .verdict import claims_caption  # the glance figures' captions, from the figures' own modules
+from .verdict_cells import cells_caption
 
 BOTTOM_WORDS = 150
 CV_COLUMNS = {

@@ -14,55 +14,22 @@ from functools import cache
 import numpy as np
 
 from ..paper import FIGURES, PATH_LABEL, STRATEGIES
-from ..style import FACTOR_MARKERS, MARKER_NAMES, name
+from ..style import name
 from . import floors as floors_mod
 from . import measure
-from .figbase import HIRATE, HIRATE_HALF, PANEL, RESULTS, Runs, window, window_fractions
+from .control_caption import control
+from .figbase import BIN, HIRATE, PANEL, RESULTS, Runs, by_speed, hirate_text, span, window, window_fractions
 from .pathplots import ZOOM_STEPS, ZOOMS, farthest, tight_drawn, width_text, zoom_half_width
-from .timeseries import LEFT, break_time
-from .voltages import U_SUPPLY, voltage_scale
+from .timeseries import PEAK_BIN, time_axis_text
 
 CAPTION_WORDS = 200  # a caption's longest; the measurements go to the figure's table
-GROWS = 1.2  # the oscillation "grows" when its last windows' peak-to-peak exceeds the first's by this factor
 COINCIDE = 0.01  # [m] two paths closer than this at the same instant are drawn as one line at the panel's scale
-EARLY = 0.05  # a stretch where two paths part that starts before this fraction of the run is the start-up's
-MOVES = 0.1  # halving the step "moves" f or the peak-to-peak when some window's changes by more than this share
-WHOLE = 0.05  # a period is a whole number of steps when within this share of a step of one
-OFF_TREND = 1.2  # a quadratic detrend reads a window this much above its cycle: the path's own u_r left in it
+# how the error figures draw the 1 kHz record (timeseries.peak_envelope, figbase.envelope)
+ERRORS_DRAWN = (
+    f"an error as its peak envelope (the largest |e| of every {PEAK_BIN} ms, longer than a period of the limit "
+    f"cycle: its size, not its zero crossings), a speed as min-max envelopes over {BIN} ms"
+)
 UNIT = {"e_x": "m", "e_y": "m", "e_theta": "rad", "e_v": "m/s", "e_omega": "rad/s"}
-
-
-def number_of(traj: str, kind: str) -> int:
-    return next(n for n, tk in FIGURES.items() if tk == (traj, kind))
-
-
-def span(values, fmt: str = ".2g", unit: str = "") -> str:
-    """'a' or 'a-b' (the range of values) with an optional unit."""
-    lo, hi = min(values), max(values)
-    text = f"{lo:{fmt}}" if f"{lo:{fmt}}" == f"{hi:{fmt}}" else f"{lo:{fmt}}-{hi:{fmt}}"
-    return f"{text} {unit}".rstrip()
-
-
-def by_speed(runs: Runs, values: dict, fmt: str, unit: str = "") -> str:
-    """'a / b / c unit' over the path's speeds, in the panels' order."""
-    return "/".join(f"{values[v]:{fmt}}" for v in runs.speeds()) + (f" {unit}" if unit else "")
-
-
-def _time_axis_text(runs: Runs) -> str:
-    breaks = sorted({break_time(runs(STRATEGIES[0], v, n)) for v in runs.speeds() for n in (False, True)})
-    at = "/".join(f"{b:g}" for b in breaks)
-    return (
-        f"each time axis is broken at {at} s (slashes; the transient, or the time before the disturbance window, "
-        f"left, {100 * LEFT:.0f} % of the width; both parts linear)"
-    )
-
-
-def _hirate_text() -> str:
-    return (
-        "drawn from the table runs recorded at 1 kHz (the same runs: same metrics as Tables 3-8), as min-max "
-        "envelopes over 10 ms: the tables' 100 Hz record has 3-4 samples a cycle of the proposed law's limit cycle "
-        "and aliases it into a band"
-    )
 
 
 # ------------------------------------------------------------------------------------------ paths
@@ -180,11 +147,12 @@ def _pose_errors(traj: str) -> tuple[str, list]:
         )
         for n in (False, True)
     ]
+    drawn = hirate_text(Runs(RESULTS, traj), ERRORS_DRAWN)
     text = (
         f"Pose errors |e_x|, |e_y|, |e_theta| in tracking the {PATH_LABEL[traj]} path: (a-c) without NESO, (d-f) "
-        f"with NESO; grey: the disturbance window; {_hirate_text()}. Log axes labelled every second decade, from "
+        f"with NESO; grey: the disturbance window; {drawn}. Log axes labelled every second decade, from "
         f"{floor:g} (the decade of this path's lowest settled pose error; lower values drawn at it) to twice each "
-        f"row's peak; {_time_axis_text(hi)}. Halving the step moves no settled pose error by more than "
+        f"row's peak; {time_axis_text(hi)}. Halving the step moves no settled pose error by more than "
         f"{fl['factor']:g}x: nothing drawn is the integrator's. After {measure.TRANSIENT:g} s This Paper's |e_y| is "
         f"the largest of the three for {span([100 * s for s in shares.values()], '.0f', '%')} of the time (by "
         "panel): Theorem 1 has no predefined-time term in e_y, which converges only asymptotically (section 6)"
@@ -219,12 +187,14 @@ def _velocity_errors(traj: str) -> tuple[str, list]:
         ("This Paper's oscillation in v, peak to peak (1 kHz record)", span(ripple, ".2g", "m/s")),
     ] + _before_window(traj, floor)
     corner = bool(len(measure.corners(hi("proposed", hi.speeds()[-1], False))))
+    drawn = hirate_text(Runs(RESULTS, traj), ERRORS_DRAWN)
     text = (
         "Velocity errors |e_v| = |v_c - v| [m/s] and |e_omega| = |omega_c - omega| [rad/s] (v_c, omega_c: the "
         "kinematic law's filtered commands, not v_ref"
         + (", so where v_c falls at a corner v follows it and e_v stays small" if corner else "")
         + f") and the speed v against v_ref (dotted) in tracking the {PATH_LABEL[traj]} path: (a-c) without "
-        f"NESO, (d-f) with NESO; grey: the disturbance window; {_hirate_text()}; {_time_axis_text(hi)}. Outside "
+        f"NESO, (d-f) with NESO; grey: the disturbance window; {drawn}; "
+        f"{time_axis_text(hi)}. Outside "
         f"the window the errors of {len(g['step_set_runs'])} of this path's {g['runs']} runs sit on settled levels "
         f"that halving the step moves by more than {fl['factor']:g}x: they are the integrator's. The hatched band, "
         f"from {floor / 10:g} to {floor:g} (the decade above the highest of them on this path), marks that "
@@ -262,179 +232,12 @@ def _before_window(traj: str, floor: float) -> list:
     ]
 
 
-# ------------------------------------------------------------------------------------------ voltages
-def _control(traj: str) -> tuple[str, list]:
-    hi, lo = Runs(HIRATE, traj), Runs(RESULTS, traj)
-    vs = hi.speeds()
-    linear, _ = voltage_scale(hi)
-    rows = []
-    for k, (neso, v) in enumerate((n, v) for n in (False, True) for v in vs):
-        p = {c: max(float(np.abs(hi(c, v, neso)[ch]).max()) for ch in ("u_r", "u_l")) for c in STRATEGIES}
-        rows.append(
-            (
-                f"({'abcdef'[k]}) peak max(|u_r|, |u_l|) [V], " + "/".join(name(c) for c in STRATEGIES),
-                "/".join(f"{p[c]:.0f}" for c in STRATEGIES),
-            )
-        )
-    osc = {v: measure.oscillation(hi("proposed", v, False)) for v in vs}
-    osc_on = {v: measure.oscillation(hi("proposed", v, True)) for v in vs}
-    f_all = np.concatenate([o["f"] for o in osc.values()])
-    first = [o["pp"][0] for o in osc.values() if o["pp"].size]
-    last = [o["pp"][-1] for o in osc.values() if o["pp"].size]
-    ey = np.concatenate([o["e_y"] for o in osc.values()])
-    pp = np.concatenate([o["pp"] for o in osc.values()])
-    r = float(np.corrcoef(np.log(ey), np.log(pp))[0, 1]) if pp.size > 2 else float("nan")
-    h = lo("proposed", vs[0], False).config["sim"]["step"]
-    whole = _whole_steps(f_all, h)
-    half_rows, law = _at_half_step(traj, osc)
-    df = dpp = 0.0
-    for v in vs:
-        ia, ib = measure.paired(osc[v], osc_on[v])
-        df = max(df, float(np.abs(osc[v]["f"][ia] - osc_on[v]["f"][ib]).max(initial=0)))
-        dpp = max(dpp, float(np.abs(osc[v]["pp"][ia] - osc_on[v]["pp"][ib]).max(initial=0)))
-    grows = np.median(last) > GROWS * np.median(first)
-    top = vs[-1]
-    r_top = lo("proposed", top, False)
-    at = (r_top["t"] >= 0.85 * r_top["t"][-1]) & (r_top["t"] < 0.85 * r_top["t"][-1] + measure.WIN)
-    detrend = [(o["pp_detrend"], o["pp"]) for o in osc.values()]
-    off = int(sum(np.count_nonzero(a > OFF_TREND * b) for a, b in detrend))
-    rows += [
-        ("(g) frequency of the cycle, without NESO", span(f_all, ".1f", "Hz")),
-        (f"(g) windows whose period is a whole number of steps (h = {h:g} s)", f"{100 * whole:.0f} %"),
-        *half_rows,
-        (
-            "(h) peak-to-peak about the one-period mean, first -> last window",
-            (f"{span(first, '.2f', 'V')} -> {span(last, '.2f', 'V')}"),
-        ),
-        ("(i) correlation of log peak-to-peak with log median |e_y| over the windows", f"{r:.2f}"),
-        ("with NESO (not drawn): largest difference from the same window without NESO", f"{df:.2f} Hz, {dpp:.2f} V"),
-        (
-            f"windows where a quadratic detrend would read more than {OFF_TREND:g}x the cycle (the path's own u_r)",
-            f"{off} of {pp.size}",
-        ),
-        (
-            f"(j) {top:g} m/s, 1 s from 0.85 T: mean crossings of the 100 Hz record / its spectrum / 1 kHz",
-            (
-                f"{measure.crossing_count(r_top):.1f} / "
-                f"{measure.dominant_frequency(r_top['t'][at], r_top['u_r'][at]):.1f}"
-                f" / {span(osc[top]['f'][-2:], '.1f')} Hz"
-            ),
-        ),
-    ]
-    text = (
-        f"Armature voltages u_r, u_l of the three strategies on the {PATH_LABEL[traj]} path, (a-c) without NESO, "
-        f"(d-f) with NESO, {_hirate_text()}; the voltage axes are linear within +-{linear:g} V and logarithmic "
-        f"beyond (start and corner peaks drawn whole); {_time_axis_text(hi)}; dashed: the Qbot 2's "
-        f"+-{U_SUPPLY:g} V supply, not enforced in the paper's runs. (g-i) This Paper's oscillation of u_r per 1 s "
-        f"window after {measure.TRANSIENT:g} s, outside the disturbance window and {measure.AFTER_CORNER:g} s clear "
-        f"of corners, without NESO (with NESO every window reads the same to {df:.2f} Hz and {dpp:.2f} V), speeds "
-        f"by marker ({', '.join(MARKER_NAMES[FACTOR_MARKERS[k]] for k in range(len(vs)))}); amplitude: the "
-        "peak-to-peak about u_r's one-period moving average; hollow: the same runs at h/2; grey lines in (g): "
-        "the frequencies whose period is a whole number of steps. "
-        + (
-            "Neither f nor the amplitude moves with the step: the limit cycle is the law's, not the integrator's. "
-            if law
-            else "f or the amplitude moves with the step: the cycle is at least partly the integrator's. "
-        )
-        + (
-            "Its amplitude grows as |e_y| decays (i): Theorem 1's sig(.)^(1/2) terms have an unbounded slope at zero. "
-            if grows
-            else ""
-        )
-        + "(j) 0.2 s of u_r at 1 kHz with the tables' 100 Hz samples (hollow), 3-4 a cycle"
-        + _corner_text(traj, rows)
-    )
-    return text, rows
-
-
-def _corner_text(traj: str, rows: list) -> str:
-    """(k), (l): the corner spikes and the kick after them (rows appended to ``rows``), or '' on a path
-    without corners."""
-    hi, lo = Runs(HIRATE, traj), Runs(RESULTS, traj)
-    vs = hi.speeds()
-    top = vs[-1]
-    if not measure.corner_spikes(hi("proposed", top, False)):
-        return ""
-    allp = {c: [s for v in vs for n in (False, True) for s in measure.corner_spikes(hi(c, v, n))] for c in STRATEGIES}
-    lo_peaks = [abs(s["peak"]) for v in vs for n in (False, True) for s in measure.corner_spikes(lo("proposed", v, n))]
-    prop = allp["proposed"]
-    kicks = [s for s in prop if "kick" in s]
-    rows += [
-        *(
-            (f"(k) corner peaks of |u_r|, {name(c)}", span([abs(s["peak"]) for s in allp[c]], ".0f", "V"))
-            for c in STRATEGIES
-        ),
-        ("(k) This Paper's corner peaks in the 100 Hz record", span(lo_peaks, ".0f", "V")),
-        (
-            "(k) This Paper: peak after the corner / width at half height / above 12 V",
-            (
-                f"{span([1e3 * s['t_peak'] for s in prop], '.0f')} / {span([1e3 * s['width'] for s in prop], '.0f')} / "
-                f"{span([1e3 * s['above'] for s in prop], '.0f')} ms"
-            ),
-        ),
-        (
-            "(l) the second kick off its surroundings / after the corner / from e_theta's zero",
-            (
-                f"{span([abs(s['kick_dev']) for s in kicks], '.1f', 'V')} / "
-                f"{span([s['t_kick'] for s in kicks], '.2f', 's')} / "
-                f"{span([1e3 * abs(s['t_kick'] - s['t_zero']) for s in kicks], '.0f', 'ms')}"
-            ),
-        ),
-    ]
-    return (
-        f". (k) The spike of u_r at a corner ({top:g} m/s, without NESO; dots: the 1 ms samples), (l) the kick that "
-        "follows at e_theta's zero crossing: Theorem 1's omega_c holds b2 sig(e_theta)^(1/2), whose slope is "
-        "unbounded there, and the dynamic law feeds the derivative of omega_c forward"
-    )
-
-
-def _whole_steps(f, step: float) -> float:
-    """Share of the windows whose period 1/f is a whole number of integration steps (to WHOLE of a step)."""
-    period = 1 / np.asarray(f) / step
-    return float(np.mean(np.abs(period - np.round(period)) < WHOLE))
-
-
-def _at_half_step(traj: str, osc: dict) -> tuple[list, bool]:
-    """The oscillation measured again in the same runs at h/2 (recorded at 1 kHz too), window by window: do
-    f and the peak-to-peak move with the step (the integrator's cycle) or not (the law's)?  (rows, the
-    cycle is the law's)."""
-    half = Runs(HIRATE_HALF, traj)
-    h2 = half("proposed", half.speeds()[0], False).config["sim"]["step"]
-    f_h, f_h2, pp_h, pp_h2 = [], [], [], []
-    for v, o in osc.items():
-        o2 = measure.oscillation(half("proposed", v, False))
-        ia, ib = measure.paired(o, o2)
-        f_h += list(o["f"][ia])
-        f_h2 += list(o2["f"][ib])
-        pp_h += list(o["pp"][ia])
-        pp_h2 += list(o2["pp"][ib])
-    f_h, f_h2, pp_h, pp_h2 = map(np.asarray, (f_h, f_h2, pp_h, pp_h2))
-    df, dpp = np.abs(f_h2 - f_h), np.abs(pp_h2 / pp_h - 1)
-    moved = max(float((df / f_h).max()), float(dpp.max()))
-    rows = [
-        (f"at h/2 = {h2:g} s (hollow): f / peak-to-peak", f"{span(f_h2, '.1f', 'Hz')} / {span(pp_h2, '.2f', 'V')}"),
-        (
-            f"moved by halving the step, over the {f_h.size} windows both runs share: f, largest (median)",
-            (f"{df.max():.2f} Hz ({np.median(df):.2f} Hz)"),
-        ),
-        (
-            "moved by halving the step: peak-to-peak, largest (median)",
-            (f"{100 * dpp.max():.1f} % ({100 * np.median(dpp):.1f} %)"),
-        ),
-        (
-            "windows whose period is a whole number of steps at h/2 (by chance: " + f"{200 * WHOLE:.0f} %)",
-            (f"{100 * _whole_steps(f_h2, h2):.0f} %"),
-        ),
-    ]
-    return rows, moved <= MOVES
-
-
 BUILDERS = {
     "paths_noneso": lambda traj: _paths(traj, neso=False),
     "paths_neso": lambda traj: _paths(traj, neso=True),
     "pose_errors": _pose_errors,
     "velocity_errors": _velocity_errors,
-    "control": _control,
+    "control": control,
 }
 
 

@@ -1,6 +1,6 @@
 """What Figures 4-18 and their captions share: the result files of one path (the table runs, and the same
-runs recorded at 1 kHz), the disturbance window, the panel letters, the shading of the window and the
-min-max envelope the time series are drawn as."""
+runs recorded at 1 kHz), the disturbance window, the panel letters, the shading of the window, the min-max
+envelope the time series are drawn as, and the captions' ways of writing a range of values."""
 
 from __future__ import annotations
 
@@ -112,3 +112,26 @@ def envelope(t, u, k: int = BIN):
     ts = np.column_stack([tb[rows, first], tb[rows, second]]).ravel()
     us = np.column_stack([ub[rows, first], ub[rows, second]]).ravel()
     return np.append(ts, t[n:]), np.append(us, u[n:])
+
+
+def span(values, fmt: str = ".2g", unit: str = "") -> str:
+    """'a' or 'a-b' (the range of values) with an optional unit."""
+    lo, hi = min(values), max(values)
+    text = f"{lo:{fmt}}" if f"{lo:{fmt}}" == f"{hi:{fmt}}" else f"{lo:{fmt}}-{hi:{fmt}}"
+    return f"{text} {unit}".rstrip()
+
+
+def by_speed(runs: Runs, values: dict, fmt: str, unit: str = "") -> str:
+    """'a / b / c unit' over the path's speeds, in the panels' order."""
+    return "/".join(f"{values[v]:{fmt}}" for v in runs.speeds()) + (f" {unit}" if unit else "")
+
+
+def hirate_text(table: Runs, how: str) -> str:
+    """How a figure drawn from the 1 kHz record says so: ``how`` it is drawn and why not the tables'
+    record (its rate from ``table``'s runs)."""
+    r = table(STRATEGIES[0], table.speeds()[0], False)
+    rate = 1 / float(r.config["sim"]["record_dt"])
+    return (
+        f"drawn from the table runs recorded at 1 kHz (the same runs: same metrics as Tables 3-8), {how}: the "
+        f"tables' {rate:g} Hz record aliases the proposed law's limit cycle (its frequency: Figures 8, 13, 18)"
+    )

@@ -184,3 +184,12 @@ def velocity_errors(runs: Runs, floors: dict):
         a.set_ylim(lo_v, hi_v)
     top_legend(fig, [axes[0, 0], axes[2, 0]], ncol=3)
     return fig
+
+
+def time_axis_text(runs: Runs) -> str:
+    breaks = sorted({break_time(runs(STRATEGIES[0], v, n)) for v in runs.speeds() for n in (False, True)})
+    at = "/".join(f"{b:g}" for b in breaks)
+    return (
+        f"each time axis is broken at {at} s (slashes; the transient, or the time before the disturbance window, "
+        f"left, {100 * LEFT:.0f} % of the width; both parts linear)"
+    )
