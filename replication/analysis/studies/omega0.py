@@ -19,7 +19,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     fig, _ = by_param(df, KEY, logx=True)
     ok = df[df.status == "ok"]
     seeds = int(ok.groupby(["strategy", "trajectory_name", KEY]).size().min()) if len(ok) else 0
-    parts, beyond, total = [], 0, 0
+    parts, beyond, total, single = [], 0, 0, 0
     for c in strategies(df):
         per_path = []
         for traj in sorted(ok.trajectory_name.unique()):
@@ -29,21 +29,29 @@ def summarize(df: pd.DataFrame) -> StudySummary:
             st = seed_steps(d[KEY], d["mean"], d.se)
             beyond += sum(s[3] for s in st)
             total += len(st)
-            real = [f"{a:g}->{b:g} ({100 * dm / d['mean'].iloc[0]:+.0f} %)" for a, b, dm, out in st if out]
+            sd = dict(zip(d[KEY], d.sd))
+            one = {(a, b) for a, b, dm, _ in st if abs(dm) > 2 * max(sd[a], sd[b])}  # a single run shows it too
+            real = [
+                f"{a:g}->{b:g} ({100 * dm / d['mean'].iloc[0]:+.0f} %{', one run shows it' if (a, b) in one else ''})"
+                for a, b, dm, out in st
+                if out
+            ]
+            single += len(one)
             per_path.append(
                 f"{traj} {d['mean'].min():.3f}-{d['mean'].max():.3f} m (2 sd over the seeds "
-                f"{2 * d.sd.min():.3f}-{2 * d.sd.max():.3f} m); beyond the seed band: "
+                f"{2 * d.sd.min():.3f}-{2 * d.sd.max():.3f} m); beyond twice the means' standard error: "
                 + (", ".join(real) if real else "no step")
             )
         parts.append(f"{name(c)}: " + "; ".join(per_path))
     failed = df[df.status == "failed"].groupby([KEY, "strategy"]).size()
     runs_per = df.groupby([KEY, "strategy"]).size()
     text = (
-        f"Mean RMS_xy over {seeds} seeds per point, range over the bandwidths that finished: "
+        f"Mean RMS_xy over {seeds} seeds per point, range over the bandwidths that finished (a step's change in % of "
+        "the mean at the lowest of them): "
         + ". ".join(parts)
-        + f". Of the {total} steps between neighbouring bandwidths, {beyond} move the mean by more than "
-        f"{BEYOND:g} standard errors; the others, and any effect a single seed would show, lie inside the seed "
-        "band. Diverged: "
+        + f". Of the {total} steps between neighbouring bandwidths, {beyond} move the mean over the seeds by more "
+        f"than {BEYOND:g} standard errors, and {single} by more than one run's 2 sd (what a single seed, as in the "
+        "paper's tables, could show); the others lie inside the seed band. Diverged: "
         + (", ".join(f"{name(c)} at {w:g} ({n} of {runs_per[(w, c)]})" for (w, c), n in failed.items()) or "none")
         + f" ({failures_text(df, 'diverged')})."
     )

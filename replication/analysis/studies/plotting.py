@@ -146,16 +146,30 @@ def lines(ax, strip, df, x, y, by="strategy", logx=False, first=True):
         if len(d):
             plot(ax, d[x], d["mean"], c, marker=marker, ms=3)
             if (d.n > 1).any():
+                sd = 2 * d.sd.fillna(0).to_numpy()
+                lower = np.minimum(sd, d["mean"].to_numpy())  # an RMS is not negative: the whisker stops at 0
                 ax.errorbar(
                     d[x],
                     d["mean"],
-                    yerr=2 * d.sd.fillna(0),
+                    yerr=[lower, sd],
                     fmt="none",
                     ecolor=colour(c),
                     elinewidth=0.6,
                     capsize=2,
                     capthick=0.6,
                 )
+    seeds = int(ok.groupby([by, x]).size().max()) if len(ok) else 0
+    if seeds > 1:
+        ax.errorbar(
+            [],
+            [],
+            yerr=[],
+            fmt="none",
+            ecolor=INK,
+            elinewidth=0.6,
+            capsize=2,
+            label=f"whiskers: +-2 sd over {seeds} seeds",
+        )
     bad = {c: list(failed[failed[by] == c][x].dropna()) for c in present} if by in failed else {}
     failure_strip(strip, bad, first=first, rows=present)
     if logx:
