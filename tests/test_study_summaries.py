@@ -82,7 +82,7 @@ def test_a_run_that_left_the_path_is_marked_not_drawn_as_data():
     assert "Left the path (largest position error above R = 2.5 m" in caption, caption
     assert f"{A} force mean 5 NESO off: 1 runs, largest error 3 m" in caption, caption
     assert "back within 0.1 m at the end in 1 (RMS_xy 1 m)" in caption, caption
-    assert f"force 5 NESO off: {A} lost/{B} 1/{C} n/a" in caption, caption
+    assert f"force 5 NESO off: {A} lost, {B} 1, {C} n/a" in caption, caption
 
 
 def test_seed_means_and_the_steps_the_seeds_do_not_explain():

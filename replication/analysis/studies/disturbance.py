@@ -51,6 +51,8 @@ def _cell_text(d: pd.DataFrame, present: list[str]) -> str:
     path, and whether the lowest strategy is lowest beyond the seed band (per window: the lowest two
     strategies' seed means BEYOND standard errors apart)."""
     on = d[(d.status == "ok") & ~d.lost]
+    if not len(on):
+        return "every run diverged or left the path"
     parts = []
     for c in present:
         x = on[on.strategy == c].RMS_xy
@@ -69,7 +71,7 @@ def _cell_text(d: pd.DataFrame, present: list[str]) -> str:
         total += 1
         apart += bool(np.isfinite(a.se) and np.isfinite(b.se) and b.mean - a.mean > BEYOND * np.hypot(a.se, b.se))
     verdict = f"; the lowest is lowest beyond the seed band in {apart} of {total} windows" if total else ""
-    return "/".join(parts) + verdict
+    return ", ".join(parts) + verdict
 
 
 def summarize(df: pd.DataFrame) -> StudySummary:
@@ -104,7 +106,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
                         xz = np.full(len(nil), 0.25 * (k - (len(windows) - 1) / 2))
                         plot(zero, xz, nil["mean"], c, ls="", **kw)
                         _whiskers(zero, xz, nil, c)
-                a.plot([], [], ls="", marker=FACTOR_MARKERS[k], color=INK, label=f"window from {t1:g} T")
+                a.plot([], [], ls="", marker=FACTOR_MARKERS[k], ms=3.2, color=INK, label=f"window from {t1:g} T")
             shown = {m: (0.0 if m == 0 else m) for m in means}
             at = {
                 which: {c: list(rows[rows.strategy == c][MEAN].map(shown)) for c in present}
@@ -131,8 +133,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     per_cell = df.groupby([ENTRY, MEAN, "neso"]).size()
     R = df[df.status == "ok"].path_R.max()
     text = (
-        f"Mean RMS_xy [m] +- 2 sd over the windows and seeds a strategy stayed on the path in, "
-        f"{'/'.join(name(c) for c in present)}: "
+        "Mean RMS_xy [m] +- 2 sd over the windows and seeds a strategy stayed on the path in: "
         + "; ".join(
             f"{e} {m:g} NESO {'on' if n else 'off'}: " + _cell_text(d, present)
             for (e, m, n), d in df.groupby([ENTRY, MEAN, "neso"])
@@ -156,7 +157,8 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         f"colour and line, the window's start by marker ({', '.join(f'{t:g} T' for t in windows)}, each "
         f"{span_of(df)} T long, side by side at each mean); each point the mean over {seeds} disturbance seeds, "
         f"whiskers +-2 sd; in the strip above each panel the runs that diverged (crosses) and those that finished "
-        f"but left the path (diamonds), the number beside a mark counting the runs ({fixed_text(df)}). "
+        "but left the path (diamonds), the number beside a mark counting the runs, a mark left of the lowest mean "
+        f"one at a mean of 0 ({fixed_text(df)}). "
         f"Finding: {text}"
     )
     return StudySummary(fig, caption)
