@@ -72,7 +72,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         a.grid(False)
     ticks = [lo, 0.0, *np.arange(0.5 if hi <= 1.5 else 1.0, hi + 1e-9, 0.5 if hi <= 1.5 else 1.0)]
     cb = fig.colorbar(im, ax=ax[0].tolist(), shrink=0.85)
-    cb.set_ticks(ticks, labels=[f"{10**t:.3g}x" for t in ticks])
+    cb.set_ticks(ticks, labels=[f"{10**t:.3g}x" if t < 0 else f"{10**t:,.0f}x" for t in ticks])
     cb.set_label("RMS$_{xy}$ / nominal (log; each side of 1x\nscaled to the data on that side)")
     fails_by = df[df.status == "failed"].groupby([MF, IF]).size()
     mismatched = df[(df[MF] != 1.0) | (df[IF] != 1.0)]
