@@ -12,7 +12,8 @@ band.PAPER_BAND):
                          the largest of them and whose: a pooled statistic can hide one strategy's misfit
     ratio_<s>, med_ratio exp(median log(ours / paper)): the typical ratio, signed (below 1: ours lower)
     below                share of the 108 cells where ours is below the paper's
-    within_20pct         share of the 108 cells where 0.8 <= ours / paper <= 1.2
+    within_20pct         share of the 108 cells where ours is within 20 % of the paper's (WITHIN_20)
+    diverged             cells whose run diverged (counted as neither agreement nor win)
     C1 ... C18           the claims ledger's verdicts
 The best-fit reading: the rule of choose() below (winners as far as the band tells readings apart, then
 magnitudes, never proposed wins), cross-validated by held_out().
@@ -93,6 +94,15 @@ NAMES = [f.name for f in FACTORS]
 GENERATORS = {"half_lap": ("dist_force", "window_seconds", "noise_step", "filter_rest")}
 
 
+WITHIN_20 = (0.8, 1.2)  # "within 20 % of the paper": ours / paper in this closed range (Figure A draws it too)
+
+
+def within_20(ratio) -> np.ndarray:
+    """Whether each ours / paper ratio is within 20 % of the paper's value (WITHIN_20)."""
+    r = np.asarray(ratio, dtype=float)
+    return (r >= WITHIN_20[0]) & (r <= WITHIN_20[1])
+
+
 def design() -> list[tuple[int, ...]]:
     """The readings' factor bits (FACTORS order), the defaults first: every combination of the factors no
     generator sets, each generated factor the sum mod 2 of its generators' bits."""
@@ -153,7 +163,6 @@ def cell_scores(T: Cells, P: Cells) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return agree, best, logs
 
 
-WITHIN = 0.2  # "within 20 %": 0.8 <= ours / paper <= 1.2
 STRATEGY_OF_CELL = np.array([c[1] for c in CELLS])
 
 
@@ -176,7 +185,8 @@ def summary(agree: np.ndarray, best: np.ndarray, logs: np.ndarray) -> dict:
     row["worst_med_log"], row["worst_strategy"] = row[f"med_log_{worst}"], worst
     row["med_ratio"] = float(np.exp(np.nanmedian(logs)))
     row["below"] = float(np.nanmean(np.where(np.isnan(logs), np.nan, logs < 0)))
-    row["within_20pct"] = float(np.nanmean(np.where(np.isnan(logs), np.nan, np.abs(np.expm1(logs)) <= WITHIN)))
+    row["within_20pct"] = float(np.mean(within_20(np.exp(logs))))  # a diverged cell (NaN) is not within
+    row["diverged"] = int(np.isnan(logs).sum())
     return row
 
 

@@ -10,11 +10,13 @@ from pathlib import Path
 import pandas as pd
 
 from ..analysis.claims import SPLIT
-from ..analysis.readings import FACTORS, generalises, load_cv
+from ..analysis.readings import generalises, load_cv
 from ..analysis.scorecard import STATUSES
 from ..paper import METRICS, STRATEGIES
 from ..paper import N_CELL_METRICS as N
 from .blocks import SHORT, cell
+from .verdict import claims_caption  # the glance figures' captions, from the figures' own modules
+from .verdict_cells import cells_caption
 
 BOTTOM_WORDS = 200
 CV_COLUMNS = {
@@ -90,25 +92,11 @@ def bottom_line_block() -> str:
 
 
 def glance_block() -> str:
-    S, R, cv, _ = _load()
-    best = _chosen(R, cv)
-    flips = ", ".join(f.name for f in FACTORS if int(best[f.name])) or "the defaults"
-    default = R[R.changes == 0].iloc[0]
     return (
         "![ours against the paper, all 108 cells](figures/verdict_cells.png)\n\n"
-        f"**Figure A.** log10(ours / paper) for every cell of Tables 3-8 (one panel per path and metric; strategies "
-        f"by colour and line style as in Figures 4-18; NESO off / on by marker). Filled: the default reading "
-        f"(median |log ratio| {default.med_log:.3f}); hollow: the best-fit reading of the search ({flips}, "
-        f"{best.med_log:.3f}), under the filled marker where it leaves a strategy's runs unchanged. Shaded: within "
-        f"20 % of the paper. A cross on the top edge: the lowest strategy of that cell-metric is not the paper's "
-        f"under the default reading ({N - default.agree - default.agree_tied} of {N}; the {default.agree_tied} "
-        f"tied within the band are not marked). ([PDF](figures/verdict_cells.pdf))\n\n"
+        f"{cells_caption()} ([PDF](figures/verdict_cells.pdf))\n\n"
         "![claims scorecard](figures/verdict_claims.png)\n\n"
-        f"**Figure B.** The scorecard: each claim's verdict on our default reading, the share of the {len(R)} "
-        "searched readings in which it holds (readings with a diverged run are n/a), the same claim function on "
-        "the paper's Tables 3-8 (as printed; without the D-TABLES cells), and the digital 1 kHz profile "
-        "(section 11). Green holds, pink fails, grey tie, pale not judged. "
-        "([PDF](figures/verdict_claims.pdf))\n"
+        f"{claims_caption()} ([PDF](figures/verdict_claims.pdf))\n"
     )
 
 

@@ -18,7 +18,7 @@ from ..layout import studies, study_title
 from ..paper import FIGURES, STRATEGIES, TABLES, figure_stem
 from ..paper import N_CELL_METRICS as N
 from ..paper import cells as table_cells
-from .captions import caption
+from .captions import caption, measurements
 from .numerics import K_SD, SHORT, _cell_of, _relative_errors, pct
 
 DEVIATIONS = Path("report/deviations.csv")  # the hand-written deviations (REPORT.md section 3)
@@ -35,9 +35,12 @@ def tables_block() -> str:
 
 
 def figures_block() -> str:
+    """Appendix F: each figure, its caption and the table of the measurements the caption draws on."""
     return "\n".join(
         f"**Figure {n}.** {caption(n)}. ([PDF](figures/{figure_stem(n)}.pdf))\n\n"
-        f"![Figure {n}](figures/{figure_stem(n)}.png)\n"
+        f"![Figure {n}](figures/{figure_stem(n)}.png)\n\n"
+        f"| Figure {n}: measured | value |\n|---|---|\n"
+        + "".join(f"| {cell(q)} | {cell(v)} |\n" for q, v in measurements(n))
         for n in sorted(FIGURES)
     )
 

@@ -15,8 +15,7 @@ import pandas as pd
 
 from ...engine.result import SimResult
 from ...model.metrics import excursion, settle_time
-from ...paper import STRATEGIES
-from ...style import name
+from ...style import name, ordered
 from ..features import features, initial_period
 
 
@@ -30,6 +29,12 @@ class StudySummary:
     caption: str
     summary: pd.DataFrame | None = None
     claim: dict | None = None  # a ledger row judged on this study: id, source, claim, verdict, evidence, test
+
+
+def strategies(df: pd.DataFrame) -> list[str]:
+    """Every controller a study table holds (finished or failed), the paper's three first in its tables'
+    order: a study draws and states every controller it ran."""
+    return ordered(df.strategy.dropna().unique()) if "strategy" in df else []
 
 
 def _swept_values(swept: dict) -> dict:
@@ -181,8 +186,8 @@ def fixed_text(df: pd.DataFrame) -> str:
     speed per path, NESO, step and disturbance entry (the swept keys are not fixed, so they are left out)."""
     ok = df[df.status == "ok"]
     parts = []
-    strategies = [c for c in STRATEGIES if c in set(ok.strategy)]
-    parts.append(f"{name(strategies[0])} only" if len(strategies) == 1 else f"{'/'.join(name(c) for c in strategies)}")
+    present = ordered(ok.strategy.unique())
+    parts.append(f"{name(present[0])} only" if len(present) == 1 else f"{'/'.join(name(c) for c in present)}")
     if "speed" not in df.attrs.get("swept", {}):
         speeds = ok.groupby("trajectory_name").speed.unique()
         parts.append(", ".join(f"{p} {'/'.join(f'{v:g}' for v in sorted(s))} m/s" for p, s in speeds.items()))
