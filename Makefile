@@ -131,7 +131,9 @@ $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 ALL_CONF := $(filter-out $(GENERATED_CONF) conf/study/% conf/hydra/%,$(wildcard conf/*.yaml conf/*/*.yaml conf/*/*/*.yaml))
 # The core: Tables 3-8, Figures 4-18 and the claims ledger read the 54 table runs and the band measured on
 # them alone (each cell at h/8 and on the seeds of analysis/band.py SEEDS: analysis/errors.py).
-$(BAND): $(SRC_analysis.errors) $(CONF_TABLE) | $(WARM)
+# $(WARM) a prerequisite, not order-only: results/band.csv is committed, and in a fresh clone (or after make
+# clean) it must be measured again, not taken as newer than its sources.
+$(BAND): $(SRC_analysis.errors) $(CONF_TABLE) $(WARM)
 	@echo "[make] the tie band: the 54 table runs at h/8 and on 7 more seeds (about a minute on 2 cores)"
 	$(PY) -m $(M).analysis.errors
 results/claims.csv results/features.csv results/accuracy.csv &: $(RESULTS) $(SRC_analysis.claims) $(BAND)
@@ -246,16 +248,20 @@ lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject
 bench: $(VENV)/.installed ## How fast the runs are here: compilation, ns per RK4 step, the 54 runs on 1 and 2 threads (prints; writes nothing)
 	$(PY) -m $(M).bench
 
-# The outputs git tracks (the figures, tables, REPORT.md and best_fit.yaml of the last commit) are kept: a
-# newcomer's `make clean` must not leave a tree that differs from the commit (the next `make all` rewrites
-# them anyway); the untracked ones in their folders go.  Outside a git checkout they are all kept.
-COMMITTED_OUTPUTS := figures tables REPORT.md $(GENERATED_CONF)
+# The outputs git tracks (the figures, tables, result tables, REPORT.md and best_fit.yaml of the last commit)
+# are kept: no target deletes a committed file (the next `make all` rewrites them anyway); the untracked
+# ones in their folders go.  The compiled kernels stay (their folder is named by the sources' hash: never
+# stale), but not the stamp that says they were compiled here, so every rule that reads it (the band)
+# reruns.  Outside a git checkout the top-level result tables are kept and the run folders go.
+COMMITTED_OUTPUTS := figures tables results REPORT.md $(GENERATED_CONF)
 RESTORE := \`git checkout -- $(COMMITTED_OUTPUTS)\` restores the committed versions of any that a build changed
-clean: ## Remove what `make all` made (keeps .venv and the committed figures, tables, REPORT.md, best_fit.yaml)
-	rm -rf results .numba_cache .build
+clean: ## Remove what `make all` made (keeps .venv, the compiled kernels and every committed file)
+	rm -rf .build
+	find $(or $(REPLICATION_CACHE_DIR),.numba_cache) -mindepth 2 -maxdepth 2 -name .warm -delete 2>/dev/null || true
 	@if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then \
 	  git ls-files -z --others -- $(COMMITTED_OUTPUTS) | xargs -0 -r rm -f --; \
-	  find figures tables -depth -type d -empty -delete 2>/dev/null; \
+	  find $(COMMITTED_OUTPUTS) -depth -type d -empty -delete 2>/dev/null; \
 	  echo "[make] clean: kept the committed outputs ($(COMMITTED_OUTPUTS)); $(RESTORE)"; \
-	else echo "[make] clean: not a git checkout: kept $(COMMITTED_OUTPUTS) (they may be the committed outputs)"; fi
+	else [ ! -d results ] || find results -mindepth 1 -maxdepth 1 -type d -exec rm -rf {} +; \
+	  echo "[make] clean: not a git checkout: kept $(COMMITTED_OUTPUTS) but the run folders of results/"; fi
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +

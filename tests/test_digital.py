@@ -1,4 +1,4 @@
-"""The digital implementation (params.DigitalParams, closed_loop.digital_update): a sampled controller
+"""The digital implementation (sim_params.DigitalParams, closed_loop.digital_update): a sampled controller
 converges to the continuous one as the sample time falls (first order: forward Euler and the hold), holds
 its voltages exactly between samples, counts whole encoder steps, draws seeded pose noise, lags through the
 driver as a first-order system, and the new wheel-angle states integrate the wheel speeds."""

@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from replication.analysis.band import Band  # noqa: E402
+from replication.analysis.band import SEED_COLS  # noqa: E402
 from replication.analysis.readings import CELLS, WITHIN_20, summary, within_20  # noqa: E402
 from replication.analysis.scorecard import STATUSES  # noqa: E402
 from replication.paper import METRICS, PATHS, STRATEGIES, cells  # noqa: E402
@@ -66,11 +66,18 @@ def test_the_ratio_axis_holds_the_default_cells_the_band_and_one():
     assert lo < 0.3 < 2.5 < hi and hi / 2.5 == pytest.approx(verdict_cells.MARGIN)
 
 
+def _errors(F: pd.DataFrame, rel: float = 0.01) -> pd.DataFrame:
+    """Error rows of table F (errors.py's columns): each value with a step error of ``rel`` and no seed spread."""
+    key = ["trajectory", "strategy", "speed", "neso"]
+    long = F.melt(id_vars=key, var_name="feature", value_name="value")
+    return long.assign(ref=long.value, step_err=rel * long.value, record_dt=0.01, **{c: long.value for c in SEED_COLS})
+
+
 def test_figure_a_sizes_on_the_default_and_puts_an_off_scale_best_fit_cell_on_the_edge():
     F, P = _tables(lambda p, s, v, n, m: 0.9)
     B, _ = _tables(lambda p, s, v, n, m: 10.0 if (s, n) == (STRATEGIES[0], False) else 0.9)
     with plt.rc_context(verdict.style.STYLE):
-        fig = verdict_cells.cells_figure(F, B, P, Band(rel=0.01))
+        fig = verdict_cells.cells_figure(F, B, P, _errors(F))
     ax = fig.axes[0]
     lo, hi = ax.get_ylim()
     assert lo < 0.8 and 1.2 < hi < 2.0  # sized on the default reading, not on the best fit's 10x

@@ -6,6 +6,7 @@ the convergence study, the reading search) announce what they do and about how l
 from __future__ import annotations
 
 import io
+import itertools
 import re
 import time
 from pathlib import Path
@@ -73,7 +74,7 @@ def test_the_reading_search_says_how_far_its_scoring_is(monkeypatch, capsys):
 
     monkeypatch.setattr(batch, "HEARTBEAT_S", 0.2)
     seen = []
-    for bits in search.every_reading(3):
+    for bits in search.every_reading(list(itertools.product((0, 1), repeat=3))):
         seen.append(bits)
         if len(seen) == 2:
             time.sleep(0.7)  # one slow reading: the heartbeat speaks while it is scored

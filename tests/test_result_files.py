@@ -47,7 +47,7 @@ def test_the_provenance_names_the_sources_and_the_libraries_and_has_no_date(tmp_
     import numba
     import numpy as np
 
-    from replication import source_hash
+    from replication.jit import source_hash
 
     assert provenance() == {
         "source": source_hash(),

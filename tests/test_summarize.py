@@ -136,6 +136,7 @@ def test_the_plot_draws_a_line_per_value_of_another_varying_key():
     """Two swept keys: a line per strategy and value of the other key, by marker (it drew one sawtooth line
     through the other key's values)."""
     from replication.reporting.summarize import plot
+    from replication.style import FACTOR_MARKERS
 
     rows = [
         {"strategy": "proposed", "trajectory_name": "circle", "status": "ok", "a": a, "b": b, "RMS_xy": a * b}
@@ -144,7 +145,7 @@ def test_the_plot_draws_a_line_per_value_of_another_varying_key():
     ]
     fig = plot(_table(rows, ["a", "b"]), "RMS_xy", "a")
     drawn = [ln for ax in fig.axes for ln in ax.get_lines() if len(ln.get_xdata()) == 3]
-    assert len(drawn) == 2 and {ln.get_marker() for ln in drawn} == {"o", "s"}, drawn
+    assert len(drawn) == 2 and {ln.get_marker() for ln in drawn} == set(FACTOR_MARKERS[:2]), drawn
     for ln in drawn:
         y = np.asarray(ln.get_ydata())
         assert (np.diff(y) > 0).all(), y  # each line monotone: no sawtooth through the values of b

@@ -16,8 +16,8 @@ import sys
 
 import pandas as pd
 
-from ..engine.params import SimParams
 from ..engine.result import run_name
+from ..engine.sim_params import SimParams
 from ..outputs import write_text
 from ..paper import cells
 from .errors import reading_cells, with_step

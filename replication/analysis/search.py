@@ -246,12 +246,13 @@ def named_bits(base, changes, steer) -> dict[str, tuple[int, ...]]:
     return out
 
 
-def every_reading() -> Iterator[tuple[int, ...]]:
-    """The readings' factor bits (design(): the defaults first) as they are scored, with a progress line: a line
-    per tenth and, while one takes long, every HEARTBEAT_S seconds (the scoring takes minutes after the runs)."""
+def every_reading(readings: list[tuple[int, ...]] | None = None) -> Iterator[tuple[int, ...]]:
+    """The readings' factor bits (``readings``, design() by default: the defaults first) as they are scored,
+    with a progress line: a line per tenth and, while one takes long, every HEARTBEAT_S seconds (the scoring
+    takes minutes after the runs)."""
     from ..running.batch import Progress
 
-    readings = design()
+    readings = design() if readings is None else readings
     with Progress(len(readings), unit="readings scored", label="readings", failures=False) as bar:
         for bits in readings:
             yield bits

@@ -17,7 +17,7 @@ import math
 from collections import namedtuple
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Any
 
 from ..layout import controllers
 from ..model.command_filter import CommandFilterParams
@@ -32,6 +32,7 @@ from ..model.plant import PlantParams
 from ..model.sliding_mode import AITSMCParams, FTNFTSMCParams, PTNFTSMCParams
 from ..model.state import OUT_NAMES, STATE_NAMES
 from ..schema import ConfigError, block, build, built, code, kernel_block, kernel_type, param, require, to_dict
+from .sim_params import DigitalParams, SimParams
 
 __all__ = ["ConfigError", "RunParams"]
 
@@ -145,75 +146,6 @@ def trajectory_from_cfg(data: Mapping[str, Any], prefix: str = "trajectory"):
     return build(PATHS[name][0], {k: v for k, v in data.items() if k not in ("label", "speeds")}, prefix)
 
 
-@dataclass(frozen=True)
-class DigitalParams:
-    """A digital implementation of the controllers (beyond the paper; closed_loop.py explains the scheme).
-
-    sample_time = 0 is the paper's continuous-time controller, evaluated in every RK4 stage; > 0: the
-    kinematic law, the command filter, the dynamic law and the NESO run at the sample instants on sampled
-    signals (their states advanced by forward Euler over one period, as an embedded loop would) and the
-    voltages are held in between.  The sensing options need a sampled controller.
-    """
-
-    sample_time: float = param(0.0, ge=0, le=0.05, unit="s")  # controller period Ts; 0: continuous
-    # D-VDOT: dV/dt fed to g_m and the NESO: the plant's (measured acceleration), the NESO's x2^, or a
-    # first-order-filtered difference of the encoder velocity
-    dvdt_source: Literal["measured", "neso", "difference"] = "measured"
-    # the filter of the difference: its bandwidth times sample_time (0.2: 2000 rad/s at 10 kHz, 20 rad/s at
-    # 100 Hz), a fixed fraction of the sample rate as an embedded filter would be designed; < 1 for a
-    # stable forward-Euler filter
-    dvdt_filter: float = param(0.2, gt=0, lt=1)
-    # wheel encoders, counts per wheel revolution (0: exact angles); the Qbot 2's Kobuki base has 2578.33
-    encoder_counts: float = param(0.0, ge=0, unit="counts/rev")
-    pose_noise_xy: float = param(0.0, ge=0, unit="m")  # sd of Gaussian noise on the measured x, y
-    pose_noise_theta: float = param(0.0, ge=0, unit="rad")  # sd of Gaussian noise on the measured heading
-    actuator_lag: float = param(0.0, ge=0, unit="s")  # first-order motor-driver time constant; 0: none
-
-    sampled = property(lambda s: s.sample_time > 0, doc="a sampled-data controller")
-
-    def check(self, prefix: str) -> None:
-        if not self.sampled:
-            for key, value, ideal in (
-                ("dvdt_source", self.dvdt_source, "measured"),
-                ("encoder_counts", self.encoder_counts, 0.0),
-                ("pose_noise_xy", self.pose_noise_xy, 0.0),
-                ("pose_noise_theta", self.pose_noise_theta, 0.0),
-            ):
-                require(
-                    value == ideal, f"{prefix}.{key}", value, f"needs a sampled controller ({prefix}.sample_time > 0)"
-                )
-
-
-@dataclass(frozen=True)
-class SimParams:
-    # fixed RK4 step, chosen by the convergence study (D-STEP)
-    step: float = param(1e-3, gt=0, le=0.01, unit="s", label="step $h$")
-    laps: float = param(1.0, gt=0)  # run duration in laps of the reference (D-TSIM)
-    # a fixed T_sim instead (a Simulink stop time, the same at every speed); 0: sim.laps laps (D-TSIM)
-    stop_time: float = param(0.0, ge=0, unit="s")
-    record_dt: float = param(0.01, gt=0, unit="s")  # output sample period of the recorded signals
-    # armature-voltage limit; none in the paper
-    u_max: float = param(
-        math.inf, gt=0, finite=False, unit="V", why="(.inf for no limit)", label="voltage limit $u_{max}$"
-    )
-    divergence_limit: float = param(1e6, gt=0)  # |state| above this stops the run as diverged
-    # rk4: classical RK4 (D-STEP); exponential: the plant's linear part (currents, velocities, heading, wheel
-    # angles, driver) solved exactly over each step, RK4 for the rest (engine/exponential.py); for a sampled
-    # controller only (its voltages are held between the samples)
-    integrator: Literal["rk4", "exponential"] = "rk4"
-
-    def check(self, prefix: str) -> None:
-        fixed = f"cannot be set with {prefix}.stop_time = {self.stop_time} s (a fixed T_sim): set one of them"
-        require(self.stop_time == 0 or self.laps == 1, f"{prefix}.laps", self.laps, fixed)
-        ratio = self.record_dt / self.step
-        require(
-            abs(ratio - round(ratio)) < 1e-6 and ratio >= 1,
-            f"{prefix}.record_dt",
-            self.record_dt,
-            f"must be a whole multiple (>= 1) of sim.step = {self.step}",
-        )
-
-
 # ------------------------------------------------------------------------------------------ the run
 @dataclass(frozen=True)
 class RunParams:
@@ -258,16 +190,19 @@ class RunParams:
         h = self.sim.step
         n_steps = round(self.duration / h)
         if n_steps < round(self.sim.record_dt / h):  # the keys that make the run's length: each is named
-            length = (
-                f"'sim.stop_time' = {self.sim.stop_time!r}"
-                if self.sim.stop_time > 0
-                else f"'sim.laps' = {self.sim.laps!r}"
+            sim, lap, T = self.sim, self.lap_time, self.duration
+            length, run = (
+                (f"'sim.stop_time' = {sim.stop_time!r}", f"a run of {T:.4g} s (one lap of this path is {lap:.4g} s)")
+                if sim.stop_time > 0
+                else (
+                    f"'sim.laps' = {sim.laps!r}",
+                    f"{sim.laps:g} laps of {lap:.4g} s (the lap of this path: trajectory.* and speed) are {T:.4g} s",
+                )
             )
             raise ConfigError(
-                f"config keys {length} and 'sim.record_dt' = {self.sim.record_dt!r} are not allowed together: "
-                f"the run is {self.duration:.4g} s (one lap of this path, trajectory.* and speed, is "
-                f"{self.lap_time:.4g} s), and a run must give at least one record_dt of simulated time: a smaller "
-                "sim.record_dt, a longer run or a longer lap"
+                f"config keys {length} and 'sim.record_dt' = {sim.record_dt!r} are not allowed together: {run}, and "
+                "a run must give at least one record_dt of simulated time: a smaller sim.record_dt, a longer run "
+                "(more sim.laps) or a longer lap"
             )
         require(
             self.rms.start + self.sim.record_dt <= self.duration,

@@ -33,7 +33,7 @@ STATE_LAYOUT = (
     ("ai_w", "rad/s^2", "AITSMC surface integral"),
     ("gamma_v", "-", "AITSMC adaptive gain"),
     ("gamma_w", "-", "AITSMC adaptive gain"),
-    # digital implementation (params.DigitalParams); constant in a continuous-controller run
+    # digital implementation (sim_params.DigitalParams); constant in a continuous-controller run
     ("phi_r", "rad", "right wheel angle (what the encoder counts)"),
     ("phi_l", "rad", "left wheel angle (what the encoder counts)"),
     ("u_hold_r", "V", "sampled controller: right voltage held since the last sample"),
