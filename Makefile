@@ -250,18 +250,21 @@ bench: $(VENV)/.installed ## How fast the runs are here: compilation, ns per RK4
 
 # The outputs git tracks (the figures, tables, result tables, REPORT.md and best_fit.yaml of the last commit)
 # are kept: no target deletes a committed file (the next `make all` rewrites them anyway); the untracked
-# ones in their folders go.  The compiled kernels stay (their folder is named by the sources' hash: never
-# stale), but not the stamp that says they were compiled here, so every rule that reads it (the band)
-# reruns.  Outside a git checkout the top-level result tables are kept and the run folders go.
+# ones in their folders go.  The two caches stay, each named by a hash of the sources it depends on and so
+# never stale: the compiled kernels (but not the stamp that says they were compiled here, so the rules that
+# read it, the band, rerun) and the run store (results/store: the features of every run the band, the search,
+# the sensitivity and the convergence study simulated; they are computed again from it).  `rm -rf
+# results/store .numba_cache` makes the next build start cold.  Outside a git checkout the top-level result
+# tables and the store are kept and the run folders go.
 COMMITTED_OUTPUTS := figures tables results REPORT.md $(GENERATED_CONF)
 RESTORE := \`git checkout -- $(COMMITTED_OUTPUTS)\` restores the committed versions of any that a build changed
-clean: ## Remove what `make all` made (keeps .venv, the compiled kernels and every committed file)
+clean: ## Remove what `make all` made (keeps .venv, every committed file and the two caches: compiled kernels, run store)
 	rm -rf .build
 	find $(or $(REPLICATION_CACHE_DIR),.numba_cache) -mindepth 2 -maxdepth 2 -name .warm -delete 2>/dev/null || true
 	@if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then \
-	  git ls-files -z --others -- $(COMMITTED_OUTPUTS) | xargs -0 -r rm -f --; \
+	  git ls-files -z --others -- $(COMMITTED_OUTPUTS) ':!results/store' | xargs -0 -r rm -f --; \
 	  find $(COMMITTED_OUTPUTS) -depth -type d -empty -delete 2>/dev/null; \
 	  echo "[make] clean: kept the committed outputs ($(COMMITTED_OUTPUTS)); $(RESTORE)"; \
-	else [ ! -d results ] || find results -mindepth 1 -maxdepth 1 -type d -exec rm -rf {} +; \
+	else [ ! -d results ] || find results -mindepth 1 -maxdepth 1 -type d ! -name store -exec rm -rf {} +; \
 	  echo "[make] clean: not a git checkout: kept $(COMMITTED_OUTPUTS) but the run folders of results/"; fi
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +

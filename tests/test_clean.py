@@ -27,7 +27,7 @@ def test_make_clean_keeps_the_tracked_outputs_and_removes_the_rest(tmp_path):
     tracked += ["conf/reading/best_fit.yaml", "results/band.csv"]
     untracked = ["figures/mine.png", "tables/digital_1khz/table3.csv", "results/runs/cell/result.npz"]
     untracked += [".build/stages.tsv", ".numba_cache/0123/.warm"]
-    kept = [".numba_cache/0123/x.nbi"]
+    kept = [".numba_cache/0123/x.nbi", "results/store/0123/run.json"]
     for f in tracked + untracked + kept:
         (tmp_path / f).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / f).write_text(f)
