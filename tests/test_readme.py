@@ -35,3 +35,13 @@ def test_the_result_type_and_its_units_are_documented_and_importable():
     from replication.engine.result import SimResult as Direct
 
     assert SimResult is Direct
+
+
+def test_the_first_screen_points_to_the_answer_and_shows_one_run_before_any_reference_table():
+    """A newcomer's first screen: where the answer is, the two commands, one run; the reference tables after
+    it (one run started at line 76, after two dense tables)."""
+    top = "\n".join(README.splitlines()[:40])
+    assert "(REPORT.md#the-answer)" in top and "## The answer" in (ROOT / "REPORT.md").read_text()
+    assert "make all" in top and "make test" in top
+    assert "python -m replication simulate trajectory=" in top.split("## One run", 1)[1]
+    assert "|---|" not in top, "a reference table on the first screen"
