@@ -48,12 +48,12 @@ def require_writable(folder: str | os.PathLike, key: str = "out_dir") -> Path:
     if not str(folder).strip():
         raise ConfigError(f"config key '{key}' is empty: name a folder, e.g. {key}=results/mine")
     folder = Path(folder)
-    if folder.is_symlink() and not folder.exists():  # mkdir says only "File exists"
-        raise ConfigError(
-            f"config key '{key}' = '{folder}' is a symbolic link to {os.readlink(folder)}, which does not exist: "
-            "create that folder, or name another"
-        )
     try:
+        if folder.is_symlink() and not folder.exists():  # mkdir says only "File exists"
+            raise ConfigError(
+                f"config key '{key}' = '{folder}' is a symbolic link to {os.readlink(folder)}, which does not "
+                "exist: create that folder, or name another"
+            )
         folder.mkdir(parents=True, exist_ok=True)
         usable = folder.is_dir() and os.access(folder, os.W_OK)
         reason = "" if usable else ": it cannot be written"

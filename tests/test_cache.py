@@ -1,11 +1,14 @@
-"""The compiled loop's cache is keyed on every source file of the package (replication/jit.py).
+"""The compiled functions' cache is keyed on every source file of the package (replication/jit.py).
 
 numba alone decides staleness from the timestamp of the file that defines a function, so an edited law
-(sliding_mode.py) would stay compiled into ``closed_loop`` (closed_loop.py).  Here a law is edited in a
-copy of the package and the result must change, with a fresh compilation in a new cache folder."""
+(sliding_mode.py) would stay compiled into ``closed_loop`` (closed_loop.py).  Here a path's function is
+edited in a copy of the package (circle.py, inlined into paths/__init__.py's reference_at: the same
+cross-file case, compiled in seconds) and the result must change, with a fresh compilation in a new
+cache folder."""
 
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import subprocess
@@ -17,19 +20,17 @@ import pytest
 pytestmark = pytest.mark.slow  # see pyproject.toml: make test leaves these out, make test-all (CI) runs them
 
 ROOT = Path(__file__).resolve().parent.parent
-# Group 2 on the circle at 1 m/s: with the sign of |S| flipped in the adaptive law the run diverges.
+# reference_at (model/paths/__init__.py) inlines every path's function (model/paths/circle.py): the same
+# cross-file case as closed_loop and the laws, compiled in seconds instead of the closed loop's minute.  The
+# circle's x at t = 1 s, and with the radius doubled in circle.py the mutant's.
 SCRIPT = """
 from replication.engine.params import RunParams
-from replication.engine.simulation import SimulationDiverged, run_params
-from replication.running.compose import compose_all
-p = RunParams.from_cfg(compose_all([["controller=group2", "speed=1.0", "sim.laps=0.05"]])[0])
-try:
-    print("RMS_xy", repr(run_params(p).metrics["RMS_xy"]))
-except SimulationDiverged as exc:
-    print("diverged at", exc.t)
+from replication.jit import cache_problem
+from replication.model.paths import reference_at
+print("x", repr(float(reference_at(1.0, RunParams().kernel())[0])), "|", cache_problem())
 """
-LAW = "        dgam = (abs(S) - gam) / k.k\n"
-MUTANT = "        dgam = (-abs(S) - gam) / k.k\n"
+LAW = "    return (k.radius * np.sin(w * t), k.center_y - k.radius * np.cos(w * t), w * t, k.radius * w, w)\n"
+MUTANT = "    return (2 * k.radius * np.sin(w * t), k.center_y - k.radius * np.cos(w * t), w * t, k.radius * w, w)\n"
 
 
 def _copy(tmp: Path) -> Path:
@@ -39,10 +40,21 @@ def _copy(tmp: Path) -> Path:
     return tmp / "replication"
 
 
-def _run(tmp: Path) -> str:
-    env = dict(os.environ, PYTHONPATH=str(tmp), REPLICATION_CACHE_DIR=str(tmp / "cache"))
+def _run(tmp: Path, cache: Path) -> tuple[float, str]:
+    """(the circle's x at 1 s [m], why the persistent cache cannot be used or 'None') in the copy ``tmp``."""
+    (tmp / "tmpdir").mkdir(exist_ok=True)
+    env = dict(os.environ, PYTHONPATH=str(tmp), REPLICATION_CACHE_DIR=str(cache), TMPDIR=str(tmp / "tmpdir"))
     out = subprocess.run([sys.executable, "-c", SCRIPT], env=env, cwd=tmp, capture_output=True, text=True, check=True)
-    return out.stdout.strip().splitlines()[-1]
+    x, problem = out.stdout.strip().splitlines()[-1].removeprefix("x ").split(" | ")
+    return float(x), problem
+
+
+def _mutate(pkg: Path) -> str:
+    law = pkg / "model" / "paths" / "circle.py"
+    text = law.read_text()
+    assert text.count(LAW) == 1, "the circle's return line moved; update LAW in this test"
+    law.write_text(text.replace(LAW, MUTANT))
+    return text
 
 
 def test_source_hash_covers_every_module(tmp_path):
@@ -67,49 +79,47 @@ def test_source_hash_covers_every_module(tmp_path):
 
 
 def test_edited_law_is_recompiled_not_loaded_from_cache(tmp_path):
-    pkg = _copy(tmp_path)
-    first = _run(tmp_path)
-    assert first.startswith("RMS_xy"), first
-    law = pkg / "model" / "sliding_mode.py"
-    text = law.read_text()
-    assert text.count(LAW) == 1, "the adaptive law's line moved; update LAW in this test"
-    law.write_text(text.replace(LAW, MUTANT))
-    second = _run(tmp_path)
-    assert second != first and second.startswith("diverged"), f"unmutated: {first}; mutated: {second}"
-    assert len(list((tmp_path / "cache").iterdir())) == 2, "the edited sources did not get their own cache folder"
-    law.write_text(text)  # back to the original sources: the first folder is reused, the old result returns
-    assert _run(tmp_path) == first
-
-
-CLI = ["-m", "replication", "simulate", "controller=group2", "speed=1.0", "sim.laps=0.05", "out_dir=out"]
-
-
-def _cli(tmp: Path, cache: Path) -> subprocess.CompletedProcess:
-    (tmp / "tmpdir").mkdir(exist_ok=True)
-    env = dict(os.environ, PYTHONPATH=str(tmp), REPLICATION_CACHE_DIR=str(cache), TMPDIR=str(tmp / "tmpdir"))
-    return subprocess.run([sys.executable, *CLI], env=env, cwd=tmp, capture_output=True, text=True)
+    pkg, cache = _copy(tmp_path), tmp_path / "cache"
+    first, problem = _run(tmp_path, cache)
+    assert problem == "None" and first == pytest.approx(2.5 * math.sin(0.2)), (first, problem)
+    text = _mutate(pkg)
+    second, _ = _run(tmp_path, cache)
+    assert second == pytest.approx(2 * first), f"unmutated: {first}; mutated: {second} (the old code ran)"
+    assert len(list(cache.iterdir())) == 2, "the edited sources did not get their own cache folder"
+    (pkg / "model" / "paths" / "circle.py").write_text(text)  # back to the original: its folder is reused
+    assert _run(tmp_path, cache)[0] == first
 
 
 def test_an_unusable_cache_folder_never_falls_back_to_numba_s_in_tree_cache(tmp_path):
     """With REPLICATION_CACHE_DIR impossible to create (a path under a file), numba would cache in the
-    package's __pycache__, keyed on each file alone: an edited law would then run the old code (RMS_xy
-    0.04442 after an edit of sig_pair, the old code's number).  The run must say that it compiles
-    without a persistent cache, write nothing into the tree, and give the edited law's numbers."""
+    package's __pycache__, keyed on each file alone: an edited law would then run the old code.  The
+    package must say why it compiles without a persistent cache, write nothing into the tree, remove its
+    temporary folder at exit and give the edited law's numbers."""
     pkg = _copy(tmp_path)
     (tmp_path / "not_a_folder").write_text("")
     cache = tmp_path / "not_a_folder" / "cache"
-    first = _cli(tmp_path, cache)
-    assert first.returncode == 0 and "RMS_xy" in first.stdout, first.stderr[-2000:]
-    law = pkg / "model" / "sliding_mode.py"
-    text = law.read_text()
-    assert text.count(LAW) == 1, "the adaptive law's line moved; update LAW in this test"
-    law.write_text(text.replace(LAW, MUTANT))
-    second = _cli(tmp_path, cache)
-    assert second.returncode == 1 and "diverged" in second.stderr, (first.stdout, second.stdout, second.stderr[-500:])
+    first, problem = _run(tmp_path, cache)
+    assert problem not in ("", "None"), "no reason given for the temporary cache"
+    _mutate(pkg)
+    second, _ = _run(tmp_path, cache)
+    assert second == pytest.approx(2 * first), (first, second)
     in_tree = sorted(str(p.relative_to(tmp_path)) for p in pkg.rglob("*.nb[ic]"))
     assert not in_tree, f"numba cached into the source tree: {in_tree[:5]}"
-    assert "cannot be written" in first.stderr and "REPLICATION_CACHE_DIR" in first.stderr, first.stderr
     assert not list((tmp_path / "tmpdir").iterdir()), "the temporary cache folder was not removed at exit"
+
+
+def test_a_run_says_why_it_compiles_without_a_persistent_cache(tmp_path, capsys, monkeypatch):
+    """The runners name the folder, the reason and the variable that fixes it."""
+    from replication import jit
+    from replication.engine import simulation
+    from replication.running import batch
+
+    monkeypatch.setattr(simulation, "integrate", type("Uncompiled", (), {"signatures": []})())
+    monkeypatch.setattr(batch, "compile_loop", lambda params: None)
+    monkeypatch.setattr(jit, "_folder", lambda: (tmp_path, "Not a directory"))
+    batch.compile_first(None)
+    err = capsys.readouterr().err
+    assert "cannot be written (Not a directory)" in err and "REPLICATION_CACHE_DIR" in err, err
 
 
 def test_the_first_compilation_says_so(tmp_path, capsys, monkeypatch):

@@ -59,9 +59,9 @@ def _make(tmp: Path, *args: str) -> subprocess.CompletedProcess:
 def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(tmp_path):
     tracked = _tree(tmp_path)
     env = dict(os.environ, REPLICATION_CACHE_DIR=str(cache_dir().parent))
-    subprocess.run(
-        [".venv/bin/python", "-m", "replication", "batch"], cwd=tmp_path, env=env, check=True, capture_output=True
-    )
+    for extra in ([], ["--experiment", "rms", "sim.record_dt=1e-3", "out_dir=results/hirate_1khz/runs"]):
+        batch = [".venv/bin/python", "-m", "replication", "batch", *extra]  # the table runs, their 1 kHz records
+        subprocess.run(batch, cwd=tmp_path, env=env, check=True, capture_output=True)
     # every target of the figures marked up to date, none rebuilt (make -t cannot create the folders of stamps)
     for line in _make(tmp_path, "-t", "-n", "figures").stdout.splitlines():
         if line.startswith("touch "):
@@ -70,7 +70,7 @@ def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(t
     assert touched.returncode == 0, touched.stderr[-2000:]
     f = tmp_path / CORRUPT
     f.write_bytes(f.read_bytes()[:1000])  # now newer than the square's figures: make redraws them
-    done = _make(tmp_path, FIG15)  # it reads the table runs only (no floors, no 1 kHz runs)
+    done = _make(tmp_path, FIG15)  # it reads the table runs and their 1 kHz records (no floors)
     assert done.returncode != 0, done.stdout[-2000:]
     python_lines = [line for line in done.stderr.splitlines() if not line.startswith("make")]
     assert "Traceback" not in done.stderr and len(python_lines) == 1, done.stderr[-3000:]

@@ -43,7 +43,8 @@ def swept(overrides: list[str], cfg=None) -> dict:
     config (a config group's option by name), "default": its value without the overrides, "unit", "label":
     from the parameter's declaration}} (default, unit and label where they exist; those of a law's or
     path's key are the job's law's or path's).  Without a config (a job that does not compose) each value
-    is the override's text, as given."""
+    is the override's value as Hydra's override grammar types it (a number stays a number: a failed job's
+    value sits on the same axis as the others')."""
     from omegaconf import DictConfig, ListConfig, OmegaConf
 
     from ..engine.keys import field_of
@@ -59,8 +60,11 @@ def swept(overrides: list[str], cfg=None) -> dict:
         if o.is_hydra_override() or o.is_delete():
             continue
         key = o.key_or_group
-        if not composed or Composer.is_group(o):  # a group's option is a name; no config: the text given
+        if Composer.is_group(o):  # a group's option is a name
             value = o.get_value_element_as_str()
+        elif not composed:  # no config: the value as Hydra's grammar types the override (1 an int, 1e-3 a float)
+            v = o.value()
+            value = v if isinstance(v, (bool, int, float, str, list)) or v is None else o.get_value_element_as_str()
         else:
             v = OmegaConf.select(cfg, key, throw_on_missing=False)
             value = OmegaConf.to_container(v, resolve=True) if isinstance(v, (DictConfig, ListConfig)) else v
