@@ -59,8 +59,9 @@ def _make(tmp: Path, *args: str) -> subprocess.CompletedProcess:
 def test_a_failed_recipe_deletes_no_committed_file_and_names_the_corrupt_input(tmp_path):
     tracked = _tree(tmp_path)
     env = dict(os.environ, REPLICATION_CACHE_DIR=str(cache_dir().parent))
-    for extra in ([], ["--experiment", "rms", "sim.record_dt=1e-3", "out_dir=results/hirate_1khz/runs"]):
-        batch = [".venv/bin/python", "-m", "replication", "batch", *extra]  # the table runs, their 1 kHz records
+    for extra in ([], ["sim.record_dt=1e-3", "out_dir=results/hirate_1khz/runs"]):
+        # the square's table runs and their 1 kHz records: what Fig. 15 reads
+        batch = [".venv/bin/python", "-m", "replication", "batch", "--experiment", "square", *extra]
         subprocess.run(batch, cwd=tmp_path, env=env, check=True, capture_output=True)
     # every target of the figures marked up to date, none rebuilt (make -t cannot create the folders of stamps)
     for line in _make(tmp_path, "-t", "-n", "figures").stdout.splitlines():
