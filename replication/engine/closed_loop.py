@@ -26,9 +26,23 @@ from ..model.kinematic import classical, pose_error, theorem1
 from ..model.observer import neso_rhs
 from ..model.paths import reference
 from ..model.plant import B_m_solve, B_m_times, acceleration, g_m, plant_rhs
+from ..model.ptnftsmc_dt import observer_rates, ptnftsmc_dt
+from ..model.ptnftsmc_sp import clamp_integrals, eso_rhs, ptnftsmc_sp
+from ..model.singular_perturbation import first_order_coefficients
 from ..model.sliding_mode import aitsmc, ftnftsmc, ptnftsmc
 from ..model.state import CTRL_END, CTRL_FIRST, X, Y
-from .params import AITSMC, CLASSICAL, DVDT_DIFFERENCE, DVDT_MEASURED, DVDT_NESO, FTNFTSMC, PTNFTSMC, THEOREM1
+from .params import (
+    AITSMC,
+    CLASSICAL,
+    DVDT_DIFFERENCE,
+    DVDT_MEASURED,
+    DVDT_NESO,
+    FTNFTSMC,
+    PTNFTSMC,
+    PTNFTSMC_DT,
+    PTNFTSMC_SP,
+    THEOREM1,
+)
 from .views import pointer
 
 
@@ -65,9 +79,16 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
 
     ev, ew = x[X.v_c] - v, x[X.omega_c] - w
     dev, dew = x[X.dv_c] - vdot, x[X.domega_c] - wdot
-    gv, gw = g_m(v, w, vdot, wdot, p)
-
+    out[Y.v_c_raw], out[Y.omega_c_raw], out[Y.e_v], out[Y.e_omega] = vc, wc, ev, ew
+    out[Y.de_v], out[Y.de_omega] = dev, dew
     dx[X.ai_v], dx[X.ai_w], dx[X.gamma_v], dx[X.gamma_w] = 0.0, 0.0, 0.0, 0.0
+    if p.run.dynamic == PTNFTSMC_SP or p.run.dynamic == PTNFTSMC_DT:
+        u_r, u_l, Sv, Sw = first_order(x, v, w, ev, ew, p, dx)
+        out[Y.zeta], out[Y.S_v], out[Y.S_w] = zeta, Sv, Sw
+        return u_r, u_l, (ex, ey, eth)
+    for q in range(X.Ei_v, X.ua_l + 1):  # the first-order variants' states
+        dx[q] = 0.0
+    gv, gw = g_m(v, w, vdot, wdot, p)
     if p.run.dynamic == PTNFTSMC:
         wv, Sv = ptnftsmc(ev, dev, p.ptnftsmc)
         ww, Sw = ptnftsmc(ew, dew, p.ptnftsmc)
@@ -91,10 +112,41 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
     bu_v, bu_w = B_m_times(u_r, u_l, p)
     dx[X.xh1_v], dx[X.xh2_v], dx[X.F_hat_v] = neso_rhs(v, x[X.xh1_v], x[X.xh2_v], x[X.F_hat_v], bu_v, gv, p.observer)
     dx[X.xh1_w], dx[X.xh2_w], dx[X.F_hat_w] = neso_rhs(w, x[X.xh1_w], x[X.xh2_w], x[X.F_hat_w], bu_w, gw, p.observer)
-    out[Y.v_c_raw], out[Y.omega_c_raw], out[Y.e_v], out[Y.e_omega] = vc, wc, ev, ew
-    out[Y.de_v], out[Y.de_omega] = dev, dew
     out[Y.zeta], out[Y.S_v], out[Y.S_w] = zeta, Sv, Sw
     return u_r, u_l, (ex, ey, eth)
+
+
+@nb.njit(cache=True, nogil=True, inline="always")
+def first_order(x, v, w, ev, ew, p, dx):
+    """The dynamic side of the first-order variants (ptnftsmc_sp.py, ptnftsmc_dt.py): their law on the
+    measured (v, w) and the errors (ev, ew), the voltage limit, their observer (the continuous ESO (L6), or
+    the discrete one (L11) with the driver model); (u_r, u_l, S_v, S_w).  The paper's NESO, which needs
+    dV/dt, does not run (its states stay at their initial values)."""
+    dvc, dwc = x[X.dv_c], x[X.domega_c]
+    if p.run.dynamic == PTNFTSMC_SP:
+        u_r, u_l, Sv, Sw = ptnftsmc_sp(x, v, w, ev, ew, dvc, dwc, p, dx)
+    elif p.run.dynamic == PTNFTSMC_DT and p.digital.sample_time > 0.0:
+        u_r, u_l, Sv, Sw = ptnftsmc_dt(x, v, w, ev, ew, dvc, dwc, p, dx)
+    elif p.run.dynamic == PTNFTSMC_DT:  # only simulation.initial_state, for the kinematic command at t = 0
+        return 0.0, 0.0, 0.0, 0.0
+    else:
+        raise ValueError("not a first-order law")
+    u_max = p.sim.u_max
+    clipped = abs(u_r) > u_max or abs(u_l) > u_max
+    u_r = min(max(u_r, -u_max), u_max)
+    u_l = min(max(u_l, -u_max), u_max)
+    aw = p.ptnftsmc_sp.anti_windup if p.run.dynamic == PTNFTSMC_SP else p.ptnftsmc_dt.anti_windup
+    clamp_integrals(x, ev, ew, clipped, aw, dx)
+    if p.run.dynamic == PTNFTSMC_SP:
+        a0v, a0w, b0v, b0w = first_order_coefficients(p)
+        dx[X.vh_v], dx[X.F0_hat_v] = eso_rhs(v, x[X.vh_v], x[X.F0_hat_v], b0v * (u_r + u_l), a0v * v, p.observer)
+        dx[X.vh_w], dx[X.F0_hat_w] = eso_rhs(w, x[X.vh_w], x[X.F0_hat_w], b0w * (u_r - u_l), a0w * w, p.observer)
+        dx[X.ua_r], dx[X.ua_l] = 0.0, 0.0
+    else:
+        observer_rates(x, v, w, u_r, u_l, p, dx)
+    for q in (X.xh1_v, X.xh1_w, X.xh2_v, X.xh2_w, X.F_hat_v, X.F_hat_w):
+        dx[q] = 0.0
+    return u_r, u_l, Sv, Sw
 
 
 @nb.njit(cache=True, nogil=True)
@@ -147,6 +199,9 @@ def rhs(t, x, u, p, dx, out):
     out[Y.e_x], out[Y.e_y], out[Y.e_theta] = err
     out[Y.u_r], out[Y.u_l] = u_pr, u_pl
     out[Y.F_m_v], out[Y.F_m_w] = vddot - bu_v - gv, wddot - bu_w - gw
+    a0v, a0w, b0v, b0w = first_order_coefficients(p)
+    out[Y.F0_v] = vdot - a0v * x[X.v] - b0v * (u_pr + u_pl)
+    out[Y.F0_w] = wdot - a0w * x[X.omega] - b0w * (u_pr - u_pl)
     out[Y.dv], out[Y.domega] = vdot, wdot
 
 

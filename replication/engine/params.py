@@ -28,6 +28,8 @@ from ..model.paths import PATHS
 from ..model.paths import code as path_code
 from ..model.paths.circle import CircleParams
 from ..model.plant import PlantParams
+from ..model.ptnftsmc_dt import PTNFTSMCDTParams
+from ..model.ptnftsmc_sp import PTNFTSMCSPParams
 from ..model.sliding_mode import AITSMCParams, FTNFTSMCParams, PTNFTSMCParams
 from ..model.state import OUT_NAMES, STATE_NAMES
 from ..schema import ConfigError, block, build, built, code, kernel_block, kernel_type, param, require, to_dict
@@ -77,7 +79,10 @@ def _resolve(cfg) -> dict:
 # ``law`` field) is what conf/controller/<name>.yaml selects.  A new law: its block and function beside the
 # others (model/), its class here and its branch in engine/closed_loop.control().
 KINEMATIC_LAWS = (Theorem1Params, ClassicalKinematicParams)
-DYNAMIC_LAWS = (PTNFTSMCParams, FTNFTSMCParams, AITSMCParams)
+DYNAMIC_LAWS = (PTNFTSMCParams, FTNFTSMCParams, AITSMCParams, PTNFTSMCSPParams, PTNFTSMCDTParams)
+# the laws designed on the singularly perturbed model (model/singular_perturbation.py): they act on dV/dt, not
+# on d2V/dt2, so they cancel no electrical pole
+FIRST_ORDER_LAWS = (PTNFTSMCSPParams, PTNFTSMCDTParams)
 LAWS = {cls.law: cls for cls in KINEMATIC_LAWS + DYNAMIC_LAWS}
 # the keys of conf/controller/<name>.yaml that are for the figures, not the simulation
 PRESENTATION = ("label", "style")
@@ -313,22 +318,31 @@ class RunParams:
                 f"gives the reaching gain (beta/q1) floor^(1-q1) = {G:.4g} 1/s near de = 0, too fast for "
                 f"sim.step = {h} (needs gain * step < 1): a larger floor, or sim.step < {1.0 / G:.3g} s",
             )
+        require(
+            dg.sampled or not isinstance(d, PTNFTSMCDTParams),
+            "controller.dynamic.law",
+            d.law,
+            "is a discrete-time law designed at the sample period: it needs digital.sample_time > 0",
+        )
         # The laws cancel the electrical pole -R_m/L_m exactly only while u is unclipped, acts continuously and
         # the model's m, I are the robot's: a voltage limit or a sampled controller (voltages held between the
-        # samples) exposes the whole pole, a mass error the fraction |1 - 1/factor|.
+        # samples) exposes the whole pole, a mass error the fraction |1 - 1/factor|; the first-order laws never
+        # cancel it.
         pole = self.plant.R_m / self.plant.L_m
         exposed = max(
             abs(1 - 1 / self.mismatch.m_factor),
             abs(1 - 1 / self.mismatch.I_factor),
             1.0 if math.isfinite(self.sim.u_max) or dg.sampled else 0.0,  # held voltages: the whole pole
+            1.0 if isinstance(d, FIRST_ORDER_LAWS) else 0.0,
         )
         if exposed > 0 and not exact:
             require(
                 exposed * pole * h < 2.0,
                 "sim.step",
                 h,
-                f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max, mismatch or a sampled controller, the "
-                f"electrical pole {exposed * pole:.4g} 1/s is no longer cancelled and RK4 needs |lambda h| < 2 (a "
+                f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max, mismatch, a sampled controller or a first-order "
+                "law, the "
+                f"electrical pole {exposed * pole:.4g} 1/s is not cancelled and RK4 needs |lambda h| < 2 (a "
                 "sampled controller: sim.integrator=exponential integrates it exactly)",
             )
 
@@ -398,7 +412,9 @@ del _cls
 
 # integer codes of the choices the loop branches on (compile-time constants in numba)
 THEOREM1, CLASSICAL = (KINEMATIC_LAWS.index(c) for c in (Theorem1Params, ClassicalKinematicParams))
-PTNFTSMC, FTNFTSMC, AITSMC = (DYNAMIC_LAWS.index(c) for c in (PTNFTSMCParams, FTNFTSMCParams, AITSMCParams))
+PTNFTSMC, FTNFTSMC, AITSMC, PTNFTSMC_SP, PTNFTSMC_DT = (
+    DYNAMIC_LAWS.index(c) for c in (PTNFTSMCParams, FTNFTSMCParams, AITSMCParams, PTNFTSMCSPParams, PTNFTSMCDTParams)
+)
 DVDT_MEASURED, DVDT_NESO, DVDT_DIFFERENCE = (
     code(DigitalParams, "dvdt_source", s) for s in ("measured", "neso", "difference")
 )

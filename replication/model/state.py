@@ -33,6 +33,15 @@ STATE_LAYOUT = (
     ("ai_w", "rad/s^2", "AITSMC surface integral"),
     ("gamma_v", "-", "AITSMC adaptive gain"),
     ("gamma_w", "-", "AITSMC adaptive gain"),
+    # the first-order variants of the proposed law (model/ptnftsmc_sp.py, model/ptnftsmc_dt.py)
+    ("Ei_v", "m", "first-order variants: Int e_v dt, the error variable of their surface"),
+    ("Ei_w", "rad", "first-order variants: Int e_omega dt"),
+    ("vh_v", "m/s", "first-order ESO: estimate of v"),
+    ("vh_w", "rad/s", "first-order ESO: estimate of omega"),
+    ("F0_hat_v", "m/s^2", "first-order ESO: estimate of F_0 of the singularly perturbed model"),
+    ("F0_hat_w", "rad/s^2", "first-order ESO: estimate of F_0 of the singularly perturbed model"),
+    ("ua_r", "V", "discrete-time variant: its model of the motor driver's right output"),
+    ("ua_l", "V", "discrete-time variant: its model of the motor driver's left output"),
     # digital implementation (params.DigitalParams); constant in a continuous-controller run
     ("phi_r", "rad", "right wheel angle (what the encoder counts)"),
     ("phi_l", "rad", "left wheel angle (what the encoder counts)"),
@@ -70,6 +79,8 @@ OUTPUT_LAYOUT = (
     ("S_w", "-", "sliding variable (units depend on the law)"),
     ("F_m_v", "m/s^3", "lumped disturbance of (7)"),
     ("F_m_w", "rad/s^3", "lumped disturbance of (7)"),
+    ("F0_v", "m/s^2", "lumped disturbance of the singularly perturbed model: dV/dt - A_0 V - B_0 u"),
+    ("F0_w", "rad/s^2", "lumped disturbance of the singularly perturbed model: dV/dt - A_0 V - B_0 u"),
     ("dv", "m/s^2", "body acceleration"),
     ("domega", "rad/s^2", "body acceleration"),
     # written by the integrator at each record: the RMS integrals of (44) accumulated at every step, so that
@@ -84,6 +95,6 @@ X = namedtuple("StateIndex", STATE_NAMES)(*range(N_STATE))
 Y = namedtuple("OutputIndex", OUT_NAMES)(*range(N_OUT))
 N_PLANT = X.i_l + 1  # the full-order plant's states come first
 UNITS = {"t": "s", **{n: u for n, u, _ in STATE_LAYOUT}, **{n: u for n, u, _ in OUTPUT_LAYOUT}}
-# the controller's own states z .. gamma_w: integrated in every RK4 stage with a continuous controller,
+# the controller's own states z .. ua_l: integrated in every RK4 stage with a continuous controller,
 # advanced by forward Euler at the samples of a sampled one (closed_loop.digital_update)
-CTRL_FIRST, CTRL_END = X.z, X.gamma_w + 1
+CTRL_FIRST, CTRL_END = X.z, X.ua_l + 1

@@ -1,0 +1,187 @@
+"""The first-order variants of the proposed law (REPORT.md Appendix L) against their own bounds, on the models
+they were designed on and in closed loop at the sample rate they are meant for (1 kHz, the digital profile).
+
+proposed_sp (model/ptnftsmc_sp.py), on the singularly perturbed model (SP1):
+  1. continuous design (a sample period of 10 us, F_0 = 0): S reaches the sat() layer before T3 from every
+     start of theory.py's grid, for every T3 the closed-loop study sweeps, and the slowest start uses most of it;
+  2. sampled at 1 kHz with the voltage held: still before T3 (the sampled law loses no reaching time).
+proposed_dt (model/ptnftsmc_dt.py), on its exact discretisation (SP2) with the 1 ms driver:
+  3. S = 0 (to round-off) at every sample from T3 on, from every start, for every T3: the discrete reaching
+     law (L8) keeps the predefined time exactly, not only to a layer;
+  4. with a disturbance and the observer: |S| stays inside the band s_bar, Ts Rch(s_bar) = Delta_max, that
+     Appendix L.2 derives from the largest landing error Delta_max (measured on the same run).
+Both, observers: the continuous ESO's error polynomial is (s + w0)^2, the discrete one's error matrix has
+the double eigenvalue exp(-w0 Ts); each estimates a constant F_0 on its design model.
+Both, closed loop on the robot at 1 kHz (digital profile: +-12 V, 1 ms driver, exponential integrator):
+  5. Theorem 1's T2: zeta settles below 1 mm before T2 over the initial transient, from the paper's initial
+     conditions on every path and speed, with exact sensing; with the Qbot 2 sensor set below 5 sd of the
+     pose noise;
+  6. neither reads dV/dt: their runs under the three dV/dt sources are bit-identical.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from replication.analysis.deployed_theory import design_run, reach_times
+from replication.analysis.theory import T3_GRID
+from replication.engine.simulation import run_params
+from replication.layout import paths, speeds
+from replication.model.gains import predefined_time_gains
+from replication.model.metrics import settle_time
+from replication.model.singular_perturbation import first_order_coefficients, zoh_channel
+
+PROFILE = ("reading=digital_1khz",)
+EXACT_SENSING = ("digital.encoder_counts=0", "digital.pose_noise_xy=0", "digital.pose_noise_theta=0")
+ROUND_OFF = 1e-9  # |S| that counts as 0 for the discrete law (S is O(1) at the start)
+
+
+def sp(params_of, *o):
+    return params_of("controller=proposed_sp", *PROFILE, *o)
+
+
+def dt(params_of, *o):
+    return params_of("controller=proposed_dt", *PROFILE, *o)
+
+
+@pytest.mark.parametrize("T3", T3_GRID)
+def test_sp_reaches_layer_before_T3_continuous(params_of, T3):
+    p = sp(params_of, f"controller.dynamic.T3={T3}", "neso=false")
+    layer = p.controller.dynamic.sat_layer
+    res = reach_times(p, layer, 1.5 * T3 + 0.2, 1e-5)
+    late = [r for r in res if r[0] > T3]
+    assert not late, f"T3={T3}: S outside |S|<={layer} after T3 for (t, E0, e0) = {late[:5]}"
+    assert max(r[0] for r in res) > 0.4 * T3, "the bound should be nearly used by the slowest start"
+
+
+def test_sp_reaches_layer_before_T3_at_1khz(params_of):
+    p = sp(params_of, "neso=false")
+    T3, layer = p.controller.dynamic.T3, p.controller.dynamic.sat_layer
+    res = reach_times(p, layer, 1.5 * T3 + 0.2, 1e-3)
+    late = [r for r in res if r[0] > T3]
+    assert not late, f"S outside |S|<={layer} after T3 at 1 kHz for (t, E0, e0) = {late[:5]}"
+
+
+@pytest.mark.parametrize("T3", T3_GRID)
+def test_dt_S_is_zero_from_T3_on(params_of, T3):
+    p = dt(params_of, f"controller.dynamic.T3={T3}", "neso=false")
+    res = reach_times(p, ROUND_OFF, 1.5 * T3 + 0.2, p.digital.sample_time)
+    late = [r for r in res if r[0] > T3]
+    assert not late, f"T3={T3}: S != 0 after T3 for (t, E0, e0) = {late[:5]}"
+    assert max(r[0] for r in res) > 0.4 * T3, "the bound should be nearly used by the slowest start"
+
+
+def _rch(k, s):
+    """Rch(s) of (L8) for s >= 0 (the reaching rate of block k)."""
+    phi = k.sat_layer
+    return k.c1 * s + k.c2 * s ** (1 - k.eps) + k.c3 * s ** (1 + k.eps) + k.c4 * (min(s / phi, 1.0) if phi else 1.0)
+
+
+def test_dt_ultimate_band_with_disturbance(params_of):
+    """F_0 = 2 sin(3 t) + 1 [m/s^2, rad/s^2] and the observer on: after T3 and the observer's transient, |S|
+    stays within s_bar, Ts Rch(s_bar) = Delta_max, Delta_max = (q1/beta) (|e| + |delta|)^(q1-1) |delta| at the
+    largest measured landing error delta and |e| (Appendix L.2); the band is far inside the sat() layer."""
+    p = dt(params_of, "neso=true")
+    k, Ts = p.controller.dynamic, p.digital.sample_time
+    T = 2.0
+    t = np.arange(round(T / Ts)) * Ts
+    F = np.column_stack([2 * np.sin(3 * t) + 1, 2 * np.sin(3 * t) + 1])
+    rec = design_run(p, (0.5, -0.5), (0.3, 0.3), T, Ts, F)
+    kern = p.kernel()
+    a0v, a0w, b0v, b0w = first_order_coefficients(kern)
+    after = rec[:, 0] >= k.T3 + 10 / p.observer.omega0
+    for c, (a0, b0) in ((1, (a0v, b0v)), (2, (a0w, b0w))):
+        S, e = rec[:, c], rec[:, c + 2]
+        # the landing error of each sample: the error the law aimed at (S* from S) against the one it got
+        gamF = zoh_channel(a0, b0, Ts, k.driver_lag)[3]
+        assert gamF > 0
+        s_next = np.abs(S[1:])
+        dS = np.abs(S[1:] - np.sign(S[:-1]) * np.maximum(0, np.abs(S[:-1]) - Ts * np.array([_rch(k, abs(x)) for x in S[:-1]])))
+        Delta = dS[after[1:]].max()
+        s_bar = brentq(lambda s: Ts * _rch(k, s) - Delta, 0.0, 1e3)
+        assert s_next[after[1:]].max() <= s_bar * (1 + 1e-9), (c, s_next[after[1:]].max(), s_bar)
+        assert s_bar < 0.1 * k.sat_layer, f"the band {s_bar:.3g} is not small against the layer"
+        assert Delta > 0, "the disturbance did not reach S: the test measured nothing"
+        assert np.abs(e[after]).max() < 1e-2
+
+
+def test_sp_observer_error_polynomial_is_the_bandwidth_rule(params_of):
+    p = sp(params_of)
+    w0 = p.observer.omega0
+    A = np.array([[-2 * w0, 1.0], [-(w0**2), 0.0]])  # (L6)'s linear error system for (V~, F0~)
+    assert np.allclose(np.poly(A), np.poly([-w0, -w0]))
+
+
+def test_dt_observer_eigenvalues_are_the_exact_images(params_of):
+    p = dt(params_of)
+    k, Ts, w0 = p.controller.dynamic, p.digital.sample_time, p.observer.omega0
+    a0v, a0w, b0v, b0w = first_order_coefficients(p.kernel())
+    z0 = math.exp(-w0 * Ts)
+    for a0, b0 in ((a0v, b0v), (a0w, b0w)):
+        e0, _, _, gamF, _ = zoh_channel(a0, b0, Ts, k.driver_lag)
+        l1, l2 = e0 + 1 - 2 * z0, (1 - z0) ** 2 / gamF
+        M = np.array([[e0 - l1, gamF], [-l2, 1.0]])
+        assert np.allclose(np.poly(M), np.poly([z0, z0]), atol=1e-12)
+
+
+@pytest.mark.parametrize("variant", ["proposed_sp", "proposed_dt"])
+def test_observer_estimates_constant_F0(params_of, variant):
+    """F_0 = (1 m/s^2, -0.5 rad/s^2) on the design model: the estimate is within 1 % of it after 10 / w0."""
+    p = params_of(f"controller={variant}", *PROFILE, "neso=true")
+    Ts = p.digital.sample_time
+    n = round(0.5 / Ts)
+    F = np.tile([1.0, -0.5], (n, 1))
+    # the estimate is not recorded by the design loop: the law's landing error is, and with an exact
+    # estimate S follows (L8) / (L5) as without a disturbance; compare against the undisturbed run
+    ref = design_run(p, (0.0, 0.0), (0.1, 0.1), 0.5, Ts)
+    dis = design_run(p, (0.0, 0.0), (0.1, 0.1), 0.5, Ts, F)
+    late = ref[:, 0] >= 10 / p.observer.omega0
+    assert np.abs(dis[late, 3:5] - ref[late, 3:5]).max() < 1e-2 * 0.1
+
+
+def _zeta_settling(res):
+    from replication.analysis.features import initial_period
+
+    s = res.signals
+    pre = initial_period(s["t"], res.config)
+    return s["t"][pre], s["zeta"][pre]
+
+
+CELLS = [(path, lvl) for path in paths() for lvl in range(len(speeds(path)))]
+
+
+@pytest.mark.parametrize("variant", ["proposed_sp", "proposed_dt"])
+@pytest.mark.parametrize("path,lvl", CELLS)
+def test_T2_in_closed_loop_at_1khz(params_of, variant, path, lvl):
+    base = (f"controller={variant}", *PROFILE, f"trajectory={path}", f"speed_level={lvl}", "neso=true")
+    p = params_of(*base, *EXACT_SENSING)
+    T2 = p.controller.kinematic.T2
+    t, z = _zeta_settling(run_params(p))
+    assert settle_time(t, z, 1e-3) <= T2, f"{variant} {path} level {lvl}: zeta above 1 mm after T2 (exact sensing)"
+    q = params_of(*base)
+    t, z = _zeta_settling(run_params(q))
+    tol = 5 * q.digital.pose_noise_xy
+    assert settle_time(t, z, tol) <= T2, f"{variant} {path} level {lvl}: zeta above {tol} m after T2 (Qbot 2)"
+
+
+@pytest.mark.parametrize("variant", ["proposed_sp", "proposed_dt"])
+def test_variants_read_no_dvdt(params_of, variant):
+    runs = [
+        run_params(params_of(f"controller={variant}", *PROFILE, "sim.laps=0.2", f"digital.dvdt_source={s}"))
+        for s in ("measured", "neso", "difference")
+    ]
+    for r in runs[1:]:
+        for name in ("x", "y", "theta", "u_r", "u_l"):
+            assert np.array_equal(r.signals[name], runs[0].signals[name]), name
+
+
+def test_lemma1_gains_shared_with_the_paper(params_of):
+    """The variants' c1..c3 are Lemma 1's for T3, as the paper's law's are (a sign or factor change in either
+    law's gains fails here)."""
+    for variant in ("proposed_sp", "proposed_dt"):
+        k = params_of(f"controller={variant}", *PROFILE).controller.dynamic
+        assert np.allclose((k.c1, k.c2, k.c3), predefined_time_gains(k.eps, k.T3))
