@@ -57,18 +57,19 @@ LAUNCHER ?= batch
 ABL_OUT := $(foreach s,$(STUDIES),results/ablations/$(s).md results/ablations/$(s).csv figures/ablations/$(s).pdf figures/ablations/$(s).png)
 DIGITAL := results/digital_1khz
 DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/digital_1khz/table$(n).$(e))) tables/digital_1khz/all.csv
+DEPLOYED := $(foreach f,cells band claims features,results/deployed/$(f).csv)
 # No target is ever deleted, neither when its recipe fails nor on Ctrl-C: most are committed, and every
 # recipe writes its files under a temporary name and renames them when complete (replication/outputs.py;
 # stamps are touched last), so a failed or interrupted recipe leaves the previous complete file in place,
 # and a target older than its sources reruns.  Hence no .DELETE_ON_ERROR, and every target is .PRECIOUS.
 .PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
   $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv \
-  $(VERDICT) $(VERDICT_FIGS) $(BANDS) results/bands_best_fit.csv results/sensitivity_features.csv
+  $(VERDICT) $(VERDICT_FIGS) $(BANDS) results/bands_best_fit.csv results/sensitivity_features.csv $(DEPLOYED)
 
-.PHONY: all help test test-all bench results figures tables report studies ablations readings digital clean venv lint FORCE
+.PHONY: all help test test-all bench results figures tables report studies ablations readings digital deployed clean venv lint FORCE
 FORCE:
 
-all: results figures tables studies readings digital report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, the digital protocol, REPORT.md
+all: results figures tables studies readings digital deployed report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, the digital protocol, the deployed variants, REPORT.md
 
 help: ## List the targets
 	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | column -t -s $$'\t'
@@ -146,6 +147,13 @@ $(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis
 $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
+# the proposed law's first-order variants under the same profile, judged by the ledger in its place (REPORT
+# section 11.1, Appendix L): their 18 runs each, recorded at every sample, with the band's seed and h/8 runs (the
+# run store) and the continuous law's 18 runs again; every configuration, since it composes every controller
+deployed: $(DEPLOYED) ## The proposed law's first-order variants at 1 kHz (reading=digital_1khz), measured and judged by the ledger
+$(DEPLOYED) &: $(SRC_analysis.deployed) $(ALL_CONF) | $(WARM)
+	$(PY) -m $(M).analysis.deployed
+
 # ---- figures (issue 17): the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----
 # The voltage figures draw the 54 table runs recorded every 1 ms (the same runs: checked on loading) and
 # measure the oscillation again in the same runs at h/2, also recorded every 1 ms (is the cycle the law's or
@@ -187,7 +195,7 @@ $(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(RE
 	$(PY) -m $(M).reporting.verdict
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md report/deviations.csv $(wildcard report/bench.json) $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
+REPORT.md: report/REPORT.src.md report/deviations.csv $(wildcard report/bench.json) $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv $(DEPLOYED)
 	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)

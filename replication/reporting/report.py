@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from ..outputs import write_text
-from . import answer, blocks, speed
+from . import answer, blocks, deployed, speed
 
 MARK = re.compile(r"<!-- generated: (\w+) -->")
 FACT = re.compile(r"\{\{(\w+)\}\}")
@@ -45,6 +45,9 @@ BLOCKS = {
     "failures": blocks.failures_block,
     "digital": blocks.digital_block,
     "digital_evidence": blocks.digital_evidence_block,
+    "deployed": deployed.deployed_block,
+    "deployed_evidence": deployed.deployed_evidence_block,
+    "deployed_limits": deployed.deployed_limits_block,
     "speed": speed.speed_block,
 }
 
