@@ -57,7 +57,7 @@ LAUNCHER ?= batch
 ABL_OUT := $(foreach s,$(STUDIES),results/ablations/$(s).md results/ablations/$(s).csv figures/ablations/$(s).pdf figures/ablations/$(s).png)
 DIGITAL := results/digital_1khz
 DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/digital_1khz/table$(n).$(e))) tables/digital_1khz/all.csv
-DEPLOYED := $(foreach f,cells band claims features,results/deployed/$(f).csv)
+DEPLOYED := $(foreach f,cells band band_cells claims features,results/deployed/$(f).csv)
 # No target is ever deleted, neither when its recipe fails nor on Ctrl-C: most are committed, and every
 # recipe writes its files under a temporary name and renames them when complete (replication/outputs.py;
 # stamps are touched last), so a failed or interrupted recipe leaves the previous complete file in place,

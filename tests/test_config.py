@@ -172,13 +172,21 @@ def test_base_config_restates_no_default():
 
 @pytest.mark.parametrize("controller", layout.controllers())
 @pytest.mark.parametrize("trajectory", layout.paths())
-def test_composed_defaults_are_the_dataclass_defaults(params_of, controller, trajectory):
+def test_composed_defaults_are_the_dataclass_defaults(params_of, compose_cfg, controller, trajectory):
     """Under the default reading every composed run has the dataclasses' defaults, but for what its
     controller's and path's YAML files set deliberately (conf/reading/default.yaml: the defaults)."""
-    from replication.engine.params import LAWS, ControllerParams
+    from replication.engine.params import FIRST_ORDER_LAWS, LAWS, ControllerParams, DigitalParams, SimParams
     from replication.model.paths import PATHS
 
-    p = params_of(f"controller={controller}", f"trajectory={trajectory}")
+    # the first-order laws cancel no electrical pole: composed with a sampled controller (model/ptnftsmc_*.py)
+    sampled = {"digital": DigitalParams(sample_time=1e-3), "sim": SimParams(integrator="exponential")}
+    first = LAWS[compose_cfg(f"controller={controller}").controller.dynamic.law] in FIRST_ORDER_LAWS
+    extra = sampled if first else {}
+    p = params_of(
+        f"controller={controller}",
+        f"trajectory={trajectory}",
+        *(["digital.sample_time=1e-3", "sim.integrator=exponential"] if first else []),
+    )
     kin, dyn = type(p.controller.kinematic), type(p.controller.dynamic)
     own = _settings("controller", controller)
     pick = lambda cls, kind: cls(**{k.split(".")[1]: v for k, v in own.items() if k.startswith(kind + ".")})  # noqa: E731
@@ -190,7 +198,7 @@ def test_composed_defaults_are_the_dataclass_defaults(params_of, controller, tra
         }
     )
     want = RunParams(
-        trajectory=path, controller=ControllerParams(controller, pick(kin, "kinematic"), pick(dyn, "dynamic"))
+        trajectory=path, controller=ControllerParams(controller, pick(kin, "kinematic"), pick(dyn, "dynamic")), **extra
     )
     assert kin in LAWS.values() and dyn in LAWS.values()
     for f in dataclasses.fields(RunParams):

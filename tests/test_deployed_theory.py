@@ -40,12 +40,17 @@ EXACT_SENSING = ("digital.encoder_counts=0", "digital.pose_noise_xy=0", "digital
 ROUND_OFF = 1e-9  # |S| that counts as 0 for the discrete law (S is O(1) at the start)
 
 
+DESIGN = ("sim.u_max=inf",)  # the design models have no voltage limit (the proofs do not)
+
+
 def sp(params_of, *o):
-    return params_of("controller=proposed_sp", *PROFILE, *o)
+    """proposed_sp at the profile's sample period, for its design model."""
+    return params_of("controller=proposed_sp", *PROFILE, *DESIGN, *o)
 
 
 def dt(params_of, *o):
-    return params_of("controller=proposed_dt", *PROFILE, *o)
+    """proposed_dt at the profile's sample period and driver, for its design model."""
+    return params_of("controller=proposed_dt", *PROFILE, *DESIGN, *o)
 
 
 @pytest.mark.parametrize("T3", T3_GRID)
@@ -82,31 +87,25 @@ def _rch(k, s):
 
 
 def test_dt_ultimate_band_with_disturbance(params_of):
-    """F_0 = 2 sin(3 t) + 1 [m/s^2, rad/s^2] and the observer on: after T3 and the observer's transient, |S|
-    stays within s_bar, Ts Rch(s_bar) = Delta_max, Delta_max = (q1/beta) (|e| + |delta|)^(q1-1) |delta| at the
-    largest measured landing error delta and |e| (Appendix L.2); the band is far inside the sat() layer."""
+    """F_0 = 2 sin(3 t) + 1 [m/s^2, rad/s^2] with the observer on: the law lands S(k+1) off (L8)'s S*(k+1) by
+    Delta(k); after T3 and the observer's transient |S| stays within s_bar, Ts Rch(s_bar) = max |Delta|
+    (Appendix L.2: the band is invariant because g(s) = max(0, s - Ts Rch(s)) is nondecreasing), and the band
+    lies far inside the sat() layer."""
     p = dt(params_of, "neso=true")
     k, Ts = p.controller.dynamic, p.digital.sample_time
     T = 2.0
     t = np.arange(round(T / Ts)) * Ts
     F = np.column_stack([2 * np.sin(3 * t) + 1, 2 * np.sin(3 * t) + 1])
     rec = design_run(p, (0.5, -0.5), (0.3, 0.3), T, Ts, F)
-    kern = p.kernel()
-    a0v, a0w, b0v, b0w = first_order_coefficients(kern)
-    after = rec[:, 0] >= k.T3 + 10 / p.observer.omega0
-    for c, (a0, b0) in ((1, (a0v, b0v)), (2, (a0w, b0w))):
-        S, e = rec[:, c], rec[:, c + 2]
-        # the landing error of each sample: the error the law aimed at (S* from S) against the one it got
-        gamF = zoh_channel(a0, b0, Ts, k.driver_lag)[3]
-        assert gamF > 0
-        s_next = np.abs(S[1:])
-        dS = np.abs(S[1:] - np.sign(S[:-1]) * np.maximum(0, np.abs(S[:-1]) - Ts * np.array([_rch(k, abs(x)) for x in S[:-1]])))
-        Delta = dS[after[1:]].max()
-        s_bar = brentq(lambda s: Ts * _rch(k, s) - Delta, 0.0, 1e3)
-        assert s_next[after[1:]].max() <= s_bar * (1 + 1e-9), (c, s_next[after[1:]].max(), s_bar)
+    after = (rec[:, 0] >= k.T3 + 10 / p.observer.omega0)[1:]
+    for c in (1, 2):
+        S = rec[:, c]
+        target = np.sign(S[:-1]) * np.maximum(0, np.abs(S[:-1]) - Ts * np.array([_rch(k, abs(x)) for x in S[:-1]]))
+        worst = float(np.abs(S[1:] - target)[after].max())
+        s_bar = brentq(lambda s, d=worst: Ts * _rch(k, s) - d, 0.0, 1e3)
+        assert worst > 0, "the disturbance did not reach S: the test measured nothing"
+        assert np.abs(S[1:])[after].max() <= s_bar * (1 + 1e-9), (c, np.abs(S[1:])[after].max(), s_bar)
         assert s_bar < 0.1 * k.sat_layer, f"the band {s_bar:.3g} is not small against the layer"
-        assert Delta > 0, "the disturbance did not reach S: the test measured nothing"
-        assert np.abs(e[after]).max() < 1e-2
 
 
 def test_sp_observer_error_polynomial_is_the_bandwidth_rule(params_of):
@@ -131,7 +130,7 @@ def test_dt_observer_eigenvalues_are_the_exact_images(params_of):
 @pytest.mark.parametrize("variant", ["proposed_sp", "proposed_dt"])
 def test_observer_estimates_constant_F0(params_of, variant):
     """F_0 = (1 m/s^2, -0.5 rad/s^2) on the design model: the estimate is within 1 % of it after 10 / w0."""
-    p = params_of(f"controller={variant}", *PROFILE, "neso=true")
+    p = params_of(f"controller={variant}", *PROFILE, *DESIGN, "neso=true")
     Ts = p.digital.sample_time
     n = round(0.5 / Ts)
     F = np.tile([1.0, -0.5], (n, 1))

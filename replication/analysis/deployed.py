@@ -12,16 +12,20 @@ integrator records at step multiples); the reference: the continuous proposed la
 again with the same 1 ms record (their metrics equal the table's: the record does not change a run).
 
 The band (results/deployed/band.csv; until a per-cell band replaces it): for each family of compared values
-(band.FAMILIES), the largest over the 54 cells the ledger compares (the variant's 18 and the baselines' 36
-under the profile) of the step error |F(h) - F(h/8)| / |F(h/8)| plus twice the largest relative standard
-deviation over the seeds errors.SEEDS, each run once in the run store (store.py; the baselines' seed runs are
-the error bands' own).  Outputs (results/deployed/):
+(band.FAMILIES), the largest over the variant's 18 runs of the step error |F(h) - F(h/8)| / |F(h/8)| plus twice
+the largest relative standard deviation over the seeds errors.SEEDS; the same over the 54 cells the ledger
+compares (the baselines' 36 under the profile too) judges each verdict again.  Each run is simulated once, in
+the run store (store.py; the baselines' seed runs are the error bands' own).  Outputs (results/deployed/):
     cells.csv   one row per strategy (each variant; "continuous": the paper's law without the profile) and
                 cell: RMS_xy, RMS_theta, the continuous law's RMS_xy and the ratio, lost (diverged or left
                 the path: largest error above the path's half extent), what the variant gives up (u_peak, the
                 share of samples at the voltage limit, the chattering, S's settling against T3)
-    band.csv    per variant and family: step_err, step_cell, seed_err, seed_cell, seeds
-    claims.csv  per variant: the ledger with the variant's rows as strategy "proposed", within its band
+    band_cells.csv  per strategy, cell and family: the step error and the seed spread (2 sd) of that cell
+    band.csv    per variant, set of cells (its own 18; the 54 the ledger compares) and family: the largest step
+                error and seed spread, where
+    claims.csv  per variant: the ledger with the variant's rows as strategy "proposed", within the band of its
+                own 18 runs (verdict), and within the 54 cells' band (verdict_wide: what survives the baselines'
+                own spread under the profile)
     features.csv  the ledger's feature tables (strategy: the variant's rows renamed), one per variant
 """
 
@@ -36,7 +40,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..engine.params import FIRST_ORDER_LAWS, LAWS, RunParams
+from ..engine.params import FIRST_ORDER_LAWS, RunParams
 from ..engine.result import SimResult
 from ..engine.simulation import SimulationDiverged
 from ..outputs import write_text
@@ -130,7 +134,7 @@ def simulate(jobs: dict[tuple, RunParams], label: str) -> dict[tuple, SimResult 
     return {k: (None if isinstance(r, SimulationDiverged) else r) for k, r in zip(keys, out)}
 
 
-def cell_rows(name: str, runs: dict[tuple, SimResult | None], ref: dict[tuple, float], every_n: int) -> list[dict]:
+def cell_rows(name: str, runs: dict[tuple, SimResult | None], ref: dict[tuple, float]) -> list[dict]:
     rows = []
     for (path, _, speed, neso), res in runs.items():
         row = {"strategy": name, "trajectory": path, "speed": speed, "neso": neso}
@@ -164,41 +168,51 @@ def band_runs(base: dict[tuple, RunParams]) -> pd.DataFrame:
         keys.append(k)
         params.append(dataclasses.replace(p, sim=dataclasses.replace(p.sim, step=p.sim.step / REFINEMENT)))
     feats = features_of(params, label="deployed band")
-    return pd.DataFrame(
-        [dict(zip(KEY, k), seed=p.seed, step=p.sim.step, **f) for k, p, f in zip(keys, params, feats)]
-    )
+    return pd.DataFrame([dict(zip(KEY, k), seed=p.seed, step=p.sim.step, **f) for k, p, f in zip(keys, params, feats)])
 
 
-def measured_band(rows: pd.DataFrame, h: float, dt: float, who: str) -> tuple[Band, list[dict]]:
-    """The band of the ledger's cells ``rows`` (band_runs) and its parts per family (band.csv rows)."""
+def cell_errors(rows: pd.DataFrame, h: float) -> pd.DataFrame:
+    """Per cell and family (band_runs' rows): the step error |F(h) - F(h/8)| / |F(h/8)| and twice the relative
+    standard deviation over the seeds, each the largest over the family's values (band_cells.csv)."""
     at_h = rows[np.isclose(rows.step, h)]
     fine = rows[np.isclose(rows.step, h / REFINEMENT)].set_index(KEY)
     base = at_h[at_h.seed == SEEDS[0]].set_index(KEY)
     g = at_h.groupby(KEY)
-    parts, step, seed = [], {}, {}
+    out = []
     for fam, cols in FAMILIES.items():
         cols = list(cols)
-        rel = ((base[cols] - fine.loc[base.index, cols]).abs() / fine.loc[base.index, cols].abs()).max(axis=1)
-        spread = (g[cols].std(ddof=1) / g[cols].mean().abs()).max(axis=1)
-        step[fam] = {"step_err": float(rel.max())}
-        seed[fam] = (2 * float(spread.max()), len(SEEDS))
+        step = ((base[cols] - fine.loc[base.index, cols]).abs() / fine.loc[base.index, cols].abs()).max(axis=1)
+        seed = 2 * (g[cols].std(ddof=1) / g[cols].mean().abs()).max(axis=1)
+        out.append(pd.DataFrame({"family": fam, "step_err": step, "seed_err": seed.loc[step.index]}))
+    return pd.concat(out).reset_index()
+
+
+def measured_band(E: pd.DataFrame, h: float, dt: float, who: str, over: str) -> tuple[Band, list[dict]]:
+    """The band of the cells E (cell_errors' rows): in each family the largest step error plus the largest
+    seed spread, and its parts (band.csv rows); ``over`` says which cells, ``who`` the variant."""
+    parts, step, seed = [], {}, {}
+    for fam in FAMILIES:
+        e = E[E.family == fam].set_index(KEY)
+        step[fam] = {"step_err": float(e.step_err.max())}
+        seed[fam] = (float(e.seed_err.max()), len(SEEDS))
         parts.append(
             {
                 "variant": who,
+                "cells": over,
                 "family": fam,
                 "step": h,
                 "refinement": REFINEMENT,
                 "step_err": step[fam]["step_err"],
-                "step_cell": " ".join(map(str, rel.idxmax())),
+                "step_cell": " ".join(map(str, e.step_err.idxmax())),
                 "seed_err": seed[fam][0],
-                "seed_cell": " ".join(map(str, spread.idxmax())),
+                "seed_cell": " ".join(map(str, e.seed_err.idxmax())),
                 "seeds": len(SEEDS),
             }
         )
     r = parts[0]
     source = (
-        f"measured on the 54 cells with {who}: step error {100 * r['step_err']:.2g} % (h = {h:g} s against "
-        f"h/{REFINEMENT}) + seed spread {100 * r['seed_err']:.2g} % (2 sd over {len(SEEDS)} seeds)"
+        f"measured on {over}: step error {100 * r['step_err']:.2g} % (h = {h:g} s against h/{REFINEMENT}) + seed "
+        f"spread {100 * r['seed_err']:.2g} % (2 sd over {len(SEEDS)} seeds)"
     )
     return band_from(step, seed, dt, source), parts
 
@@ -219,16 +233,17 @@ def main(argv: list[str] | None = None) -> int:
     jobs = profile_jobs([*names, *baselines])
     cont = simulate(continuous_jobs(), "continuous")
     ref = {k: r.metrics["RMS_xy"] for k, r in cont.items()}
-    rows = cell_rows("continuous", cont, ref, 1)
+    rows = cell_rows("continuous", cont, ref)
     var_runs = simulate({k: p for k, p in jobs.items() if k[1] in names}, "deployed")
     every_n = round(next(iter(jobs.values())).sim.record_dt / SAMPLE_RECORD)  # the profile's record / ours
     base_feats = {k: features(own_observer(every(r, every_n))) if r is not None else None for k, r in var_runs.items()}
     for name in names:
-        rows += cell_rows(name, {k: r for k, r in var_runs.items() if k[1] == name}, ref, every_n)
+        rows += cell_rows(name, {k: r for k, r in var_runs.items() if k[1] == name}, ref)
     allband = band_runs(jobs)
     h = next(iter(jobs.values())).sim.step
     dt = next(iter(jobs.values())).sim.record_dt
     base_store = allband[(allband.seed == SEEDS[0]) & np.isclose(allband.step, h)].set_index(KEY)
+    errors = cell_errors(allband, h)
     claims, band_rows, tables = [], [], []
     for name in names:
         feats = {}
@@ -241,16 +256,23 @@ def main(argv: list[str] | None = None) -> int:
             elif k[1] in baselines:
                 f = base_store.loc[k].to_dict()
                 feats[k] = None if math.isnan(f["RMS_xy"]) else {c: v for c, v in f.items() if c not in ("step",)}
-        cells = allband[[r[1] in (name, *baselines) for r in allband[KEY].itertuples(index=False)]]
-        band, parts = measured_band(cells, h, dt, name)
-        band_rows += parts
+        # the band of the variant's own 18 runs; and, as a check, the band of all 54 cells compared (the
+        # baselines' runs under the profile included), which a verdict must survive to be robust
+        band, parts = measured_band(errors[errors.strategy == name], h, dt, name, f"the 18 runs of {name}")
+        wide, wide_parts = measured_band(
+            errors[errors.strategy.isin([name, *baselines])], h, dt, name, f"the 54 cells with {name}"
+        )
+        band_rows += parts + wide_parts
         F = ledger_table(feats, name)
         L = ledger(F, band, paper_features())
-        claims.append(L.assign(variant=name))
+        W = ledger(F, wide)
+        L = L.assign(variant=name, verdict_wide=W.verdict, evidence_wide=W.evidence, band_wide=W.band)
+        claims.append(L)
         tables.append(F.assign(variant=name))
-        print(f"[deployed] {name}: band {band.describe()}", file=sys.stderr)
+        print(f"[deployed] {name}: band {band.describe()}; 54-cell band {wide.describe()}", file=sys.stderr)
     write_text(out / "cells.csv", pd.DataFrame(rows).to_csv(index=False, float_format="%.6g"))
     write_text(out / "band.csv", pd.DataFrame(band_rows).to_csv(index=False, float_format="%.6g"))
+    write_text(out / "band_cells.csv", errors.to_csv(index=False, float_format="%.6g"))
     write_text(out / "claims.csv", pd.concat(claims).to_csv(index=False))
     write_text(out / "features.csv", pd.concat(tables).to_csv(index=False, float_format="%.6g"))
     C = pd.DataFrame(rows)
@@ -262,8 +284,6 @@ def main(argv: list[str] | None = None) -> int:
         )
     return 0
 
-
-__all__ = ["LAWS", "main"]
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -27,7 +27,7 @@ from ..model.observer import neso_rhs
 from ..model.paths import reference
 from ..model.plant import B_m_solve, B_m_times, acceleration, g_m, plant_rhs
 from ..model.ptnftsmc_dt import observer_rates, ptnftsmc_dt
-from ..model.ptnftsmc_sp import FEEDBACK_MEASURED, FEEDBACK_OBSERVER, clamp_integrals, eso_rhs, ptnftsmc_sp
+from ..model.ptnftsmc_sp import clamp_integrals, eso_rhs, ptnftsmc_sp
 from ..model.singular_perturbation import first_order_coefficients
 from ..model.sliding_mode import aitsmc, ftnftsmc, ptnftsmc
 from ..model.state import CTRL_END, CTRL_FIRST, X, Y
@@ -124,18 +124,10 @@ def first_order(x, v, w, ev, ew, p, dx):
     dV/dt, does not run (its states stay at their initial values)."""
     dvc, dwc = x[X.dv_c], x[X.domega_c]
     sp = p.run.dynamic == PTNFTSMC_SP
-    fb = p.ptnftsmc_sp.feedback if sp else p.ptnftsmc_dt.feedback
-    if fb == FEEDBACK_OBSERVER:  # the law reads the observer's velocity
-        vl, wl = x[X.vh_v], x[X.vh_w]
-        ev, ew = x[X.v_c] - vl, x[X.omega_c] - wl
-    elif fb == FEEDBACK_MEASURED:
-        vl, wl = v, w
-    else:
-        raise ValueError("unknown feedback code")
     if sp:
-        u_r, u_l, Sv, Sw = ptnftsmc_sp(x, vl, wl, ev, ew, dvc, dwc, p, dx)
+        u_r, u_l, Sv, Sw = ptnftsmc_sp(x, v, w, ev, ew, dvc, dwc, p, dx)
     elif p.run.dynamic == PTNFTSMC_DT and p.digital.sample_time > 0.0:
-        u_r, u_l, Sv, Sw = ptnftsmc_dt(x, vl, wl, ev, ew, dvc, dwc, p, dx)
+        u_r, u_l, Sv, Sw = ptnftsmc_dt(x, v, w, ev, ew, dvc, dwc, p, dx)
     elif p.run.dynamic == PTNFTSMC_DT:  # only simulation.initial_state, for the kinematic command at t = 0
         return 0.0, 0.0, 0.0, 0.0
     else:

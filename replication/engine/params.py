@@ -340,10 +340,9 @@ class RunParams:
                 exposed * pole * h < 2.0,
                 "sim.step",
                 h,
-                f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max, mismatch, a sampled controller or a first-order "
-                "law, the "
-                f"electrical pole {exposed * pole:.4g} 1/s is not cancelled and RK4 needs |lambda h| < 2 (a "
-                "sampled controller: sim.integrator=exponential integrates it exactly)",
+                f"must be < {2.0 / (exposed * pole):.3g} s: with sim.u_max, mismatch, a sampled controller or a "
+                f"first-order law, the electrical pole {exposed * pole:.4g} 1/s is not cancelled and RK4 needs "
+                "|lambda h| < 2 (a sampled controller: sim.integrator=exponential integrates it exactly)",
             )
 
     def config_hash(self) -> str:

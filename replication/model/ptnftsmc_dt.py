@@ -74,8 +74,6 @@ class PTNFTSMCDTParams:
     driver_lag: float = param(0.0, ge=0, unit="s")  # the design model's driver time constant tau; 0: none
     # clamp: E stands still while a wheel's voltage is at the limit and e would grow |E| (ptnftsmc_sp.py)
     anti_windup: Literal["clamp", "none"] = "clamp"
-    # the velocity the law reads: the measured V, or the observer's one-step prediction V^(k) (L11)
-    feedback: Literal["measured", "observer"] = "measured"
 
     c1, c2, c3 = (lemma1_gain("T3", i, "Lemma-1 gain for T3") for i in range(3))
     inv_q1 = property(lambda s: 1.0 / s.q1, doc="1/q1, the exponent of (L9)")

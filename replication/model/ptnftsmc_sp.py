@@ -57,9 +57,6 @@ class PTNFTSMCSPParams(PTNFTSMCParams):
     # clamp: E stands still while a wheel's voltage is at the limit and e would grow |E| (L4 is not applied
     # there, and an integral that keeps running winds up); none: E integrates e whatever the limit does
     anti_windup: Literal["clamp", "none"] = "clamp"
-    # the velocity the law reads: the measured V (encoders), or the observer's V^ (L6), which the observer's
-    # bandwidth separates from the encoders' quantisation
-    feedback: Literal["measured", "observer"] = "measured"
 
     # the derived gains are the paper law's (a kernel block lists the properties its own class defines)
     c1, c2, c3, edot_floor_power = (
@@ -71,7 +68,6 @@ class PTNFTSMCSPParams(PTNFTSMCParams):
 
 
 WINDUP_CLAMP, WINDUP_NONE = (code(PTNFTSMCSPParams, "anti_windup", a) for a in ("clamp", "none"))
-FEEDBACK_MEASURED, FEEDBACK_OBSERVER = (code(PTNFTSMCSPParams, "feedback", f) for f in ("measured", "observer"))
 
 
 @nb.njit(cache=True, inline="always")

@@ -148,7 +148,7 @@ def deployed_limits_block() -> str:
         "u_peak: the largest |u_r|, |u_l| of a run (the continuous law has no limit); the share of samples with a "
         "wheel at the voltage limit; chattering: the RMS of the sample-to-sample change of u_r and u_l after the "
         "initial transient (at every 1 ms sample, the continuous law's at its 1 ms step); S: the time S last leaves "
-        f"its layer before the disturbance window (and, on the square, the first corner), against T3"
+        "its layer before the disturbance window (and, on the square, the first corner), against T3"
         + (f"; {len(never)} variant runs never settle there" if len(never) else "")
         + ".",
     ]

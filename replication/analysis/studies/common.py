@@ -110,7 +110,9 @@ def collect(folder: Path) -> pd.DataFrame:
                 "window_length": round(res.config["disturbance"]["t2"] - res.config["disturbance"]["t1"], 12),
                 **features(res),
             }
-            if "zeta" in res.signals and res.config["controller"]["kinematic"]["law"] == "theorem1":  # the predefined-time laws
+            if (
+                "zeta" in res.signals and res.config["controller"]["kinematic"]["law"] == "theorem1"
+            ):  # the predefined-time laws
                 row.update(pt_features(res))
             du = np.abs(np.diff(res.signals["u_r"])).sum()
             row["u_total_variation"] = float(du)

@@ -12,10 +12,11 @@ from matplotlib.ticker import NullFormatter
 from ...layout import controllers
 from ...paper import STRATEGIES
 from ...style import LIMIT, name, plot, top_legend
-from .common import fixed_text, left_path
+from .common import StudySummary, fixed_text, left_path
 from .plotting import failure_strip, grid
 
-DEGRADE = 2.0  # a digital run "stops tracking" when it diverges, leaves the path or its RMS_xy exceeds DEGRADE x the reference
+# a digital run "stops tracking" when it diverges, leaves the path or its RMS_xy exceeds DEGRADE x the reference
+DEGRADE = 2.0
 
 
 def strategies(df: pd.DataFrame) -> list[str]:
@@ -24,18 +25,21 @@ def strategies(df: pd.DataFrame) -> list[str]:
     return [c for c in [*STRATEGIES, *(c for c in controllers() if c not in STRATEGIES)] if c in present]
 
 
+def _worst(g: pd.DataFrame, ref: pd.Series, c: str) -> float:
+    """The largest RMS_xy / reference over the paths of the runs g of strategy c."""
+    return max(r.RMS_xy / ref[(c, r.trajectory_name)] for r in g.itertuples())
+
+
 def _rate_text(r) -> str:
     return "never (not even 10 kHz)" if r is None else f"{r:g} Hz"
 
 
-def summarize(df: pd.DataFrame) -> "StudySummary":  # noqa: F821  (common.StudySummary)
+def summarize(df: pd.DataFrame) -> StudySummary:
     """Worst RMS_xy over the three paths relative to each strategy's run at the fastest rate with exact
-    sensing, measured dV/dt and no voltage limit (within 0.6 % of the continuous controller), against the
+    sensing, measured dV/dt and no voltage limit (the median over the seeds), against the
     sample rate; one panel per (sensing, voltage limit) row and dV/dt source column; the strip above each:
     rates at which a path diverged (x) or left the path (o) (the number: how many runs).  With several seeds
     the line is the median over the seeds of the worst ratio and the whiskers its range over the seeds."""
-    from .common import StudySummary
-
     ts, src, um = "digital.sample_time", "digital.dvdt_source", "sim.u_max"
     df = df.copy()
     df["rate"] = 1.0 / df[ts]
@@ -63,10 +67,7 @@ def summarize(df: pd.DataFrame) -> "StudySummary":  # noqa: F821  (common.StudyS
                     lost.setdefault(c, []).extend([rate] * int(g.lost.sum()))
                     fine = g[(g.status == "ok") & ~g.lost]
                     if len(fine) == len(g):
-                        worst = [
-                            max(r.RMS_xy / ref[(c, r.trajectory_name)] for r in gs.itertuples())
-                            for _, gs in fine.groupby("seed")
-                        ]
+                        worst = [_worst(gs, ref, c) for _, gs in fine.groupby("seed")]
                         line[rate], lo[rate], hi[rate] = float(np.median(worst)), min(worst), max(worst)
                         if max(worst) <= DEGRADE:
                             good_rates.append(rate)
@@ -177,7 +178,9 @@ def _seed_text(df: pd.DataFrame, ref: pd.Series) -> str:
     for c, g in q.groupby("strategy"):
         w = []
         for _, gp in g.groupby(["sim.u_max", "digital.dvdt_source", "rate"]):
-            worst = [max(r.RMS_xy / ref[(c, r.trajectory_name)] for r in gs.itertuples()) for _, gs in gp.groupby("seed")]
+            worst = [
+                max(r.RMS_xy / ref[(c, r.trajectory_name)] for r in gs.itertuples()) for _, gs in gp.groupby("seed")
+            ]
             if len(worst) == df.seed.nunique():
                 w.append(max(worst) / min(worst))
         widths[c] = max(w) if w else math.nan
