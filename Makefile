@@ -1,7 +1,10 @@
 # Replication of Zhao et al. (2025). `make help` lists the targets.
 # results -> figures, tables, claims -> REPORT.md. The first target that needs Python creates .venv.
-# The lists (strategies, paths, speeds, run files, figures, studies, each rule's sources) are not typed
-# here: `python -m replication.make` writes them to .build/targets.mk from the package and conf/.
+# No list is typed here.  targets.mk (committed: read it) lists the targets of the paper's design, the 54
+# run files, Figures 4-18, Tables 3-8 and the studies; .build/deps.mk what each rule reads, the source
+# files of each module and the conf/ files of each target's runs.  `python -m replication make` writes both
+# from the package and conf/, and make rewrites them when those change (about a second); make -n and
+# make -q write nothing (they read the lists as they are).
 SHELL := /bin/bash
 # A supported interpreter (3.11-3.13: Hydra 1.3.8 and the pinned numba); PYTHON=... chooses another.
 PYTHON ?= $(firstword $(foreach v,3.11 3.12 3.13,$(shell command -v python$(v) 2>/dev/null)))
@@ -21,28 +24,33 @@ export MPLBACKEND := Agg
 export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
-# every python -m replication.<module> of a recipe appends its wall time here (make bench prints the stages)
-export REPLICATION_STAGE_LOG := $(CURDIR)/.build/stages.tsv
 
 M := replication
-TARGETS_MK := .build/targets.mk
-NO_TARGETS := clean help venv lint
-ifeq ($(filter-out $(NO_TARGETS),$(or $(MAKECMDGOALS),all)),)
-else
-include $(TARGETS_MK)
-endif
-# (re)generated whenever the package or the configuration changes; make then restarts with it.  Not on the
-# configuration that make itself writes (best_fit.yaml: the reading search's output), or a fresh clone would
-# run the search just to read the target lists.
+include targets.mk
+DEPS_MK := .build/deps.mk
+-include $(DEPS_MK)
+# The lists are rewritten when the package or conf/ changes (make then restarts with them), except for the
+# targets that need no list and under make -n or -q, which must not write anything.  Not on the
+# configuration that make itself writes (best_fit.yaml: the reading search's output).
 GENERATED_CONF := conf/reading/best_fit.yaml
-$(TARGETS_MK): $(filter-out $(GENERATED_CONF),$(shell find $(M) -name '*.py') $(wildcard conf/*.yaml conf/*/*.yaml)) | $(VENV)/.installed
+DRY_RUN := $(findstring n,$(firstword -$(MAKEFLAGS)))$(findstring q,$(firstword -$(MAKEFLAGS)))
+NO_LISTS := clean help venv lint test test-all bench
+ifeq ($(DRY_RUN),)
+ifneq ($(filter-out $(NO_LISTS),$(or $(MAKECMDGOALS),all)),)
+LIST_INPUTS := $(filter-out $(GENERATED_CONF),$(shell find $(M) -name '*.py') $(wildcard conf/*.yaml conf/*/*.yaml))
+.PRECIOUS: targets.mk
+targets.mk: $(LIST_INPUTS) | $(VENV)/.installed
+	$(PY) -m $(M).make targets > $@.tmp && mv $@.tmp $@
+$(DEPS_MK): $(LIST_INPUTS) | $(VENV)/.installed
 	@mkdir -p $(@D)
-	$(PY) -m $(M).make > $@.tmp && mv $@.tmp $@
+	$(PY) -m $(M).make deps --previous $@ > $@.tmp && mv $@.tmp $@
+endif
+endif
 
 BASE_CONF := conf/config.yaml conf/reading/default.yaml $(wildcard conf/plant/*.yaml conf/controller/*.yaml)
 # One compilation per source tree (the numba cache folder is named by a hash of the package's sources),
 # filled by a single recipe before any parallel one reads it.
-WARM := $(CACHE_DIR)/.warm
+WARM := $(or $(CACHE_DIR),.numba_cache)/.warm
 RESULTS := $(foreach p,$(PATHS),$(RUNS_$(p)))
 fig = figures/$(FIGURE_$(1)).pdf figures/$(FIGURE_$(1)).png
 FIGURES := $(foreach n,$(FIGURE_NUMBERS),$(call fig,$(n)))
@@ -51,28 +59,31 @@ ANALYSES := results/claims.csv results/theory.json results/sensitivity.csv resul
 READINGS := results/readings.csv results/readings_factors.csv results/readings_cv.csv results/readings_best_fit.csv $(GENERATED_CONF)
 READINGS_FIG := figures/readings.pdf figures/readings.png
 ABL_MD := $(foreach s,$(STUDIES),results/ablations/$(s).md)
-VERDICT := results/scorecard.csv results/accuracy.csv
+VERDICT := results/scorecard.csv
+BAND := results/band.csv
+ALT_BAND := results/band_alternatives.csv
 VERDICT_FIGS := $(foreach k,cells claims sensitivity,$(foreach e,pdf png,figures/verdict_$(k).$(e)))
 LAUNCHER ?= batch
 ABL_OUT := $(foreach s,$(STUDIES),results/ablations/$(s).md results/ablations/$(s).csv figures/ablations/$(s).pdf figures/ablations/$(s).png)
 DIGITAL := results/digital_1khz
 DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/digital_1khz/table$(n).$(e))) tables/digital_1khz/all.csv
-DEPLOYED := $(foreach f,cells band band_cells claims features,results/deployed/$(f).csv)
+DEPLOYED := $(foreach f,cells errors claims features,results/deployed/$(f).csv)
 # No target is ever deleted, neither when its recipe fails nor on Ctrl-C: most are committed, and every
 # recipe writes its files under a temporary name and renames them when complete (replication/outputs.py;
 # stamps are touched last), so a failed or interrupted recipe leaves the previous complete file in place,
 # and a target older than its sources reruns.  Hence no .DELETE_ON_ERROR, and every target is .PRECIOUS.
 .PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
   $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv \
-  $(VERDICT) $(VERDICT_FIGS) $(BANDS) results/bands_best_fit.csv results/sensitivity_features.csv $(DEPLOYED)
+  $(VERDICT) $(VERDICT_FIGS) $(BAND) $(ALT_BAND) $(DIGITAL)/band.csv results/sensitivity_features.csv \
+  results/claims.csv results/features.csv results/accuracy.csv results/theory.json results/readings.csv $(DEPLOYED)
 
-.PHONY: all help test test-all bench results figures tables report studies ablations readings digital deployed clean venv lint FORCE
+.PHONY: all help test test-all bench results figures tables ledger report studies ablations readings digital deployed clean venv lint FORCE
 FORCE:
 
 all: results figures tables studies readings digital deployed report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, the digital protocol, the deployed variants, REPORT.md
 
 help: ## List the targets
-	@grep -E '^[a-zA-Z_-]+:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | column -t -s $$'\t'
+	@grep -hE '^[a-zA-Z_-]+:.*## ' $(firstword $(MAKEFILE_LIST)) | sed 's/:.*## /\t/' | column -t -s $$'\t'
 
 venv: $(VENV)/.installed ## Create the virtual environment from requirements.lock
 
@@ -106,7 +117,7 @@ endef
 $(foreach p,$(PATHS),$(eval $(call results_rule,$(p))))
 
 tables: $(TABLES) ## Tables 3-8: paper, ours, ratio (CSV, Markdown, LaTeX)
-$(TABLES) &: $(RESULTS) data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
+$(TABLES) &: $(RESULTS) data/paper_tables.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables
 
 figures: $(FIGURES) ## Figures 4-18 (PDF and PNG)
@@ -119,21 +130,31 @@ $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 # every configuration a run can read, for the targets that compose any reading (the bands, the search, the
 # sensitivity); the others depend on what their compositions read (CONF_*, replication/make.py conf_reads)
 ALL_CONF := $(filter-out $(GENERATED_CONF) conf/study/% conf/hydra/%,$(wildcard conf/*.yaml conf/*/*.yaml conf/*/*/*.yaml))
-# The ledgers' tie bands, measured per reading: the step error against h/8 (the convergence study), the seed
-# spread (the Monte Carlo study and seed runs of the other readings); best_fit's after the search writes it.
-BANDS := results/bands.csv
-$(BANDS): $(SRC_analysis.errors) $(ALL_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
+# The core: Tables 3-8, Figures 4-18 and the claims ledger read the 54 table runs and the band measured on
+# them alone (each cell at h/8 and on the seeds of analysis/band.py SEEDS: analysis/errors.py).
+$(BAND): $(SRC_analysis.errors) $(CONF_TABLE) | $(WARM)
+	@echo "[make] the tie band: the 54 table runs at h/8 and on 7 more seeds (about a minute on 2 cores)"
 	$(PY) -m $(M).analysis.errors
-results/bands_best_fit.csv: $(SRC_analysis.errors) $(GENERATED_CONF) results/convergence.csv results/ablations/montecarlo.csv | $(WARM)
-	$(PY) -m $(M).analysis.errors --readings best_fit --out $@
-results/claims.csv results/features.csv &: $(RESULTS) $(SRC_analysis.claims) $(BANDS)
+results/claims.csv results/features.csv results/accuracy.csv &: $(RESULTS) $(SRC_analysis.claims) $(BAND)
 	$(PY) -m $(M).analysis.claims
+ledger: results/claims.csv ## The claims ledger of the 54 table runs within their own measured band
+# The exploration reads the core and never feeds it: the band of the cells each alternative reading changes
+# (the search's factors and the sensitivity table's variants, each alone) for the search and the sensitivity.
+$(ALT_BAND): $(SRC_analysis.errors) $(ALL_CONF) | $(WARM)
+	$(PY) -m $(M).analysis.errors --alternatives
 results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
 	$(PY) -m $(M).analysis.theory
 # after the search (order only): most of its runs are the search's, found in the run store
-results/sensitivity.csv results/sensitivity_features.csv &: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BANDS) | $(WARM) results/readings.csv
+results/sensitivity.csv results/sensitivity_features.csv &: $(SRC_analysis.sensitivity) $(ALL_CONF) $(BAND) $(ALT_BAND) | $(WARM) results/readings.csv
 	$(PY) -m $(M).analysis.sensitivity
-results/convergence.csv: $(SRC_analysis.convergence) $(CONF_TABLE) | $(WARM)
+# the systematic offset (REPORT section 9.4): the table runs under each candidate, the factors alone (run store)
+offset: results/offset.csv ## The offset against the paper's tables under each candidate explanation
+.PHONY: offset
+.PRECIOUS: results/offset.csv
+results/offset.csv: $(SRC_analysis.offset) $(ALL_CONF) data/paper_tables.csv | $(WARM)
+	$(PY) -m $(M).analysis.offset
+REPORT.md: results/offset.csv
+results/convergence.csv: $(SRC_analysis.convergence) $(CONF_TABLE) | $(WARM) $(BAND)
 	@echo "[make] the step convergence study: the 54 table runs at 5 steps (about 85 s on 2 cores)"
 	$(PY) -m $(M).analysis.convergence
 
@@ -142,23 +163,19 @@ digital: $(DIGITAL)/claims.csv $(DIGITAL_TABLES) ## The 54 table runs with a 1 k
 $(DIGITAL)/.done: $(CONF_DIGITAL) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms reading=digital_1khz out_dir=$(DIGITAL)/runs
 	touch $@
-$(DIGITAL)/claims.csv $(DIGITAL)/features.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(BANDS)
-	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv --reading digital_1khz
-$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv results/readings_best_fit.csv results/readings_cv.csv $(SRC_reporting.tables)
+$(DIGITAL)/band.csv: $(SRC_analysis.errors) $(CONF_DIGITAL) | $(WARM)
+	$(PY) -m $(M).analysis.errors --reading digital_1khz
+$(DIGITAL)/claims.csv $(DIGITAL)/features.csv $(DIGITAL)/accuracy.csv &: $(DIGITAL)/.done $(SRC_analysis.claims) $(DIGITAL)/band.csv
+	$(PY) -m $(M).analysis.claims --results $(DIGITAL)/runs --out $(DIGITAL)/claims.csv --band $(DIGITAL)/band.csv
+$(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv $(SRC_reporting.tables)
 	$(PY) -m $(M).reporting.tables --results $(DIGITAL)/runs --out tables/digital_1khz --label "ours (digital 1 kHz)"
 
-# the proposed law's first-order variants under the same profile, judged by the ledger in its place (REPORT
-# section 11.1, Appendix L): their 18 runs each, recorded at every sample, with the band's seed and h/8 runs (the
-# run store) and the continuous law's 18 runs again; every configuration, since it composes every controller
-deployed: $(DEPLOYED) ## The proposed law's first-order variants at 1 kHz (reading=digital_1khz), measured and judged by the ledger
-$(DEPLOYED) &: $(SRC_analysis.deployed) $(ALL_CONF) | $(WARM)
-	$(PY) -m $(M).analysis.deployed
-
-# ---- figures (issue 17): the table runs recorded at 1 kHz and at half the step, read by Figures 6-18 ----
-# The voltage figures draw the 54 table runs recorded every 1 ms (the same runs: checked on loading) and
-# measure the oscillation again in the same runs at h/2, also recorded every 1 ms (is the cycle the law's or
-# the integrator's?); the numerical floor of the error figures comes from the runs at h/2 recorded at 100 Hz
-# (replication/reporting/floors.py).
+# ---- figures: the table runs recorded at 1 kHz and at half the step, read by Figures 4-18 ----
+# Every figure draws the 54 table runs recorded every 1 ms (the same runs: checked on loading; the tables'
+# 100 Hz record aliases the proposed law's 22-30 Hz limit cycle): the paths' zooms, the error and voltage
+# traces; the voltage figures measure the oscillation again in the same runs at h/2, also recorded every 1 ms
+# (is the cycle the law's or the integrator's?); the numerical floor of the error figures comes from the runs
+# at h/2 recorded at 100 Hz (replication/reporting/floors.py).
 FIG_HIRATE := results/hirate_1khz
 FIG_HIRATE_HALF := results/hirate_halfstep
 FIG_HALFSTEP := results/halfstep
@@ -175,27 +192,45 @@ $(FIG_HIRATE_HALF)/.done: $(CONF_TABLE) $(SRC_running.batch) | $(WARM)
 	touch $@
 $(FIG_FLOORS): $(RESULTS) $(FIG_HALFSTEP)/.done $(SRC_reporting.floors)
 	$(PY) -m $(M).reporting.floors
-$(call figures_of,control): $(FIG_HIRATE)/.done $(FIG_HIRATE_HALF)/.done
+$(FIGURES): $(FIG_HIRATE)/.done
+$(call figures_of,control): $(FIG_HIRATE_HALF)/.done
 $(call figures_of,pose_errors) $(call figures_of,velocity_errors): $(FIG_FLOORS)
 REPORT.md: $(FIG_HIRATE)/.done $(FIG_HIRATE_HALF)/.done $(FIG_FLOORS)
 # ---- end of the figures block ----
 
+# the proposed law's first-order variants under the same profile, judged by the ledger in its place (REPORT
+# section 11.1, Appendix K): their 18 runs each, recorded at every sample, with each cell's h/8 and seed runs
+# (the run store), beside the profile's ledger inputs and the continuous law's 1 ms runs; and the sample-rate
+# sweep of every strategy and variant (analysis/deployed_rates.py).  Every configuration: they compose every
+# controller under the profile.
+DEPLOYED_RATES := results/deployed/rates.csv
+DEPLOYED_FIG := figures/deployed_rates.pdf figures/deployed_rates.png
+.PRECIOUS: $(DEPLOYED_RATES) $(DEPLOYED_FIG)
+deployed: $(DEPLOYED) $(DEPLOYED_RATES) $(DEPLOYED_FIG) ## The proposed law's first-order variants at 1 kHz (reading=digital_1khz), measured and judged by the ledger
+$(DEPLOYED) &: $(SRC_analysis.deployed) $(ALL_CONF) $(DIGITAL)/features.csv $(DIGITAL)/band.csv $(FIG_HIRATE)/.done | $(WARM)
+	$(PY) -m $(M).analysis.deployed
+$(DEPLOYED_RATES): $(SRC_analysis.deployed_rates) $(ALL_CONF) | $(WARM)
+	$(PY) -m $(M).analysis.deployed_rates
+$(DEPLOYED_FIG) &: $(DEPLOYED_RATES) results/deployed/cells.csv $(SRC_reporting.deployed)
+	$(PY) -m $(M).reporting.deployed
+REPORT.md: $(DEPLOYED_RATES) $(DEPLOYED_FIG)
+
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices (full factorial of conf/reading's factors)
 # conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
-$(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) $(BANDS) | $(WARM)
+$(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) $(BAND) $(ALT_BAND) | $(WARM)
 	@echo "[make] the reading search: every combination of the reading factors (it prints its size and progress)"
 	$(PY) -m $(M).analysis.search
 $(READINGS_FIG) &: results/readings.csv $(SRC_reporting.readings_plot)
 	$(PY) -m $(M).reporting.readings_plot
 
 # the answer: every ledger row across the readings and the paper's tables, the accuracy split, the glance figures
-$(VERDICT) &: $(SRC_analysis.scorecard) results/claims.csv results/features.csv $(READINGS) results/theory.json $(DIGITAL)/claims.csv $(ABL_MD) $(BANDS)
+$(VERDICT) &: $(SRC_analysis.scorecard) results/claims.csv results/features.csv $(READINGS) results/theory.json $(DIGITAL)/claims.csv $(ABL_MD) $(BAND)
 	$(PY) -m $(M).analysis.scorecard
-$(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(READINGS) results/sensitivity.csv $(BANDS)
+$(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(READINGS) results/sensitivity.csv $(BAND)
 	$(PY) -m $(M).reporting.verdict
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md report/deviations.csv $(wildcard report/bench.json) $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BANDS) results/bands_best_fit.csv $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv $(DEPLOYED)
+REPORT.md: report/REPORT.src.md report/deviations.csv $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BAND) $(ALT_BAND) $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv $(DEPLOYED)
 	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)
@@ -226,9 +261,19 @@ lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject
 	$(PY) -m ruff check replication tests hydra_plugins
 	$(PY) -m ruff format --check replication tests hydra_plugins
 
-bench: $(VENV)/.installed ## Benchmark: per step against a plain numba port, 54 runs wall time, ratio against solve_ivp, each make stage's wall time
+bench: $(VENV)/.installed ## How fast the runs are here: compilation, ns per RK4 step, the 54 runs on 1 and 2 threads (prints; writes nothing)
 	$(PY) -m $(M).bench
 
-clean: ## Remove everything `make all` makes (keeps .venv)
-	rm -rf results figures/*.pdf figures/*.png figures/ablations tables/*.csv tables/*.md tables/*.tex REPORT.md .numba_cache .build $(GENERATED_CONF) tables/digital_1khz
+# The outputs git tracks (the figures, tables, REPORT.md and best_fit.yaml of the last commit) are kept: a
+# newcomer's `make clean` must not leave a tree that differs from the commit (the next `make all` rewrites
+# them anyway); the untracked ones in their folders go.  Outside a git checkout they are all kept.
+COMMITTED_OUTPUTS := figures tables REPORT.md $(GENERATED_CONF)
+RESTORE := \`git checkout -- $(COMMITTED_OUTPUTS)\` restores the committed versions of any that a build changed
+clean: ## Remove what `make all` made (keeps .venv and the committed figures, tables, REPORT.md, best_fit.yaml)
+	rm -rf results .numba_cache .build
+	@if git rev-parse --is-inside-work-tree >/dev/null 2>&1; then \
+	  git ls-files -z --others -- $(COMMITTED_OUTPUTS) | xargs -0 -r rm -f --; \
+	  find figures tables -depth -type d -empty -delete 2>/dev/null; \
+	  echo "[make] clean: kept the committed outputs ($(COMMITTED_OUTPUTS)); $(RESTORE)"; \
+	else echo "[make] clean: not a git checkout: kept $(COMMITTED_OUTPUTS) (they may be the committed outputs)"; fi
 	find . -name __pycache__ -type d -prune -not -path './.venv/*' -exec rm -rf {} +

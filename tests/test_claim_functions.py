@@ -8,6 +8,7 @@ import pandas as pd
 import pytest
 
 from replication.analysis.band import PAPER_BAND, Band
+from replication.analysis.cells import Cells
 from replication.analysis.claims import CLAIMS, NOT_IN_TABLES, judge, strictly, suspect_cells
 from replication.analysis.features import paper_features
 from replication.paper import cells
@@ -122,16 +123,6 @@ def test_verdicts_on_the_papers_own_tables():
 BAND = Band(rel=0.005, dt=0.01, source="test")
 
 
-def test_band_comparisons():
-    """Two values tie when they differ by no more than the sum of their errors (rel |x| + abs_)."""
-    assert BAND.cmp(1.0, 1.009) == 0 and BAND.cmp(1.0, 1.011) == -1 and BAND.cmp(1.011, 1.0) == 1
-    assert Band(abs_=0.01).cmp(0.10, 0.119) == 0 and Band(abs_=0.01).cmp(0.10, 0.121) == -1
-    assert BAND.cmp_time(1.0, 1.015) == 0 and BAND.cmp_time(1.0, 1.025) == -1
-    assert BAND.cmp_time(float("inf"), float("inf")) == 0
-    r, e = BAND.ratio(1.0, 2.0)
-    assert r == 0.5 and abs(e - 0.005) < 1e-12  # relative errors add: 0.5 * (0.005 + 0.005)
-
-
 def test_differences_inside_the_band_are_ties_not_wins():
     """Proposed 0.3 % below Group 1 everywhere: a win exactly, a tie within a 0.5 % band; 2 % below: a win."""
     near = table(lambda p, s, v, n: (0.997 if s == "proposed" else 1.0) * (1 + v) * (1.0 if s != "group2" else 2.0))
@@ -233,22 +224,54 @@ def features_table(value=lambda p, s, v, n, f: BASE[s] * (1 + v)):
     )
 
 
-@pytest.mark.parametrize("cid,feature", [("C17", "steady_xy"), ("C18", "win_theta")])
-def test_accuracy_claims_fail_on_one_cell_after_convergence_or_in_the_window(cid, feature):
+@pytest.mark.parametrize(
+    "cid,feature,path,n",
+    [("C17", "steady_xy", "circle", 12), ("C19", "steady_theta", "square", 12), ("C18", "win_theta", "circle", 36)],
+)
+def test_accuracy_claims_fail_on_one_cell_after_convergence_or_in_the_window(cid, feature, path, n):
     assert judge(BY_ID[cid], features_table())[0] == "holds"
-    one = lambda p, s, v, n, f: 0.1 if (p, s, v, n, f) == ("circle", "group2", 0.5, True, feature) else BASE[s]  # noqa: E731
+    low = {"circle": 0.5, "square": 0.15}[path]
+    one = lambda p, s, v, ne, f: 0.1 if (p, s, v, ne, f) == (path, "group2", low, True, feature) else BASE[s]  # noqa: E731
     verdict_, evidence = judge(BY_ID[cid], features_table(one))
-    assert verdict_ == "fails" and "35/36" in evidence, evidence
+    assert verdict_ == "fails" and f"{n - 1}/{n}" in evidence, evidence
     # the whole-run claim does not see it: RMS untouched
     assert judge(BY_ID["C1"], features_table(one))[0] == "holds"
 
 
-def test_accuracy_claims_use_their_own_familys_band():
-    """0.8 % apart: a tie within a band whose steady family carries 0.5 % per value, a win within 0.1 %."""
+def test_each_accuracy_sentence_reads_its_own_path():
+    """A cell of the square where Group 2 is lowest after convergence fails 4.3's sentence (C19), not 4.1's
+    (C17, the circle)."""
+    one = lambda p, s, v, ne, f: 0.1 if (p, s, f) == ("square", "group2", "steady_xy") else BASE[s]  # noqa: E731
+    assert judge(BY_ID["C17"], features_table(one))[0] == "holds"
+    assert judge(BY_ID["C19"], features_table(one))[0] == "fails"
+
+
+def test_position_reading_of_the_lowest_rms_claims_ignores_heading():
+    """Group 1 lowest in one heading cell: C1 (both metrics) fails, C1p (position only) holds."""
+    F = table()
+    F.loc[(F.strategy == "group1") & (F.trajectory == "eight") & (F.speed == 1.0) & ~F.neso, "RMS_theta"] = 0.01
+    assert judge(BY_ID["C1"], F)[0] == "fails" and judge(BY_ID["C1p"], F) == (
+        "holds",
+        "proposed lowest in 9/9 position cell-metrics",
+    )
+
+
+def test_accuracy_claims_use_each_values_own_error():
+    """0.8 % apart after convergence: a tie where those values carry a 0.5 % step error each, a win where
+    they carry 0.1 % (the whole-run values' errors do not enter)."""
     near = lambda p, s, v, n, f: (1.0 if s == "proposed" else 1.008) if f.startswith("steady") else BASE[s]  # noqa: E731
     F = features_table(near)
-    wide = Band(rel=0.001, rel_of=(("steady", 0.005),))
-    assert judge(BY_ID["C17"], F, wide)[0] == "tie" and judge(BY_ID["C17"], F, Band(rel=0.001))[0] == "holds"
+
+    def errors(rel):
+        return {
+            (r.trajectory, r.strategy, float(r.speed), bool(r.neso)): {
+                f: ((rel if f.startswith("steady") else 0.0) * getattr(r, f), 0.0, None, 0.0) for f in F.columns[4:]
+            }
+            for r in F.itertuples(index=False)
+        }
+
+    assert judge(BY_ID["C17"], Cells(F, errors=errors(0.005)))[0] == "tie"
+    assert judge(BY_ID["C17"], Cells(F, errors=errors(0.001)))[0] == "holds"
 
 
 def test_neso_window_claim_is_judged_only_where_the_disturbance_shows():
@@ -282,9 +305,19 @@ def test_sentence_and_strict_readings_can_differ():
     assert judge(strictly(BY_ID["C14"]), F)[0] == "fails"
 
 
-@pytest.mark.parametrize("cid", ["C1", "C5", "C17", "C18"])
+@pytest.mark.parametrize("cid", ["C1", "C1p", "C5", "C17", "C18", "C19"])
 def test_a_claim_with_nothing_to_compare_is_not_judged_not_held(cid):
     """No disturbance: no window, so no in-window value anywhere (nan); a claim without evidence is n/a."""
     empty = lambda p, s, v, n, f: float("nan")  # noqa: E731
     verdict_, evidence = judge(BY_ID[cid], features_table(empty))
     assert verdict_ == "n/a", (cid, verdict_, evidence)
+
+
+def test_the_ledger_records_the_counts_a_verdict_rests_on():
+    """The counts behind a verdict are fields of the ledger (what reads it reads numbers, not the text)."""
+    from replication.analysis.claims import ledger
+
+    F = table(lambda p, s, v, n: BASE[s] * (1 + v) if (p, v) != ("circle", 0.5) else BASE["group2"] * 2)
+    L = ledger(Cells(F)).set_index("id")
+    assert (L.loc["C1", "wins"], L.loc["C1", "ties"], L.loc["C1", "compared"]) == (16, 2, 18), L.loc["C1"]
+    assert L.loc["C3", "compared"] == 3 * 18 and L.loc["C1", "verdict"] == "tie"

@@ -1,4 +1,4 @@
-"""The first-order variants of the proposed law (REPORT.md Appendix L) against their own bounds, on the models
+"""The first-order variants of the proposed law (REPORT.md Appendix K) against their own bounds, on the models
 they were designed on and in closed loop at the sample rate they are meant for (1 kHz, the digital profile).
 
 proposed_sp (model/ptnftsmc_sp.py), on the singularly perturbed model (SP1):
@@ -9,14 +9,18 @@ proposed_dt (model/ptnftsmc_dt.py), on its exact discretisation (SP2) with the 1
   3. S = 0 (to round-off) at every sample from T3 on, from every start, for every T3: the discrete reaching
      law (L8) keeps the predefined time exactly, not only to a layer;
   4. with a disturbance and the observer: |S| stays inside the band s_bar, Ts Rch(s_bar) = Delta_max, that
-     Appendix L.2 derives from the largest landing error Delta_max (measured on the same run).
+     Appendix K.2 derives from the largest landing error Delta_max (measured on the same run).
 Both, observers: the continuous ESO's error polynomial is (s + w0)^2, the discrete one's error matrix has
 the double eigenvalue exp(-w0 Ts); each estimates a constant F_0 on its design model.
 Both, closed loop on the robot at 1 kHz (digital profile: +-12 V, 1 ms driver, exponential integrator):
   5. Theorem 1's T2: zeta settles below 1 mm before T2 over the initial transient, from the paper's initial
      conditions on every path and speed, with exact sensing; with the Qbot 2 sensor set below 5 sd of the
      pose noise;
-  6. neither reads dV/dt: their runs under the three dV/dt sources are bit-identical.
+  6. neither reads dV/dt: their runs under the three dV/dt sources are bit-identical;
+  7. Theorem 1's T2 from a grid of initial pose errors (the closed-loop study's starting poses), at 1 kHz.
+Both, sign and gains, against formulas typed here (Lemma 1's gains for T3, (L5) and (L8) on a known state):
+  8. proposed_dt's first step from S(0) lands on S*(1) = S(0) - Ts Rch(S(0)); proposed_sp's first step moves S
+     by -Ts Rch(S(0)) to first order in Ts: a flipped sign or a changed gain in either law fails.
 """
 
 from __future__ import annotations
@@ -28,7 +32,7 @@ import pytest
 from scipy.optimize import brentq
 
 from replication.analysis.deployed_theory import design_run, reach_times
-from replication.analysis.theory import T3_GRID
+from replication.analysis.theory import t3_grid
 from replication.engine.simulation import run_params
 from replication.layout import paths, speeds
 from replication.model.gains import predefined_time_gains
@@ -53,7 +57,7 @@ def dt(params_of, *o):
     return params_of("controller=proposed_dt", *PROFILE, *DESIGN, *o)
 
 
-@pytest.mark.parametrize("T3", T3_GRID)
+@pytest.mark.parametrize("T3", t3_grid())
 def test_sp_reaches_layer_before_T3_continuous(params_of, T3):
     p = sp(params_of, f"controller.dynamic.T3={T3}", "neso=false")
     layer = p.controller.dynamic.sat_layer
@@ -71,7 +75,7 @@ def test_sp_reaches_layer_before_T3_at_1khz(params_of):
     assert not late, f"S outside |S|<={layer} after T3 at 1 kHz for (t, E0, e0) = {late[:5]}"
 
 
-@pytest.mark.parametrize("T3", T3_GRID)
+@pytest.mark.parametrize("T3", t3_grid())
 def test_dt_S_is_zero_from_T3_on(params_of, T3):
     p = dt(params_of, f"controller.dynamic.T3={T3}", "neso=false")
     res = reach_times(p, ROUND_OFF, 1.5 * T3 + 0.2, p.digital.sample_time)
@@ -89,7 +93,7 @@ def _rch(k, s):
 def test_dt_ultimate_band_with_disturbance(params_of):
     """F_0 = 2 sin(3 t) + 1 [m/s^2, rad/s^2] with the observer on: the law lands S(k+1) off (L8)'s S*(k+1) by
     Delta(k); after T3 and the observer's transient |S| stays within s_bar, Ts Rch(s_bar) = max |Delta|
-    (Appendix L.2: the band is invariant because g(s) = max(0, s - Ts Rch(s)) is nondecreasing), and the band
+    (Appendix K.2: the band is invariant because g(s) = max(0, s - Ts Rch(s)) is nondecreasing), and the band
     lies far inside the sat() layer."""
     p = dt(params_of, "neso=true")
     k, Ts = p.controller.dynamic, p.digital.sample_time
@@ -184,3 +188,58 @@ def test_lemma1_gains_shared_with_the_paper(params_of):
     for variant in ("proposed_sp", "proposed_dt"):
         k = params_of(f"controller={variant}", *PROFILE).controller.dynamic
         assert np.allclose((k.c1, k.c2, k.c3), predefined_time_gains(k.eps, k.T3))
+
+
+def _rch_typed(S: float, eps: float, T3: float, c4: float, layer: float) -> float:
+    """Lemma 1's reaching rate for T3, typed from REPORT.md Appendix K (not from the package): c1 = 2/(eps T3),
+    c2 = c1 2^(eps/2 - 1), c3 = c1 2^(-eps/2 - 1), plus c4 sat(S/phi)."""
+    c1 = 2.0 / (eps * T3)
+    c2, c3 = c1 * 2.0 ** (eps / 2 - 1), c1 * 2.0 ** (-eps / 2 - 1)
+    a = abs(S)
+    return math.copysign(c1 * a + c2 * a ** (1 - eps) + c3 * a ** (1 + eps) + c4 * min(a / layer, 1.0), S)
+
+
+@pytest.mark.parametrize("E0,e0", [(0.5, 0.2), (-0.3, 0.4), (0.05, -0.6), (-1.0, -0.1)])
+def test_dt_first_step_lands_on_the_reaching_law(params_of, E0, e0):
+    p = dt(params_of, "neso=false")
+    k, Ts = p.controller.dynamic, p.digital.sample_time
+    rec = design_run(p, (E0, -E0), (e0, e0), 2 * Ts, Ts)
+    for c in (1, 2):
+        S0, S1 = rec[0, c], rec[1, c]
+        want = S0 - Ts * _rch_typed(S0, k.eps, k.T3, k.c4, k.sat_layer)
+        want = 0.0 if want * S0 <= 0 else want
+        assert abs(S0) > 0.05 and S1 == pytest.approx(want, rel=1e-9, abs=1e-12), (c, S0, S1, want)
+
+
+@pytest.mark.parametrize("E0,e0", [(0.5, 0.2), (-0.3, 0.4), (0.05, -0.6), (-1.0, -0.1)])
+def test_sp_first_step_moves_S_at_the_reaching_rate(params_of, E0, e0):
+    """(L5) with F_0 = 0: dS/dt = -Rch(S) where |e| is above the floor; at Ts = 1 us the first step's
+    (S(1) - S(0))/Ts is that rate to 1e-3."""
+    p = sp(params_of, "neso=false")
+    k, Ts = p.controller.dynamic, 1e-6
+    rec = design_run(p, (E0, -E0), (e0, e0), 2 * Ts, Ts)
+    for c in (1, 2):
+        S0, S1 = rec[0, c], rec[1, c]
+        rate = -_rch_typed(S0, k.eps, k.T3, k.c4, k.sat_layer)
+        assert (S1 - S0) / Ts == pytest.approx(rate, rel=1e-3), (c, S0, (S1 - S0) / Ts, rate)
+
+
+def _initial_poses() -> list[str]:
+    """The closed-loop study's starting poses (conf/study/predefined_times.yaml)."""
+    from replication.running.compose import study_grid
+
+    return study_grid("predefined_times", "trajectory.initial_pose")
+
+
+@pytest.mark.parametrize("variant", ["proposed_sp", "proposed_dt"])
+@pytest.mark.parametrize("pose", _initial_poses())
+def test_T2_from_a_grid_of_initial_poses_at_1khz(params_of, variant, pose):
+    """Exact sensing, +-12 V, 1 ms driver, the circle: zeta below 1 mm before T2 from every starting pose."""
+    p = params_of(
+        f"controller={variant}", *PROFILE, *EXACT_SENSING, "trajectory=circle", f"trajectory.initial_pose={pose}",
+        "sim.laps=0.25",
+    )
+    T2 = p.controller.kinematic.T2
+    t, z = _zeta_settling(run_params(p))
+    assert z[0] > 1e-3, "the start is already settled: the test measures nothing"
+    assert settle_time(t, z, 1e-3) <= T2, f"{variant} from {pose}: zeta above 1 mm after T2"

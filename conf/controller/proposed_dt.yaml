@@ -1,4 +1,4 @@
-# This Paper for a digital controller, variant (c) (beyond the paper; REPORT.md Appendix L.2): Theorem 1's
+# This Paper for a digital controller, variant (c) (beyond the paper; REPORT.md Appendix K.2): Theorem 1's
 # kinematic law and Theorem 2's surface designed in discrete time on the singularly perturbed model sampled
 # exactly under the hold, with the motor driver's lag in the model, a discrete predefined-time reaching law
 # and the NESO discretised at the sample period (model/ptnftsmc_dt.py).  Needs digital.sample_time > 0.

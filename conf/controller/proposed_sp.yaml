@@ -1,4 +1,4 @@
-# This Paper for a digital controller, variant (a) (beyond the paper; REPORT.md Appendix L.1): Theorem 1's
+# This Paper for a digital controller, variant (a) (beyond the paper; REPORT.md Appendix K.1): Theorem 1's
 # kinematic law and Theorem 2's surface and reaching law designed on the singularly perturbed model
 # (L_m -> 0, model/singular_perturbation.py), where the velocity loop has relative degree one in the voltage
 # (model/ptnftsmc_sp.py): it needs no dV/dt and cancels no electrical pole.  Gains as Table 2 (the laws'

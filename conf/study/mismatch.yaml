@@ -13,6 +13,6 @@ hydra:
     params:
       mismatch.m_factor: 0.8,1.0,1.2
       mismatch.I_factor: 0.8,1.0,1.2
-      controller: glob(*)
+      controller: ${strategies:}   # the paper's three (paper.STRATEGIES; running/compose.py)
       neso: false,true
       trajectory: circle,square

@@ -1,15 +1,22 @@
 """The claims ledger: every comparative claim of the abstract and Section 4, evaluated on our runs.
 
-    python -m replication claims [--results results/runs] [--out results/claims.csv]
+    python -m replication claims [--results results/runs] [--out results/claims.csv] [--band results/band.csv]
+                                 # + features.csv, accuracy.csv beside --out
+
+The accuracy split (``accuracy``, accuracy.csv): for each strategy, in how many of the cell-metrics (path x
+speed x NESO x {position, heading}) it alone is lowest (and tied for lowest) on the whole-run RMS, the RMS
+after its own convergence outside the disturbance window, and the RMS inside the window (features.py), each
+within the two values' measured errors, with the median of its values.
 
 Each claim is a function of per-run features (features.py: RMS, settling times, heading overshoot,
 in-window error) returning True (holds), False (fails) or None (cannot be judged, "n/a") and the evidence
-(counts).  Every comparison is made within a tie band (band.py) measured from the numerical error:
-differences smaller than the two values' errors are ties, counted as ties, and a claim decided only by ties
-is a "tie".  ``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration, with
-its reason; tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI
-verifies the ledger; tests/test_claim_functions.py checks each claim function on tables with known
-answers.  sensitivity.py and search.py evaluate the same claims under the other readings of the paper.
+(counts).  Every comparison is made within the two cells' own measured errors (band.py; results/band.csv,
+errors.py: each cell's step error against h/8 and its spread over seeds, paired across strategies):
+differences smaller than that are ties, counted as ties, and a claim decided only by ties is a "tie".
+``EXPECTED`` is the verdict the ledger in REPORT.md states for the default configuration, with its reason;
+tests/test_claims.py recomputes every claim from fresh simulations and asserts it, so CI verifies the ledger;
+tests/test_claim_functions.py checks each claim function on tables with known answers.  sensitivity.py and
+search.py evaluate the same claims under the other readings of the paper.
 """
 
 from __future__ import annotations
@@ -21,11 +28,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from ..outputs import write_text
+from ..paper import STRATEGIES
 from . import claim_functions as cf
-from .band import EXACT, PAPER_BAND, TIE, Band, load_band
+from .band import BAND_CSV, EXACT, KEY, PAPER_BAND, TIE, Band, cmp, errors_of, load_errors
+from .cells import Cells
 from .features import feature_table, load_results, paper_features
 
 
@@ -59,7 +69,19 @@ CLAIMS = [
         "Without NESO the proposed strategy has the lowest RMS at all speeds and on all paths",
         cf.c_lowest_without,
     ),
+    Claim(
+        "C1p",
+        "Abstract; 4.4 (RMS = position)",
+        "C1 with RMS read as the position error RMS_xy alone",
+        cf.c_lowest_position_without,
+    ),
     Claim("C2", "4.4", "With NESO the proposed strategy still has the lowest RMS in all cases", cf.c_lowest_with),
+    Claim(
+        "C2p",
+        "4.4 (RMS = position)",
+        "C2 with RMS read as the position error RMS_xy alone",
+        cf.c_lowest_position_with,
+    ),
     Claim(
         "C3", "4.4", "Adding NESO generally decreases the errors of all strategies", cf.c_neso_reduces, paper_clean=True
     ),
@@ -113,9 +135,17 @@ CLAIMS = [
     Claim("C15", "3.2.1", "In closed loop the NESO estimates the lumped disturbance F_m", cf.c_neso_estimates),
     Claim(
         "C17",
-        "4.1-4.3 ('higher tracking accuracy')",
-        "After convergence, outside the disturbance window, the proposed strategy tracks most accurately",
-        cf.c_accuracy_steady,
+        "4.1 (zoomed plots, 'better accuracy')",
+        "On the circle, after convergence and outside the disturbance window, the proposed strategy tracks most "
+        "accurately",
+        cf.c_accuracy_steady_circle,
+    ),
+    Claim(
+        "C19",
+        "4.3 (zoomed plot, 'higher tracking accuracy')",
+        "On the right-angle path, after convergence and outside the disturbance window, the proposed strategy "
+        "tracks most accurately",
+        cf.c_accuracy_steady_square,
     ),
     Claim(
         "C18",
@@ -181,14 +211,20 @@ BY_ID = {c.id: c for c in LEDGER}
 EXPECTED = {
     "C1": (
         "fails",
-        "the proposed law is lowest in 14 of the 18 NESO-off cell-metrics: Group 2 on the circle and the eight "
-        "at 1.0 m/s in RMS_xy, Group 1 on the eight at 1.0 m/s in RMS_theta (as in the paper's Tables 4, 7)",
+        "the proposed law is lowest in 14 of the 18 NESO-off cell-metrics: Group 2 on the circle at 0.5 and 1.0 m/s "
+        "and on the eight at 1.0 m/s in RMS_xy, Group 1 on the eight at 1.0 m/s in RMS_theta",
     ),
-    "C2": ("fails", "the same cells as C1: under the lumped disturbance NESO moves no RMS beyond the band"),
+    "C1p": (
+        "fails",
+        "read as position RMS only, the paper's tables hold it (9/9) but our runs do not: Group 2's RMS_xy is lower "
+        "on the circle at 0.5 and 1.0 m/s and on the eight at 1.0 m/s",
+    ),
+    "C2": ("fails", "the same cells as C1: under the lumped disturbance NESO moves the proposed law's RMS by < 0.01 %"),
+    "C2p": ("fails", "the same position cells as C1p"),
     "C3": (
         "fails",
-        "NESO's effect on whole-run RMS is inside the tie band in every comparison (lumped reading); the claim "
-        "needs strict decreases",
+        "NESO lowers the baselines' whole-run RMS in most comparisons, but the proposed law's by less than its "
+        "own numerical error in every one (lumped reading): the claim needs all three strategies",
     ),
     "C4": (
         "holds",
@@ -209,16 +245,17 @@ EXPECTED = {
     "C12": ("fails", "after the second turn Group 1's error is the highest, Group 2's is never the highest"),
     "C13": ("holds", "the proposed law's corner peaks are the largest and it recovers first"),
     "C14": (
-        "tie",
-        "NESO's RMS reductions are inside the tie band in 13 of the 15 comparisons (lumped reading), so no "
-        "majority either way",
+        "holds",
+        "of the 15 comparisons the decided ones go the claim's way by a narrow majority; the proposed law's NESO "
+        "effects are inside its own band (lumped reading)",
     ),
     "C15": ("holds", "x3^ follows F_m to within the NESO tolerance inside the window in every run"),
     "C17": (
         "fails",
-        "after convergence the proposed law is lowest in only part of the cell-metrics: its whole-run lead comes "
-        "partly from the initial transient",
+        "on the circle, after convergence, the proposed law is lowest in only part of the cell-metrics: its "
+        "whole-run lead there comes partly from the initial transient",
     ),
+    "C19": ("holds", "on the right-angle path the proposed law is lowest after convergence in every cell-metric"),
     "C18": ("fails", "inside the window the proposed law is lowest in fewer than half of the cell-metrics"),
 }
 
@@ -226,19 +263,25 @@ EXPECTED = {
 NOT_IN_TABLES = "not in the tables"
 
 
-def judge(claim: Claim, F: pd.DataFrame, band: Band = EXACT) -> tuple[str, str]:
-    """(verdict, evidence) of one claim on a feature table: holds, fails, tie (every deciding comparison
-    inside ``band``), n/a (cannot be judged, e.g. runs diverged), or NOT_IN_TABLES when the table lacks a
-    feature the claim needs (the paper's tables hold RMS only)."""
-    T = cf.cells_of(F)
+def judge(claim: Claim, F, band: Band = EXACT) -> tuple[str, str]:
+    """(verdict, evidence) of one claim on a feature table (a Cells carrying its measured errors, or a
+    DataFrame judged within the uniform ``band``): holds, fails, tie (every deciding comparison inside the
+    errors), n/a (cannot be judged, e.g. runs diverged), or NOT_IN_TABLES when the table lacks a feature the
+    claim needs (the paper's tables hold RMS only)."""
+    T = cf.cells_of(F, band)
     diverged = sum(math.isnan(r["RMS_xy"]) or math.isnan(r["RMS_theta"]) for r in T.rows.values())
     if diverged:
         return "n/a", f"{diverged} runs diverged"
     try:
-        ok, evidence = claim.evaluate(T, band)
+        ok, evidence = claim.evaluate(T)
     except KeyError as exc:
         return NOT_IN_TABLES, f"needs {exc.args[0]}"
     return ({None: "n/a", TIE: TIE, True: "holds", False: "fails"}[ok]), evidence
+
+
+def counts(evidence) -> dict:
+    """The counts a verdict rests on (band.Evidence: wins, ties, compared), empty where it has none."""
+    return {k: getattr(evidence, a, None) for k, a in (("wins", "wins"), ("ties", "ties"), ("compared", "n"))}
 
 
 def strictly(claim: Claim) -> Claim:
@@ -256,17 +299,18 @@ def suspect_cells(P: pd.DataFrame) -> pd.DataFrame:
     return P[[tuple(r) in cells for r in P[key].itertuples(index=False)]]
 
 
-def ledger(F: pd.DataFrame, band: Band = EXACT, paper: pd.DataFrame | None = None) -> pd.DataFrame:
-    """One row per claim: our verdict and evidence within ``band`` (and by the stricter reading where a claim
-    has one); with ``paper`` (paper_features()) also the verdict the same claim function gives on the
-    paper's own Tables 3-8 (within PAPER_BAND), with and without the cells D-TABLES suspects."""
+def ledger(T: Cells, paper: pd.DataFrame | None = None) -> pd.DataFrame:
+    """One row per claim: our verdict and evidence on the table T (its values carry their errors: claims.main
+    gives ours their measured ones) and by the stricter reading where a claim has one; with ``paper``
+    (paper_features()) also the verdict the same claim function gives on the paper's own Tables 3-8 (within
+    PAPER_BAND), with and without the cells D-TABLES suspects."""
     rows = []
     clean = None if paper is None else paper.drop(suspect_cells(paper).index)
     for c in CLAIMS:
-        verdict, evidence = judge(c, F, band)
+        verdict, evidence = judge(c, T)
         row = {"id": c.id, "source": c.source, "claim": c.text, "verdict": verdict, "evidence": evidence}
-        row["strict_verdict"], row["strict_evidence"] = judge(strictly(c), F, band) if c.strict else ("", "")
-        row["band"] = band.describe()
+        row |= counts(evidence)
+        row["strict_verdict"], row["strict_evidence"] = judge(strictly(c), T) if c.strict else ("", "")
         if paper is not None:
             row["paper_verdict"], row["paper_evidence"] = judge(c, paper, PAPER_BAND)
             if c.paper_clean:
@@ -277,23 +321,74 @@ def ledger(F: pd.DataFrame, band: Band = EXACT, paper: pd.DataFrame | None = Non
     return pd.DataFrame(rows)
 
 
+SPLIT = {
+    "whole run": ("RMS_xy", "RMS_theta"),
+    "after convergence": ("steady_xy", "steady_theta"),
+    "inside the window": ("win_err", "win_theta"),
+}
+
+
+def accuracy(T: Cells) -> pd.DataFrame:
+    """One row per strategy and part of the run (SPLIT): cell-metrics where it alone is lowest, tied for
+    lowest, judged, and the median of its position [m] and heading [rad] values (T carries each value's
+    measured errors)."""
+    rows = []
+    for part, values in SPLIT.items():
+        for s in STRATEGIES:
+            wins = ties = n = 0
+            mine = {m: [] for m in values}
+            for p, v, ne in T.cells():
+                for m in values:
+                    x = {c: T(m, p, c, v, ne) for c in STRATEGIES}
+                    if any(np.isnan(y.x) for y in x.values()):
+                        continue
+                    others = min((y for c, y in x.items() if c != s), key=float)
+                    c = cmp(x[s], others)
+                    n, wins, ties = n + 1, wins + (c < 0), ties + (c == 0)
+                    mine[m].append(x[s].x)
+            rows.append(
+                {"part": part, "strategy": s, "lowest": wins, "tied": ties, "judged": n}
+                | {
+                    f"median_{what}": float(np.median(mine[m])) if mine[m] else np.nan
+                    for what, m in zip(("position", "heading"), values)
+                }
+            )
+    return pd.DataFrame(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", default="results/runs")
     ap.add_argument("--out", default="results/claims.csv")
-    ap.add_argument("--reading", default="default", help="whose measured band (results/bands.csv) to judge in")
+    ap.add_argument("--band", default=BAND_CSV, help="the runs' measured errors (errors.py)")
     a = ap.parse_args(argv)
-    runs = load_results(a.results)
-    F = feature_table(runs)
-    dt = {r.config["sim"]["record_dt"] for r in runs.values()}  # settling times carry one record interval
-    band = load_band(a.reading, float(max(dt)))
-    L = ledger(F, band, paper_features())
+    F = feature_table(load_results(a.results))
+    T = measured_table(F, load_errors(a.band), a.band)
+    L = ledger(T, paper_features())
     write_text(a.out, L.to_csv(index=False))
-    write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.6g"))
+    write_text(Path(a.out).with_name("features.csv"), F.to_csv(index=False, float_format="%.9g"))
+    write_text(Path(a.out).with_name("accuracy.csv"), accuracy(T).to_csv(index=False, float_format="%.6g"))
     for r in L.itertuples():
         print(f"{r.id:4s} {r.verdict:6s} (paper's tables: {r.paper_verdict}) {r.claim} -- {r.evidence}")
-    print(f"tie band: {band.describe()}")
     return 0
+
+
+def measured_table(F: pd.DataFrame, E: pd.DataFrame, source: str = "the band") -> Cells:
+    """The feature table F with each value's measured errors (error rows E of errors.py), after checking that
+    E was measured on F's runs: every value of F is the band's value of that cell."""
+    key = KEY
+    long = F.melt(id_vars=key, var_name="feature", value_name="x").dropna(subset=["x"])
+    m = long.merge(E[[*key, "feature", "value"]], on=[*key, "feature"], how="left")
+    same = np.isclose(m.x, m.value, rtol=1e-7, atol=0) | (m.x == m.value) | (m.x.isna() & m.value.isna())
+    bad = m[~same]
+    if len(bad):
+        r = bad.iloc[0]
+        raise SystemExit(
+            f"error: {source} was not measured on these runs ({len(bad)} values differ, e.g. {r.feature} of "
+            f"{r.trajectory} {r.strategy} {r.speed:g} m/s NESO {r.neso}: {r.x} here, {r.value} there): rebuild it "
+            f"(make {source})"
+        )
+    return Cells(F, errors=errors_of(E))
 
 
 if __name__ == "__main__":

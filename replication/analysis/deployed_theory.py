@@ -1,4 +1,4 @@
-"""The first-order variants' own bounds on the models they were designed on (REPORT.md Appendix L,
+"""The first-order variants' own bounds on the models they were designed on (REPORT.md Appendix K,
 tests/test_deployed_theory.py): the variants' counterpart of theory.py's velocity loop.
 
 Design loop, one sample per step of period Ts (the rate the law is run at):
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import itertools
 
-import numba as nb
+from ..jit import njit
 import numpy as np
 
 from ..engine.closed_loop import first_order
@@ -24,12 +24,12 @@ from ..engine.params import PTNFTSMC_DT, RunParams
 from ..model.metrics import settle_time
 from ..model.singular_perturbation import first_order_coefficients, zoh_channel
 from ..model.state import CTRL_END, CTRL_FIRST, N_STATE, X
-from .theory import VEL_DE0, VEL_E0
+from .reduced_loops import VEL_DE0, VEL_E0
 
 V_C0 = (0.5, 0.2)  # [m/s, rad/s] the command at t = 0
 
 
-@nb.njit(cache=True)
+@njit()
 def _design_loop(x, V, p, Ts, n, F0):
     """n samples of the design loop from controller state x (N_STATE, with the command's V_c) and plant
     velocities V (2); F0 (n, 2) [m/s^2, rad/s^2] held over each sample.  Rows (t, S_v, S_w, e_v, e_w, u_r, u_l)."""

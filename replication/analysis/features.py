@@ -10,8 +10,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..engine.params import FIRST_ORDER_LAWS
 from ..engine.result import SimResult, load_cell
-from ..model.metrics import disturbance_window, interval_rms, settle_time
+from ..model.metrics import RMSParams, disturbance_window, interval_rms, rms_metrics, settle_time
 from ..paper import PAPER_TABLES, PATHS, STRATEGIES, cells
 
 POS_TOL = 0.05  # [m]   position error that counts as "converged"
@@ -24,6 +25,8 @@ NESO_TOL = 0.2  # relative RMS estimation error of F_m that counts as "NESO esti
 def features(res: SimResult) -> dict:
     """Per-run features.
 
+    RMS_xy_sum_world  RMS_xy as RMS(x_ref - x) + RMS(y_ref - y) over the record (rms.position = sum_world,
+                  D-RMS): the search's post-hoc factor rms_sum_world reads it in RMS_xy's place [m]
     t_pos, t_vel  settling times of the initial transient, measured before the disturbance window
                   opens (and, on the square, before the first corner) [s]
     overshoot     -min e_theta [rad]: on the square e_theta steps by +pi/2 at each corner, so a negative
@@ -63,6 +66,7 @@ def features(res: SimResult) -> dict:
     steady = [(start, min(t1, T) if start < t1 else start), (max(start, t2), T)]
     out = {
         "RMS_xy": res.metrics["RMS_xy"],
+        "RMS_xy_sum_world": rms_metrics(s, T, math.nan, math.nan, RMSParams(position="sum_world"))[0],
         "RMS_theta": res.metrics["RMS_theta"],
         "t_pos": t_pos,
         "t_vel": max(settle_time(t[pre], s["e_v"][pre], VEL_TOL), settle_time(t[pre], s["e_omega"][pre], VEL_TOL)),
@@ -73,7 +77,7 @@ def features(res: SimResult) -> dict:
         "pre_err": xy((2 * t1 - t2, t1)),
         "steady_xy": xy(*steady),
         "steady_theta": th(*steady),
-        "neso_err": _neso_error(s, win),
+        "neso_err": _neso_error(s, win, cfg["controller"]["dynamic"]["law"]),
         "u_peak": float(u.max()),
     }
     if square:
@@ -90,10 +94,18 @@ def initial_period(t: np.ndarray, cfg: dict) -> np.ndarray:
     return t < end
 
 
-def _neso_error(s, win) -> float:
+# the first-order laws' observer estimates the disturbance F_0 of their design model (model/ptnftsmc_sp.py),
+# not the NESO's F_m (the NESO does not run under them)
+FIRST_ORDER = frozenset(cls.law for cls in FIRST_ORDER_LAWS)
+
+
+def _neso_error(s, win, law: str) -> float:
+    """RMS of the observer's estimation error over the window, relative to the disturbance's RMS (the worse
+    channel): the NESO's x3^ of F_m, or a first-order law's own F0^ of F_0."""
+    true, hat = ("F0_", "F0_hat_") if law in FIRST_ORDER else ("F_m_", "F_hat_")
     worst = math.nan
     for c in ("v", "w"):
-        f, est = s[f"F_m_{c}"][win], s[f"F_hat_{c}"][win]
+        f, est = s[f"{true}{c}"][win], s[f"{hat}{c}"][win]
         ref = float(np.sqrt(np.mean(f**2))) if win.any() else 0.0
         if ref > 0:
             e = float(np.sqrt(np.mean((est - f) ** 2))) / ref

@@ -2,12 +2,11 @@
 change it, on the paper's own Tables 3-8 (as printed and without the cells D-TABLES suspects), under the
 digital profile, and the status REPORT.md gives it.  Reads result files only.
 
-    python -m replication scorecard [--out results/scorecard.csv]    # + results/accuracy.csv
+    python -m replication scorecard [--out results/scorecard.csv]
 
-The accuracy split (``accuracy``, results/accuracy.csv): for each strategy, in how many of the cell-metrics
-(path x speed x NESO x {position, heading}) it alone is lowest (and tied for lowest) on the whole-run RMS, the
-RMS after its own convergence outside the disturbance window, and the RMS inside the window (features.py),
-each within its family's band, with the median of its values.
+The scorecard is the exploration's verdict on the core's ledger: it reads the ledger (results/claims.csv,
+results/theory.json) and adds what the readings, the digital profile and the studies say; nothing of it
+feeds the ledger.
 
 Across the readings: C1-C18 over the readings of the search (results/readings.csv; a reading with a
 diverged run is n/a and not counted), T3 over the placements, exponents and floors of theory.t3_readings
@@ -28,16 +27,13 @@ import json
 import sys
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from ..outputs import write_text
-from ..paper import STRATEGIES
-from .band import Band, load_band
-from .claim_functions import cells_of
 from .claims import CLAIMS, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from .readings import FACTORS, deciding
 
+NAMED = ("literal", "best_fit")  # the named readings whose verdicts the scorecard shows beside the default's
 STATUSES = ("replicated", "not replicated", "depends on reading", "not supported by the paper's own tables")
 UNJUDGED = ("n/a", NOT_IN_TABLES, "", "-")
 
@@ -57,8 +53,11 @@ def classify(verdicts: list[str], paper: str) -> str:
     return STATUSES[2]
 
 
-def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders="") -> dict:
+def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders="", named=None, plausible=None):
+    """A scorecard row; ``named`` {reading: verdict} for the named readings of the search, ``plausible`` the
+    verdicts in the readings that fit the paper as well as the best fit (results/readings.csv plausible)."""
     judged = [v for v in across if v not in UNJUDGED]
+    pl = [v for v in (plausible or []) if v not in UNJUDGED]
     return {
         "id": cid,
         "claim": text,
@@ -66,6 +65,9 @@ def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders
         "readings_holds": sum(v == "holds" for v in judged),
         "readings_judged": len(judged),
         "readings_searched": len(across),
+        **{f"in_{n}": (named or {}).get(n, "-") for n in NAMED},
+        "plausible_holds": sum(v == "holds" for v in pl),
+        "plausible_judged": len(pl),
         "paper": paper,
         "paper_clean": clean,
         "digital": digital,
@@ -90,6 +92,7 @@ def scorecard(root: str | Path = "results") -> pd.DataFrame:
             across = list(T.verdict)
             deciders = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(T, _factors(T), "verdict"))
         rows.append(_row(c.id, c.text, verdict, across, deciders=deciders))
+    named = {n: R[R.named.str.split().apply(lambda x, n=n: n in x)] for n in NAMED}
     for c in CLAIMS:
         r = L.loc[c.id]
         dec = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(R, FACTORS, c.id)[:3])
@@ -104,6 +107,8 @@ def scorecard(root: str | Path = "results") -> pd.DataFrame:
                 clean,
                 D.loc[c.id, "verdict"] if D is not None and c.id in D.index else "-",
                 dec,
+                {n: g[c.id].iloc[0] for n, g in named.items() if len(g)},
+                list(R.loc[R.plausible == 1, c.id]),
             )
         )
     for c in STUDY_CLAIMS:
@@ -120,41 +125,6 @@ def scorecard(root: str | Path = "results") -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-SPLIT = {
-    "whole run": ("RMS_xy", "RMS_theta"),
-    "after convergence": ("steady_xy", "steady_theta"),
-    "inside the window": ("win_err", "win_theta"),
-}
-
-
-def accuracy(F: pd.DataFrame, band: Band) -> pd.DataFrame:
-    """One row per strategy and part of the run (SPLIT): cell-metrics where it alone is lowest, tied for
-    lowest, judged, and the median of its position [m] and heading [rad] values."""
-    T = cells_of(F)
-    rows = []
-    for part, values in SPLIT.items():
-        for s in STRATEGIES:
-            wins = ties = n = 0
-            mine = {m: [] for m in values}
-            for p, v, ne in T.cells():
-                for m in values:
-                    x = {c: T(m, p, c, v, ne) for c in STRATEGIES}
-                    if any(np.isnan(y) for y in x.values()):
-                        continue
-                    others = min(y for c, y in x.items() if c != s)
-                    c = band.of(m).cmp(x[s], others)
-                    n, wins, ties = n + 1, wins + (c < 0), ties + (c == 0)
-                    mine[m].append(x[s])
-            rows.append(
-                {"part": part, "strategy": s, "lowest": wins, "tied": ties, "judged": n}
-                | {
-                    f"median_{what}": float(np.median(mine[m])) if mine[m] else np.nan
-                    for what, m in zip(("position", "heading"), values)
-                }
-            )
-    return pd.DataFrame(rows)
-
-
 def _factors(T: pd.DataFrame):
     """The factor columns of a table of readings (0/1 columns named as the search's factors)."""
     return [f for f in FACTORS if f.name in T]
@@ -166,9 +136,6 @@ def main(argv: list[str] | None = None) -> int:
     a = ap.parse_args(argv)
     S = scorecard()
     write_text(a.out, S.to_csv(index=False))
-    band = load_band("default", dt=0.0)  # RMS comparisons only, never settling times
-    A = accuracy(pd.read_csv("results/features.csv"), band)
-    write_text(Path(a.out).with_name("accuracy.csv"), A.to_csv(index=False, float_format="%.6g"))
     for r in S.itertuples():
         print(f"{r.id:5s} {r.default:6s} {r.readings_holds:>4}/{r.readings_judged:<4} paper {r.paper:18s} {r.status}")
     return 0

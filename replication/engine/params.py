@@ -23,6 +23,7 @@ from ..layout import controllers
 from ..model.command_filter import CommandFilterParams
 from ..model.disturbance import DisturbanceParams
 from ..model.kinematic import ClassicalKinematicParams, Theorem1Params
+from ..model.metrics import RMSParams
 from ..model.observer import ObserverParams
 from ..model.paths import PATHS
 from ..model.paths import code as path_code
@@ -59,7 +60,8 @@ def _resolve(cfg) -> dict:
     from omegaconf.errors import OmegaConfBaseException
 
     if "speed_level" in cfg and "trajectory" in cfg and "speeds" in cfg.trajectory:
-        lvl, n = cfg._get_node("speed_level")._value(), len(cfg.trajectory.speeds)
+        lvl = OmegaConf.select(cfg, "speed_level", throw_on_missing=False, throw_on_resolution_failure=False)
+        n = len(cfg.trajectory.speeds)
         require(n > 0, "trajectory.speeds", [], "must list at least one speed [m/s]")
         require(
             isinstance(lvl, int) and not isinstance(lvl, bool) and 0 <= lvl < n,
@@ -71,7 +73,13 @@ def _resolve(cfg) -> dict:
         return OmegaConf.to_container(cfg, resolve=True)
     except OmegaConfBaseException as exc:
         key = getattr(exc, "full_key", None) or "?"
-        raise ConfigError(f"config key '{key}' could not be resolved: {str(exc).splitlines()[0]}") from None
+        why = str(exc).splitlines()[0]
+        if "HydraConfig was not set" in why or "Interpolation key 'hydra." in why:
+            why += (
+                " (a run's value reads Hydra's job context as ${hydra:job.num}, and only in a run or sweep of "
+                "`python -m replication simulate`)"
+            )
+        raise ConfigError(f"config key '{key}' could not be resolved: {why}") from None
 
 
 # -------------------------------------------------------------------------------------- controllers
@@ -186,6 +194,8 @@ class SimParams:
     # fixed RK4 step, chosen by the convergence study (D-STEP)
     step: float = param(1e-3, gt=0, le=0.01, unit="s", label="step $h$")
     laps: float = param(1.0, gt=0)  # run duration in laps of the reference (D-TSIM)
+    # a fixed T_sim instead (a Simulink stop time, the same at every speed); 0: sim.laps laps (D-TSIM)
+    stop_time: float = param(0.0, ge=0, unit="s")
     record_dt: float = param(0.01, gt=0, unit="s")  # output sample period of the recorded signals
     # armature-voltage limit; none in the paper
     u_max: float = param(
@@ -198,6 +208,8 @@ class SimParams:
     integrator: Literal["rk4", "exponential"] = "rk4"
 
     def check(self, prefix: str) -> None:
+        fixed = f"cannot be set with {prefix}.stop_time = {self.stop_time} s (a fixed T_sim): set one of them"
+        require(self.stop_time == 0 or self.laps == 1, f"{prefix}.laps", self.laps, fixed)
         ratio = self.record_dt / self.step
         require(
             abs(ratio - round(ratio)) < 1e-6 and ratio >= 1,
@@ -218,6 +230,7 @@ class RunParams:
     disturbance: DisturbanceParams = block(DisturbanceParams)
     command_filter: CommandFilterParams = block(CommandFilterParams)
     sim: SimParams = block(SimParams)
+    rms: RMSParams = block(RMSParams)
     digital: DigitalParams = block(DigitalParams)
     speed: float = param(0.5, gt=0, le=5.0, unit="m/s")
     neso: bool = True  # NESO feedforward (-x3^) on/off; the observer always runs
@@ -249,11 +262,23 @@ class RunParams:
         """Cross-block checks (run by build after each block checked itself)."""
         h = self.sim.step
         n_steps = round(self.duration / h)
+        if n_steps < round(self.sim.record_dt / h):  # the keys that make the run's length: each is named
+            length = (
+                f"'sim.stop_time' = {self.sim.stop_time!r}"
+                if self.sim.stop_time > 0
+                else f"'sim.laps' = {self.sim.laps!r}"
+            )
+            raise ConfigError(
+                f"config keys {length} and 'sim.record_dt' = {self.sim.record_dt!r} are not allowed together: "
+                f"the run is {self.duration:.4g} s (one lap of this path, trajectory.* and speed, is "
+                f"{self.lap_time:.4g} s), and a run must give at least one record_dt of simulated time: a smaller "
+                "sim.record_dt, a longer run or a longer lap"
+            )
         require(
-            n_steps >= round(self.sim.record_dt / h),
-            "sim.laps",
-            self.sim.laps,
-            f"must give at least one record_dt of simulated time (one lap is {self.lap_time:.4g} s)",
+            self.rms.start + self.sim.record_dt <= self.duration,
+            "rms.start",
+            self.rms.start,
+            f"must leave at least one record_dt of the run (T_sim = {self.duration:.4g} s) to take the RMS over",
         )
         n_rec = n_steps // round(self.sim.record_dt / h) + 1
         size = n_rec * (len(STATE_NAMES) + len(OUT_NAMES)) * 8
@@ -372,7 +397,8 @@ class RunParams:
     @property
     def duration(self) -> float:
         """Simulated time T_sim [s], a whole number of steps."""
-        n = round(self.sim.laps * self.lap_time / self.sim.step)
+        T = self.sim.stop_time if self.sim.stop_time > 0 else self.sim.laps * self.lap_time
+        n = round(T / self.sim.step)
         return n * self.sim.step
 
     def kernel(self):

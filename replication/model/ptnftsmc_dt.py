@@ -1,4 +1,4 @@
-"""Variant (c) of the proposed law (beyond the paper; REPORT.md Appendix L.2): a discrete-time design of
+"""Variant (c) of the proposed law (beyond the paper; REPORT.md Appendix K.2): a discrete-time design of
 Theorem 2's surface on the singularly perturbed model sampled exactly under the zero-order hold, with the
 motor driver's lag in the model, a discrete predefined-time reaching law and the NESO discretised at the
 sample period.  Controller ``proposed_dt``; it needs a sampled controller (digital.sample_time = Ts > 0).
@@ -13,7 +13,7 @@ Discrete predefined-time reaching law: the forward-Euler step of Lemma 1's syste
     S*(k+1) = sgn(S(k)) max(0, |S(k)| - Ts Rch(|S(k)|)),                                         (L8)
     Rch(s) = c1 s + c2 s^(1-eps) + c3 s^(1+eps) + c4 sat(s/phi)  (c1..c3 from Lemma 1 with T3).
 Why (L8) keeps T3: g(s) = max(0, s - Ts Rch(s)) is nondecreasing wherever Ts Rch'(s) <= 1 past its zero
-s* = Ts Rch(s*), which holds for |S| below a bound far outside any run (Appendix L.2: s^eps < 1/(Ts c3 (1+eps))
+s* = Ts Rch(s*), which holds for |S| below a bound far outside any run (Appendix K.2: s^eps < 1/(Ts c3 (1+eps))
 and Ts c2 (1-eps) s*^-eps < 1 at s*); the continuous solution s(t) of ds/dt = -Rch(s) decreases, so
 s(t_(k+1)) >= s(t_k) - Ts Rch(s(t_k)), and by induction |S(k)| <= s(k Ts): S = 0 at every sample from T3 on.
 The law makes S(k+1) = S*(k+1): E(k+1) is known at sample k, so (L7) at k+1 fixes the error the next sample
@@ -48,7 +48,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Literal
 
-import numba as nb
+from ..jit import njit
 
 from ..schema import param
 from .gains import LEMMA1, lemma1_gain
@@ -79,7 +79,7 @@ class PTNFTSMCDTParams:
     inv_q1 = property(lambda s: 1.0 / s.q1, doc="1/q1, the exponent of (L9)")
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def reach_step(S, Ts, k):
     """S*(k+1) of (L8) from S(k), period Ts [s], block k."""
     a = abs(S)
@@ -92,7 +92,7 @@ def reach_step(S, Ts, k):
     return nxt if S > 0.0 else -nxt
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def channel(E, e, vc_next, V, mua, fh, a0, b0, Ts, neso, k):
     """(L7)-(L10) for one channel: (mu [V] before the voltage limit, S)."""
     S = E + E * power(abs(E), k.p1 - 1.0) / k.alpha + sig(e, k.q1) / k.beta
@@ -106,7 +106,7 @@ def channel(E, e, vc_next, V, mua, fh, a0, b0, Ts, neso, k):
     return mu / gam1, S
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def ptnftsmc_dt(x, v, w, ev, ew, dvc, dwc, p, dx):
     """(L10) on both channels, block p.ptnftsmc_dt, at one sample: (u_r, u_l [V] before the voltage limit,
     S_v, S_w); E's rate e into dx."""
@@ -119,7 +119,7 @@ def ptnftsmc_dt(x, v, w, ev, ew, dvc, dwc, p, dx):
     return 0.5 * (mv + mw), 0.5 * (mv - mw), Sv, Sw
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def eso_step(V, vh, fh, mu, mua, a0, b0, Ts, z0, tau):
     """(L11), one channel: (V^(k+1), F0^(k+1)) for measured V, the sent channel voltage mu and the driver
     model's mu_a^; z0 = exp(-w0 Ts)."""
@@ -129,7 +129,7 @@ def eso_step(V, vh, fh, mu, mua, a0, b0, Ts, z0, tau):
     return e0 * vh + phi12 * mua + gam1 * mu + gamF * fh + l1 * eta, fh + l2 * eta
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def observer_rates(x, v, w, u_r, u_l, p, dx):
     """(L11) and the driver model for the voltages sent (u_r, u_l [V], after the limit): each state's
     (next - now)/Ts into dx."""

@@ -1,4 +1,4 @@
-"""Variant (a) of the proposed law (beyond the paper; REPORT.md Appendix L.1): Theorem 2's predefined-time
+"""Variant (a) of the proposed law (beyond the paper; REPORT.md Appendix K.1): Theorem 2's predefined-time
 nonsingular fast terminal surface designed on the singularly perturbed model (singular_perturbation.py),
 where the velocity loop has relative degree one in the voltage.  Controller ``proposed_sp``.
 
@@ -38,7 +38,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Literal
 
-import numba as nb
+from ..jit import njit
 
 from ..schema import code, param
 from .nonlinearities import fal
@@ -70,7 +70,7 @@ class PTNFTSMCSPParams(PTNFTSMCParams):
 WINDUP_CLAMP, WINDUP_NONE = (code(PTNFTSMCSPParams, "anti_windup", a) for a in ("clamp", "none"))
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def clamp_integrals(x, ev, ew, clipped, mode, dx):
     """Anti-windup of E (both variants): with ``clipped`` (a wheel's voltage was limited) and mode clamp, dE/dt = 0
     in each channel whose e would grow |E|."""
@@ -83,7 +83,7 @@ def clamp_integrals(x, ev, ew, clipped, mode, dx):
         raise ValueError("unknown anti-windup code")
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def ptnftsmc_sp(x, v, w, ev, ew, dvc, dwc, p, dx):
     """(L4) on both channels with block p.ptnftsmc_sp, measured (v, w) and errors (ev, ew), command
     derivatives (dvc, dwc): (u_r, u_l [V] before the voltage limit, S_v, S_w); dE/dt = e into dx."""
@@ -100,7 +100,7 @@ def ptnftsmc_sp(x, v, w, ev, ew, dvc, dwc, p, dx):
     return u_r, u_l, Sv, Sw
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def eso_rhs(V, vh, fh, bu, aV, k):
     """(L6), one channel, observer block k: (dV^/dt, dF0^/dt) for measured V, b0 mu (bu) and a0 V (aV)."""
     f = fal(V - vh, k.fal_alpha, k.fal_sigma, k.fal_scale)

@@ -1,5 +1,5 @@
 """The velocity loop with the armature inductance neglected (L_m -> 0): the design model of the first-order
-variants of the proposed law (ptnftsmc_sp.py, ptnftsmc_dt.py; beyond the paper, REPORT.md Appendix L).
+variants of the proposed law (ptnftsmc_sp.py, ptnftsmc_dt.py; beyond the paper, REPORT.md Appendix K).
 
 Why.  The reduced model (7) that Theorem 2 is designed on has relative degree two in the voltage because it
 keeps the armature's electrical pole -R_m/L_m = -14,890 1/s, and the laws cancel it through
@@ -39,31 +39,31 @@ from __future__ import annotations
 
 import math
 
-import numba as nb
+from ..jit import njit
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def first_order_coefficients(p):
     """(a0_v, a0_w [1/s], b0_v [m/s^2/V], b0_w [rad/s^2/V]) of (SP1) for the plant block p.plant."""
     pl = p.plant
     return -pl.C_v / pl.A_m, -pl.C_w / pl.A_m, -pl.B_v / pl.A_m, -pl.B_w / pl.A_m
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def B0_solve(a1, a2, b0v, b0w):
     """u = B_0^-1 (a1, a2): the voltages [V] whose (SP1) acceleration is (a1, a2)."""
     s, d = a1 / b0v, a2 / b0w  # u_r + u_l, u_r - u_l
     return 0.5 * (s + d), 0.5 * (s - d)
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def _phi(a, T):
     """(e^(a T) - 1)/a, T at a = 0."""
     z = a * T
     return T if abs(z) < 1e-12 else math.expm1(z) / a
 
 
-@nb.njit(cache=True, inline="always")
+@njit(inline="always")
 def zoh_channel(a0, b0, Ts, tau):
     """(e^(a0 Ts), phi12, gam1, gamF, ad) of (SP2) for one channel: period Ts [s], driver lag tau [s] (0: none)."""
     gamF = _phi(a0, Ts)

@@ -3,18 +3,22 @@ the glance figures, the accuracy split and the best-fit rule's outcome, from res
 
 from __future__ import annotations
 
-import math
+import json
 from collections import Counter
+from pathlib import Path
 
 import pandas as pd
 
-from ..analysis.readings import FACTORS, deciding, generalises, load_cv
-from ..analysis.scorecard import SPLIT, STATUSES
+from ..analysis.claims import SPLIT
+from ..analysis.readings import generalises, load_cv
+from ..analysis.scorecard import STATUSES
+from ..paper import METRICS, STRATEGIES
 from ..paper import N_CELL_METRICS as N
-from ..paper import STRATEGIES
 from .blocks import SHORT, cell
+from .verdict import claims_caption  # the glance figures' captions, from the figures' own modules
+from .verdict_cells import cells_caption
 
-BOTTOM_WORDS = 150
+BOTTOM_WORDS = 200
 CV_COLUMNS = {
     "train": "chosen on",
     "test": "scored on",
@@ -24,7 +28,7 @@ CV_COLUMNS = {
     "chosen_agree": "held-out agreement: chosen",
     "default_agree": "defaults",
     "median_agree": "median reading",
-    "chosen_log": "held-out median abs log ratio: chosen",
+    "chosen_log": "held-out fit (worst strategy's median abs log ratio): chosen",
     "default_log": "defaults",
     "median_log": "median reading",
 }
@@ -42,41 +46,45 @@ def _chosen(R: pd.DataFrame, cv: pd.DataFrame) -> pd.Series:
     return R.loc[int(cv[cv.train == "all"].chosen.iloc[0])]
 
 
-def _off(med_log: float) -> str:
-    """A median |log ratio| as the typical relative distance: exp(x) - 1."""
-    return f"{100 * math.expm1(med_log):.0f} %"
-
-
-def top_deciders(R: pd.DataFrame, k: int = 3) -> list[tuple[str, int]]:
-    """The k factors that decide the most claims (readings.deciding), with how many."""
-    from ..analysis.claims import CLAIMS
-
-    n = Counter(name for c in CLAIMS for name, _ in deciding(R, FACTORS, c.id))
-    return n.most_common(k)
+def _t1_worst(theory: dict) -> dict:
+    """The paper's own start where e_x, e_theta are farthest from 0 at t_zeta + T1 (theory.paper_starts)."""
+    return max(theory["T1_starts"], key=lambda r: r["at_T1"])
 
 
 def bottom_line_block() -> str:
+    """The answer in one paragraph: what holds in every reading judged, the signed offset from the paper's
+    tables (per strategy), then the claims by status and, for those that depend on the reading, what the
+    plausible readings (results/readings.csv plausible: as close to the paper as the best fit) say."""
     S, R, cv, A = _load()
+    theory = json.loads(Path("results/theory.json").read_text())
     count = Counter(S.status)
     default = R[R.changes == 0].iloc[0]
-    best = _chosen(R, cv)
-    gen = generalises(cv[cv.train != "all"])
-    flips = ", ".join(f.name for f in FACTORS if int(best[f.name])) or "the defaults"
-    lowest = A[A.strategy == "proposed"].set_index("part").lowest
-    parts = list(SPLIT)
-    dec = ", ".join(f"{name} ({n} claims)" for name, n in top_deciders(R))
+    judged = R[R.C1 != "n/a"]
+    t1 = _t1_worst(theory)
+    t2 = next(r for r in theory["T2_readings"] if r["vc_printed"])
+    larger = "all" if (judged.steady_xy_ratio > 1).all() else str(int((judged.steady_xy_ratio > 1).sum()))
+    whole = A[(A.strategy == "proposed") & (A.part == list(SPLIT)[0])].iloc[0]
+    dep = S[S.status == STATUSES[2]]
+    pl = int(R.plausible.sum())
+    pl_all = int((dep.plausible_holds == dep.plausible_judged).sum())
+    pl_none = int((dep.plausible_holds == 0).sum())
+    below = 100 * (1 - default.med_ratio)
+    per = ", ".join(f"{SHORT[s]} {default[f'ratio_{s}']:.2f}" for s in STRATEGIES)
+    every = "in every reading" if larger == "all" else f"in {larger} of the {len(judged)} readings"
     text = (
-        f"**Bottom line.** Of the paper's {len(S)} claims in our ledger, {count[STATUSES[0]]} replicate (hold in "
-        f"every reading judged), {count[STATUSES[1]]} do not (hold in none), {count[STATUSES[2]]} depend on the "
-        f"reading of the paper's open choices (of the {len(R)} readings searched) and {count[STATUSES[3]]} are not "
-        f"supported by the paper's own Tables 3-8. Our RMS values are typically {_off(default.med_log)} from the "
-        f"paper's (median |log(ours/paper)| {default.med_log:.3f}; {100 * default.within_20pct:.0f} % of the 108 cells "
-        f"within 20 %); the best-fit reading ({flips}) gives {best.med_log:.3f} and "
-        f"{100 * best.within_20pct:.0f} %, and {'generalises' if gen else 'does not generalise'} out of sample. "
-        f"Choices deciding most verdicts: {dec}. The proposed law is lowest in {lowest[parts[0]]}/{N} cell-metrics "
-        f"over the whole run but in {lowest[parts[1]]}/{N} after convergence and {lowest[parts[2]]}/{N} inside the "
-        "disturbance window"
-        + (": much of its lead is the initial transient." if lowest[parts[1]] < lowest[parts[0]] else ".")
+        f"**Bottom line.** Theorem 1's T1 fails at the paper's own starting poses (from "
+        f"{t1['start']}, max(|e_x|, |e_theta|) is {t1['at_T1']:.3g} at t_zeta + T1 and stays below {t1['tol']:g} "
+        f"only {t1['after_zeta']:.1f} s after zeta = 0) and T2 holds only with the corrected v_c (as printed, "
+        f"zeta misses T2 from {t2['late']} of {t2['cases']} starts). The proposed law settles into a limit cycle "
+        f"(Figures 8, 13, 18); after convergence its position error is larger than the better baseline's {every} "
+        f"(a median {judged.steady_xy_ratio.min():.1f}-{judged.steady_xy_ratio.max():.1f} times it; defaults "
+        f"{default.steady_xy_ratio:.1f}), although over the whole run at the defaults it is lowest in "
+        f"{whole.lowest} of {N} cell-metrics. Our RMS values are typically {below:.0f} % below the paper's "
+        f"(median ours/paper {default.med_ratio:.2f}: {per}; {100 * default.below:.0f} % of the 108 cells below, "
+        f"{100 * default.within_20pct:.0f} % within 0.8-1.2). Of the paper's {len(S)} claims in our ledger, "
+        f"{count[STATUSES[0]]} replicate, {count[STATUSES[1]]} do not, {count[STATUSES[3]]} are not supported by "
+        f"its own Tables 3-8 and {count[STATUSES[2]]} depend on the reading: of these, {pl_all} hold in all and "
+        f"{pl_none} in none of the {pl} readings that fit the paper as well as the best fit."
     )
     words = len(text.split())
     assert words <= BOTTOM_WORDS, f"the bottom line has {words} words (at most {BOTTOM_WORDS})"
@@ -84,26 +92,11 @@ def bottom_line_block() -> str:
 
 
 def glance_block() -> str:
-    S, R, cv, _ = _load()
-    best = _chosen(R, cv)
-    flips = ", ".join(f.name for f in FACTORS if int(best[f.name])) or "the defaults"
-    default = R[R.changes == 0].iloc[0]
     return (
         "![ours against the paper, all 108 cells](figures/verdict_cells.png)\n\n"
-        f"**Figure A.** log10(ours / paper) for every cell of Tables 3-8 (one panel per path and metric; strategies "
-        f"by colour and line style as in Figures 4-18; NESO off / on by marker). Filled: the default reading "
-        f"(median |log ratio| {default.med_log:.3f}); hollow: the best-fit reading of the search ({flips}, "
-        f"{best.med_log:.3f}), under the filled marker where it leaves a strategy's runs unchanged. Shaded: within "
-        f"20 % of the paper. A cross on the top edge: the lowest strategy of that cell-metric is not the paper's "
-        f"under the default reading ({N - default.agree - default.agree_tied} of {N}; the {default.agree_tied} "
-        f"tied within the band are not marked). ([PDF](figures/verdict_cells.pdf))\n\n"
+        f"{cells_caption()} ([PDF](figures/verdict_cells.pdf))\n\n"
         "![claims scorecard](figures/verdict_claims.png)\n\n"
-        f"**Figure B.** The scorecard: each claim's verdict on our default reading, the share of the {len(R)} "
-        "searched readings in which it holds (judged readings only: a reading with a diverged run is n/a), the same "
-        "claim function on the paper's own Tables 3-8 as printed and without the cells D-TABLES suspects were "
-        "never rerun with NESO, and the digital 1 kHz profile (section 11). Green: holds, pink: fails, grey: tie, "
-        "pale: not judged; the share column runs from pink (none) to green (all). "
-        "([PDF](figures/verdict_claims.pdf))\n"
+        f"{claims_caption()} ([PDF](figures/verdict_claims.pdf))\n"
     )
 
 
@@ -134,7 +127,8 @@ def best_fit_block() -> str:
     lines = [
         f"On all cells: {int(allrow.candidates)} of the {len(R)} readings are candidates (step 1), "
         f"{int(allrow.tied)} of them tie on magnitude (step 2), and step 3 chooses "
-        f"**{allrow.chosen_flips}** (agree {best.agree}/{N}, {best.agree_tied} tied; median |log ratio| "
+        f"**{allrow.chosen_flips}** (agree {best.agree}/{N}, {best.agree_tied} tied; fit {best.worst_med_log:.3f}, "
+        f"the worst strategy's ({SHORT[best.worst_strategy]}) median |log ratio|; over all 108 cells "
         f"{best.med_log:.3f}). Held out:",
         "",
         "| " + " | ".join(CV_COLUMNS.values()) + " |",
@@ -145,14 +139,10 @@ def best_fit_block() -> str:
         lines.append("| " + " | ".join(cells) + " |")
     lines += [
         "",
-        f"Generalises (in every fold its held-out median |log ratio| below both the defaults' and the median "
-        f"reading's, and its held-out agreement at least the defaults'): **{'yes' if gen else 'no'}**. "
-        + (
-            "Tables 3-8 show it beside the default reading."
-            if gen
-            else "Tables 3-8 therefore show the default reading only; the best-fit reading stays a profile "
-            "(`reading=best_fit`) and a line of Figure A."
-        ),
+        f"Generalises (in every fold its held-out fit below both the defaults' and the median reading's, and its "
+        f"held-out agreement at least the defaults'): **{'yes' if gen else 'no'}**. Tables 3-8 show the default "
+        "reading only (the core reads nothing of the search); the best-fit reading is a profile "
+        "(`reading=best_fit`) and a set of points of Figure A.",
     ]
     return "\n".join(lines) + "\n"
 
@@ -178,5 +168,14 @@ def facts() -> dict[str, str]:
         "n_factors": str(len(F)),
         "n_cell_metrics": str(N),
         "n_runs": str(len(cells())),
+        "n_cells": str(len(cells()) * len(METRICS)),
         "pole": f"{electrical_pole():,.0f}",
     }
+
+
+def deployed_sentence() -> str:
+    """The bottom line's sentence on deployment at 1 kHz (REPORT.md section 11.1; reporting/deployed.py)."""
+    from .deployed import sentence
+
+    return sentence()
+

@@ -5,24 +5,22 @@ from __future__ import annotations
 
 import csv
 import json
-import re
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from ..analysis.band import FAMILIES, PAPER_BAND
+from ..analysis.band import PAPER_BAND
 from ..analysis.claims import CLAIMS, EXPECTED, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from ..analysis.readings import DECIDES, FACTORS, MATCH_RATIO, common, deciding, flipped, ranked
 from ..engine.result import load_cell
 from ..layout import studies, study_title
-from ..paper import FIGURES, STRATEGIES, STRATEGY_LABEL, TABLES, figure_stem
+from ..paper import FIGURES, STRATEGIES, TABLES, figure_stem
 from ..paper import N_CELL_METRICS as N
 from ..paper import cells as table_cells
-from .captions import caption
+from .captions import caption, measurements
+from .numerics import K_SD, SHORT, _cell_of, _relative_errors, pct
 
-# the strategies as the report's prose names them (the proposed law is the paper's "This Paper")
-SHORT = {s: ("proposed" if s == "proposed" else STRATEGY_LABEL[s].split(" (")[0]) for s in STRATEGIES}
 DEVIATIONS = Path("report/deviations.csv")  # the hand-written deviations (REPORT.md section 3)
 FAILED_TABLE = "\n| failed job |"  # where a study's summary lists its failed jobs (moved to the appendix)
 
@@ -32,20 +30,17 @@ def cell(text: str) -> str:
     return str(text).replace("|", "\\|")
 
 
-def pct(x: float, digits: int = 2) -> str:
-    """100 x in per cent with ``digits`` significant digits, never in exponent notation."""
-    v = 100 * x
-    return f"{v:.0f} %" if abs(v) >= 10**digits else f"{v:.{digits}g} %"
-
-
 def tables_block() -> str:
     return "\n".join(Path(f"tables/table{n}.md").read_text() for n in sorted(TABLES.values()))
 
 
 def figures_block() -> str:
+    """Appendix F: each figure, its caption and the table of the measurements the caption draws on."""
     return "\n".join(
         f"**Figure {n}.** {caption(n)}. ([PDF](figures/{figure_stem(n)}.pdf))\n\n"
-        f"![Figure {n}](figures/{figure_stem(n)}.png)\n"
+        f"![Figure {n}](figures/{figure_stem(n)}.png)\n\n"
+        f"| Figure {n}: measured | value |\n|---|---|\n"
+        + "".join(f"| {cell(q)} | {cell(v)} |\n" for q, v in measurements(n))
         for n in sorted(FIGURES)
     )
 
@@ -58,9 +53,9 @@ def ledger_block() -> str:
     """The compact ledger: one row per claim, its verdicts and status; the evidence is appendix A's."""
     S, L = _scorecard(), pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id")
     lines = [
-        "| id | source | claim | ours (default) | stricter reading | readings where it holds | paper's tables "
-        "(without suspect cells) | status | test |",
-        "|---|---|---|---|---|---|---|---|---|",
+        "| id | claim | ours (default) | stricter reading | literal | best fit | readings where it holds "
+        "| plausible readings | paper's tables (without suspect cells) | status |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in (*THEORY_CLAIMS, *CLAIMS, *STUDY_CLAIMS):
         if c.id not in S.index:
@@ -68,12 +63,15 @@ def ledger_block() -> str:
         r = S.loc[c.id]
         strict = L.loc[c.id, "strict_verdict"] if c.id in L.index and L.loc[c.id, "strict_verdict"] else "-"
         flag = "" if c.id not in EXPECTED or r.default == EXPECTED[c.id][0] else " (not the expected verdict!)"
-        across = f"{r.readings_holds}/{r.readings_judged}" if r.readings_judged > 1 else "-"
+        across = f"{r.readings_holds}/{r.readings_judged}" if r.readings_judged > 1 else "one reading judged"
+        plausible = f"{r.plausible_holds}/{r.plausible_judged}" if r.plausible_judged else "-"
         paper = "-" if r.paper in ("-", NOT_IN_TABLES) else r.paper
         if r.paper_clean not in ("", "-"):
             paper += f" ({r.paper_clean})"
-        status = r.status + (f": {r.deciding}" if r.status == "depends on reading" and r.deciding else "")
-        row = [c.id, c.source, c.text, f"**{r.default}**{flag}", strict, across, paper, cell(status), f"`{c.test}`"]
+        top = r.deciding.split(", ")[0] if r.deciding else ""  # the choice that moves it most (all: section 9)
+        status = r.status + (f": {top}" if r.status == "depends on reading" and top else "")
+        row = [c.id, c.text, f"**{r.default}**{flag}", strict, r.in_literal, r.in_best_fit, across]
+        row += [plausible, paper, cell(status)]
         lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
@@ -82,8 +80,11 @@ def evidence_block() -> str:
     """Appendix A: every claim's evidence, our numbers and the paper's tables'."""
     L = pd.read_csv("results/claims.csv", keep_default_na=False)
     theory = json.loads(Path("results/theory.json").read_text())
-    lines = ["| id | evidence (our numbers, default reading) | the paper's own Tables 3-8 |", "|---|---|---|"]
-    lines += [f"| {c.id} | {cell(theory[c.id][1])} | - |" for c in THEORY_CLAIMS]
+    lines = [
+        "| id | source | evidence (our numbers, default reading) | the paper's own Tables 3-8 | test |",
+        "|---|---|---|---|---|",
+    ]
+    lines += [f"| {c.id} | {c.source} | {cell(theory[c.id][1])} | - | `{c.test}` |" for c in THEORY_CLAIMS]
     for r in L.itertuples():
         ev = cell(r.evidence) + (f" Stricter reading: {cell(r.strict_evidence)}" if r.strict_verdict else "")
         paper = "-" if r.paper_verdict == NOT_IN_TABLES else f"{r.paper_verdict}: {cell(r.paper_evidence)}"
@@ -91,17 +92,17 @@ def evidence_block() -> str:
             paper += (
                 f"; without the {r.suspect_rows} suspect rows: {r.paper_verdict_clean}: {cell(r.paper_evidence_clean)}"
             )
-        lines.append(f"| {r.id} | {ev} | {paper} |")
+        lines.append(f"| {r.id} | {r.source} | {ev} | {paper} | `{r.test}` |")
     for c in STUDY_CLAIMS:
         f = Path(f"results/ablations/{c.judged_by}_claim.json")
         if f.exists():
-            lines.append(f"| {c.id} | {cell(json.loads(f.read_text())['evidence'])} | - |")
+            lines.append(f"| {c.id} | {c.source} | {cell(json.loads(f.read_text())['evidence'])} | - | `{c.test}` |")
     return "\n".join(lines) + "\n"
 
 
-def _score(evidence: str) -> str:
-    m = re.search(r"\d+/\d+", str(evidence))
-    return f" {m.group(0)}" if m else ""
+def _score(r) -> str:
+    """ " wins/compared" of a ledger row (its counts fields), or nothing."""
+    return f" {int(float(r.wins))}/{int(float(r.compared))}" if str(r.compared) not in ("", "nan", "None") else ""
 
 
 def sensitivity_block() -> str:
@@ -116,7 +117,7 @@ def sensitivity_block() -> str:
             v = g.loc[i, "verdict"]
             base = S[(S.choice == "defaults") & (S.claim == i)].verdict.iloc[0]
             mark = "**" if (v != base and choice != "defaults") else ""
-            cells.append(f"{mark}{v}{_score(g.loc[i, 'evidence']) if i in ('C1', 'C2') else ''}{mark}")
+            cells.append(f"{mark}{v}{_score(g.loc[i]) if i in ('C1', 'C2') else ''}{mark}")
         lines.append(f"| {dev} | {cell(choice)} | " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -127,9 +128,9 @@ def _variants() -> tuple[pd.DataFrame, pd.DataFrame]:
     return S, V
 
 
-def _effect(S: pd.DataFrame, V: pd.DataFrame, choice: str) -> str:
-    """A variant's measured effect: the verdicts it changes and the proposed law's RMS_xy against the
-    defaults' (median and range of the ratio over its 18 runs)."""
+def _effect(S: pd.DataFrame, V: pd.DataFrame, choice: str, full: bool = True) -> str:
+    """A variant's measured effect: the verdicts it changes (``full``: which, else how many) and the proposed
+    law's RMS_xy against the defaults' (median and range of the ratio over its 18 runs)."""
     key = ["trajectory", "strategy", "speed", "neso"]
     base = S[S.choice == "defaults"].set_index("claim").verdict
     mine = S[S.choice == choice].set_index("claim").verdict
@@ -142,17 +143,21 @@ def _effect(S: pd.DataFrame, V: pd.DataFrame, choice: str) -> str:
     return (
         f"{choice}: {rms}"
         + (f", {n_div} runs diverged" if n_div else "")
-        + ("; verdicts: " + ", ".join(changed) if changed else "; no verdict changes")
+        + (
+            ("; verdicts: " + ", ".join(changed) if full else f"; {len(changed)} verdicts change")
+            if changed
+            else "; no verdict changes"
+        )
     )
 
 
-def _deviation_rows() -> list[tuple[dict, str]]:
+def _deviation_rows(full: bool = True) -> list[tuple[dict, str]]:
     """(hand-written row of report/deviations.csv, measured effect of the other reading) per deviation."""
     S, V = _variants()
     out = []
     for r in csv.DictReader(DEVIATIONS.open()):
         choices = list(dict.fromkeys(S[S.deviation == r["id"]].choice))
-        out.append((r, "<br>".join(cell(_effect(S, V, ch)) for ch in choices) or "-"))
+        out.append((r, "<br>".join(cell(_effect(S, V, ch, full)) for ch in choices) or "-"))
     return out
 
 
@@ -162,7 +167,8 @@ def deviations_block() -> str:
         "| id | our reading (config) | measured effect of the other reading (sensitivity study, section 9) |",
         "|---|---|---|",
     ]
-    lines += [f"| {r['id']} | {cell(r['our reading (config)'])} | {effect} |" for r, effect in _deviation_rows()]
+    rows = _deviation_rows(full=False)
+    lines += [f"| {r['id']} | {cell(r['our reading (config)'])} | {effect} |" for r, effect in rows]
     return "\n".join(lines) + "\n"
 
 
@@ -187,52 +193,13 @@ def disturbance_block() -> str:
         g = S[S.choice == ch].set_index("claim")
         f = V[V.choice == ch]
         div = int(f.RMS_xy.isna().sum())
-        c3 = re.findall(r"(\d+)/(\d+)", str(g.loc["C3", "evidence"]))
-        neso = f"{sum(int(a) for a, _ in c3)}/{sum(int(b) for _, b in c3)}" if c3 else "-"
-        best = [re.search(r"\d+/\d+( \(\d+ tied\))?", str(g.loc[c, "evidence"])) for c in ("C1", "C2")]
-        shown = ", ".join(b.group(0) for b in best if b) or "-"
+        neso = _score(g.loc["C3"]).strip() or "-"
+        shown = ", ".join(
+            _score(g.loc[c]).strip()
+            + (f" ({int(float(g.loc[c, 'ties']))} tied)" if _score(g.loc[c]) and float(g.loc[c, "ties"]) else "")
+            for c in ("C1", "C2")
+        )
         lines.append(f"| {cell(ch)} | {shown} (without, with NESO) | {neso} | {div} |")
-    return "\n".join(lines) + "\n"
-
-
-def bands_block() -> str:
-    """Section 4: the measured errors of the named readings and the spread of those of the sample."""
-    B = pd.concat([pd.read_csv(f) for f in ("results/bands.csv", "results/bands_best_fit.csv")], ignore_index=True)
-    fam = {"RMS": "whole-run RMS", "steady": "RMS after convergence", "window": "RMS in the window"}
-    lines = [
-        "| reading | values | step h [s] | step error vs h/8 (cells) | measured order | seed spread, 2 sd (seeds) "
-        "| band |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    named = B[~B.reading.str.contains(":")]
-    for r in named.itertuples():
-        lines.append(
-            f"| {r.reading} | {fam[r.family]} | {r.step:g} | {pct(r.step_err)} ({r.step_cells}) | {r.order:.2f} | "
-            f"{pct(r.seed_err)} ({r.seeds}) | +-{pct(r.step_err + r.seed_err)} |"
-        )
-    sample = B[B.reading.str.contains(":")]
-    for f in FAMILIES:
-        g = sample[sample.family == f]
-        total = g.step_err + g.seed_err
-        lines.append(
-            f"| {len(g)} factors and variants (band.reading_band) | {fam[f]} | - | - | - | "
-            f"{pct(g.seed_err.min())} to {pct(g.seed_err.max())} | +-{pct(total.min())} to +-{pct(total.max())} |"
-        )
-    return "\n".join(lines) + "\n"
-
-
-def convergence_block() -> str:
-    df = pd.read_csv("results/convergence.csv")
-    steps = sorted(df.step.unique(), reverse=True)
-    lines = ["| h [s] | h/2 [s] | worst relative RMS change | run |", "|---|---|---|---|"]
-    for a, b in zip(steps[:-1], steps[1:]):
-        d = df[df.step == a].set_index("run")
-        worst = d[["rel_change_RMS_xy", "rel_change_RMS_theta"]].max(axis=1)
-        diverged = df[df.step.isin([a, b]) & df.diverged].run.tolist()
-        if diverged:
-            lines.append(f"| {a:g} | {b:g} | diverged | {', '.join(sorted(set(diverged)))} |")
-        else:
-            lines.append(f"| {a:g} | {b:g} | {100 * worst.max():.3f} % | {worst.idxmax()} |")
     return "\n".join(lines) + "\n"
 
 
@@ -244,18 +211,21 @@ def _study_parts(study: str) -> tuple[str, str]:
     return body.rstrip() + "\n", (FAILED_TABLE.lstrip("\n") + failed) if failed else ""
 
 
-def _jobs_line(body: str) -> str:
-    m = re.search(r"Jobs: (\d+) \((\d+) failed\)", body)
-    return f"{m.group(1)} ({m.group(2)} failed)" if m else "-"
+def _jobs_line(study: str) -> str:
+    """Jobs (failed) of a study, from its tidy table (results/ablations/<study>.csv: a row per job, status)."""
+    f = Path(f"results/ablations/{study}.csv")
+    if not f.exists():
+        return "-"
+    jobs = pd.read_csv(f, usecols=["status"])
+    return f"{len(jobs)} ({int((jobs.status != 'ok').sum())} failed)"
 
 
 def ablations_block() -> str:
     """Section 10, compact: one row per study (appendix I: each study's figure, caption and finding)."""
     lines = ["| study | config | jobs (failed) | figure |", "|---|---|---|---|"]
     for study in studies():
-        body = _study_parts(study)[0]
         lines.append(
-            f"| {cell(study_title(study))} | `conf/study/{study}.yaml` | {_jobs_line(body)} | "
+            f"| {cell(study_title(study))} | `conf/study/{study}.yaml` | {_jobs_line(study)} | "
             f"[PNG](figures/ablations/{study}.png), [PDF](figures/ablations/{study}.pdf) |"
         )
     return "\n".join(lines) + "\n"
@@ -284,15 +254,34 @@ def _readings():
     return R, FACTORS, pd.read_csv("results/readings_factors.csv", keep_default_na=False)
 
 
+def design_text() -> str:
+    """The search's design in words (readings.GENERATORS, its defining relation and resolution)."""
+    from ..analysis.readings import GENERATORS, defining_words, design, resolution
+
+    n, p = len(FACTORS), len(GENERATORS)
+    if not p:
+        return f"a full factorial: all {2**n} readings, every main effect and interaction estimable"
+    gens = "; ".join(f"{g} = {' x '.join(of)}" for g, of in GENERATORS.items())
+    words = ", ".join(" ".join(sorted(w)) for w in defining_words())
+    return (
+        f"a regular 2^({n}-{p}) fraction: {len(design())} readings, {gens} (defining relation I = {words}), "
+        f"resolution {resolution()}: every main effect and two-factor interaction is estimable, each two-factor "
+        f"interaction aliased with a three-factor interaction (its product with the word) and each main effect "
+        f"with a four-factor one"
+    )
+
+
 def factors_block() -> str:
-    """Section 9: the factors of the search and the cells each steers."""
+    """Section 9: the design, the factors of the search and the cells each steers."""
     _, _, F = _readings()
     lines = [
-        "| factor | deviation | alternative (default: conf/reading/default.yaml) | cells | strategies | paths |",
-        "|---|---|---|---|---|---|",
+        f"The design: {design_text()}.",
+        "",
+        "| factor | deviation | alternative (default: conf/reading/default.yaml) | cells | how | strategies | paths |",
+        "|---|---|---|---|---|---|---|",
     ]
     lines += [
-        f"| {r.factor} | {r.deviation} | {cell(r.alternative)} | {r.cells} | {r.strategies} | {r.paths} |"
+        f"| {r.factor} | {r.deviation} | {cell(r.alternative)} | {r.cells} | {r.how} | {r.strategies} | {r.paths} |"
         for r in F.itertuples()
     ]
     return "\n".join(lines) + "\n"
@@ -303,17 +292,18 @@ def readings_block() -> str:
     R, factors, _ = _readings()
     lines = [
         f"The first ten readings in the rule's order (agree: our lowest strategy is the paper's, of {N} cell-metrics; "
-        "best: the proposed strategy lowest; med: median |log(ours / paper)| over the 108 cells and per strategy):",
+        "best: the proposed strategy lowest; fit: the worst strategy's median |log(ours / paper)|, the rule's "
+        "score; med: the median over the 108 cells and per strategy):",
         "",
-        "| rank | choices flipped from the defaults | agree | best | med | "
+        "| rank | choices flipped from the defaults | agree | best | fit | med | "
         + " | ".join(f"med {SHORT[s]}" for s in STRATEGIES)
         + " |",
-        "|---|---|---|---|---|" + "---|" * len(STRATEGIES),
+        "|---|---|---|---|---|---|" + "---|" * len(STRATEGIES),
     ]
     for i, (_, r) in enumerate(ranked(R).head(10).iterrows(), 1):
         lines.append(
             f"| {i} | {cell(flipped(r, factors))} | {r.agree}{f' (+{r.agree_tied})' if r.agree_tied else ''} | "
-            f"{r.best}{f' (+{r.best_tied})' if r.best_tied else ''} | {r.med_log:.3f} | "
+            f"{r.best}{f' (+{r.best_tied})' if r.best_tied else ''} | {r.worst_med_log:.3f} | {r.med_log:.3f} | "
             + " | ".join(f"{r[f'med_log_{s}']:.3f}" for s in STRATEGIES)
             + " |"
         )
@@ -377,17 +367,21 @@ def digital_block() -> str:
         for s, g in m.groupby("strategy", sort=False)
     )
     links = ", ".join(f"[Table {n}](tables/digital_1khz/table{n}.md)" for n in sorted(TABLES.values()))
-    B = pd.read_csv("results/bands.csv").set_index(["reading", "family"]).loc[("digital_1khz", "RMS")]
+    E = _relative_errors(pd.read_csv("results/digital_1khz/band.csv"))
     sim = load_cell("results/digital_1khz/runs", *table_cells()[0]).config["sim"]  # the runs' step and integrator
-    if not np.isclose(B.step, sim["step"], rtol=1e-9, atol=0):
-        raise SystemExit(f"error: results/bands.csv has the digital band at h = {B.step:g} s, not its runs' h")
+    if not np.allclose(E.step, sim["step"], rtol=1e-9, atol=0):
+        raise SystemExit("error: results/digital_1khz/band.csv was measured at another step than its runs")
+    rms = E[E.feature == "RMS_xy"]
     ties = int((D.loc[[c.id for c in CLAIMS], "verdict"] == "tie").sum())
     lines += [
         "",
         f"The profile's runs: h = {sim['step']:g} s, the {sim.get('integrator', 'rk4')} integrator. "
-        f"The profile's own band (section 4): step error {pct(B.step_err)} against h/8 (largest at {B.step_cell}; "
-        f"order {B.order:.2f}) and seed spread {pct(B.seed_err)} (largest at {B.seed_cell}): these runs are not "
-        f"reproducible to better than that, so {ties} of the {len(CLAIMS)} verdicts are ties. "
+        f"Their own band (section 4), RMS_xy over the {len(rms)} runs: step error against h/"
+        f"{int(E.refinement.iloc[0])} median {pct(rms.rel_step.median())}, largest {pct(rms.rel_step.max())} "
+        f"({_cell_of(rms.loc[rms.rel_step.fillna(np.inf).idxmax()])}); {K_SD:g} sd over seeds median "
+        f"{pct(rms.rel_seed.median())}, largest {pct(rms.rel_seed.max())} "
+        f"({_cell_of(rms.loc[rms.rel_seed.fillna(np.inf).idxmax()])}); {ties} of the {len(CLAIMS)} verdicts are "
+        "ties. "
         f"{len(changed)} of {len(CLAIMS)} verdicts change. RMS_xy digital / continuous over the "
         f"{len(m) // len(STRATEGIES)} runs of each strategy, median: {ratio}. Tables: {links}.",
     ]

@@ -1,4 +1,4 @@
-"""REPORT.md's blocks on the deployed proposed law (section 11.1, Appendices J and L) and the bottom line's
+"""REPORT.md's blocks on the deployed proposed law (section 11.1, Appendices J and K) and the bottom line's
 sentence on it, from results/deployed/ (analysis/deployed.py), results/claims.csv (the continuous default's
 ledger) and results/digital_1khz/claims.csv (the paper's law under the profile).  Nothing here simulates."""
 
@@ -8,21 +8,24 @@ import math
 
 import pandas as pd
 
+from ..analysis.band import SEEDS, TIE
 from ..analysis.claims import CLAIMS
+from ..analysis.deployed_rates import DEGRADE, tracking
 from ..layout import label
 from .blocks import cell, pct
 
 ROOT = "results/deployed"
+RATES = f"{ROOT}/rates.csv"
 DECIDED = ("holds", "fails")
+TARGET = 2.0  # issue 27's goal: RMS_xy within 2x the continuous law's in every cell
 
 
 def _load():
     C = pd.read_csv(f"{ROOT}/cells.csv")
     L = pd.read_csv(f"{ROOT}/claims.csv", keep_default_na=False)
-    B = pd.read_csv(f"{ROOT}/band.csv")
     cont = pd.read_csv("results/claims.csv", keep_default_na=False).set_index("id").verdict
     digital = pd.read_csv("results/digital_1khz/claims.csv", keep_default_na=False).set_index("id").verdict
-    return C, L, B, cont, digital
+    return C, L, cont, digital
 
 
 def _variants(C: pd.DataFrame) -> list[str]:
@@ -30,9 +33,11 @@ def _variants(C: pd.DataFrame) -> list[str]:
 
 
 def _ratio(C: pd.DataFrame, v: str) -> tuple[float, float, float, int, int]:
-    """(median, min, max of RMS_xy / the continuous law's, lost runs, runs) of variant v."""
+    """(median, min, max of RMS_xy / the continuous law's, lost runs, runs) of variant v (a lost run's ratio
+    counts as infinite)."""
     r = C[C.strategy == v]
-    return float(r.ratio.median()), float(r.ratio.min()), float(r.ratio.max()), int(r.lost.sum()), len(r)
+    x = r.ratio.where(~r.lost.astype(bool), math.inf)
+    return float(x.median()), float(x.min()), float(x.max()), int(r.lost.sum()), len(r)
 
 
 def survivors(L: pd.DataFrame, cont: pd.Series, v: str) -> tuple[list[str], list[str], int]:
@@ -42,13 +47,33 @@ def survivors(L: pd.DataFrame, cont: pd.Series, v: str) -> tuple[list[str], list
     ids = [c.id for c in CLAIMS]
     keep = [i for i in ids if cont[i] == "holds" and d[i] == "holds"]
     gained = [i for i in ids if cont[i] != "holds" and d[i] == "holds"]
-    return keep, gained, int((d[ids] == "tie").sum())
+    return keep, gained, int((d[ids] == TIE).sum())
+
+
+def _cells_table(C: pd.DataFrame, vs: list[str]) -> list[str]:
+    """Every cell: the continuous law's RMS_xy and each variant's ratio to it (lost: marked), with the
+    variant's own band of RMS_xy (relative step error + 2 sd of its seeds)."""
+    head = ["path", "speed [m/s]", "NESO", "continuous RMS_xy [m]"]
+    head += [f"{v}: ratio (step err + seed 2 sd)" for v in vs]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    ref = C[C.strategy == "continuous"]
+    for r in ref.itertuples():
+        row = [r.trajectory, f"{r.speed:g}", "on" if r.neso else "off", f"{r.RMS_xy:.4g}"]
+        for v in vs:
+            (x,) = C[
+                (C.strategy == v) & (C.trajectory == r.trajectory) & (C.speed == r.speed) & (C.neso == r.neso)
+            ].itertuples()
+            band = f"{pct(x.step_rel)} + {pct(x.seed_rel)}"
+            row.append(f"lost ({band})" if x.lost else f"{x.ratio:.2f} ({band})")
+        lines.append("| " + " | ".join(row) + " |")
+    return lines
 
 
 def deployed_block() -> str:
     """Section 11.1: the ledger with each variant in the paper's law's place, beside the continuous default and
-    the paper's law under the profile; RMS against the continuous law; the band; which claims survive."""
-    C, L, B, cont, digital = _load()
+    the paper's law under the profile; RMS against the continuous law per cell; the bands; which claims
+    survive."""
+    C, L, cont, digital = _load()
     vs = _variants(C)
     by = {v: L[L.variant == v].set_index("id") for v in vs}
     head = ["id", "claim", "continuous (default)", "1 kHz profile: This Paper", *(f"1 kHz profile: {v}" for v in vs)]
@@ -59,57 +84,90 @@ def deployed_block() -> str:
         lines.append("| " + " | ".join(row) + " |")
     lines.append("")
     notes = []
+    paper_ties = int(sum(digital[c.id] == TIE for c in CLAIMS))
     for v in vs:
         med, lo, hi, lost, n = _ratio(C, v)
         keep, gained, ties = survivors(L, cont, v)
         held = [c.id for c in CLAIMS if cont[c.id] == "holds"]
-        b = B[(B.variant == v) & (B.family == "RMS")].iloc[0]
+        r = C[C.strategy == v]
         decided = sum(by[v].loc[c.id, "verdict"] in DECIDED for c in CLAIMS)
         notes.append(
             f"**{v}** ({label('controller', v)}): RMS_xy / the continuous law's over its {n} runs: median {med:.2f}, "
-            f"range {lo:.2f}-{hi:.2f}; {lost} of {n} runs lost. Its band: step error {pct(b.step_err)} (h/8, "
-            f"largest at {b.step_cell}) + seed spread {pct(b.seed_err)} ({b.seeds:g} seeds, largest at "
-            f"{b.seed_cell}); {decided} of {len(CLAIMS)} verdicts decided, {ties} tied. Of the {len(held)} claims "
-            f"that hold in the continuous default ({', '.join(held)}), {len(keep)} still hold deployed"
+            f"range {lo:.2f}-{hi:.2f}; {lost} of {n} runs lost. Its own band of RMS_xy per cell: step error (h/8) "
+            f"median {pct(r.step_rel.median())}, largest {pct(r.step_rel.max())}; seed spread (2 sd over "
+            f"{len(SEEDS)} seeds) median {pct(r.seed_rel.median())}, largest {pct(r.seed_rel.max())}. With each "
+            f"value's own band, {decided} of {len(CLAIMS)} verdicts are decided and {ties} tied (the paper's law "
+            f"under the profile: {paper_ties} tied). Of the {len(held)} claims that hold in the continuous default "
+            f"({', '.join(held)}), {len(keep)} still hold deployed"
             + (f" ({', '.join(keep)})" if keep else "")
             + (f"; holding deployed but not continuously: {', '.join(gained)}" if gained else "")
             + "."
         )
-    lines += ["\n\n".join(notes), "", f"In one sentence: {sentence()}", ""]
-    return "\n".join(lines)
+    lines.append("\n\n".join(notes))
+    return "\n".join(lines) + "\n"
+
+
+def deployed_cells_block() -> str:
+    """Appendix K: every cell, the continuous law's RMS_xy and each variant's ratio to it, with its band."""
+    C, *_ = _load()
+    return "\n".join(_cells_table(C, _variants(C))) + "\n"
 
 
 def sentence() -> str:
     """The bottom line's sentence on deployment: can the paper's design run at 1 kHz, and at what cost in
     accuracy (the best variant by its worst cell)."""
-    C, L, B, cont, digital = _load()
+    C, L, cont, _ = _load()
     vs = _variants(C)
-    best = min(vs, key=lambda v: _ratio(C, v)[2])
+    best = min(vs, key=lambda v: (_ratio(C, v)[3], _ratio(C, v)[2]))
     med, lo, hi, lost, n = _ratio(C, best)
     keep, _, ties = survivors(L, cont, best)
     held = sum(cont[c.id] == "holds" for c in CLAIMS)
-    paper = C[C.strategy == "continuous"]
-    works = lost == 0 and hi <= 2.0
-    verdict = "can" if works else "cannot yet"
+    works = lost == 0 and hi <= TARGET
+    head = (
+        f"The paper's design can be deployed at 1 kHz (Qbot 2 sensing, +-12 V, 1 ms driver lag) once Theorem 2 is "
+        f"designed on the first-order model: {best} tracks in all {n} runs at {lo:.2f}-{hi:.2f}x (median "
+        f"{med:.2f}x) the continuous law's RMS_xy"
+        if works
+        else f"The paper's design is not yet deployable at 1 kHz: the best variant, {best}, loses {lost} of {n} runs "
+        f"and reaches at worst {hi:.2f}x the continuous law's RMS_xy"
+    )
     return (
-        f"The paper's design {verdict} be deployed at 1 kHz (Qbot 2 sensing, +-12 V, 1 ms driver) once its dynamic "
-        f"law is designed on the first-order model: {best} tracks in {n - lost} of {n} runs at a median "
-        f"{med:.2f}x (at worst {hi:.2f}x) the continuous law's RMS_xy, where the paper's law as printed needs "
-        f"{_paper_need()} ; {len(keep)} of the {held} comparative claims that hold for the continuous law still "
-        f"hold ({ties} tied){'' if len(paper) else ''}."
+        f"{head}; {len(keep)} of the {held} comparative claims that hold for the continuous law still hold with it "
+        f"in the paper's law's place ({ties} tied)."
     )
 
 
-def _paper_need() -> str:
-    """What the paper's law needs under the profile's sensing and limit, from the digital study's finding."""
-    import re
-    from pathlib import Path
+def deployed_answer_block() -> str:
+    """The bottom line's sentence on deployment, as a block of its own (the integrator places it)."""
+    return sentence() + "\n"
 
-    md = Path("results/ablations/digital.md")
-    if not md.is_file():
-        return "more than the profile gives"
-    m = re.search(r"qbot2 sensing, \+-12 V, dV/dt measured: [^;]*?This Paper ([^,;]+)", md.read_text())
-    return f"{m.group(1)} there" if m else "more than the profile gives"
+
+def rates_block() -> str:
+    """Section 11.1: the lowest sample rate per strategy and variant (analysis/deployed_rates.py)."""
+    D = pd.read_csv(RATES)
+    T = tracking(D)
+    hz = lambda r: "not even the fastest" if math.isnan(r) else f"{r:g} Hz"  # noqa: E731
+    lines = [
+        "| strategy | tracks down to | T2 (zeta) holds down to | T3 (S in its layer) holds down to | "
+        "worst RMS_xy at 1 kHz / its fastest run | runs lost (rates) |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in T.itertuples():
+        g = D[(D.controller == r.controller) & D.lost.astype(bool)]
+        lost = f"{len(g)} ({', '.join(f'{x:g}' for x in sorted(set(g.rate), reverse=True))} Hz)" if len(g) else "0"
+        lines.append(
+            f"| {r.controller} | {hz(r.lowest_rate)} | {hz(r.lowest_rate_T2)} | {hz(r.lowest_rate_T3)} | "
+            f"{r.worst_ratio_1khz:.3g} | {lost} |"
+        )
+    n_rates, n_paths = D.rate.nunique(), D.trajectory.nunique()
+    lines += [
+        "",
+        f"{len(D)} runs: the profile at {n_rates} sample rates ({D.rate.max():g} Hz down to {D.rate.min():g} Hz), "
+        f"the {n_paths} paths at the middle speed, NESO on. Tracking: every path finishes on the path within "
+        f"{DEGRADE:g}x the strategy's own run at the fastest rate, from the fastest rate down to the first failure; "
+        "the bounds over the initial transient, at the rates so reached (n/a: the law has no such bound).",
+    ]
+    return "\n".join(lines) + "\n"
 
 
 def deployed_evidence_block() -> str:
@@ -125,7 +183,7 @@ def deployed_evidence_block() -> str:
 
 
 def deployed_limits_block() -> str:
-    """Appendix L: what each variant gives up against the continuous law, over the 18 runs of each."""
+    """Appendix K: what each variant gives up against the continuous law, over the 18 runs of each."""
     C, *_ = _load()
     rows = ["continuous", *_variants(C)]
     lines = [
@@ -153,3 +211,59 @@ def deployed_limits_block() -> str:
         + ".",
     ]
     return "\n".join(lines) + "\n"
+
+
+FIGURE = "figures/deployed_rates"
+
+
+def rates_figure(D: pd.DataFrame):
+    """RMS_xy against the sample rate, one panel per path, a line per strategy and variant (the runs that
+    finished on the path), the runs lost (diverged or off the path) as crosses on the panel's top edge, and
+    the continuous law's RMS_xy on that path (dotted) and twice it (dashed: the target)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..style import LIMIT, plot, top_legend
+
+    C = pd.read_csv(f"{ROOT}/cells.csv")
+    cont = C[(C.strategy == "continuous") & C.neso.astype(bool)]
+    paths = list(dict.fromkeys(D.trajectory))
+    fig, axes = plt.subplots(1, len(paths), figsize=(10.0, 3.4), sharey=True)
+    top = D.RMS_xy[~D.lost.astype(bool)].max() * 3
+    for a, p in zip(axes, paths):
+        for c, g in D[D.trajectory == p].groupby("controller", sort=False):
+            g = g.sort_values("rate")
+            ok = g[~g.lost.astype(bool)]
+            (line,) = plot(a, ok.rate, ok.RMS_xy, c, marker="o", ms=3)
+            bad = g[g.lost.astype(bool)]
+            if len(bad):
+                a.plot(bad.rate, [top] * len(bad), "x", color=line.get_color(), ms=6, clip_on=False)
+        (speed,) = D[D.trajectory == p].speed.unique()
+        ref = cont[(cont.trajectory == p) & (cont.speed == speed)].RMS_xy
+        if len(ref):
+            a.axhline(float(ref.iloc[0]), color=LIMIT["color"], lw=0.6, ls=":", label="continuous This Paper")
+            a.axhline(2 * float(ref.iloc[0]), **LIMIT, label="2x the continuous law (target)")
+        a.set_xscale("log")
+        a.set_yscale("log")
+        a.set_ylim(top=top * 1.05)
+        a.set_xlabel("sample rate [Hz]")
+        a.set_title(f"{p}, {speed:g} m/s, NESO on", fontsize=9)
+    axes[0].set_ylabel("RMS_xy [m] (x on top: run lost)")
+    top_legend(fig, list(axes), ncol=4)
+    return fig
+
+
+def main(argv: list[str] | None = None) -> int:
+    """figures/deployed_rates.{pdf,png} from results/deployed/rates.csv and cells.csv."""
+    from ..outputs import save_figure
+
+    save_figure(rates_figure(pd.read_csv(RATES)), FIGURE)
+    return 0
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.exit(main())

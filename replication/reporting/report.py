@@ -16,8 +16,9 @@ import re
 import sys
 from pathlib import Path
 
+from ..analysis.offset import offset_block
 from ..outputs import write_text
-from . import answer, blocks, deployed, speed
+from . import answer, blocks, deployed, numerics
 
 MARK = re.compile(r"<!-- generated: (\w+) -->")
 FACT = re.compile(r"\{\{(\w+)\}\}")
@@ -30,8 +31,9 @@ BLOCKS = {
     "deviations": blocks.deviations_block,
     "deviations_full": blocks.deviations_full_block,
     "disturbance": blocks.disturbance_block,
-    "bands": blocks.bands_block,
-    "convergence": blocks.convergence_block,
+    "bands": numerics.bands_block,
+    "bands_full": numerics.bands_full_block,
+    "convergence": numerics.convergence_block,
     "theory": blocks.theory_block,
     "ledger": blocks.ledger_block,
     "evidence": blocks.evidence_block,
@@ -45,10 +47,13 @@ BLOCKS = {
     "failures": blocks.failures_block,
     "digital": blocks.digital_block,
     "digital_evidence": blocks.digital_evidence_block,
+    "offset": offset_block,
     "deployed": deployed.deployed_block,
     "deployed_evidence": deployed.deployed_evidence_block,
     "deployed_limits": deployed.deployed_limits_block,
-    "speed": speed.speed_block,
+    "deployed_rates": deployed.rates_block,
+    "deployed_cells": deployed.deployed_cells_block,
+    "deployed_answer": deployed.deployed_answer_block,
 }
 
 

@@ -14,9 +14,8 @@ import numpy as np
 import pandas as pd
 
 from ...engine.result import SimResult
-from ...model.metrics import settle_time
-from ...paper import STRATEGIES
-from ...style import name
+from ...model.metrics import excursion, settle_time
+from ...style import name, ordered
 from ..features import features, initial_period
 
 
@@ -30,6 +29,12 @@ class StudySummary:
     caption: str
     summary: pd.DataFrame | None = None
     claim: dict | None = None  # a ledger row judged on this study: id, source, claim, verdict, evidence, test
+
+
+def strategies(df: pd.DataFrame) -> list[str]:
+    """Every controller a study table holds (finished or failed), the paper's three first in its tables'
+    order: a study draws and states every controller it ran."""
+    return ordered(df.strategy.dropna().unique()) if "strategy" in df else []
 
 
 def _swept_values(swept: dict) -> dict:
@@ -70,15 +75,6 @@ def _scalar(v) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
-def excursion(s: dict) -> dict:
-    """How far a run strayed: the largest and the final position error [m], the largest |v| [m/s], and the
-    path's half extent R [m] (half the larger side of the reference's bounding box: the circle's radius).
-    A run whose error ever exceeds R has left the path; its RMS then measures the excursion, not tracking."""
-    e = np.hypot(s["e_x"], s["e_y"])
-    half = 0.5 * max(np.ptp(s["x_ref"]), np.ptp(s["y_ref"]))
-    return {"e_max": float(e.max()), "e_end": float(e[-1]), "v_peak": float(np.abs(s["v"]).max()), "path_R": half}
-
-
 def left_path(df: pd.DataFrame) -> pd.Series:
     """The finished runs of a study table that left the path (largest position error above the path's half
     extent, see ``excursion``)."""
@@ -110,9 +106,7 @@ def collect(folder: Path) -> pd.DataFrame:
                 "window_length": round(res.config["disturbance"]["t2"] - res.config["disturbance"]["t1"], 12),
                 **features(res),
             }
-            if (
-                "zeta" in res.signals and res.config["controller"]["kinematic"]["law"] == "theorem1"
-            ):  # the predefined-time laws
+            if "zeta" in res.signals and res.config["controller"]["name"] == "proposed":
                 row.update(pt_features(res))
             du = np.abs(np.diff(res.signals["u_r"])).sum()
             row["u_total_variation"] = float(du)
@@ -192,8 +186,8 @@ def fixed_text(df: pd.DataFrame) -> str:
     speed per path, NESO, step and disturbance entry (the swept keys are not fixed, so they are left out)."""
     ok = df[df.status == "ok"]
     parts = []
-    strategies = [c for c in STRATEGIES if c in set(ok.strategy)]
-    parts.append(f"{name(strategies[0])} only" if len(strategies) == 1 else f"{'/'.join(name(c) for c in strategies)}")
+    present = ordered(ok.strategy.unique())
+    parts.append(f"{name(present[0])} only" if len(present) == 1 else f"{'/'.join(name(c) for c in present)}")
     if "speed" not in df.attrs.get("swept", {}):
         speeds = ok.groupby("trajectory_name").speed.unique()
         parts.append(", ".join(f"{p} {'/'.join(f'{v:g}' for v in sorted(s))} m/s" for p, s in speeds.items()))

@@ -1,0 +1,121 @@
+"""The lowest sample rate of each strategy and deployed variant (REPORT.md section 11.1): the profile
+reading=digital_1khz (Qbot 2 sensing, +-12 V, 1 ms driver lag, measured dV/dt) with its sample period swept
+from 10 kHz down to 100 Hz, for the paper's three strategies and the proposed law's first-order variants,
+on the three paths at the middle speed, NESO on.  Each run integrates the plant at its own sample period
+(the profile's exponential integrator), as the digital study's runs do; this sweep is that study's sensing
+and actuator row for five controllers at one speed, small enough for `make all`.
+
+    python -m replication.analysis.deployed_rates [--out results/deployed/rates.csv]
+
+One row per run: controller, path, rate [Hz], status (ok, diverged), lost (left the path: its largest
+position error above the path's half extent), RMS_xy, RMS_theta, and over the initial transient the settling
+of zeta below 1e-3 m (against Theorem 1's T2) and of S into its layer (against T3), for the strategies whose
+laws have them (NaN otherwise).  ``tracking`` summarises it per controller (the lowest rate down to which,
+from the fastest, every path finishes on the path within DEGRADE x its fastest run's RMS_xy).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from ..engine.params import RunParams
+from ..engine.simulation import SimulationDiverged
+from ..model.metrics import excursion, settle_time
+from ..outputs import write_text
+from ..paper import PATHS, STRATEGIES, speeds
+from ..running.batch import simulate_many
+from ..running.compose import cell_key, compose_all, experiment_overrides
+from .deployed import PROFILE, variants
+from .features import initial_period
+from .studies.common import S_TOL
+
+SAMPLE_TIMES = (1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2)  # [s]: 10 kHz .. 100 Hz
+DEGRADE = 2.0  # a rate "stops tracking" where a path's RMS_xy exceeds DEGRADE x the controller's fastest run
+ZETA_TOL = 1e-3  # [m] zeta "reached" (Theorem 1's T2), as the digital study measures it
+OUT = Path("results/deployed/rates.csv")
+
+
+def jobs() -> list[tuple[str, str, float, RunParams]]:
+    """(controller, path, rate [Hz], parameters) of every run: the middle speed, NESO on."""
+    who = [*STRATEGIES, *variants()]
+    out = []
+    for Ts in SAMPLE_TIMES:
+        for cfg in compose_all(experiment_overrides("rms", [f"reading={PROFILE}", f"digital.sample_time={Ts:g}"])):
+            path, c, v, neso = cell_key(cfg)
+            if c in who and path in PATHS and neso and v == speeds(path)[1]:
+                out.append((c, path, 1.0 / Ts, RunParams.from_cfg(cfg)))
+    return out
+
+
+def bounds(res) -> dict:
+    """Settling over the initial transient: zeta below ZETA_TOL against T2, S in its layer against T3 [s]."""
+    s, cfg = res.signals, res.config
+    t = s["t"]
+    pre = initial_period(t, cfg)
+    kin, dyn = cfg["controller"]["kinematic"], cfg["controller"]["dynamic"]
+    out = {"t_zeta": math.nan, "T2": math.nan, "t_S": math.nan, "T3": math.nan}
+    if "T2" in kin:
+        out |= {"t_zeta": settle_time(t[pre], s["zeta"][pre], ZETA_TOL), "T2": float(kin["T2"])}
+    if "T3" in dyn:
+        out |= {"t_S": max(settle_time(t[pre], s[f"S_{c}"][pre], S_TOL) for c in ("v", "w")), "T3": float(dyn["T3"])}
+    return out
+
+
+def tracking(df: pd.DataFrame) -> pd.DataFrame:
+    """Per controller: the lowest rate [Hz] down to which (from the fastest, to the first failure) every path
+    finishes on the path within DEGRADE x its fastest run (NaN: not even the fastest), and the lowest rates so
+    reached at which T2 and T3 hold on every path; the worst ratio at 1 kHz."""
+    rows = []
+    for c, g in df.groupby("controller", sort=False):
+        fastest = g[g.rate == g.rate.max()].set_index("trajectory").RMS_xy
+        g = g.assign(ratio=g.RMS_xy / g.trajectory.map(fastest))
+        row = {"controller": c, "lowest_rate": math.nan, "lowest_rate_T2": math.nan, "lowest_rate_T3": math.nan}
+        for rate, gr in sorted(g.groupby("rate"), key=lambda x: -x[0]):
+            ok = (gr.status == "ok").all() and not gr.lost.any() and (gr.ratio <= DEGRADE).all()
+            if not ok:
+                break
+            row["lowest_rate"] = rate
+            for b, t in (("T2", "t_zeta"), ("T3", "t_S")):
+                if gr[b].notna().all() and (gr[t] <= gr[b]).all() and row.get(f"_{b}_broken") is None:
+                    row[f"lowest_rate_{b}"] = rate
+                else:
+                    row[f"_{b}_broken"] = True
+        at1k = g[np.isclose(g.rate, 1000.0)]
+        row["worst_ratio_1khz"] = float(at1k.ratio.max()) if (at1k.status == "ok").all() else math.inf
+        rows.append({k: v for k, v in row.items() if not k.startswith("_")})
+    return pd.DataFrame(rows)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default=str(OUT))
+    a = ap.parse_args(argv)
+    js = jobs()
+    res = simulate_many([p for *_, p in js], [f"rates {c} {p} {r:g} Hz" for c, p, r, _ in js], keep_going=True)
+    rows = []
+    for (c, path, rate, p), r in zip(js, res):
+        row = {"controller": c, "trajectory": path, "speed": p.speed, "rate": rate}
+        if isinstance(r, SimulationDiverged):
+            rows.append(row | {"status": "diverged", "lost": True, "RMS_xy": math.nan, "RMS_theta": math.nan})
+            continue
+        ex = excursion(r.signals)
+        rows.append(
+            row
+            | {"status": "ok", "lost": bool(ex["e_max"] > ex["path_R"])}
+            | {"RMS_xy": r.metrics["RMS_xy"], "RMS_theta": r.metrics["RMS_theta"]}
+            | bounds(r)
+        )
+    df = pd.DataFrame(rows)
+    write_text(a.out, df.to_csv(index=False, float_format="%.6g"))
+    print(tracking(df).to_string(index=False), file=sys.stderr)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
