@@ -236,7 +236,11 @@ def _initial_poses() -> list[str]:
 def test_T2_from_a_grid_of_initial_poses_at_1khz(params_of, variant, pose):
     """Exact sensing, +-12 V, 1 ms driver, the circle: zeta below 1 mm before T2 from every starting pose."""
     p = params_of(
-        f"controller={variant}", *PROFILE, *EXACT_SENSING, "trajectory=circle", f"trajectory.initial_pose={pose}",
+        f"controller={variant}",
+        *PROFILE,
+        *EXACT_SENSING,
+        "trajectory=circle",
+        f"trajectory.initial_pose={pose}",
         "sim.laps=0.25",
     )
     T2 = p.controller.kinematic.T2

@@ -140,7 +140,9 @@ def test_a_study_draws_and_states_every_controller_it_ran(new_controller, study,
     plt.close(out.figure)
 
 
-SWEEPS_CONTROLLERS = [s for s in layout.studies() if "controller" in layout.option("study", s)["hydra"]["sweeper"]["params"]]
+SWEEPS_CONTROLLERS = [
+    s for s in layout.studies() if "controller" in layout.option("study", s)["hydra"]["sweeper"]["params"]
+]
 
 
 @pytest.mark.parametrize("study", SWEEPS_CONTROLLERS)
@@ -148,8 +150,8 @@ def test_a_study_that_sweeps_controllers_sweeps_the_papers_three(study):
     """Every study that sweeps the controller sweeps the paper's three strategies, discovered (compose's
     ${strategies:} resolver, paper.STRATEGIES): a controller added to conf/controller/ (the deployed variants)
     must enter neither the Monte Carlo seed band nor the comparisons of the studies."""
-    from replication.running.compose import study_grid
     from replication.analysis.studies.aggregate import study_params
+    from replication.running.compose import study_grid
 
     assert len(SWEEPS_CONTROLLERS) >= 7  # digital, disturbance, mismatch, montecarlo, omega0, saturation, step
     params = study_params(study)

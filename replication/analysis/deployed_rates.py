@@ -76,19 +76,18 @@ def tracking(df: pd.DataFrame) -> pd.DataFrame:
         fastest = g[g.rate == g.rate.max()].set_index("trajectory").RMS_xy
         g = g.assign(ratio=g.RMS_xy / g.trajectory.map(fastest))
         row = {"controller": c, "lowest_rate": math.nan, "lowest_rate_T2": math.nan, "lowest_rate_T3": math.nan}
+        held = {"T2": True, "T3": True}  # the bound held at every rate from the fastest down to this one
         for rate, gr in sorted(g.groupby("rate"), key=lambda x: -x[0]):
-            ok = (gr.status == "ok").all() and not gr.lost.any() and (gr.ratio <= DEGRADE).all()
-            if not ok:
+            if not ((gr.status == "ok").all() and not gr.lost.any() and (gr.ratio <= DEGRADE).all()):
                 break
             row["lowest_rate"] = rate
             for b, t in (("T2", "t_zeta"), ("T3", "t_S")):
-                if gr[b].notna().all() and (gr[t] <= gr[b]).all() and row.get(f"_{b}_broken") is None:
+                held[b] = held[b] and bool(gr[b].notna().all() and (gr[t] <= gr[b]).all())
+                if held[b]:
                     row[f"lowest_rate_{b}"] = rate
-                else:
-                    row[f"_{b}_broken"] = True
         at1k = g[np.isclose(g.rate, 1000.0)]
         row["worst_ratio_1khz"] = float(at1k.ratio.max()) if (at1k.status == "ok").all() else math.inf
-        rows.append({k: v for k, v in row.items() if not k.startswith("_")})
+        rows.append(row)
     return pd.DataFrame(rows)
 
 

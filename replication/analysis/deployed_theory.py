@@ -16,11 +16,11 @@ from __future__ import annotations
 
 import itertools
 
-from ..jit import njit
 import numpy as np
 
 from ..engine.closed_loop import first_order
 from ..engine.params import PTNFTSMC_DT, RunParams
+from ..jit import njit
 from ..model.metrics import settle_time
 from ..model.singular_perturbation import first_order_coefficients, zoh_channel
 from ..model.state import CTRL_END, CTRL_FIRST, N_STATE, X

@@ -49,7 +49,6 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from ..jit import njit
-
 from ..schema import param
 from .gains import LEMMA1, lemma1_gain
 from .nonlinearities import power, sig, sig_pair, switch

@@ -39,7 +39,6 @@ from dataclasses import dataclass, field
 from typing import Literal
 
 from ..jit import njit
-
 from ..schema import code, param
 from .nonlinearities import fal
 from .singular_perturbation import B0_solve, first_order_coefficients

@@ -178,4 +178,3 @@ def deployed_sentence() -> str:
     from .deployed import sentence
 
     return sentence()
-
