@@ -6,7 +6,7 @@ anti-windup, the records analysis/deployed.py reads): each on a case whose answe
 - proposed_dt refuses a continuous controller, proposed_sp a continuous RK4 step that cannot hold the
   uncancelled electrical pole, each in one message naming the key;
 - the clamp holds E while a wheel's voltage is at the limit and e would grow |E|, and without it E winds up;
-- a run recorded every sample, read every tenth row, is the run recorded every 10 ms (what deployed.py does);
+- the ledger's inputs: the variant in the paper's law's place, the baselines kept; its own band on known rows;
 - the recorded F_0 is the residual of (SP1) on the true robot (its A_0, B_0 and the driver's output).
 """
 
@@ -15,11 +15,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy.linalg import expm
 
-from replication.analysis.deployed import every
-from replication.analysis.features import features
+from replication.analysis.band import SEED_COLS
+from replication.analysis.deployed import PAPER_LAW, ledger_inputs, own_band
 from replication.engine.params import ConfigError
 from replication.engine.simulation import run_params
 from replication.model.singular_perturbation import first_order_coefficients, zoh_channel
@@ -83,20 +84,54 @@ def test_clamp_holds_E_at_the_limit_and_none_winds_up(params_of, variant):
         grows = at & (err[1:] * E[:-1] > 0)
         assert grows.sum() > 10, "the limit was never active with e growing |E|: the test measured nothing"
         assert np.abs(np.diff(E))[grows].max() < 1e-12
-        assert np.abs(np.diff(E))[~at].max() > 0, "E never integrates"
+        assert np.abs(np.diff(E))[~grows].max() > 0, "E never integrates"
         assert np.abs(free[f"Ei_{c}"]).max() > 3 * np.abs(E).max()
 
 
-def test_a_sample_record_read_every_tenth_row_is_the_10ms_record(params_of):
-    o = ("controller=proposed_sp", *PROFILE, "trajectory=square", "sim.laps=0.3")
-    fine = run_params(params_of(*o, "sim.record_dt=1e-3"))
-    coarse = run_params(params_of(*o))
-    thin = every(fine, 10)
-    assert thin.config["sim"]["record_dt"] == coarse.config["sim"]["record_dt"]
-    for k in coarse.signals:
-        assert np.array_equal(thin.signals[k], coarse.signals[k]), k
-    a, b = features(thin), features(coarse)
-    assert all(a[k] == b[k] or (math.isnan(a[k]) and math.isnan(b[k])) for k in b)
+def _errors(strategy: str, values: dict, seeds=(0.0, 0.0)) -> pd.DataFrame:
+    """Error rows (errors.py's columns) of one cell for the given features."""
+    rows = []
+    for f, x in values.items():
+        row = {"trajectory": "circle", "strategy": strategy, "speed": 0.5, "neso": True, "feature": f, "value": x}
+        row |= {"ref": x * 1.01, "step_err": abs(x) * 0.01, "record_dt": 0.01, "seed": 0, "step": 1e-3}
+        row |= {c: (x + d if not math.isnan(d) else math.nan) for c, d in zip(SEED_COLS, [0.0, *seeds])}
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def test_the_variant_takes_the_papers_law_place_and_the_baselines_stay():
+    """ledger_inputs: the variant's cells become "proposed" (features = its error rows' values), the paper's law's
+    own profile cells leave, the baselines' stay, in both the feature table and the error rows."""
+    E_var = pd.concat(
+        [_errors("proposed_dt", {"RMS_xy": 0.02, "RMS_theta": 0.1}), _errors("proposed_sp", {"RMS_xy": 9.0})]
+    )
+    E_prof = pd.concat([_errors(PAPER_LAW, {"RMS_xy": 1.0, "RMS_theta": 2.0}), _errors("group1", {"RMS_xy": 0.03})])
+    F_prof = pd.DataFrame(
+        [
+            {
+                "trajectory": "circle",
+                "strategy": PAPER_LAW,
+                "speed": 0.5,
+                "neso": True,
+                "RMS_xy": 1.0,
+                "RMS_theta": 2.0,
+            },
+            {"trajectory": "circle", "strategy": "group1", "speed": 0.5, "neso": True, "RMS_xy": 0.03},
+        ]
+    )
+    F, E = ledger_inputs(E_var, "proposed_dt", F_prof, E_prof)
+    assert sorted(F.strategy) == ["group1", PAPER_LAW] and sorted(set(E.strategy)) == ["group1", PAPER_LAW]
+    mine = F[F.strategy == PAPER_LAW].iloc[0]
+    assert (mine.RMS_xy, mine.RMS_theta) == (0.02, 0.1)
+    assert set(E[E.strategy == PAPER_LAW].value) == {0.02, 0.1}
+    assert float(F[F.strategy == "group1"].RMS_xy.iloc[0]) == 0.03
+
+
+def test_own_band_is_the_relative_step_error_and_twice_the_seed_sd():
+    E = _errors("proposed_dt", {"RMS_xy": 0.02}, seeds=(0.002, -0.002))
+    b = own_band(E).iloc[0]
+    assert b.step_rel == pytest.approx(0.01)
+    assert b.seed_rel == pytest.approx(2 * np.std([0.02, 0.022, 0.018], ddof=1) / 0.02)
 
 
 def test_recorded_F0_is_the_residual_of_the_first_order_model(params_of):

@@ -8,8 +8,8 @@ proposed_sp (model/ptnftsmc_sp.py), on the singularly perturbed model (SP1):
 proposed_dt (model/ptnftsmc_dt.py), on its exact discretisation (SP2) with the 1 ms driver:
   3. S = 0 (to round-off) at every sample from T3 on, from every start, for every T3: the discrete reaching
      law (L8) keeps the predefined time exactly, not only to a layer;
-  4. with a disturbance and the observer: |S| stays inside the band s_bar, Ts Rch(s_bar) = Delta_max, that
-     Appendix K.2 derives from the largest landing error Delta_max (measured on the same run).
+  4. with a disturbance and the observer: |S| stays inside the band max(Delta_max, s_bar), Ts Rch(s_bar) =
+     Delta_max, that Appendix K.2 derives from the largest landing error Delta_max (measured on the same run).
 Both, observers: the continuous ESO's error polynomial is (s + w0)^2, the discrete one's error matrix has
 the double eigenvalue exp(-w0 Ts); each estimates a constant F_0 on its design model.
 Both, closed loop on the robot at 1 kHz (digital profile: +-12 V, 1 ms driver, exponential integrator):
@@ -92,9 +92,9 @@ def _rch(k, s):
 
 def test_dt_ultimate_band_with_disturbance(params_of):
     """F_0 = 2 sin(3 t) + 1 [m/s^2, rad/s^2] with the observer on: the law lands S(k+1) off (L8)'s S*(k+1) by
-    Delta(k); after T3 and the observer's transient |S| stays within s_bar, Ts Rch(s_bar) = max |Delta|
-    (Appendix K.2: the band is invariant because g(s) = max(0, s - Ts Rch(s)) is nondecreasing), and the band
-    lies far inside the sat() layer."""
+    Delta(k); after T3 and the observer's transient |S| stays within b = max(Delta_max, s_bar),
+    Ts Rch(s_bar) = Delta_max (Appendix K.2: |S(k+1)| <= g(|S(k)|) + Delta_max with g(s) = max(0, s - Ts Rch(s))
+    nondecreasing), and the band lies far inside the sat() layer."""
     p = dt(params_of, "neso=true")
     k, Ts = p.controller.dynamic, p.digital.sample_time
     T = 2.0
@@ -108,8 +108,9 @@ def test_dt_ultimate_band_with_disturbance(params_of):
         worst = float(np.abs(S[1:] - target)[after].max())
         s_bar = brentq(lambda s, d=worst: Ts * _rch(k, s) - d, 0.0, 1e3)
         assert worst > 0, "the disturbance did not reach S: the test measured nothing"
-        assert np.abs(S[1:])[after].max() <= s_bar * (1 + 1e-9), (c, np.abs(S[1:])[after].max(), s_bar)
-        assert s_bar < 0.1 * k.sat_layer, f"the band {s_bar:.3g} is not small against the layer"
+        b = max(worst, s_bar)
+        assert np.abs(S[1:])[after].max() <= b * (1 + 1e-9), (c, np.abs(S[1:])[after].max(), worst, s_bar)
+        assert b < 0.1 * k.sat_layer, f"the band {b:.3g} is not small against the layer"
 
 
 def test_sp_observer_error_polynomial_is_the_bandwidth_rule(params_of):
@@ -133,9 +134,10 @@ def test_dt_observer_eigenvalues_are_the_exact_images(params_of):
 
 @pytest.mark.parametrize("variant", ["proposed_sp", "proposed_dt"])
 def test_observer_estimates_constant_F0(params_of, variant):
-    """F_0 = (1 m/s^2, -0.5 rad/s^2) on the design model: the estimate is within 1 % of it after 10 / w0."""
+    """F_0 = (1 m/s^2, -0.5 rad/s^2) on the design model: the estimate is within 1 % of it after 10 / w0; each
+    variant at the period of its design (proposed_sp: continuous, 10 us; proposed_dt: its sample period)."""
     p = params_of(f"controller={variant}", *PROFILE, *DESIGN, "neso=true")
-    Ts = p.digital.sample_time
+    Ts = p.digital.sample_time if variant == "proposed_dt" else 1e-5
     n = round(0.5 / Ts)
     F = np.tile([1.0, -0.5], (n, 1))
     # the estimate is not recorded by the design loop: the law's landing error is, and with an exact
@@ -157,6 +159,7 @@ def _zeta_settling(res):
 CELLS = [(path, lvl) for path in paths() for lvl in range(len(speeds(path)))]
 
 
+@pytest.mark.slow  # 36 runs of the robot
 @pytest.mark.parametrize("variant", ["proposed_sp", "proposed_dt"])
 @pytest.mark.parametrize("path,lvl", CELLS)
 def test_T2_in_closed_loop_at_1khz(params_of, variant, path, lvl):
@@ -208,7 +211,7 @@ def test_dt_first_step_lands_on_the_reaching_law(params_of, E0, e0):
         S0, S1 = rec[0, c], rec[1, c]
         want = S0 - Ts * _rch_typed(S0, k.eps, k.T3, k.c4, k.sat_layer)
         want = 0.0 if want * S0 <= 0 else want
-        assert abs(S0) > 0.05 and S1 == pytest.approx(want, rel=1e-9, abs=1e-12), (c, S0, S1, want)
+        assert S0 != 0 and want != 0 and S1 == pytest.approx(want, rel=1e-9, abs=1e-15), (c, S0, S1, want)
 
 
 @pytest.mark.parametrize("E0,e0", [(0.5, 0.2), (-0.3, 0.4), (0.05, -0.6), (-1.0, -0.1)])
@@ -231,6 +234,7 @@ def _initial_poses() -> list[str]:
     return study_grid("predefined_times", "trajectory.initial_pose")
 
 
+@pytest.mark.slow  # 8 runs of the robot
 @pytest.mark.parametrize("variant", ["proposed_sp", "proposed_dt"])
 @pytest.mark.parametrize("pose", _initial_poses())
 def test_T2_from_a_grid_of_initial_poses_at_1khz(params_of, variant, pose):

@@ -27,9 +27,11 @@ singularity at e = 0 and no floor.  mu_a^ is the law's own model of the driver, 
 
 What replaces T3 with a disturbance-estimate error: (L10) lands V(k+1) off its target by
 delta(k) = gamF (F_0 - n F0^) plus what (SP2) neglects, so S(k+1) = S*(k+1) + Delta with
-|Delta| <= (q1/beta) (|e*| + |delta|)^(q1-1) |delta| (mean value theorem; q1 > 1); by the monotonicity of
-g the band |S| <= s_bar, Ts Rch(s_bar) = Delta_max, is invariant and attracts every S outside it (each step
-decreases |S| by at least Ts Rch(|S|) - Delta_max > 0).  tests/test_deployed_theory.py measures both.
+|Delta| <= (q1/beta) (|e*| + |delta|)^(q1-1) |delta| (mean value theorem; q1 > 1).  Then
+|S(k+1)| <= g(|S(k)|) + Delta_max, and since g is nondecreasing the band |S| <= b = max(Delta_max, s_bar),
+Ts Rch(s_bar) = Delta_max, is invariant (if b = s_bar, g(b) + Delta_max = b; if b = Delta_max, then
+Ts Rch(b) >= b, so g(b) = 0) and attracts every S outside it (each step decreases |S| by at least
+Ts Rch(|S|) - Delta_max > 0).  tests/test_deployed_theory.py measures both.
 
 Observer: the NESO (23)-(24) for (SP2) with the extended state F_0, in predictor form on the measured V:
     eta = V(k) - V^(k),
