@@ -35,11 +35,11 @@ RECORDS = (TABLE_RECORD, OVERRIDES, SWEPT)  # what the writers add to a run's pa
 
 @cache
 def provenance() -> dict[str, str]:
-    """What wrote a result file: the package's source hash (replication.source_hash) and the versions of
+    """What wrote a result file: the package's source hash (jit.source_hash) and the versions of
     Python, numpy and numba (numba's from its metadata: a reader of results does not import it)."""
     from importlib.metadata import version
 
-    from .. import source_hash
+    from ..jit import source_hash
 
     return {
         "source": source_hash(),
