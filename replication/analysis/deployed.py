@@ -10,9 +10,11 @@ The variants are the controllers of conf/controller/ whose dynamic law is first-
 
 - recorded at every sample (1 ms), for what the variant gives up (limits): the voltage peak, the share of
   samples at the limit, the chattering and S's settling against T3;
-- measured as every ledger cell is (errors.measure, through the run store): the feature of the run at the
-  profile's 10 ms record, the same run at h/8, and its seeds band.SEEDS, so that each of its values carries
-  its own step error and paired-seed spread (band.py).
+- measured as every ledger cell is (errors.measure): the features of the run at the profile's 10 ms record,
+  of the same run at h/8 and at the seeds band.SEEDS, so that each of its values carries its own step error
+  and paired-seed spread (band.py).  Their features are features.py's with the variant's own observer where
+  they read the NESO's (own_observer: C15 asks of the observer the law runs), so these runs are simulated
+  here, not through the run store (which stores features.py's).
 
 The ledger: the profile's feature table (results/digital_1khz/features.csv, the baselines' 36 cells and their
 errors results/digital_1khz/band.csv, both made by `make digital`) with the variant's 18 cells and errors in
@@ -50,7 +52,8 @@ from ..running.compose import cell_key, compose_all, controller_laws, experiment
 from .band import KEY, SEED_COLS, TIE, load_errors
 from .claims import ledger, measured_table, paper_features
 from .errors import measure
-from .features import initial_period
+from .features import features, initial_period
+from .store import DIVERGED
 from .studies.common import S_TOL
 
 PROFILE = "digital_1khz"
@@ -124,6 +127,20 @@ def cell_row(name: str, key: tuple, res: SimResult | None, ref_xy: float) -> dic
     }
 
 
+def own_observer(res: SimResult) -> SimResult:
+    """A variant's run with its own observer's estimate F0^ of its design model's disturbance F_0 where the
+    features read the NESO's x3^ of F_m (the NESO does not run under a first-order law)."""
+    s = res.signals
+    swap = {f"F_m_{c}": s[f"F0_{c}"] for c in ("v", "w")} | {f"F_hat_{c}": s[f"F0_hat_{c}"] for c in ("v", "w")}
+    return SimResult({**s, **swap}, res.metrics, res.config)
+
+
+def own_features(params: list[RunParams], label: str) -> list[dict]:
+    """The features of each run with the variant's own observer (own_observer); a diverged run's: NaN."""
+    out = simulate_many(params, [f"{label} {i}" for i in range(len(params))], keep_going=True)
+    return [features(own_observer(r)) if isinstance(r, SimResult) else dict(DIVERGED) for r in out]
+
+
 def own_band(E: pd.DataFrame) -> pd.DataFrame:
     """Per cell of E (error rows), RMS_xy's relative step error and twice its relative seed sd."""
     r = E[E.feature == "RMS_xy"].set_index(KEY)
@@ -162,7 +179,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = [cell_row("continuous", k, r, ref[k[0], k[2], k[3]]) for k, r in cont.items()]
     jobs = profile_jobs(names)
     runs = simulate(jobs, "deployed")
-    E_var = measure(list(jobs.items()), "deployed band")
+    E_var = measure(list(jobs.items()), "deployed band", simulate=own_features)
     band = own_band(E_var).set_index(KEY)
     for k, r in runs.items():
         rows.append(cell_row(k[1], k, r, ref[k[0], k[2], k[3]]) | band.loc[k].to_dict())

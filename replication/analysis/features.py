@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..engine.params import FIRST_ORDER_LAWS
 from ..engine.result import SimResult, load_cell
 from ..model.metrics import RMSParams, disturbance_window, interval_rms, rms_metrics, settle_time
 from ..paper import PAPER_TABLES, PATHS, STRATEGIES, cells
@@ -77,7 +76,7 @@ def features(res: SimResult) -> dict:
         "pre_err": xy((2 * t1 - t2, t1)),
         "steady_xy": xy(*steady),
         "steady_theta": th(*steady),
-        "neso_err": _neso_error(s, win, cfg["controller"]["dynamic"]["law"]),
+        "neso_err": _neso_error(s, win),
         "u_peak": float(u.max()),
     }
     if square:
@@ -94,18 +93,10 @@ def initial_period(t: np.ndarray, cfg: dict) -> np.ndarray:
     return t < end
 
 
-# the first-order laws' observer estimates the disturbance F_0 of their design model (model/ptnftsmc_sp.py),
-# not the NESO's F_m (the NESO does not run under them)
-FIRST_ORDER = frozenset(cls.law for cls in FIRST_ORDER_LAWS)
-
-
-def _neso_error(s, win, law: str) -> float:
-    """RMS of the observer's estimation error over the window, relative to the disturbance's RMS (the worse
-    channel): the NESO's x3^ of F_m, or a first-order law's own F0^ of F_0."""
-    true, hat = ("F0_", "F0_hat_") if law in FIRST_ORDER else ("F_m_", "F_hat_")
+def _neso_error(s, win) -> float:
     worst = math.nan
     for c in ("v", "w"):
-        f, est = s[f"{true}{c}"][win], s[f"{hat}{c}"][win]
+        f, est = s[f"F_m_{c}"][win], s[f"F_hat_{c}"][win]
         ref = float(np.sqrt(np.mean(f**2))) if win.any() else 0.0
         if ref > 0:
             e = float(np.sqrt(np.mean((est - f) ** 2))) / ref

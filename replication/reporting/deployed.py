@@ -17,7 +17,7 @@ from .blocks import cell, pct
 ROOT = "results/deployed"
 RATES = f"{ROOT}/rates.csv"
 DECIDED = ("holds", "fails")
-TARGET = 2.0  # issue 27's goal: RMS_xy within 2x the continuous law's in every cell
+TARGET = 2.0  # the deployment goal: RMS_xy within 2x the continuous law's in every cell, no run lost
 
 
 def _load():
