@@ -42,7 +42,7 @@ STATE_LAYOUT = (
     ("F0_hat_w", "rad/s^2", "first-order ESO: estimate of F_0 of the singularly perturbed model"),
     ("ua_r", "V", "discrete-time variant: its model of the motor driver's right output"),
     ("ua_l", "V", "discrete-time variant: its model of the motor driver's left output"),
-    # digital implementation (params.DigitalParams); constant in a continuous-controller run
+    # digital implementation (sim_params.DigitalParams); constant in a continuous-controller run
     ("phi_r", "rad", "right wheel angle (what the encoder counts)"),
     ("phi_l", "rad", "left wheel angle (what the encoder counts)"),
     ("u_hold_r", "V", "sampled controller: right voltage held since the last sample"),
