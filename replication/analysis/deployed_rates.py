@@ -7,7 +7,8 @@ and actuator row for five controllers at one speed, small enough for `make all`.
 
     python -m replication.analysis.deployed_rates [--out results/deployed/rates.csv]
 
-One row per run: controller, path, rate [Hz], status (ok, diverged), lost (left the path: its largest
+One row per run: controller, sensing (qbot2: the profile's; exact: for the bounds of the strategies with
+Theorem 1's T2), path, rate [Hz], status (ok, diverged), lost (left the path: its largest
 position error above the path's half extent), RMS_xy, RMS_theta, and over the initial transient the settling
 of zeta below 1e-3 m (against Theorem 1's T2) and of S into its layer (against T3), for the strategies whose
 laws have them (NaN otherwise).  ``tracking`` summarises it per controller (the lowest rate down to which,
@@ -41,15 +42,25 @@ ZETA_TOL = 1e-3  # [m] zeta "reached" (Theorem 1's T2), as the digital study mea
 OUT = Path("results/deployed/rates.csv")
 
 
-def jobs() -> list[tuple[str, str, float, RunParams]]:
-    """(controller, path, rate [Hz], parameters) of every run: the middle speed, NESO on."""
+EXACT = ("digital.encoder_counts=0", "digital.pose_noise_xy=0", "digital.pose_noise_theta=0")
+
+
+def jobs() -> list[tuple[str, str, str, float, RunParams]]:
+    """(controller, sensing, path, rate [Hz], parameters) of every run: the middle speed, NESO on; the
+    profile's Qbot 2 sensing for every controller, and exact sensing for those with Theorem 1's T2 (its bounds
+    are stated on exact measurements: the pose noise alone keeps zeta above 1 mm)."""
     who = [*STRATEGIES, *variants()]
     out = []
     for Ts in SAMPLE_TIMES:
-        for cfg in compose_all(experiment_overrides("rms", [f"reading={PROFILE}", f"digital.sample_time={Ts:g}"])):
-            path, c, v, neso = cell_key(cfg)
-            if c in who and path in PATHS and neso and v == speeds(path)[1]:
-                out.append((c, path, 1.0 / Ts, RunParams.from_cfg(cfg)))
+        for sensing, extra in (("qbot2", ()), ("exact", EXACT)):
+            over = [f"reading={PROFILE}", f"digital.sample_time={Ts:g}", *extra]
+            for cfg in compose_all(experiment_overrides("rms", over)):
+                path, c, v, neso = cell_key(cfg)
+                if c not in who or path not in PATHS or not neso or v != speeds(path)[1]:
+                    continue
+                if sensing == "exact" and "T2" not in cfg.controller.kinematic:
+                    continue
+                out.append((c, sensing, path, 1.0 / Ts, RunParams.from_cfg(cfg)))
     return out
 
 
@@ -68,23 +79,25 @@ def bounds(res) -> dict:
 
 
 def tracking(df: pd.DataFrame) -> pd.DataFrame:
-    """Per controller: the lowest rate [Hz] down to which (from the fastest, to the first failure) every path
-    finishes on the path within DEGRADE x its fastest run (NaN: not even the fastest), and the lowest rates so
-    reached at which T2 and T3 hold on every path; the worst ratio at 1 kHz."""
+    """Per controller, with the profile's sensing: the lowest rate [Hz] down to which (from the fastest, to the
+    first failure) every path finishes on the path within DEGRADE x its fastest run (NaN: not even the
+    fastest); with exact sensing, the lowest rate down to which T2 and T3 hold on every path (from the fastest;
+    NaN: not at the fastest, or no such bound); the worst ratio at 1 kHz."""
     rows = []
-    for c, g in df.groupby("controller", sort=False):
+    exact = df[df.sensing == "exact"]
+    for c, g in df[df.sensing == "qbot2"].groupby("controller", sort=False):
         fastest = g[g.rate == g.rate.max()].set_index("trajectory").RMS_xy
         g = g.assign(ratio=g.RMS_xy / g.trajectory.map(fastest))
         row = {"controller": c, "lowest_rate": math.nan, "lowest_rate_T2": math.nan, "lowest_rate_T3": math.nan}
-        held = {"T2": True, "T3": True}  # the bound held at every rate from the fastest down to this one
         for rate, gr in sorted(g.groupby("rate"), key=lambda x: -x[0]):
             if not ((gr.status == "ok").all() and not gr.lost.any() and (gr.ratio <= DEGRADE).all()):
                 break
             row["lowest_rate"] = rate
-            for b, t in (("T2", "t_zeta"), ("T3", "t_S")):
-                held[b] = held[b] and bool(gr[b].notna().all() and (gr[t] <= gr[b]).all())
-                if held[b]:
-                    row[f"lowest_rate_{b}"] = rate
+        for b, t in (("T2", "t_zeta"), ("T3", "t_S")):
+            for rate, gr in sorted(exact[exact.controller == c].groupby("rate"), key=lambda x: -x[0]):
+                if not ((gr.status == "ok").all() and gr[b].notna().all() and (gr[t] <= gr[b]).all()):
+                    break
+                row[f"lowest_rate_{b}"] = rate
         at1k = g[np.isclose(g.rate, 1000.0)]
         row["worst_ratio_1khz"] = float(at1k.ratio.max()) if (at1k.status == "ok").all() else math.inf
         rows.append(row)
@@ -96,10 +109,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default=str(OUT))
     a = ap.parse_args(argv)
     js = jobs()
-    res = simulate_many([p for *_, p in js], [f"rates {c} {p} {r:g} Hz" for c, p, r, _ in js], keep_going=True)
+    labels = [f"rates {c} {sen} {p} {r:g} Hz" for c, sen, p, r, _ in js]
+    res = simulate_many([p for *_, p in js], labels, keep_going=True)
     rows = []
-    for (c, path, rate, p), r in zip(js, res):
-        row = {"controller": c, "trajectory": path, "speed": p.speed, "rate": rate}
+    for (c, sensing, path, rate, p), r in zip(js, res):
+        row = {"controller": c, "sensing": sensing, "trajectory": path, "speed": p.speed, "rate": rate}
         if isinstance(r, SimulationDiverged):
             rows.append(row | {"status": "diverged", "lost": True, "RMS_xy": math.nan, "RMS_theta": math.nan})
             continue

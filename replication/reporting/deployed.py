@@ -148,12 +148,13 @@ def rates_block() -> str:
     T = tracking(D)
     hz = lambda r: "not even the fastest" if math.isnan(r) else f"{r:g} Hz"  # noqa: E731
     lines = [
-        "| strategy | tracks down to | T2 (zeta) holds down to | T3 (S in its layer) holds down to | "
+        "| strategy | tracks down to | T2 (zeta, exact sensing) holds down to | T3 (S in its layer, exact sensing) "
+        "holds down to | "
         "worst RMS_xy at 1 kHz / its fastest run | runs lost (rates) |",
         "|---|---|---|---|---|---|",
     ]
     for r in T.itertuples():
-        g = D[(D.controller == r.controller) & D.lost.astype(bool)]
+        g = D[(D.controller == r.controller) & (D.sensing == "qbot2") & D.lost.astype(bool)]
         lost = f"{len(g)} ({', '.join(f'{x:g}' for x in sorted(set(g.rate), reverse=True))} Hz)" if len(g) else "0"
         lines.append(
             f"| {r.controller} | {hz(r.lowest_rate)} | {hz(r.lowest_rate_T2)} | {hz(r.lowest_rate_T3)} | "
@@ -162,10 +163,13 @@ def rates_block() -> str:
     n_rates, n_paths = D.rate.nunique(), D.trajectory.nunique()
     lines += [
         "",
-        f"{len(D)} runs: the profile at {n_rates} sample rates ({D.rate.max():g} Hz down to {D.rate.min():g} Hz), "
+        f"{len(D)} runs ({int((D.sensing == 'exact').sum())} of them with exact sensing, for the bounds): the profile "
+        f"at {n_rates} sample rates ({D.rate.max():g} Hz down to {D.rate.min():g} Hz), "
         f"the {n_paths} paths at the middle speed, NESO on. Tracking: every path finishes on the path within "
         f"{DEGRADE:g}x the strategy's own run at the fastest rate, from the fastest rate down to the first failure; "
-        "the bounds over the initial transient, at the rates so reached (n/a: the law has no such bound).",
+        "the bounds (zeta below 1 mm before T2, S in its layer before T3, over the initial transient, with exact "
+        "sensing and the profile's limit and driver) from the fastest rate down to the first that misses them; "
+        "not even the fastest: missed at every rate, or the law has no such bound.",
     ]
     return "\n".join(lines) + "\n"
 
@@ -229,6 +233,7 @@ def rates_figure(D: pd.DataFrame):
 
     C = pd.read_csv(f"{ROOT}/cells.csv")
     cont = C[(C.strategy == "continuous") & C.neso.astype(bool)]
+    D = D[D.sensing == "qbot2"]
     paths = list(dict.fromkeys(D.trajectory))
     fig, axes = plt.subplots(1, len(paths), figsize=(10.0, 3.4), sharey=True)
     top = D.RMS_xy[~D.lost.astype(bool)].max() * 3
