@@ -213,8 +213,8 @@ $(DEPLOYED) &: $(SRC_analysis.deployed) $(ALL_CONF) $(DIGITAL)/features.csv $(DI
 	$(PY) -m $(M).analysis.deployed
 $(DEPLOYED_RATES): $(SRC_analysis.deployed_rates) $(ALL_CONF) | $(WARM)
 	$(PY) -m $(M).analysis.deployed_rates
-$(DEPLOYED_FIG) &: $(DEPLOYED_RATES) results/deployed/cells.csv $(SRC_reporting.deployed)
-	$(PY) -m $(M).reporting.deployed
+$(DEPLOYED_FIG) &: $(DEPLOYED_RATES) results/deployed/cells.csv $(SRC_reporting.deployment)
+	$(PY) -m $(M).reporting.deployment
 REPORT.md: $(DEPLOYED_RATES) $(DEPLOYED_FIG)
 
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices (full factorial of conf/reading's factors)

@@ -14,6 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from replication.layout import controllers
+
 ROOT = Path(__file__).resolve().parent.parent
 LONG = "x" * 300
 
@@ -34,7 +36,7 @@ def _one_line(done: subprocess.CompletedProcess, *fragments: str) -> None:
 
 
 SINGLE = [  # (overrides, fragments of the one line)
-    (["controller=pid"], ["controller/pid", "group1, group2, proposed"]),
+    (["controller=pid"], ["controller/pid", ", ".join(controllers())]),
     (["hydra/launcher=nope"], ["hydra/launcher/nope", "batch"]),
     (["+speed=3"], ["speed"]),
     (["seed=é"], ["cannot parse", "quote"]),

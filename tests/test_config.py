@@ -44,7 +44,7 @@ BAD = [
     ("+plant.mass=3", "plant.mass", "allowed keys"),
     ("trajectory.name=spiral", "trajectory.name", "circle, eight, square"),
     ("+trajectory.eight_speed=median", "trajectory.eight_speed", "allowed keys under 'trajectory'"),  # circle's
-    ("controller.name=pid", "controller.name", "group1, group2, proposed (conf/controller/)"),
+    ("controller.name=pid", "controller.name", f"{', '.join(layout.controllers())} (conf/controller/)"),
     ("seed=-1", "seed", ">= 0"),
     ("mismatch.m_factor=0", "mismatch.m_factor", "0.1 <= factor <= 10"),
     ("sim.u_max=12", "sim.step", "electrical pole"),

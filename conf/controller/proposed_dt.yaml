@@ -10,7 +10,7 @@ defaults:
 
 name: proposed_dt
 label: This Paper, discrete-time (PTNFTSMC-DT)
-style: {colour: "#17becf", dashes: [8, 2]}
+style: {colour: "#e31a1c", dashes: [8, 2]}
 kinematic:
   vc_form: ${reading.vc_form}   # D-VC
 dynamic:

@@ -10,7 +10,7 @@ defaults:
 
 name: proposed_sp
 label: This Paper, singularly perturbed (PTNFTSMC-SP)
-style: {colour: "#7570b3", dashes: [3, 1, 1, 1]}
+style: {colour: "#6a3d9a", dashes: [3, 1, 1, 1]}
 kinematic:
   vc_form: ${reading.vc_form}   # D-VC
 dynamic:

@@ -11,8 +11,10 @@ The variants are the controllers of conf/controller/ whose dynamic law is first-
 - recorded at every sample (1 ms), for what the variant gives up (limits): the voltage peak, the share of
   samples at the limit, the chattering and S's settling against T3;
 - measured as every ledger cell is (errors.measure): the features of the run at the profile's 10 ms record,
-  of the same run at h/8 and at the seeds band.SEEDS, so that each of its values carries its own step error
-  and paired-seed spread (band.py).  Their features are features.py's with the variant's own observer where
+  of the same run at h/8 and at the first errors.ALTERNATIVE_SEEDS of band.SEEDS (as an alternative reading's
+  cells: the build's budget), so that each of its values carries its own step error and paired-seed spread
+  (band.py; the baselines' cells have all the seeds, compared pairwise on the seeds both have).  Their
+  features are features.py's with the variant's own observer where
   they read the NESO's (own_observer: C15 asks of the observer the law runs), so these runs are simulated
   here, not through the run store (which stores features.py's).
 
@@ -49,11 +51,11 @@ from ..outputs import write_text
 from ..paper import cells as paper_cells
 from ..running.batch import simulate_many
 from ..running.compose import cell_key, compose_all, controller_laws, experiment_overrides
-from .band import KEY, SEED_COLS, TIE, load_errors
+from .band import KEY, SEED_COLS, SEEDS, TIE, load_errors
 from .claims import ledger, measured_table, paper_features
-from .errors import measure
+from .errors import ALTERNATIVE_SEEDS, measure
 from .features import features, initial_period
-from .store import DIVERGED
+from .store import DIVERGED, key
 from .studies.common import S_TOL
 
 PROFILE = "digital_1khz"
@@ -136,17 +138,24 @@ def own_observer(res: SimResult) -> SimResult:
 
 
 def own_features(params: list[RunParams], label: str) -> list[dict]:
-    """The features of each run with the variant's own observer (own_observer); a diverged run's: NaN."""
-    out = simulate_many(params, [f"{label} {i}" for i in range(len(params))], keep_going=True)
-    return [features(own_observer(r)) if isinstance(r, SimResult) else dict(DIVERGED) for r in out]
+    """The features of each run with the variant's own observer (own_observer); a diverged run's: NaN.  Each
+    distinct run once (errors.measure asks for seed 0, the run itself, again)."""
+    unique = {key(p): p for p in params}
+    out = simulate_many(list(unique.values()), list(unique), keep_going=True)
+    got = {k: features(own_observer(r)) if isinstance(r, SimResult) else dict(DIVERGED) for k, r in zip(unique, out)}
+    return [dict(got[key(p)]) for p in params]
 
 
 def own_band(E: pd.DataFrame) -> pd.DataFrame:
-    """Per cell of E (error rows), RMS_xy's relative step error and twice its relative seed sd."""
+    """Per cell of E (error rows), RMS_xy's relative step error, twice its relative seed sd and the seeds run."""
     r = E[E.feature == "RMS_xy"].set_index(KEY)
     seeds = r[[c for c in SEED_COLS if c in r]]
     return pd.DataFrame(
-        {"step_rel": r.step_err / r.value.abs(), "seed_rel": 2 * seeds.std(axis=1, ddof=1) / r.value.abs()}
+        {
+            "step_rel": r.step_err / r.value.abs(),
+            "seed_rel": 2 * seeds.std(axis=1, ddof=1) / r.value.abs(),
+            "seeds": seeds.notna().sum(axis=1),
+        }
     ).reset_index()
 
 
@@ -179,7 +188,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = [cell_row("continuous", k, r, ref[k[0], k[2], k[3]]) for k, r in cont.items()]
     jobs = profile_jobs(names)
     runs = simulate(jobs, "deployed")
-    E_var = measure(list(jobs.items()), "deployed band", simulate=own_features)
+    E_var = measure(list(jobs.items()), "deployed band", SEEDS[:ALTERNATIVE_SEEDS], simulate=own_features)
     band = own_band(E_var).set_index(KEY)
     for k, r in runs.items():
         rows.append(cell_row(k[1], k, r, ref[k[0], k[2], k[3]]) | band.loc[k].to_dict())

@@ -21,20 +21,22 @@ import argparse
 import math
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
 
-from ..engine.params import RunParams
-from ..engine.simulation import SimulationDiverged
 from ..model.metrics import excursion, settle_time
 from ..outputs import write_text
 from ..paper import PATHS, STRATEGIES, speeds
-from ..running.batch import simulate_many
-from ..running.compose import cell_key, compose_all, experiment_overrides
-from .deployed import PROFILE, variants
 from .features import initial_period
 from .studies.common import S_TOL
+
+if TYPE_CHECKING:
+    from ..engine.params import RunParams
+
+# the simulating imports are made where the runs are (jobs, main): REPORT.md's reader (reporting/deployment.py)
+# imports ``tracking`` and must load neither numba nor Hydra (tests/test_architecture.py)
 
 SAMPLE_TIMES = (1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2)  # [s]: 10 kHz .. 100 Hz
 DEGRADE = 2.0  # a rate "stops tracking" where a path's RMS_xy exceeds DEGRADE x the controller's fastest run
@@ -49,6 +51,10 @@ def jobs() -> list[tuple[str, str, str, float, RunParams]]:
     """(controller, sensing, path, rate [Hz], parameters) of every run: the middle speed, NESO on; the
     profile's Qbot 2 sensing for every controller, and exact sensing for those with Theorem 1's T2 (its bounds
     are stated on exact measurements: the pose noise alone keeps zeta above 1 mm)."""
+    from ..engine.params import RunParams
+    from ..running.compose import cell_key, compose_all, experiment_overrides
+    from .deployed import PROFILE, variants
+
     who = [*STRATEGIES, *variants()]
     out = []
     for Ts in SAMPLE_TIMES:
@@ -108,6 +114,9 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default=str(OUT))
     a = ap.parse_args(argv)
+    from ..engine.simulation import SimulationDiverged
+    from ..running.batch import simulate_many
+
     js = jobs()
     labels = [f"rates {c} {sen} {p} {r:g} Hz" for c, sen, p, r, _ in js]
     res = simulate_many([p for *_, p in js], labels, keep_going=True)

@@ -174,7 +174,7 @@ def facts() -> dict[str, str]:
 
 
 def deployed_sentence() -> str:
-    """The bottom line's sentence on deployment at 1 kHz (REPORT.md section 11.1; reporting/deployed.py)."""
-    from .deployed import sentence
+    """The bottom line's sentence on deployment at 1 kHz (REPORT.md section 11.1; reporting/deployment.py)."""
+    from .deployment import sentence
 
     return sentence()

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..analysis.offset import offset_block
 from ..outputs import write_text
-from . import answer, blocks, deployed, numerics
+from . import answer, blocks, deployment, numerics
 
 MARK = re.compile(r"<!-- generated: (\w+) -->")
 FACT = re.compile(r"\{\{(\w+)\}\}")
@@ -48,12 +48,12 @@ BLOCKS = {
     "digital": blocks.digital_block,
     "digital_evidence": blocks.digital_evidence_block,
     "offset": offset_block,
-    "deployed": deployed.deployed_block,
-    "deployed_evidence": deployed.deployed_evidence_block,
-    "deployed_limits": deployed.deployed_limits_block,
-    "deployed_rates": deployed.rates_block,
-    "deployed_cells": deployed.deployed_cells_block,
-    "deployed_answer": deployed.deployed_answer_block,
+    "deployed": deployment.deployed_block,
+    "deployed_evidence": deployment.deployed_evidence_block,
+    "deployed_limits": deployment.deployed_limits_block,
+    "deployed_rates": deployment.rates_block,
+    "deployed_cells": deployment.deployed_cells_block,
+    "deployed_answer": deployment.deployed_answer_block,
 }
 
 

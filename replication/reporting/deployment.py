@@ -8,7 +8,7 @@ import math
 
 import pandas as pd
 
-from ..analysis.band import SEEDS, TIE
+from ..analysis.band import TIE
 from ..analysis.claims import CLAIMS
 from ..analysis.deployed_rates import DEGRADE, tracking
 from ..layout import label
@@ -95,7 +95,7 @@ def deployed_block() -> str:
             f"**{v}** ({label('controller', v)}): RMS_xy / the continuous law's over its {n} runs: median {med:.2f}, "
             f"range {lo:.2f}-{hi:.2f}; {lost} of {n} runs lost. Its own band of RMS_xy per cell: step error (h/8) "
             f"median {pct(r.step_rel.median())}, largest {pct(r.step_rel.max())}; seed spread (2 sd over "
-            f"{len(SEEDS)} seeds) median {pct(r.seed_rel.median())}, largest {pct(r.seed_rel.max())}. With each "
+            f"{r.seeds.max():g} seeds) median {pct(r.seed_rel.median())}, largest {pct(r.seed_rel.max())}. With each "
             f"value's own band, {decided} of {len(CLAIMS)} verdicts are decided and {ties} tied (the paper's law "
             f"under the profile: {paper_ties} tied). Of the {len(held)} claims that hold in the continuous default "
             f"({', '.join(held)}), {len(keep)} still hold deployed"
