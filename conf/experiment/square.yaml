@@ -8,6 +8,6 @@ defaults:
 hydra:
   sweeper:
     params:
-      controller: glob(*)
+      controller: ${strategies:}   # the paper's three (paper.STRATEGIES; running/compose.py)
       speed_level: 0,1,2
       neso: false,true

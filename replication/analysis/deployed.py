@@ -73,16 +73,24 @@ def variants() -> list[str]:
     return [c for c, (_, dyn) in controller_laws().items() if dyn in first]
 
 
+def protocol_jobs(controller: str, extra: tuple[str, ...] = ()) -> list[list[str]]:
+    """The override lists of the paper's protocol (conf/experiment/rms.yaml, which sweeps the paper's three)
+    for ``controller`` with ``extra``: each job's controller replaced, each job once."""
+    jobs = experiment_overrides("rms", list(extra))
+    mine = ([o for o in job if not o.startswith("controller=")] + [f"controller={controller}"] for job in jobs)
+    return [list(j) for j in dict.fromkeys(tuple(j) for j in mine)]
+
+
 def profile_jobs(controllers: list[str], extra: tuple[str, ...] = ()) -> dict[tuple, RunParams]:
-    """{cell (path, controller, speed, neso): its validated parameters} of the paper's protocol (conf/experiment/
-    rms.yaml) under the profile, for ``controllers``, at the paper's cells (speeds, NESO off/on)."""
-    jobs = experiment_overrides("rms", [f"reading={PROFILE}", *extra])
+    """{cell (path, controller, speed, neso): its validated parameters} of the paper's protocol under the
+    profile, for ``controllers``, at the paper's cells (speeds, NESO off/on)."""
     protocol = {(p, v, n) for p, _, v, n in paper_cells()}
     out = {}
-    for cfg in compose_all(jobs):
-        k = cell_key(cfg)
-        if k[1] in controllers and (k[0], k[2], k[3]) in protocol:
-            out[k] = RunParams.from_cfg(cfg)
+    for c in controllers:
+        for cfg in compose_all(protocol_jobs(c, (f"reading={PROFILE}", *extra))):
+            k = cell_key(cfg)
+            if (k[0], k[2], k[3]) in protocol:
+                out[k] = RunParams.from_cfg(cfg)
     return out
 
 

@@ -7,8 +7,8 @@ and actuator row for five controllers at one speed, small enough for `make all`.
 
     python -m replication.analysis.deployed_rates [--out results/deployed/rates.csv]
 
-One row per run: controller, sensing (qbot2: the profile's; exact: for the bounds of the strategies with
-Theorem 1's T2), path, rate [Hz], status (ok, diverged), lost (left the path: its largest
+One row per run: controller, sensing (qbot2: the profile's; exact: for the variants' bounds), path, rate [Hz],
+status (ok, diverged), lost (left the path: its largest
 position error above the path's half extent), RMS_xy, RMS_theta, and over the initial transient the settling
 of zeta below 1e-3 m (against Theorem 1's T2) and of S into its layer (against T3), for the strategies whose
 laws have them (NaN otherwise).  ``tracking`` summarises it per controller (the lowest rate down to which,
@@ -49,24 +49,21 @@ EXACT = ("digital.encoder_counts=0", "digital.pose_noise_xy=0", "digital.pose_no
 
 def jobs() -> list[tuple[str, str, str, float, RunParams]]:
     """(controller, sensing, path, rate [Hz], parameters) of every run: the middle speed, NESO on; the
-    profile's Qbot 2 sensing for every controller, and exact sensing for those with Theorem 1's T2 (its bounds
-    are stated on exact measurements: the pose noise alone keeps zeta above 1 mm)."""
+    profile's Qbot 2 sensing for every controller, and exact sensing for the variants' bounds (stated on exact
+    measurements: the pose noise alone keeps zeta above 1 mm; the paper's law's: the digital study's)."""
     from ..engine.params import RunParams
-    from ..running.compose import cell_key, compose_all, experiment_overrides
-    from .deployed import PROFILE, variants
+    from ..running.compose import cell_key, compose_all
+    from .deployed import PROFILE, protocol_jobs, variants
 
-    who = [*STRATEGIES, *variants()]
     out = []
     for Ts in SAMPLE_TIMES:
         for sensing, extra in (("qbot2", ()), ("exact", EXACT)):
-            over = [f"reading={PROFILE}", f"digital.sample_time={Ts:g}", *extra]
-            for cfg in compose_all(experiment_overrides("rms", over)):
-                path, c, v, neso = cell_key(cfg)
-                if c not in who or path not in PATHS or not neso or v != speeds(path)[1]:
-                    continue
-                if sensing == "exact" and "T2" not in cfg.controller.kinematic:
-                    continue
-                out.append((c, sensing, path, 1.0 / Ts, RunParams.from_cfg(cfg)))
+            for c in [*STRATEGIES, *variants()] if sensing == "qbot2" else variants():
+                over = (f"reading={PROFILE}", f"digital.sample_time={Ts:g}", *extra)
+                for cfg in compose_all(protocol_jobs(c, over)):
+                    path, _, v, neso = cell_key(cfg)
+                    if path in PATHS and neso and v == speeds(path)[1]:
+                        out.append((c, sensing, path, 1.0 / Ts, RunParams.from_cfg(cfg)))
     return out
 
 

@@ -169,7 +169,8 @@ def rates_block() -> str:
         f"{DEGRADE:g}x the strategy's own run at the fastest rate, from the fastest rate down to the first failure; "
         "the bounds (zeta below 1 mm before T2, S in its layer before T3, over the initial transient, with exact "
         "sensing and the profile's limit and driver) from the fastest rate down to the first that misses them; "
-        "not even the fastest: missed at every rate, or the law has no such bound.",
+        "not even the fastest: missed at every rate, or not measured here (the paper's strategies: the digital "
+        "study's bounds, Appendix I).",
     ]
     return "\n".join(lines) + "\n"
 
