@@ -73,11 +73,13 @@ def variants() -> list[str]:
     return [c for c, (_, dyn) in controller_laws().items() if dyn in first]
 
 
-def protocol_jobs(controller: str, extra: tuple[str, ...] = ()) -> list[list[str]]:
+def protocol_jobs(controller: str, extra: tuple[str, ...] = (), **fixed: str) -> list[list[str]]:
     """The override lists of the paper's protocol (conf/experiment/rms.yaml, which sweeps the paper's three)
-    for ``controller`` with ``extra``: each job's controller replaced, each job once."""
+    for ``controller`` with ``extra``: in each job the controller, and every swept key of ``fixed``
+    (``speed_level="1"``), replaced; each job once."""
+    fixed = {"controller": controller, **fixed}
     jobs = experiment_overrides("rms", list(extra))
-    mine = ([o for o in job if not o.startswith("controller=")] + [f"controller={controller}"] for job in jobs)
+    mine = ([o for o in job if o.split("=")[0] not in fixed] + [f"{k}={v}" for k, v in fixed.items()] for job in jobs)
     return [list(j) for j in dict.fromkeys(tuple(j) for j in mine)]
 
 

@@ -40,6 +40,7 @@ if TYPE_CHECKING:
 
 SAMPLE_TIMES = (1e-4, 2e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2)  # [s]: 10 kHz .. 100 Hz
 DEGRADE = 2.0  # a rate "stops tracking" where a path's RMS_xy exceeds DEGRADE x the controller's fastest run
+MIDDLE = 1  # speed_level of the middle speed (paper.speeds(path)[MIDDLE])
 ZETA_TOL = 1e-3  # [m] zeta "reached" (Theorem 1's T2), as the digital study measures it
 OUT = Path("results/deployed/rates.csv")
 
@@ -60,9 +61,9 @@ def jobs() -> list[tuple[str, str, str, float, RunParams]]:
         for sensing, extra in (("qbot2", ()), ("exact", EXACT)):
             for c in [*STRATEGIES, *variants()] if sensing == "qbot2" else variants():
                 over = (f"reading={PROFILE}", f"digital.sample_time={Ts:g}", *extra)
-                for cfg in compose_all(protocol_jobs(c, over)):
-                    path, _, v, neso = cell_key(cfg)
-                    if path in PATHS and neso and v == speeds(path)[1]:
+                for cfg in compose_all(protocol_jobs(c, over, speed_level=str(MIDDLE), neso="true")):
+                    path, _, v, _ = cell_key(cfg)
+                    if path in PATHS and v == speeds(path)[MIDDLE]:
                         out.append((c, sensing, path, 1.0 / Ts, RunParams.from_cfg(cfg)))
     return out
 
