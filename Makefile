@@ -67,6 +67,7 @@ LAUNCHER ?= batch
 ABL_OUT := $(foreach s,$(STUDIES),results/ablations/$(s).md results/ablations/$(s).csv figures/ablations/$(s).pdf figures/ablations/$(s).png)
 DIGITAL := results/digital_1khz
 DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/digital_1khz/table$(n).$(e))) tables/digital_1khz/all.csv
+DEPLOYED := $(foreach f,cells errors claims features,results/deployed/$(f).csv)
 # No target is ever deleted, neither when its recipe fails nor on Ctrl-C: most are committed, and every
 # recipe writes its files under a temporary name and renames them when complete (replication/outputs.py;
 # stamps are touched last), so a failed or interrupted recipe leaves the previous complete file in place,
@@ -74,12 +75,12 @@ DIGITAL_TABLES := $(foreach n,$(TABLE_NUMBERS),$(foreach e,csv md tex,tables/dig
 .PRECIOUS: $(RESULTS) $(FIGURES) $(TABLES) $(ANALYSES) results/features.csv results/theory.md $(READINGS) \
   $(READINGS_FIG) REPORT.md $(ABL_OUT) $(DIGITAL_TABLES) $(DIGITAL)/claims.csv $(DIGITAL)/features.csv \
   $(VERDICT) $(VERDICT_FIGS) $(BAND) $(ALT_BAND) $(DIGITAL)/band.csv results/sensitivity_features.csv \
-  results/claims.csv results/features.csv results/accuracy.csv results/theory.json results/readings.csv
+  results/claims.csv results/features.csv results/accuracy.csv results/theory.json results/readings.csv $(DEPLOYED)
 
-.PHONY: all help test test-all bench results figures tables ledger report studies ablations readings digital clean venv lint FORCE
+.PHONY: all help test test-all bench results figures tables ledger report studies ablations readings digital deployed clean venv lint FORCE
 FORCE:
 
-all: results figures tables studies readings digital report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, the digital protocol, REPORT.md
+all: results figures tables studies readings digital deployed report ## Everything: 54 runs, Figures 4-18, Tables 3-8, claims, studies, readings, the digital protocol, the deployed variants, REPORT.md
 
 help: ## List the targets
 	@grep -hE '^[a-zA-Z_-]+:.*## ' $(firstword $(MAKEFILE_LIST)) | sed 's/:.*## /\t/' | column -t -s $$'\t'
@@ -199,6 +200,23 @@ $(call figures_of,pose_errors) $(call figures_of,velocity_errors): $(FIG_FLOORS)
 REPORT.md: $(FIG_HIRATE)/.done $(FIG_HIRATE_HALF)/.done $(FIG_FLOORS)
 # ---- end of the figures block ----
 
+# the proposed law's first-order variants under the same profile, judged by the ledger in its place (REPORT
+# section 11.1, Appendix K): their 18 runs each, recorded at every sample, with each cell's h/8 and seed runs
+# (the run store), beside the profile's ledger inputs and the continuous law's 1 ms runs; and the sample-rate
+# sweep of every strategy and variant (analysis/deployed_rates.py).  Every configuration: they compose every
+# controller under the profile.
+DEPLOYED_RATES := results/deployed/rates.csv
+DEPLOYED_FIG := figures/deployed_rates.pdf figures/deployed_rates.png
+.PRECIOUS: $(DEPLOYED_RATES) $(DEPLOYED_FIG)
+deployed: $(DEPLOYED) $(DEPLOYED_RATES) $(DEPLOYED_FIG) ## The proposed law's first-order variants at 1 kHz (reading=digital_1khz), measured and judged by the ledger
+$(DEPLOYED) &: $(SRC_analysis.deployed) $(ALL_CONF) $(DIGITAL)/features.csv $(DIGITAL)/band.csv $(FIG_HIRATE)/.done | $(WARM)
+	$(PY) -m $(M).analysis.deployed
+$(DEPLOYED_RATES): $(SRC_analysis.deployed_rates) $(ALL_CONF) | $(WARM)
+	$(PY) -m $(M).analysis.deployed_rates
+$(DEPLOYED_FIG) &: $(DEPLOYED_RATES) results/deployed/cells.csv $(SRC_reporting.deployment)
+	$(PY) -m $(M).reporting.deployment
+REPORT.md: $(DEPLOYED_RATES) $(DEPLOYED_FIG)
+
 readings: $(READINGS) $(READINGS_FIG) ## The search over the paper's open choices (full factorial of conf/reading's factors)
 # conf/reading/best_fit.yaml is an output (the best reading), so the inputs are the other config files
 $(READINGS) &: $(SRC_analysis.search) $(ALL_CONF) $(BAND) $(ALT_BAND) | $(WARM)
@@ -214,7 +232,7 @@ $(VERDICT_FIGS) &: $(SRC_reporting.verdict) $(VERDICT) results/features.csv $(RE
 	$(PY) -m $(M).reporting.verdict
 
 report: REPORT.md ## REPORT.md from report/REPORT.src.md and the generated pieces
-REPORT.md: report/REPORT.src.md report/deviations.csv $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BAND) $(ALT_BAND) $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv
+REPORT.md: report/REPORT.src.md report/deviations.csv $(SRC_reporting.report) $(TABLES) $(FIGURES) $(ANALYSES) results/theory.md $(ABL_MD) $(READINGS) $(READINGS_FIG) $(DIGITAL)/claims.csv $(DIGITAL_TABLES) $(BAND) $(ALT_BAND) $(VERDICT) $(VERDICT_FIGS) results/sensitivity_features.csv $(DEPLOYED)
 	$(PY) -m $(M).reporting.report
 
 studies: $(ABL_MD) ## The Hydra multirun studies of conf/study/ -> results/ablations/, figures/ablations/ (part of all)

@@ -10,7 +10,7 @@ import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 import pytest  # noqa: E402
 
-from replication import style  # noqa: E402
+from replication import layout, style  # noqa: E402
 from replication.analysis.studies.mismatch import IF, MF, _worst, ratios  # noqa: E402
 from replication.analysis.studies.seeds import seed_means, seed_steps  # noqa: E402
 from replication.paper import STRATEGIES  # noqa: E402
@@ -140,12 +140,20 @@ def test_a_study_draws_and_states_every_controller_it_ran(new_controller, study,
     plt.close(out.figure)
 
 
-def test_the_montecarlo_study_sweeps_the_papers_three_strategies_by_name():
-    """The Monte Carlo study is the default reading's seed band: a controller added to conf/controller/
-    must not enter it (a glob(*) sweep would put it there)."""
-    import yaml
+SWEEPS_CONTROLLERS = [
+    s for s in layout.studies() if "controller" in layout.option("study", s)["hydra"]["sweeper"]["params"]
+]
 
-    from replication.layout import STUDY_DIR
 
-    swept = yaml.safe_load((STUDY_DIR / "montecarlo.yaml").read_text())["hydra"]["sweeper"]["params"]
-    assert sorted(str(swept["controller"]).split(",")) == sorted(STRATEGIES)
+@pytest.mark.parametrize("study", SWEEPS_CONTROLLERS)
+def test_a_study_that_sweeps_controllers_sweeps_the_papers_three(study):
+    """Every study that sweeps the controller sweeps the paper's three strategies, discovered (compose's
+    ${strategies:} resolver, paper.STRATEGIES): a controller added to conf/controller/ (the deployed variants)
+    must enter neither the Monte Carlo seed band nor the comparisons of the studies."""
+    from replication.analysis.studies.aggregate import study_params
+    from replication.running.compose import study_grid
+
+    assert len(SWEEPS_CONTROLLERS) >= 7  # digital, disturbance, mismatch, montecarlo, omega0, saturation, step
+    params = study_params(study)
+    assert study_grid(study, "controller") == list(STRATEGIES)
+    assert params["controller"] == ",".join(STRATEGIES)  # what the sweep record holds and aggregate checks

@@ -20,5 +20,5 @@ hydra:
       digital.dvdt_source: measured,neso,difference
       +sensing: ideal,qbot2
       sim.u_max: inf,12.0
-      controller: glob(*)
+      controller: ${strategies:}   # the paper's three (paper.STRATEGIES; running/compose.py)
       trajectory: circle,eight,square

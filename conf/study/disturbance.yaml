@@ -16,6 +16,6 @@ hydra:
       disturbance.mean: 0.0,5.0,50.0,500.0
       disturbance.t1: 0.1,0.4,0.7
       disturbance.entry: lumped,force
-      controller: glob(*)
+      controller: ${strategies:}   # the paper's three (paper.STRATEGIES; running/compose.py)
       neso: false,true
       seed: range(0,4)

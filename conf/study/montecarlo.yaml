@@ -1,8 +1,7 @@
 # @package _global_
 # Monte Carlo over the disturbance seed for each cell of Tables 3-8: the default reading's seed band
-# (analysis/errors.py; the caption counts the seeds and cells run).  The paper's three strategies by name,
-# not glob(*): a controller added to conf/controller/ must not enter the paper's band
-# (tests/test_study_summaries.py holds the list to paper.STRATEGIES).  Signals are recorded every 0.5 s only
+# (analysis/errors.py; the caption counts the seeds and cells run).  The paper's three strategies, not
+# glob(*): a controller added to conf/controller/ must not enter the paper's band.  Signals are recorded every 0.5 s only
 # (the RMS is still computed at every step).
 defaults:
   - /study_defaults
@@ -15,7 +14,7 @@ hydra:
   sweeper:
     params:
       trajectory: circle,eight,square
-      controller: group2,group1,proposed
+      controller: ${strategies:}   # the paper's three (paper.STRATEGIES; running/compose.py)
       speed_level: 0,1,2
       neso: false,true
       seed: range(0,30)

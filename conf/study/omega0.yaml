@@ -14,6 +14,6 @@ hydra:
   sweeper:
     params:
       observer.omega0: 25,50,100,150,300
-      controller: glob(*)
+      controller: ${strategies:}   # the paper's three (paper.STRATEGIES; running/compose.py)
       trajectory: circle,square
       seed: range(0,5)

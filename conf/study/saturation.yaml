@@ -14,5 +14,5 @@ hydra:
   sweeper:
     params:
       sim.u_max: inf,192.0,96.0,48.0,24.0,12.0,6.0
-      controller: glob(*)
+      controller: ${strategies:}   # the paper's three (paper.STRATEGIES; running/compose.py)
       trajectory: circle,eight,square

@@ -11,5 +11,5 @@ hydra:
   sweeper:
     params:
       sim.step: 2e-3,1e-3,5e-4,2.5e-4
-      controller: glob(*)
+      controller: ${strategies:}   # the paper's three (paper.STRATEGIES; running/compose.py)
       trajectory: circle,eight,square

@@ -7,6 +7,9 @@ that composes does, the Hydra launchers' worker processes included; register_def
     ${plus:a,b}          a + b (a study's disturbance window end from its start)
     ${short:name}        a job folder's name, shortened to its start and a hash when too long (short_name)
     ${parameters_help:}  the parameter table of ``--help`` (params.help_text)
+    ${strategies:}       the paper's strategies, "group2,group1,proposed" (paper.STRATEGIES): a study that
+                         compares the paper's design sweeps ``controller: ${strategies:}``, so a controller
+                         added to conf/controller/ (the deployed variants) does not enter it
 
 Fast compose.  A Hydra compose costs about 0.1 s, almost all of it in building the defaults list and
 merging the YAML files, which depends only on the config-group overrides (``controller=group1``,
@@ -35,6 +38,7 @@ from omegaconf import DictConfig, OmegaConf, open_dict
 from omegaconf.errors import ConfigAttributeError, ConfigKeyError, OmegaConfBaseException
 
 from ..layout import CONF_DIR, controllers, paths
+from ..paper import STRATEGIES
 from ..paper import cells as paper_cells
 
 
@@ -47,6 +51,8 @@ def register_resolvers() -> None:
         OmegaConf.register_new_resolver("short", short_name)
     if not OmegaConf.has_resolver("parameters_help"):  # hydra.help.template (python -m replication simulate --help)
         OmegaConf.register_new_resolver("parameters_help", _parameters_help)
+    if not OmegaConf.has_resolver("strategies"):
+        OmegaConf.register_new_resolver("strategies", lambda: ",".join(STRATEGIES))
 
 
 NAME_BYTES = 200  # file systems allow 255 bytes per folder name; a longer job name ends in a hash

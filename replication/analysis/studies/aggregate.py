@@ -80,8 +80,15 @@ def aggregate(
 
 
 def study_params(study: str) -> dict[str, str]:
-    """The sweep parameters of conf/study/<study>.yaml as a sweep record holds them (engine/result.py)."""
-    return {str(k): str(v) for k, v in option("study", study)["hydra"]["sweeper"]["params"].items()}
+    """The sweep parameters of conf/study/<study>.yaml as a sweep record holds them (engine/result.py): the
+    sweeper's values, their resolvers resolved (``${strategies:}``: the paper's three)."""
+    from omegaconf import OmegaConf
+
+    from ...running.compose import register_resolvers
+
+    register_resolvers()
+    raw = OmegaConf.create(option("study", study)["hydra"]["sweeper"]["params"])
+    return {str(k): str(v) for k, v in OmegaConf.to_container(raw, resolve=True).items()}
 
 
 def complete(folder: Path, study: str) -> None:
