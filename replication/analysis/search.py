@@ -137,8 +137,8 @@ def measured_as(features: dict, errors: dict, on: set[int]) -> tuple[dict, dict]
     if not maps:
         return features, errors
     features, errors = dict(features), dict(errors)
-    for f, g in maps:
-        features[f], errors[f] = features[g], errors[g]
+    for f, g in maps:  # a diverged run has only its NaN RMS values (store.DIVERGED), and their errors
+        features[f], errors[f] = features.get(g, math.nan), errors.get(g, errors.get(f))
     return features, errors
 
 
