@@ -209,9 +209,7 @@ def cells_caption() -> str:
     default = R[R.changes == 0].iloc[0]
     summ, bsumm = cell_summary(F, P), cell_summary(B, P)
     k, n = summ["all"], summ["all"]["n"]
-    assert k["within"] == round(float(default.within_20pct) * n), (
-        "Figure A and readings.csv count within 20 % apart"
-    )
+    assert k["within"] == round(float(default.within_20pct) * n), "Figure A and readings.csv count within 20 % apart"
     agree = cell_scores(measured_table(F, load_errors(BAND_CSV)), cells_of(P, PAPER_BAND))[0]
     return (
         f"**Figure A.** Ours / paper for every cell of Tables 3-8 (one panel per path and metric; strategies by "
