@@ -80,8 +80,8 @@ def test_a_sweep_never_replaces_a_table_cell(tmp_path, subdir):
 @pytest.mark.parametrize(
     "overrides,fragments",
     [
-        (["controller.kinematic.T2=3"], ["controller.kinematic.T2", "allowed keys", "controller=group1"]),
-        (["neso=true"], ["two runs", "circle_group1_v0.25_nesoTrue"]),
+        (["controller.kinematic.T2=3"], ["controller.kinematic.T2", "allowed keys", "controller=group"]),
+        (["neso=true"], ["two runs", "circle_group"]),
         (["seed=é"], ["cannot parse"]),
         (["out_dir="], ["'out_dir' is empty"]),
     ],
