@@ -116,12 +116,14 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
     return u_r, u_l, (ex, ey, eth)
 
 
-@njit(nogil=True, inline="always")
+@njit(nogil=True)
 def first_order(x, v, w, ev, ew, p, dx):
     """The dynamic side of the first-order variants (ptnftsmc_sp.py, ptnftsmc_dt.py): their law on the
     measured (v, w) and the errors (ev, ew), the voltage limit, their observer (the continuous ESO (L6), or
     the discrete one (L11) with the driver model); (u_r, u_l, S_v, S_w).  The paper's NESO, which needs
-    dV/dt, does not run (its states stay at their initial values)."""
+    dV/dt, does not run (its states stay at their initial values).  Not inlined (control() is, into rhs and
+    digital_update): compiled once, not twice, the closed loop compiles in 80 s instead of 220 s here, and
+    only the variants' runs pay for the call (a few per cent per step; the paper's laws' runs are unchanged)."""
     dvc, dwc = x[X.dv_c], x[X.domega_c]
     sp = p.run.dynamic == PTNFTSMC_SP
     if sp:
