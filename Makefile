@@ -253,11 +253,13 @@ results/ablations/$(1).md results/ablations/$(1).csv figures/ablations/$(1).pdf 
 endef
 $(foreach s,$(STUDIES),$(eval $(call study_rule,$(s))))
 
+# two workers (pytest-xdist), a test file each at a time (the module fixtures, e.g. the extension's tree copies, once)
+PYTEST := $(PY) -m pytest -q -n 2 --dist loadfile
 test: $(VENV)/.installed ## The fast tests (about a minute): theory, model, numerics, config checks, claims ledger
-	$(PY) -m pytest -q -m "not slow"
+	$(PYTEST) -m "not slow"
 
 test-all: $(VENV)/.installed ## Every test, the slow ones too (what CI runs)
-	$(PY) -m pytest -q
+	$(PYTEST)
 
 lint: $(VENV)/.installed ## ruff: lint and format check (configured in pyproject.toml)
 	$(PY) -m ruff check replication tests hydra_plugins

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import errno
 import os
+import sys
 from collections.abc import Callable
 from pathlib import Path
 
@@ -38,6 +39,24 @@ def cannot_write(exc: BaseException, what: str = "free space or choose a writabl
     if not isinstance(exc, OSError) or exc.errno not in WRITE_ERRORS:
         return None
     return f"error: cannot write {exc.filename or 'a file'}: {exc.strerror or exc}: {what}"
+
+
+def exit_status(run: Callable[[], int], what: str) -> int:
+    """``run()``'s exit status, or 2 with one line on stderr for a SystemExit that carries a message (the
+    tool's own refusal) or a write that failed (cannot_write; ``what`` says what to do).  Any other error
+    propagates: a traceback is a bug to see, not a message to hide."""
+    try:
+        return run()
+    except SystemExit as exc:
+        if not isinstance(exc.code, str):
+            raise
+        print(exc.code, file=sys.stderr)
+        return 2
+    except OSError as exc:
+        if (message := cannot_write(exc, what)) is None:
+            raise
+        print(message, file=sys.stderr)
+        return 2
 
 
 def require_writable(folder: str | os.PathLike, key: str = "out_dir") -> Path:

@@ -13,6 +13,16 @@ from replication.engine.params import RunParams
 from replication.running.compose import compose_all
 
 
+def pytest_sessionstart(session):
+    """With pytest-xdist's workers (make test, make test-all): the closed loop is compiled here, once, before
+    the workers start (xdist starts them after this hook), and they load it from the cache; otherwise each
+    worker would compile it at its first run (the same minute of CPU, twice, on the same cores)."""
+    if getattr(session.config, "workerinput", None) is None and session.config.getoption("numprocesses", None):
+        from replication.running.batch import warm
+
+        warm()
+
+
 @pytest.fixture
 def compose_cfg():
     """compose_cfg(*overrides) -> DictConfig of conf/config.yaml with the overrides applied."""

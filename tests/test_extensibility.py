@@ -15,6 +15,8 @@ from pathlib import Path
 
 import pytest
 
+from replication.jit import cache_dir
+
 ROOT = Path(__file__).resolve().parent.parent
 
 CONTROLLER = """\
@@ -82,7 +84,9 @@ def _tree(dst: Path) -> Path:
 
 
 def _py(tree: Path, *args, cwd: Path, check: bool = True) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=str(tree), REPLICATION_CACHE_DIR=str(tree.parent / "cache"))
+    # this tree's compilation cache root: the copy of the tree compiles nothing (same sources, same folder), the
+    # extended one into its own folder (the cache is named by the sources' hash, jit.py)
+    env = dict(os.environ, PYTHONPATH=str(tree), REPLICATION_CACHE_DIR=str(cache_dir().parent))
     done = subprocess.run([sys.executable, *args], cwd=cwd, env=env, capture_output=True, text=True)
     assert not check or done.returncode == 0, f"{args}: {done.stderr[-2000:]}"
     return done

@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from ..engine.result import SimResult  # noqa: E402
 from ..model.metrics import disturbance_window  # noqa: E402
 from ..model.state import UNITS  # noqa: E402
-from ..outputs import cannot_write, save_figure  # noqa: E402
+from ..outputs import exit_status, save_figure  # noqa: E402
 from ..style import GREYS, INK, LINES, STYLE, WIDTH, WINDOW, plot  # noqa: E402
 
 
@@ -84,23 +84,16 @@ def main(argv: list[str] | None = None) -> int:
         else:
             print(f"error: no result file at {f} (a run folder or its result.npz)", file=sys.stderr)
         return 2
-    try:
+
+    def draw_and_save() -> int:  # a result file that cannot be read (SystemExit) or a folder that cannot be written
         with plt.rc_context(STYLE):
             fig = draw(SimResult.load(f))
             out = save_figure(fig, a.out or f.parent / "run")
             plt.close(fig)
-    except SystemExit as exc:  # a result file that cannot be read: one line
-        if not isinstance(exc.code, str):
-            raise
-        print(exc.code, file=sys.stderr)
-        return 2
-    except OSError as exc:
-        if (message := cannot_write(exc, "use --out in a writable folder")) is None:
-            raise
-        print(message, file=sys.stderr)
-        return 2
-    print(" ".join(str(p) for p in out))
-    return 0
+        print(" ".join(str(p) for p in out))
+        return 0
+
+    return exit_status(draw_and_save, "use --out in a writable folder")
 
 
 if __name__ == "__main__":

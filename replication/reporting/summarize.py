@@ -33,7 +33,7 @@ import pandas as pd  # noqa: E402
 from ..analysis.studies.common import collect  # noqa: E402
 from ..analysis.studies.plotting import METRIC_LABEL, axis_label, default_of, failure_strip, grid  # noqa: E402
 from ..engine.result import asked, recorded_overrides  # noqa: E402
-from ..outputs import cannot_write, save_figure, write_text  # noqa: E402
+from ..outputs import exit_status, save_figure, write_text  # noqa: E402
 from ..paper import STRATEGIES  # noqa: E402
 from ..style import DEFAULT, FACTOR_MARKERS, INK, LINES, STYLE, top_legend  # noqa: E402
 from ..style import plot as line  # noqa: E402
@@ -159,18 +159,7 @@ def warnings(df: pd.DataFrame, folder: Path) -> list[str]:
 
 def main(argv: list[str] | None = None) -> int:
     """Exit status 0, or 2 with one line on bad input (README: exit statuses)."""
-    try:
-        return _main(argv)
-    except SystemExit as exc:
-        if isinstance(exc.code, str):
-            print(exc.code, file=sys.stderr)
-            return 2
-        raise
-    except OSError as exc:  # a folder that cannot be written (read-only, disk full)
-        if (message := cannot_write(exc, "use --csv and --out in a writable folder")) is None:
-            raise
-        print(message, file=sys.stderr)
-        return 2
+    return exit_status(lambda: _main(argv), "use --csv and --out in a writable folder")
 
 
 def _main(argv: list[str] | None) -> int:

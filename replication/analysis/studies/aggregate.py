@@ -29,7 +29,7 @@ import pandas as pd  # noqa: E402
 
 from ...engine.result import asked  # noqa: E402
 from ...layout import option, studies  # noqa: E402
-from ...outputs import cannot_write, save_figure, write_text  # noqa: E402
+from ...outputs import exit_status, save_figure, write_text  # noqa: E402
 from ...style import STYLE  # noqa: E402
 from . import summarizer  # noqa: E402
 from .common import FAILED_SHOWN, check_jobs, collect  # noqa: E402
@@ -112,18 +112,7 @@ def complete(folder: Path, study: str) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Exit status 0, or 2 with one line (an incomplete or foreign study folder, a file that cannot be
     read or written)."""
-    try:
-        return _main(argv)
-    except SystemExit as exc:
-        if not isinstance(exc.code, str):
-            raise
-        print(exc.code, file=sys.stderr)
-        return 2
-    except OSError as exc:  # a tree that cannot be written (read-only, disk full)
-        if (message := cannot_write(exc, "use --root and --figures in a writable folder")) is None:
-            raise
-        print(message, file=sys.stderr)
-        return 2
+    return exit_status(lambda: _main(argv), "use --root and --figures in a writable folder")
 
 
 def _main(argv: list[str] | None) -> int:
