@@ -100,7 +100,8 @@ $(VENV)/.installed: requirements.lock pyproject.toml $(if $(VENV_USABLE),,FORCE)
 	@echo "[make] pip: installing the pinned packages of requirements.lock (numba, hydra, matplotlib, ...; about 40 s)"
 	$(PY) -m pip install --quiet -r requirements.lock
 	@echo "[make] pip: installing this package into $(VENV) in editable mode (a few seconds)"
-	$(PY) -m pip install --quiet --no-deps -e . --config-settings editable_mode=compat
+	@# without its 15-line notice that the compat mode is transitional, which read as a failure (the mode is chosen above)
+	PYTHONWARNINGS=ignore $(PY) -m pip install --quiet --no-deps -e . --config-settings editable_mode=compat
 	touch $@
 
 $(WARM): | $(VENV)/.installed
@@ -255,7 +256,7 @@ $(foreach s,$(STUDIES),$(eval $(call study_rule,$(s))))
 
 # two workers (pytest-xdist), a test file each at a time (the module fixtures, e.g. the extension's tree copies, once)
 PYTEST := $(PY) -m pytest -q -n 2 --dist loadfile
-test: $(VENV)/.installed ## The fast tests (about a minute): theory, model, numerics, config checks, claims ledger
+test: $(VENV)/.installed ## The fast tests: theory, model, numerics, config checks, claims ledger (times: README)
 	$(PYTEST) -m "not slow"
 
 test-all: $(VENV)/.installed ## Every test, the slow ones too (what CI runs)

@@ -5,6 +5,7 @@ how to get it back (``reading=best_fit`` failed without a word on it)."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -35,7 +36,8 @@ def test_make_clean_keeps_the_tracked_outputs_and_removes_the_rest(tmp_path):
     _git(tmp_path, "add", "Makefile", "targets.mk", ".gitignore", *tracked)
     _git(tmp_path, "commit", "-qm", "outputs")
     (tmp_path / "REPORT.md").write_text("rebuilt")  # a build changed a tracked output: kept as it is
-    done = subprocess.run(["make", "clean"], cwd=tmp_path, capture_output=True, text=True)
+    env = {k: v for k, v in os.environ.items() if k != "REPLICATION_CACHE_DIR"}  # the copy's own .numba_cache
+    done = subprocess.run(["make", "clean"], cwd=tmp_path, capture_output=True, text=True, env=env)
     assert done.returncode == 0, done.stderr
     assert all((tmp_path / f).exists() for f in tracked + kept), [f for f in tracked if not (tmp_path / f).exists()]
     assert not any((tmp_path / f).exists() for f in untracked), [f for f in untracked if (tmp_path / f).exists()]

@@ -4,6 +4,7 @@ tabulated with summarize; the result type is imported from the package, with its
 
 from __future__ import annotations
 
+import csv
 import re
 from pathlib import Path
 
@@ -45,3 +46,15 @@ def test_the_first_screen_points_to_the_answer_and_shows_one_run_before_any_refe
     assert "make all" in top and "make test" in top
     assert "python -m replication simulate trajectory=" in top.split("## One run", 1)[1]
     assert "|---|" not in top, "a reference table on the first screen"
+
+
+def test_the_stated_times_are_the_recorded_measurements():
+    """The first screen says how long make all and the tests take on two cores: the minutes of
+    data/timings.csv (a measurement, with where and when it was made), rounded."""
+    top = "\n".join(README.splitlines()[:40])
+    with (ROOT / "data" / "timings.csv").open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) >= 3
+    for r in rows:
+        phrase = r["phrase"].format(round(float(r["minutes"])))
+        assert phrase in " ".join(top.split()), f"README's first screen does not say '{phrase}' (data/timings.csv)"
