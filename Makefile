@@ -88,7 +88,8 @@ help: ## List the targets
 venv: $(VENV)/.installed ## Create the virtual environment from requirements.lock
 
 # compat editable mode puts the project folder on sys.path: Hydra finds the project's launchers
-# (hydra_plugins/replication_launcher) by listing the hydra_plugins namespace, which the default mode hides
+# (hydra_plugins/replication_launcher) by listing the hydra_plugins namespace, which the default mode hides.
+# PYTHONWARNINGS=ignore: without setuptools' 15-line notice that this mode is transitional (it read as a failure).
 $(VENV)/.installed: requirements.lock pyproject.toml $(if $(VENV_USABLE),,FORCE)
 	@[ -n "$(PYTHON)" ] && $(PYTHON) -c '$(SUPPORTED)' || { echo "error: make needs Python 3.11, 3.12 or 3.13 \
 	  (python3.11 ... on PATH, or PYTHON=/path/to/python); found: '$(PYTHON)'" >&2; exit 2; }
@@ -100,7 +101,6 @@ $(VENV)/.installed: requirements.lock pyproject.toml $(if $(VENV_USABLE),,FORCE)
 	@echo "[make] pip: installing the pinned packages of requirements.lock (numba, hydra, matplotlib, ...; about 40 s)"
 	$(PY) -m pip install --quiet -r requirements.lock
 	@echo "[make] pip: installing this package into $(VENV) in editable mode (a few seconds)"
-	@# without its 15-line notice that the compat mode is transitional, which read as a failure (the mode is chosen above)
 	PYTHONWARNINGS=ignore $(PY) -m pip install --quiet --no-deps -e . --config-settings editable_mode=compat
 	touch $@
 
