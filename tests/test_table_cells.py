@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from replication.engine.result import TABLE_RECORD, SimResult, default_record, load_cell, run_file
+from replication.paper import STRATEGIES
 
 ROOT = Path(__file__).resolve().parent.parent
 CELL = ("circle", "proposed", 0.5, True)
@@ -80,8 +81,9 @@ def test_a_sweep_never_replaces_a_table_cell(tmp_path, subdir):
 @pytest.mark.parametrize(
     "overrides,fragments",
     [
-        (["controller.kinematic.T2=3"], ["controller.kinematic.T2", "allowed keys", "controller=group"]),
-        (["neso=true"], ["two runs", "circle_group"]),
+        # the first job of the experiment's sweep of ${strategies:} (the paper's, in paper.STRATEGIES' order)
+        (["controller.kinematic.T2=3"], ["controller.kinematic.T2", "allowed keys", f"controller={STRATEGIES[0]}"]),
+        (["neso=true"], ["two runs", f"circle_{STRATEGIES[0]}_v0.25_nesoTrue"]),
         (["seed=é"], ["cannot parse"]),
         (["out_dir="], ["'out_dir' is empty"]),
     ],
