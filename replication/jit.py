@@ -9,10 +9,15 @@ alike.  The root is ``$REPLICATION_CACHE_DIR`` (made absolute; if unset or empty
 the package, or ``~/.cache/replication`` if that is not writable).
 
 Only the package's own functions.  numba fixes a function's cache folder when it is decorated; ``njit``
-sets numba's ``CACHE_DIR`` to the folder, and its locators to the user-provided one only (when numba
-cannot write there it would fall back to the in-tree ``__pycache__``, keyed on file contents, and run an
-edited law's stale code), for that moment and restores both at once: another library's functions cache
-where they would without this package, and importing the package changes no setting of the process.  If
+sets numba's ``CACHE_DIR`` to the folder, and its locators to ``TreeLocator`` only (when numba cannot
+write there it would fall back to the in-tree ``__pycache__``, keyed on file contents, and run an edited
+law's stale code), for that moment and restores both at once: another library's functions cache where they
+would without this package, and importing the package changes no setting of the process.
+
+Any copy of the same sources.  numba's own user-provided locator names a file's subfolder by a hash of its
+absolute folder, so a copy of the tree elsewhere (a fresh clone, the tests' tree copies) compiled the closed
+loop again (about 80 s) into the same hash folder; ``TreeLocator`` names it by the file's path inside the
+package, so every copy of the same sources reads one compilation.  If
 the folder cannot be created or written, the functions compile into a private temporary folder removed at
 exit (no persistent cache; ``cache_problem()`` says why, and the runners print it); if not even that can be
 written, the program stops with one line.
@@ -86,13 +91,36 @@ def cache_problem() -> str | None:
     return _folder()[1]
 
 
+@cache
+def _tree_locator():
+    """numba's user-provided locator with the subfolder named by the path inside the package (made when
+    numba asks for it: numba is imported only then)."""
+    from numba.core.caching import UserProvidedCacheLocator
+
+    class TreeLocator(UserProvidedCacheLocator):
+        @classmethod
+        def get_suitable_cache_subpath(cls, py_file):
+            path = Path(py_file).resolve()
+            if not path.is_relative_to(_PKG):  # pragma: no cover  (njit decorates the package's functions)
+                return super().get_suitable_cache_subpath(py_file)
+            return path.parent.relative_to(_PKG.parent).as_posix().replace("/", "_")
+
+    return TreeLocator
+
+
+def __getattr__(name: str):
+    if name == "TreeLocator":  # numba imports it by name (numba.config.CACHE_LOCATOR_CLASSES)
+        return _tree_locator()
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 def njit(**options):
     """``numba.njit(cache=True, **options)``, cached in ``cache_folder()`` (see the module docstring)."""
     import numba
 
     def decorate(function):
         saved = numba.config.CACHE_DIR, numba.config.CACHE_LOCATOR_CLASSES
-        numba.config.CACHE_DIR, numba.config.CACHE_LOCATOR_CLASSES = str(cache_folder()), "UserProvidedCacheLocator"
+        numba.config.CACHE_DIR, numba.config.CACHE_LOCATOR_CLASSES = str(cache_folder()), f"{__name__}.TreeLocator"
         try:
             return numba.njit(cache=True, **options)(function)
         finally:

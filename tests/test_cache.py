@@ -90,6 +90,31 @@ def test_edited_law_is_recompiled_not_loaded_from_cache(tmp_path):
     assert _run(tmp_path, cache)[0] == first
 
 
+def test_a_copy_of_the_same_sources_elsewhere_loads_the_compilation_of_the_first(tmp_path):
+    """Two copies of the tree at different paths (a fresh clone, the tests' copies) share one cache folder
+    and one compilation: the second loads what the first compiled; an edited copy compiles its own."""
+    code = (
+        "from replication.engine.params import RunParams\nfrom replication.model.paths import reference_at\n"
+        "reference_at(1.0, RunParams().kernel())\n"
+        "print(sum(reference_at.stats.cache_hits.values()), sum(reference_at.stats.cache_misses.values()))"
+    )
+    cache = tmp_path / "cache"
+
+    def hits_misses(tree: Path) -> tuple[int, int]:
+        env = dict(os.environ, PYTHONPATH=str(tree), REPLICATION_CACHE_DIR=str(cache))
+        out = subprocess.run([sys.executable, "-c", code], env=env, cwd=tree, capture_output=True, text=True)
+        assert out.returncode == 0, out.stderr[-2000:]
+        return tuple(map(int, out.stdout.split()))
+
+    a, b, c = (tmp_path / n for n in "abc")
+    for t in (a, b, c):
+        _copy(t)
+    _mutate(c / "replication")
+    assert hits_misses(a) == (0, 1)
+    assert hits_misses(b) == (1, 0), "the copy at another path compiled again"
+    assert hits_misses(c) == (0, 1), "the edited copy loaded the original's compilation"
+
+
 def test_an_unusable_cache_folder_never_falls_back_to_numba_s_in_tree_cache(tmp_path):
     """With REPLICATION_CACHE_DIR impossible to create (a path under a file), numba would cache in the
     package's __pycache__, keyed on each file alone: an edited law would then run the old code.  The

@@ -8,6 +8,7 @@ steps, how far two paths are apart, and the tight zoom."""
 from __future__ import annotations
 
 import math
+import re
 
 import matplotlib
 
@@ -21,7 +22,7 @@ from replication.paper import STRATEGIES  # noqa: E402
 from replication.reporting import floors, measure  # noqa: E402
 from replication.reporting.figbase import envelope  # noqa: E402
 from replication.reporting.pathplots import nice_up  # noqa: E402
-from replication.reporting.timeseries import GAP, LEFT, break_time, broken_time  # noqa: E402
+from replication.reporting.timeseries import GAP, LEFT, break_time, broken_time, time_axis_text  # noqa: E402
 
 
 class Record:
@@ -128,6 +129,28 @@ def test_the_time_axis_breaks_after_the_transient_or_before_the_window_and_is_li
     assert len(gap) == 1 and gap[0].get_zorder() > 2  # the band over the data at the break
     assert sum(len(line.get_xdata()) for line in ax.lines if line.get_label() == "_break") == 4  # its slashes
     plt.close(fig)
+
+
+class _Runs:
+    """A Runs stand-in: the run of every strategy and NESO setting at a speed lasts ``durations[speed]`` s."""
+
+    def __init__(self, durations):
+        self.durations = durations
+
+    def speeds(self):
+        return list(self.durations)
+
+    def __call__(self, strategy, speed, neso):
+        return Record(np.linspace(0, self.durations[speed], 101), window=(0.4, 0.6))
+
+
+def test_the_caption_says_where_each_speed_s_time_axis_breaks():
+    # at 1 m/s the run lasts 12.2 s: its window starts at 4.88 s, before the transient's 5 s
+    text = time_axis_text(_Runs({0.25: 48.8, 0.5: 24.4, 1.0: 12.2}))
+    start = f"time axes broken (slashes) at {measure.TRANSIENT:g} s"
+    assert text.startswith(f"{start} (4.88 s at 1 m/s: the disturbance window's start),"), text
+    assert f"{100 * LEFT:.0f} % of the width" in text and not re.search(r"\d/\d", text), text
+    assert time_axis_text(_Runs({0.25: 48.8, 0.5: 24.4})).startswith(f"{start}, the left part")
 
 
 def test_zoom_widths_are_round():

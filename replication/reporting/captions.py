@@ -22,8 +22,7 @@ from .figbase import BIN, HIRATE, PANEL, RESULTS, Runs, by_speed, hirate_text, s
 from .pathplots import ZOOM_STEPS, ZOOMS, farthest, tight_drawn, width_text, zoom_half_width
 from .timeseries import PEAK_BIN, time_axis_text
 
-# a caption's longest: about 200 is the aim; the control and square captions are 213-270 words (not met)
-CAPTION_WORDS = 280
+CAPTION_WORDS = 200  # a caption's longest; the long measurements are the table beside it
 COINCIDE = 0.01  # [m] two paths closer than this at the same instant are drawn as one line at the panel's scale
 # how the error figures draw the 1 kHz record (timeseries.peak_envelope, figbase.envelope)
 ERRORS_DRAWN = (

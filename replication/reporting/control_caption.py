@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..paper import PATH_LABEL, STRATEGIES
-from ..style import FACTOR_MARKERS, MARKER_NAMES, name
+from ..style import name
 from . import measure
 from .figbase import BIN, HIRATE, HIRATE_HALF, RESULTS, Runs, hirate_text, span
 from .timeseries import time_axis_text
@@ -56,6 +56,11 @@ def control(traj: str) -> tuple[str, list]:
     detrend = [(o["pp_detrend"], o["pp"]) for o in osc.values()]
     off = int(sum(np.count_nonzero(a > OFF_TREND * b) for a, b in detrend))
     rows += [
+        (
+            "(g-i) the windows, 1 s each",
+            f"after {measure.TRANSIENT:g} s, outside the disturbance window, "
+            f"{measure.AFTER_CORNER:g} s clear of corners",
+        ),
         ("(g) frequency of the cycle, without NESO", span(f_all, ".1f", "Hz")),
         (f"(g) windows whose period is a whole number of steps (h = {h:g} s)", f"{100 * whole:.0f} %"),
         *half_rows,
@@ -79,18 +84,16 @@ def control(traj: str) -> tuple[str, list]:
         ),
     ]
     drawn = hirate_text(lo, f"as min-max envelopes over {BIN} ms")
+    rate = 1 / float(lo("proposed", vs[0], False).config["sim"]["record_dt"])
     text = (
-        f"Armature voltages u_r, u_l of the three strategies on the {PATH_LABEL[traj]} path, (a-c) without NESO, "
-        f"(d-f) with NESO, {drawn}; the voltage axes are linear within +-{linear:g} V and logarithmic "
-        f"beyond (start and corner peaks drawn whole); {time_axis_text(hi)}; dashed: the Qbot 2's "
-        f"+-{U_SUPPLY:g} V supply, not enforced in the paper's runs. (g-i) This Paper's oscillation of u_r per 1 s "
-        f"window after {measure.TRANSIENT:g} s, outside the disturbance window and {measure.AFTER_CORNER:g} s clear "
-        f"of corners, without NESO (with NESO every window reads the same to {df:.2f} Hz and {dpp:.2f} V), speeds "
-        f"by marker ({', '.join(MARKER_NAMES[FACTOR_MARKERS[k]] for k in range(len(vs)))}); amplitude: the "
-        "peak-to-peak about u_r's one-period moving average; hollow: the same runs at h/2; grey lines in (g): "
-        "the frequencies whose period is a whole number of steps. "
+        f"Armature voltages u_r, u_l on the {PATH_LABEL[traj]} path, (a-c) NESO off, (d-f) on, {drawn}; voltage "
+        f"axes linear within +-{linear:g} V, logarithmic beyond (peaks drawn whole); {time_axis_text(hi)}; dashed: "
+        f"the Qbot 2's +-{U_SUPPLY:g} V supply, not enforced in the paper's runs. (g-i) This Paper's oscillation "
+        "of u_r, NESO off (NESO on reads the same: the table), per 1 s window of the settled run; speeds by "
+        "marker; amplitude: peak-to-peak about the one-period moving average; hollow: the same runs at h/2; grey "
+        "in (g): frequencies of a whole number of steps per period. "
         + (
-            "Neither f nor the amplitude moves with the step: the limit cycle is the law's, not the integrator's. "
+            "Neither f nor amplitude moves with the step: the cycle is the law's, not the integrator's. "
             if law
             else "f or the amplitude moves with the step: the cycle is at least partly the integrator's. "
         )
@@ -99,8 +102,8 @@ def control(traj: str) -> tuple[str, list]:
             if grows
             else ""
         )
-        + "(j) 0.2 s of u_r at 1 kHz with the tables' 100 Hz samples (hollow), 3-4 a cycle"
-        + _corner_text(traj, rows)
+        + f"(j) 0.2 s of u_r at 1 kHz with the tables' {rate:g} Hz samples (hollow), "
+        f"{span([rate / f_all.max(), rate / f_all.min()], '.1f')} a cycle" + _corner_text(traj, rows)
     )
     return text, rows
 
@@ -140,9 +143,9 @@ def _corner_text(traj: str, rows: list) -> str:
         ),
     ]
     return (
-        f". (k) The spike of u_r at a corner ({top:g} m/s, without NESO; dots: the 1 ms samples), (l) the kick that "
-        "follows at e_theta's zero crossing: Theorem 1's omega_c holds b2 sig(e_theta)^(1/2), whose slope is "
-        "unbounded there, and the dynamic law feeds the derivative of omega_c forward"
+        f". (k) u_r's spike at a corner ({top:g} m/s, NESO off; dots: the 1 ms samples); (l) the kick at e_theta's "
+        "zero crossing: Theorem 1's omega_c holds b2 sig(e_theta)^(1/2), of unbounded slope there, and the dynamic "
+        "law feeds omega_c's derivative forward"
     )
 
 

@@ -132,6 +132,6 @@ def hirate_text(table: Runs, how: str) -> str:
     r = table(STRATEGIES[0], table.speeds()[0], False)
     rate = 1 / float(r.config["sim"]["record_dt"])
     return (
-        f"drawn from the table runs recorded at 1 kHz (the same runs: same metrics as Tables 3-8), {how}: the "
-        f"tables' {rate:g} Hz record aliases the proposed law's limit cycle (its frequency: Figures 8, 13, 18)"
+        f"drawn from the table runs' 1 kHz record (same runs, same metrics as Tables 3-8; their {rate:g} Hz record "
+        f"aliases the proposed law's limit cycle), {how}"
     )

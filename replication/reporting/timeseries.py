@@ -187,9 +187,13 @@ def velocity_errors(runs: Runs, floors: dict):
 
 
 def time_axis_text(runs: Runs) -> str:
-    breaks = sorted({break_time(runs(STRATEGIES[0], v, n)) for v in runs.speeds() for n in (False, True)})
-    at = "/".join(f"{b:g}" for b in breaks)
-    return (
-        f"each time axis is broken at {at} s (slashes; the transient, or the time before the disturbance window, "
-        f"left, {100 * LEFT:.0f} % of the width; both parts linear)"
+    """The caption's words for the broken time axes: where they break (the transient's end, or per speed
+    the disturbance window's start where that is earlier) and how the two parts share the width."""
+    at = {v: {break_time(runs(STRATEGIES[0], v, n)) for n in (False, True)} for v in runs.speeds()}
+    early = {v: min(b) for v, b in at.items() if min(b) < TRANSIENT}
+    where = f"{TRANSIENT:g} s" + (
+        " (" + ", ".join(f"{b:.2f} s at {v:g} m/s" for v, b in early.items()) + ": the disturbance window's start)"
+        if early
+        else ""
     )
+    return f"time axes broken (slashes) at {where}, the left part {100 * LEFT:.0f} % of the width, both linear"
