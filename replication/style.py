@@ -13,8 +13,8 @@ colour literal in a figure module).  The rules:
 - **axis breaks** (a 0 or "none" beside a log axis, the transient beside the rest of a run) are separate
   axes joined by two slashes (``break_marks``), never a made-up position on one axis;
 - **failures** (diverged, never settled) go to a strip above the axes, as ``FAILED`` crosses in the
-  strategy's colour, never into the data area; a run that finished but left the path is a ``LOST`` diamond
-  there;
+  strategy's colour, never into the data area; a run that finished but left the path is a ``LOST``
+  pentagon there (not a diamond: that is a factor's second level);
 - **maps**: one diverging map (``DIVERGING``, centred on 1 for a ratio, on 0 for a difference) whose two
   ends (``BETTER``, ``WORSE``) also colour signed bars; over-range cells get ``OVER``;
 - **marks that are not data**: the disturbance window (``WINDOW``), the numerical floor (``FLOOR_BAND``),
@@ -43,7 +43,7 @@ LIMIT = dict(color=INK, lw=0.6, ls=(0, (4, 2)))  # a limit line (+-12 V supply, 
 DEFAULT = dict(color=INK, lw=0.6, ls=":")  # the default value of a swept key
 GUIDE = dict(color=MUTED, lw=0.5, ls="-", zorder=1)  # a guide that is not data (a reference slope), labelled in place
 FAILED = dict(marker="x", ms=4, mew=1.1, ls="")  # a failed run in a failure strip (colour: its strategy's)
-LOST = dict(marker="d", ms=4, mew=0, ls="")  # a run that left the path (strip; its strategy's colour)
+LOST = dict(marker="p", ms=4, mew=0, ls="")  # a run that left the path (strip; its strategy's colour)
 NESO_MARKER = {False: "o", True: "s"}  # NESO off / on, in every figure that marks the NESO setting
 COMPARE = dict(mfc="none")  # hollow: the comparison setting a figure names (best-fit reading, h/2, 100 Hz record)
 # circles and squares mean NESO off / on only (NESO_MARKER); every other factor takes the other shapes

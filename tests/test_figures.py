@@ -255,10 +255,15 @@ def test_the_voltage_axis_is_linear_within_the_settled_range_and_logarithmic_bey
     from replication.reporting.voltages import symlog_axis
 
     fig, ax = plt.subplots()
-    symlog_axis(ax, 2.0, 300.0)
+    symlog_axis(ax, 2.0, 300.0, mark=12.0)
     assert ax.get_yscale() == "symlog" and ax.get_ylim() == (-300.0, 300.0)
     ticks = list(ax.yaxis.get_major_locator()())
-    assert ticks == [-100.0, -10.0, -2.0, 0.0, 2.0, 10.0, 100.0], ticks
+    # the supply's 12 V labelled, the decade 10 too close to it left out
+    assert ticks == [-100.0, -12.0, -2.0, 0.0, 2.0, 12.0, 100.0], ticks
+    symlog_axis(ax, 5.0, 28.6, mark=12.0)  # Figure 8's: only the supply beyond the linear part
+    assert list(ax.yaxis.get_major_locator()()) == [-12.0, -5.0, 0.0, 5.0, 12.0]
+    symlog_axis(ax, 5.0, 9.0, mark=12.0)  # the supply off the axis: no tick for it
+    assert list(ax.yaxis.get_major_locator()()) == [-5.0, 0.0, 5.0]
     to = ax.transScale + ax.transLimits
     y = [to.transform([(0, v)])[0, 1] for v in (0.0, 1.0, 2.0)]
     assert y[1] - y[0] == pytest.approx(y[2] - y[1])  # linear inside +-2 V

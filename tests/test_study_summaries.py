@@ -74,6 +74,7 @@ def test_a_run_that_left_the_path_is_marked_not_drawn_as_data():
         trajectory_name="circle",
         speed=1.0,
         h=1e-3,
+        record_dt=1e-2,
         entry="force",
         window_length=0.2,
     )
@@ -83,6 +84,7 @@ def test_a_run_that_left_the_path_is_marked_not_drawn_as_data():
     assert f"{A} force mean 5 NESO off: 1 runs, largest error 3 m" in caption, caption
     assert "back within 0.1 m at the end in 1 (RMS_xy 1 m)" in caption, caption
     assert f"force 5 NESO off: {A} lost, {B} 1, {C} n/a" in caption, caption
+    assert "h = 0.001 s; recorded at 100 Hz" in caption, caption  # the record its peaks are read from
 
 
 def test_seed_means_and_the_steps_the_seeds_do_not_explain():
@@ -115,7 +117,15 @@ def _study(key: str, values, controllers, **fixed) -> pd.DataFrame:
                     rms = 0.1 * (1 + i) * (1 + controllers.index(c)) + 0.001 * seed
                     rows.append(
                         {"status": "ok", "strategy": c, "controller": c, "trajectory_name": p, key: v, "seed": seed}
-                        | {"RMS_xy": rms, "u_peak": 10.0, "neso_on": True, "speed": 0.5, "h": 1e-3, "entry": "force"}
+                        | {
+                            "RMS_xy": rms,
+                            "u_peak": 10.0,
+                            "neso_on": True,
+                            "speed": 0.5,
+                            "h": 1e-3,
+                            "record_dt": 1e-2,
+                            "entry": "force",
+                        }
                         | fixed
                     )
     df = pd.DataFrame(rows)

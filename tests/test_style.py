@@ -151,6 +151,9 @@ def test_circles_and_squares_mean_neso_only():
     assert neso == {"o", "s"}
     assert not neso & set(style.FACTOR_MARKERS) and not neso & set(style.MARKERS.values())
     assert style.FAILED["marker"] not in neso and style.LOST["marker"] not in neso
+    # a failure's mark is no factor's level either (the disturbance study marks its windows by FACTOR_MARKERS)
+    marks = set(style.FACTOR_MARKERS) | set(style.MARKERS.values())
+    assert style.FAILED["marker"] not in marks and style.LOST["marker"] not in marks
 
 
 def test_strategies_are_ordered_paper_first_then_any_other_by_name():

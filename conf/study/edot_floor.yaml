@@ -9,6 +9,8 @@ defaults:
   - _self_
 
 study_title: "Singularity: the floor of |de| in the reaching terms"
+sim:
+  record_dt: 1.0e-3   # u_peak from the 1 kHz record: the 100 Hz one misses the top of the corner spikes
 hydra:
   sweeper:
     params:

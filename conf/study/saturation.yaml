@@ -10,6 +10,7 @@ study_title: "Input saturation (beyond the paper)"
 speed_level: 2
 sim:
   step: 1.0e-4   # a clipped u exposes the electrical pole R_m/L_m = 14890 1/s (see params.py)
+  record_dt: 1.0e-3   # u_peak from the 1 kHz record: the 100 Hz one misses the top of the corner spikes
 hydra:
   sweeper:
     params:

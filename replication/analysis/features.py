@@ -40,7 +40,8 @@ def features(res: SimResult) -> dict:
                   the window (the accuracy that whole-run RMS, dominated by the initial transient, hides)
     neso_err      NESO's relative RMS estimation error of F_m inside the window, the worse channel:
                   RMS(x3^ - F_m) / RMS(F_m) (the observer always runs, so with or without feedforward)
-    u_peak        max |u_r|, |u_l| over the run [V]
+    u_peak        max |u_r|, |u_l| over the record [V] (a spike between two records is missed: the 100 Hz record
+                  reads the square's corner spikes low; the studies that read it record at 1 kHz)
     square only (corners at t_k = k side / speed, k >= 1; the start's 90-degree turn is the first turn):
     turn2_err     RMS position error [m] over the side after the second turn (t_1 to t_2)
     u_corner      max |u| within CORNER_WINDOW after each corner, the largest over the corners [V]

@@ -26,8 +26,8 @@ CAPTION_WORDS = 200  # a caption's longest; the long measurements are the table 
 COINCIDE = 0.01  # [m] two paths closer than this at the same instant are drawn as one line at the panel's scale
 # how the error figures draw the 1 kHz record (timeseries.peak_envelope, figbase.envelope)
 ERRORS_DRAWN = (
-    f"an error as its peak envelope (the largest |e| of every {PEAK_BIN} ms, longer than a period of the limit "
-    f"cycle: its size, not its zero crossings), a speed as min-max envelopes over {BIN} ms"
+    f"an error as its peak envelope (the largest |e| per {PEAK_BIN} ms, over a limit-cycle period: its size, not "
+    f"its zero crossings), a speed as min-max envelopes over {BIN} ms"
 )
 UNIT = {"e_x": "m", "e_y": "m", "e_theta": "rad", "e_v": "m/s", "e_omega": "rad/s"}
 
@@ -185,7 +185,9 @@ def _velocity_errors(traj: str) -> tuple[str, list]:
         ),
         ("hatched band (numerical floor)", f"{floor / 10:g} to {floor:g}"),
         ("This Paper's oscillation in v, peak to peak (1 kHz record)", span(ripple, ".2g", "m/s")),
-    ] + _before_window(traj, floor)
+    ]
+    extra, on_floor = _before_window(traj, floor)
+    rows += extra
     corner = bool(len(measure.corners(hi("proposed", hi.speeds()[-1], False))))
     drawn = hirate_text(Runs(RESULTS, traj), ERRORS_DRAWN)
     text = (
@@ -199,13 +201,14 @@ def _velocity_errors(traj: str) -> tuple[str, list]:
         f"that halving the step moves by more than {fl['factor']:g}x: they are the integrator's. The hatched band, "
         f"from {floor / 10:g} to {floor:g} (the decade above the highest of them), marks that "
         "numerical floor; lines inside it are pale, and the axes end at its bottom"
+        + (". Before the window every |e_v| lies on that floor: the table says why" if on_floor else "")
     )
     return text, rows
 
 
-def _before_window(traj: str, floor: float) -> list:
-    """Why |e_v| stays on the numerical floor before the disturbance window, if it does for every strategy:
-    the largest |e_v| before the window against the floor, and the start that makes e_v(0) zero."""
+def _before_window(traj: str, floor: float) -> tuple[list, bool]:
+    """(rows, whether |e_v| stays on the numerical floor before the disturbance window for every strategy):
+    |e_v(0)|, and if it stays there the largest |e_v| before the window and the start that makes e_v(0) zero."""
     runs = Runs(RESULTS, traj)
     rs = {c: [runs(c, v, n) for v in runs.speeds() for n in (False, True)] for c in STRATEGIES}
     before = {c: max(float(np.abs(r["e_v"][r["t"] < window(r)[0]]).max()) for r in rs[c]) for c in STRATEGIES}
@@ -214,7 +217,7 @@ def _before_window(traj: str, floor: float) -> list:
     v0 = max(abs(float(r["v"][0])) for r in starts)
     rows = [("|e_v(0)| [m/s] (the robot starts at rest: |v(0)| at most " + f"{v0:.1g} m/s)", span(ev0, ".2g"))]
     if max(before.values()) >= floor:
-        return rows
+        return rows, False
     eth0 = [float(r["e_theta"][0]) for r in starts]
     cos0 = [abs(float(r["v_ref"][0] * np.cos(r["e_theta"][0]))) for r in starts]
     assert np.allclose(ev0, cos0, rtol=1e-6, atol=0), "e_v(0) is not v_ref cos e_theta(0): the table's reason"
@@ -229,7 +232,7 @@ def _before_window(traj: str, floor: float) -> list:
             f"{span(eth0, '.2f')}: every law's v_c starts at v_ref cos e_theta(0), zero to rounding, and nothing "
             "drives e_v before the window",
         ),
-    ]
+    ], True
 
 
 BUILDERS = {

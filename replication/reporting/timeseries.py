@@ -172,8 +172,8 @@ def velocity_errors(runs: Runs, floors: dict):
     rows = [
         (label, *_log_row(runs, floors, "velocity", name))
         for label, name in (
-            ("$|e_v| = |v_c - v|$", "e_v"),
-            ("$|e_\\omega| = |\\omega_c - \\omega|$", "e_omega"),
+            ("$|e_v|$ [m/s]", "e_v"),  # the caption defines them: e_v = v_c - v, e_omega = omega_c - omega
+            ("$|e_\\omega|$ [rad/s]", "e_omega"),
         )
     ] + [("$v$ [m/s]", _speed, None)]
     fig, axes = _grid(runs, rows, height_per_row=0.9)

@@ -33,7 +33,7 @@ U_SUPPLY = 12.0  # [V] Qbot 2 supply: drawn for reference, not enforced in the p
 SETTLED_PCT = 99.0  # the linear part of the voltage axes holds this percentile of |u| after the transient
 HEADROOM = 1.3  # the axes reach this times the largest |u| of the figure (and the linear part its percentile)
 STRETCH = 0.2  # [s] of the 1 kHz record drawn in (j)
-TICK_CLEAR = 4.0  # a decade tick of the voltage axes lies at least this factor beyond the linear part's edge
+TICK_CLEAR = 2.0  # a tick of the voltage axes' log part lies at least this factor beyond the next one below it
 MIN_SPAN = 0.2  # (g) spans at least this share of its median frequency, (h) starts at 0: no magnified scatter
 
 
@@ -70,15 +70,18 @@ def voltage_scale(runs: Runs) -> tuple[float, float]:
     return linear, HEADROOM * max(top, U_SUPPLY, linear)
 
 
-def symlog_axis(ax, linear: float, top: float) -> None:
-    """u on a symmetric log axis: linear within +-linear, ticks at 0, +-linear and the decades beyond it by
-    TICK_CLEAR or more (closer ones would print on top of it)."""
+def symlog_axis(ax, linear: float, top: float, mark: float = U_SUPPLY) -> None:
+    """u on a symmetric log axis: linear within +-linear; ticks at 0, +-linear and, beyond it, at +-mark (the
+    supply the dashed line draws: without its tick the line reads as the linear part's value) and the decades,
+    each at least TICK_CLEAR times away from any other tick (closer ones would print on top of it)."""
     ax.set_yscale("symlog", linthresh=linear, linscale=1.5)
     ax.set_ylim(-top, top)
-    first = math.ceil(math.log10(TICK_CLEAR * linear * 1.0001))
-    decades = [10.0**k for k in range(first, math.floor(math.log10(top)) + 1)]
-    ticks = sorted({0.0, linear, -linear, *decades, *(-d for d in decades)})
-    ax.yaxis.set_major_locator(FixedLocator(ticks))
+    beyond = [linear]
+    decades = (10.0**k for k in range(math.ceil(math.log10(linear)), math.floor(math.log10(top)) + 1))
+    for t in (mark, *decades):  # the supply's tick first: a decade gives way to it
+        if linear < t <= top and all(t >= TICK_CLEAR * b or b >= TICK_CLEAR * t for b in beyond):
+            beyond.append(t)
+    ax.yaxis.set_major_locator(FixedLocator(sorted({0.0, *beyond, *(-b for b in beyond)})))
     ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
     ax.yaxis.set_minor_locator(NullLocator())
 

@@ -102,6 +102,7 @@ def collect(folder: Path) -> pd.DataFrame:
                 "speed": res.config["speed"],
                 "neso_on": res.config["neso"],
                 "h": res.config["sim"]["step"],  # fixed conditions a caption states
+                "record_dt": res.config["sim"]["record_dt"],  # the record's peaks (u_peak) are its samples'
                 "entry": res.config["disturbance"]["entry"],
                 "window_length": round(res.config["disturbance"]["t2"] - res.config["disturbance"]["t1"], 12),
                 **features(res),
@@ -183,7 +184,8 @@ def of_each(sizes: pd.Series, noun: str = "") -> str:
 
 def fixed_text(df: pd.DataFrame) -> str:
     """The conditions every finished run of the study shares, as the caption states them: strategies,
-    speed per path, NESO, step and disturbance entry (the swept keys are not fixed, so they are left out)."""
+    speed per path, NESO, step, record rate and disturbance entry (the swept keys are not fixed, so they are
+    left out)."""
     ok = df[df.status == "ok"]
     parts = []
     present = ordered(ok.strategy.unique())
@@ -196,6 +198,8 @@ def fixed_text(df: pd.DataFrame) -> str:
         parts.append("NESO on" if neso[0] else "NESO off")
     if len(ok.h.unique()) == 1:
         parts.append(f"h = {ok.h.iloc[0]:g} s")
+    if len(ok.record_dt.unique()) == 1:
+        parts.append(f"recorded at {1 / ok.record_dt.iloc[0]:g} Hz")
     if len(ok.entry.unique()) == 1:
         parts.append(f"{ok.entry.iloc[0]} disturbance")
     return "; ".join(parts)

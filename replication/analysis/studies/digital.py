@@ -10,7 +10,7 @@ from matplotlib.ticker import NullFormatter
 from ...paper import STRATEGIES
 from ...style import LIMIT, name, plot, top_legend
 from .common import StudySummary, fixed_text
-from .plotting import failure_strip, grid
+from .plotting import failure_strip, grid, marker_of
 
 DEGRADE = 2.0  # a digital run "stops tracking" when it diverges or its RMS_xy exceeds DEGRADE x the reference
 
@@ -43,7 +43,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
                     if len(good) == len(g):
                         worst[rate] = max(r.RMS_xy / ref[(c, r.trajectory_name)] for r in good.itertuples())
                 x = sorted(worst)
-                plot(a, x, [worst[r] for r in x], c, marker="o", ms=3)
+                plot(a, x, [worst[r] for r in x], c, marker=marker_of(ok), ms=3)  # NESO's marker (one setting)
                 ok_rates = []
                 for r in sorted(d["rate"].unique(), reverse=True):  # from the fastest down, to the first failure
                     if r in worst and worst[r] <= DEGRADE:

@@ -41,7 +41,7 @@ def _lost_text(lost: pd.DataFrame, R: float) -> str:
             f"end in {back} (RMS_xy {_span(d.RMS_xy)} m)"
         )
     return (
-        f"Left the path (largest position error above R = {R:g} m, the path's half extent; diamonds in the strip, "
+        f"Left the path (largest position error above R = {R:g} m, the path's half extent; pentagons in the strip, "
         "not drawn as data, since their RMS measures the excursion): " + "; ".join(groups) + "."
     )
 
@@ -77,7 +77,7 @@ def _cell_text(d: pd.DataFrame, present: list[str]) -> str:
 def summarize(df: pd.DataFrame) -> StudySummary:
     """RMS_xy against the disturbance mean: one panel per (entry, NESO), strategies by colour and line, the
     window position by marker, the mean over the seeds with whiskers of +-2 sd; a mean of 0 in a narrow panel
-    on the left; a strip above each panel for the runs that diverged (crosses) or left the path (diamonds),
+    on the left; a strip above each panel for the runs that diverged (crosses) or left the path (pentagons),
     the count beside a mark."""
     df = df.assign(lost=left_path(df))
     present = strategies(df)
@@ -157,7 +157,7 @@ def summarize(df: pd.DataFrame) -> StudySummary:
         f"colour and line, the window's start by marker ({', '.join(f'{t:g} T' for t in windows)}, each "
         f"{span_of(df)} T long, side by side at each mean); each point the mean over {seeds} disturbance seeds, "
         f"whiskers +-2 sd; in the strip above each panel the runs that diverged (crosses) and those that finished "
-        "but left the path (diamonds), the number beside a mark counting the runs, a mark left of the lowest mean "
+        "but left the path (pentagons), the number beside a mark counting the runs, a mark left of the lowest mean "
         f"one at a mean of 0 ({fixed_text(df)}). "
         f"Finding: {text}"
     )

@@ -100,8 +100,8 @@ def summarize(df: pd.DataFrame) -> StudySummary:
     caption = (
         f"The floor of |de| in the reaching terms (D-REACH; dotted: the default) on the {PATH}: peak |u| over the run "
         f"(top, log) and RMS_xy (bottom) of {name('proposed')}, one column per placement of the reaching terms, the "
-        f"exponent set by marker, the step filled ({steps[0]:g} s) or a hollow ring ({steps[-1]:g} s; "
-        "a filled marker inside its ring: the two steps agree); jobs the config check "
+        f"exponent set by marker, the step filled ({steps[0]:g} s) or hollow ({steps[-1]:g} s, drawn larger; "
+        "a filled marker inside its hollow one: the two steps agree); jobs the config check "
         f"rejects (gain x step >= 1) in the strip above each panel ({fixed_text(df)}). Finding: {text}"
     )
     return StudySummary(fig, caption, claim=claim)

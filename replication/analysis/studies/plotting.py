@@ -85,7 +85,7 @@ def failure_strip(
     """Crosses at the x of each failed run, in the strip's row of its strategy (``rows``: the study's
     strategies, default those of ``failed`` and ``lost``); a number beside a mark that stands for more than
     one run; NONE[what] when the panel has none.  ``lost``: runs that finished but left the path (LOST_WHAT),
-    as diamonds half a row above the crosses, so that a cross and a diamond at one x stay apart.  The
+    as pentagons half a row above the crosses, so that a cross and a pentagon at one x stay apart.  The
     legend has one entry per kind of mark (in black: the colour is the strategy's), given by the first
     strip."""
     rows = list(rows or ordered([*failed, *(lost or {})]))
