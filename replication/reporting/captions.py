@@ -149,8 +149,8 @@ def _pose_errors(traj: str) -> tuple[str, list]:
     ]
     drawn = hirate_text(Runs(RESULTS, traj), ERRORS_DRAWN)
     text = (
-        f"Pose errors |e_x|, |e_y|, |e_theta| in tracking the {PATH_LABEL[traj]} path: (a-c) without NESO, (d-f) "
-        f"with NESO; grey: the disturbance window; {drawn}. Log axes labelled every second decade, from "
+        f"Pose errors |e_x|, |e_y|, |e_theta| in tracking the {PATH_LABEL[traj]} path: (a-c) NESO off, (d-f) on; "
+        f"grey: the disturbance window; {drawn}. Log axes labelled every second decade, from "
         f"{floor:g} (the decade of this path's lowest settled pose error; lower values drawn at it) to twice each "
         f"row's peak; {time_axis_text(hi)}. Halving the step moves no settled pose error by more than "
         f"{fl['factor']:g}x: nothing drawn is the integrator's. After {measure.TRANSIENT:g} s This Paper's |e_y| is "
@@ -194,14 +194,14 @@ def _velocity_errors(traj: str) -> tuple[str, list]:
         "Velocity errors |e_v| = |v_c - v| [m/s] and |e_omega| = |omega_c - omega| [rad/s] (v_c, omega_c: the "
         "filtered kinematic commands, not v_ref"
         + (", so where v_c falls at a corner v follows it and e_v stays small" if corner else "")
-        + f") and the speed v against v_ref (dotted) on the {PATH_LABEL[traj]} path: (a-c) without "
-        f"NESO, (d-f) with NESO; grey: the disturbance window; {drawn}; "
+        + f") and the speed v against v_ref (dotted) on the {PATH_LABEL[traj]} path: (a-c) NESO off, (d-f) "
+        f"on; grey: the disturbance window; {drawn}; "
         f"{time_axis_text(hi)}. Outside "
         f"the window the errors of {len(g['step_set_runs'])} of this path's {g['runs']} runs sit on settled levels "
         f"that halving the step moves by more than {fl['factor']:g}x: they are the integrator's. The hatched band, "
         f"from {floor / 10:g} to {floor:g} (the decade above the highest of them), marks that "
         "numerical floor; lines inside it are pale, and the axes end at its bottom"
-        + (". Before the window every |e_v| lies on that floor: the table says why" if on_floor else "")
+        + (". Before the window every |e_v| is on it (the table: why)" if on_floor else "")
     )
     return text, rows
 

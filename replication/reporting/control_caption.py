@@ -88,10 +88,10 @@ def control(traj: str) -> tuple[str, list]:
     text = (
         f"Armature voltages u_r, u_l on the {PATH_LABEL[traj]} path, (a-c) NESO off, (d-f) on, {drawn}; voltage "
         f"axes linear within +-{linear:g} V, logarithmic beyond (peaks drawn whole); {time_axis_text(hi)}; dashed: "
-        f"the Qbot 2's +-{U_SUPPLY:g} V supply, not enforced in the paper's runs. (g-i) This Paper's oscillation "
-        "of u_r, NESO off (NESO on reads the same: the table), per 1 s window of the settled run; speeds by "
-        "marker; amplitude: peak-to-peak about the one-period moving average; hollow: the same runs at h/2; grey "
-        "in (g): frequencies of a whole number of steps per period. "
+        f"the Qbot 2's +-{U_SUPPLY:g} V supply (not enforced). (g-i) This Paper's u_r oscillation per 1 s window "
+        "of the settled run, NESO off (on: the same, the table); speeds by marker; amplitude: peak-to-peak about "
+        "the one-period moving average; hollow: the same runs at h/2; grey in (g): frequencies of a whole number "
+        "of steps per period. "
         + (
             "Neither f nor amplitude moves with the step: the cycle is the law's, not the integrator's. "
             if law
@@ -143,9 +143,9 @@ def _corner_text(traj: str, rows: list) -> str:
         ),
     ]
     return (
-        f". (k) u_r's spike at a corner ({top:g} m/s, NESO off; dots: the 1 ms samples); (l) the kick at e_theta's "
-        "zero crossing: Theorem 1's omega_c holds b2 sig(e_theta)^(1/2), of unbounded slope there, and the dynamic "
-        "law feeds omega_c's derivative forward"
+        f". (k) u_r's spike at a corner ({top:g} m/s, NESO off; dots: 1 ms samples); (l) the kick at e_theta's "
+        "zero crossing, where Theorem 1's b2 sig(e_theta)^(1/2) in omega_c has unbounded slope, fed forward as "
+        "omega_c's derivative"
     )
 
 
