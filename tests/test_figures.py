@@ -153,6 +153,16 @@ def test_the_caption_says_where_each_speed_s_time_axis_breaks():
     assert time_axis_text(_Runs({0.25: 48.8, 0.5: 24.4})).startswith(f"{start}, the left part")
 
 
+def test_the_proposed_path_is_the_farthest_only_beyond_the_printed_digits():
+    from replication.reporting.captions import proposed_farthest
+
+    a, b, c = STRATEGIES  # c: This Paper
+    assert c == "proposed"
+    assert proposed_farthest({a: 0.0100, b: 0.0050, c: 0.0120}, 100)
+    assert not proposed_farthest({a: 0.01401, b: 0.0050, c: 0.01403}, 100)  # 1.40 cm both: a tie
+    assert not proposed_farthest({a: 0.0140, b: 0.0050, c: 0.0120}, 100)
+
+
 def test_zoom_widths_are_round():
     assert [nice_up(x) for x in (0.0031, 0.005, 0.011, 0.3)] == [0.005, 0.005, 0.02, 0.5]
 

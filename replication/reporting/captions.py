@@ -62,7 +62,7 @@ def _paths(traj: str, neso: bool) -> tuple[str, list]:
                     "/".join(f"{scale * d[v][c]:.2f}" for v in drawn),
                 )
             )
-        far = [v for v in drawn if not tight and max(d[v], key=d[v].get) == "proposed"]
+        far = [v for v in drawn if not tight and proposed_farthest(d[v], scale)]
         if far:
             far_text.append(f"zoom {k} at {', '.join(f'{v:g}' for v in far)} m/s")
     rows += _under(runs, neso)
@@ -95,6 +95,13 @@ def _paths(traj: str, neso: bool) -> tuple[str, list]:
         "(reading.filter_start=rest) it does not reverse. Zoom widths and distances: the table below"
     )
     return text, rows
+
+
+def proposed_farthest(distance: dict, scale: float) -> bool:
+    """Whether This Paper's path is the farthest from the point (``distance`` [m] by strategy) at the digits
+    the table prints (``scale``: 100 for cm, 2 decimals): a tie at that precision is no finding."""
+    shown = {c: round(scale * x, 2) for c, x in distance.items()}
+    return shown["proposed"] > max(x for c, x in shown.items() if c != "proposed")
 
 
 def _under(runs: Runs, neso: bool) -> list:
