@@ -129,19 +129,18 @@ def _mark(ax, fine: Runs, v: float, neso: bool, frac: float, numbers: list[int],
     size = float(np.ptp(ref["x_ref"]))
     m = max(h, MARK * size / 2)  # a zoom too small to see at the panel's scale: a frame of MARK marks where it is
     ax.add_patch(Rectangle((cx - m, cy - m), 2 * m, 2 * m, fill=False, ec=INK, lw=0.6, zorder=7))
-    dx, dy = cx - start[0], cy - start[1]  # away from the start pose and the arrow beside it
-    if math.hypot(dx, dy) < 1e-9 * size:
-        dx, dy = 1.0, 1.0
-    k = 7.0 / math.hypot(dx, dy)
+    # outside the frame's corner away from the start pose and the arrow beside it (inside a large frame the
+    # number would sit on the paths)
+    sx, sy = (1.0 if cx >= start[0] else -1.0), (1.0 if cy >= start[1] else -1.0)
     ax.annotate(
         ", ".join(f"{n}" for n in numbers),
-        (cx, cy),
-        xytext=(k * dx, k * dy),
+        (cx + sx * m, cy + sy * m),
+        xytext=(sx, sy),
         textcoords="offset points",
         fontsize=6,
         zorder=7,
-        ha="left" if dx >= 0 else "right",
-        va="bottom" if dy >= 0 else "top",
+        ha="left" if sx > 0 else "right",
+        va="bottom" if sy > 0 else "top",
     )
 
 
