@@ -262,21 +262,28 @@ def test_the_distance_from_a_path_is_to_its_segments_not_its_samples():
 
 
 def test_the_voltage_axis_is_linear_within_the_settled_range_and_logarithmic_beyond():
-    from replication.reporting.voltages import symlog_axis
+    from replication.reporting.voltages import LABEL_GAP, symlog_axis
 
     fig, ax = plt.subplots()
     symlog_axis(ax, 2.0, 300.0, mark=12.0)
     assert ax.get_yscale() == "symlog" and ax.get_ylim() == (-300.0, 300.0)
-    ticks = list(ax.yaxis.get_major_locator()())
-    # the supply's 12 V labelled, the decade 10 too close to it left out
-    assert ticks == [-100.0, -12.0, -2.0, 0.0, 2.0, 12.0, 100.0], ticks
-    symlog_axis(ax, 5.0, 28.6, mark=12.0)  # Figure 8's: only the supply beyond the linear part
-    assert list(ax.yaxis.get_major_locator()()) == [-12.0, -5.0, 0.0, 5.0, 12.0]
-    symlog_axis(ax, 5.0, 9.0, mark=12.0)  # the supply off the axis: no tick for it
-    assert list(ax.yaxis.get_major_locator()()) == [-5.0, 0.0, 5.0]
     to = ax.transScale + ax.transLimits
     y = [to.transform([(0, v)])[0, 1] for v in (0.0, 1.0, 2.0)]
     assert y[1] - y[0] == pytest.approx(y[2] - y[1])  # linear inside +-2 V
+    # Figure 8's: the supply too close to the linear part's edge, whose tick gives way to it (unlabelled)
+    symlog_axis(ax, 5.0, 28.6, mark=12.0)
+    assert list(ax.yaxis.get_major_locator()()) == [-12.0, 0.0, 12.0]
+    assert list(ax.yaxis.get_minor_locator()()) == [-5.0, 5.0]
+    symlog_axis(ax, 5.0, 9.0, mark=12.0)  # the supply off the axis: no tick for it
+    assert list(ax.yaxis.get_major_locator()()) == [-5.0, 0.0, 5.0]
+    for linear in (0.5, 1.0, 2.0, 5.0, 10.0):
+        for top in (15.0, 40.0, 400.0, 4000.0):
+            symlog_axis(ax, linear, top, mark=12.0)
+            major = list(ax.yaxis.get_major_locator()())
+            at = sorted(to.transform([(0, v)])[0, 1] for v in major)
+            assert min(np.diff(at)) >= LABEL_GAP - 1e-9, (linear, top, major)  # no two labels touch
+            assert (12.0 in major) == (linear < 12.0 <= top), (linear, top, major)  # the supply labelled
+            assert linear in major or linear in list(ax.yaxis.get_minor_locator()()), (linear, top)
     plt.close(fig)
 
 

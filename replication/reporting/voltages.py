@@ -33,7 +33,7 @@ U_SUPPLY = 12.0  # [V] Qbot 2 supply: drawn for reference, not enforced in the p
 SETTLED_PCT = 99.0  # the linear part of the voltage axes holds this percentile of |u| after the transient
 HEADROOM = 1.3  # the axes reach this times the largest |u| of the figure (and the linear part its percentile)
 STRETCH = 0.2  # [s] of the 1 kHz record drawn in (j)
-TICK_CLEAR = 2.0  # a tick of the voltage axes' log part lies at least this factor beyond the next one below it
+LABEL_GAP = 0.1  # labelled ticks of the voltage axes lie at least this share of the axis' height apart
 MIN_SPAN = 0.2  # (g) spans at least this share of its median frequency, (h) starts at 0: no magnified scatter
 
 
@@ -71,19 +71,26 @@ def voltage_scale(runs: Runs) -> tuple[float, float]:
 
 
 def symlog_axis(ax, linear: float, top: float, mark: float = U_SUPPLY) -> None:
-    """u on a symmetric log axis: linear within +-linear; ticks at 0, +-linear and, beyond it, at +-mark (the
-    supply the dashed line draws: without its tick the line reads as the linear part's value) and the decades,
-    each at least TICK_CLEAR times away from any other tick (closer ones would print on top of it)."""
+    """u on a symmetric log axis: linear within +-linear; labelled ticks at 0, +-mark (the supply the dashed
+    line draws: without its label the line reads as a value of the linear part), +-linear and the decades
+    beyond it, in that order of priority, each at least LABEL_GAP of the axis' height from the others (closer
+    ones print on top of each other); the linear part's edge, if it gives way, as an unlabelled minor tick."""
     ax.set_yscale("symlog", linthresh=linear, linscale=1.5)
     ax.set_ylim(-top, top)
-    beyond = [linear]
+    lo, hi = (ax.transScale.transform([(0.0, y)])[0, 1] for y in (-top, top))
+    height = lambda y: (ax.transScale.transform([(0.0, y)])[0, 1] - lo) / (hi - lo)  # noqa: E731  (0 to 1)
+    labelled = []
     decades = (10.0**k for k in range(math.ceil(math.log10(linear)), math.floor(math.log10(top)) + 1))
-    for t in (mark, *decades):  # the supply's tick first: a decade gives way to it
-        if linear < t <= top and all(t >= TICK_CLEAR * b or b >= TICK_CLEAR * t for b in beyond):
-            beyond.append(t)
-    ax.yaxis.set_major_locator(FixedLocator(sorted({0.0, *beyond, *(-b for b in beyond)})))
+    for t in (mark, linear, *decades):
+        if linear <= t <= top and all(abs(height(t) - height(b)) >= LABEL_GAP for b in labelled):
+            labelled.append(t)
+    ax.yaxis.set_major_locator(FixedLocator(sorted({0.0, *labelled, *(-b for b in labelled)})))
     ax.yaxis.set_major_formatter(FuncFormatter(lambda y, _: f"{y:g}"))
-    ax.yaxis.set_minor_locator(NullLocator())
+    if linear in labelled:
+        ax.yaxis.set_minor_locator(NullLocator())
+    else:
+        ax.yaxis.set_minor_locator(FixedLocator([-linear, linear]))
+        ax.yaxis.set_minor_formatter(NullFormatter())
 
 
 def _voltages(fig, runs: Runs):
