@@ -16,6 +16,11 @@ from .blocks import cell, pct
 
 ROOT = "results/deployed"
 RATES = f"{ROOT}/rates.csv"
+FIGURE = "figures/deployed_rates"
+SENSING = "qbot2"  # the profile's sensing: the runs the figure draws (exact sensing is for the bounds only)
+STRIP_ROW = 0.055  # height of one strategy's row of the failure strip, relative to its panel (five rows: a cross
+# and a diamond at one rate stay apart)
+KHZ = 1e3  # [Hz]: the figure's rate axis in kHz, so that its seven tick labels fit a third of the width
 DECIDED = ("holds", "fails")
 TARGET = 2.0  # the deployment goal: RMS_xy within 2x the continuous law's in every cell, no run lost
 
@@ -143,7 +148,8 @@ def deployed_answer_block() -> str:
 
 
 def rates_block() -> str:
-    """Section 11.1: the lowest sample rate per strategy and variant (analysis/deployed_rates.py)."""
+    """Appendix K.5: the lowest sample rate per strategy and variant (analysis/deployed_rates.py), then the
+    figure of every run (rates_figure) with its caption."""
     D = pd.read_csv(RATES)
     T = tracking(D)
     hz = lambda r: "not even the fastest" if math.isnan(r) else f"{r:g} Hz"  # noqa: E731
@@ -171,6 +177,10 @@ def rates_block() -> str:
         "sensing and the profile's limit and driver) from the fastest rate down to the first that misses them; "
         "not even the fastest: missed at every rate, or not measured here (the paper's strategies: the digital "
         "study's bounds, Appendix I).",
+        "",
+        f"![RMS_xy against the sample rate under the profile]({FIGURE}.png)",
+        "",
+        rates_caption(),
     ]
     return "\n".join(lines) + "\n"
 
@@ -218,54 +228,104 @@ def deployed_limits_block() -> str:
     return "\n".join(lines) + "\n"
 
 
-FIGURE = "figures/deployed_rates"
+def _reference(C: pd.DataFrame, path: str, speed: float) -> float:
+    """The continuous law's RMS_xy [m] on ``path`` at ``speed`` with the NESO on (cells.csv), NaN if absent."""
+    r = C[(C.strategy == "continuous") & C.neso.astype(bool) & (C.trajectory == path) & (C.speed == speed)]
+    return float(r.RMS_xy.iloc[0]) if len(r) else math.nan
 
 
-def rates_figure(D: pd.DataFrame):
-    """RMS_xy against the sample rate, one panel per path, a line per strategy and variant (the runs that
-    finished on the path), the runs lost (diverged or off the path) as crosses on the panel's top edge, and
-    the continuous law's RMS_xy on that path (dotted) and twice it (dashed: the target)."""
+def _failures(P: pd.DataFrame, who: list[str]) -> tuple[dict[str, list], dict[str, list]]:
+    """({strategy: rates [kHz] of its runs that diverged}, {strategy: rates of those that finished off the
+    path}) of one path's runs P."""
+    diverged = P.status != "ok"
+    off = P.lost.astype(bool) & ~diverged
+    return tuple({c: list(P[m & (P.controller == c)].rate / KHZ) for c in who} for m in (diverged, off))
+
+
+def rates_figure(D: pd.DataFrame, C: pd.DataFrame):
+    """RMS_xy against the sample rate under the profile (D: rates.csv, its SENSING runs), one panel per path
+    on an RMS axis of its own, a line per strategy and variant over the runs that finished on the path; above
+    each panel a failure strip, one row per strategy, a cross where a run diverged and a diamond where it
+    finished off the path; the continuous law's RMS_xy on that path (C: cells.csv, dotted) and TARGET times
+    it (dashed)."""
+    import matplotlib.pyplot as plt
+    from matplotlib.ticker import NullLocator
+
+    from ..analysis.studies.plotting import failure_strip, readable_log
+    from ..style import DEFAULT, LIMIT, NESO_MARKER, WIDTH, ordered, plot, top_legend
+
+    D = D[D.sensing == SENSING]
+    paths = list(dict.fromkeys(D.trajectory))
+    who = ordered(D.controller.unique())
+    rates = sorted(D.rate.unique() / KHZ)
+    fig = plt.figure(figsize=(WIDTH, 3.0), layout="constrained")
+    gs = fig.add_gridspec(2, len(paths), height_ratios=[STRIP_ROW * len(who), 1])
+    axes = [fig.add_subplot(gs[1, j]) for j in range(len(paths))]
+    strips = [fig.add_subplot(gs[0, j], sharex=axes[j]) for j in range(len(paths))]
+    for j, p in enumerate(paths):
+        a, P = axes[j], D[D.trajectory == p]
+        for c in who:
+            ok = P[(P.controller == c) & ~P.lost.astype(bool)].sort_values("rate")
+            plot(a, ok.rate / KHZ, ok.RMS_xy, c, marker=NESO_MARKER[True], ms=2.6)
+        failed, off = _failures(P, who)
+        failure_strip(strips[j], failed, first=j == 0, rows=who, lost=off)
+        (speed,) = P.speed.unique()
+        ref = _reference(C, p, speed)
+        if math.isfinite(ref):
+            a.axhline(ref, **DEFAULT, label="continuous This Paper (1 ms step)")
+            a.axhline(TARGET * ref, **LIMIT, label=f"{TARGET:g}x the continuous law (the target)")
+        a.set_xscale("log")
+        a.set_yscale("log")
+        a.set_xticks(rates, [f"{r:g}" for r in rates])
+        a.xaxis.set_minor_locator(NullLocator())
+        readable_log(a)
+        a.set_xlabel("sample rate [kHz]")
+        strips[j].set_title(f"{p}, {speed:g} m/s, NESO on")
+    axes[0].set_ylabel("RMS$_{xy}$ [m]")
+    top_legend(fig, [*axes, *strips], ncol=3)
+    return fig
+
+
+def rates_caption() -> str:
+    """The sample-rate figure's caption, from the files it reads (rates.csv, cells.csv)."""
+    from ..style import name, ordered
+
+    D, C = pd.read_csv(RATES), pd.read_csv(f"{ROOT}/cells.csv")
+    Q = D[D.sensing == SENSING]
+    at = [(p, float(Q[Q.trajectory == p].speed.iloc[0])) for p in dict.fromkeys(Q.trajectory)]
+    diverged = Q.status != "ok"
+    off = Q.lost.astype(bool) & ~diverged
+    refs = [p for p, v in at if math.isfinite(_reference(C, p, v))]
+    some = "" if len(refs) == len(at) else f"; drawn on {', '.join(refs)} only"
+    who = "; ".join(f"{c}: {name(c)}" for c in ordered(Q.controller.unique()))
+    vs = [v for v in _variants(C) if v in set(Q.controller)]
+    return (
+        f"Figure K.5: RMS_xy against the sample rate under the profile's sensing, voltage limit and driver, "
+        f"{Q.rate.nunique()} rates from {Q.rate.max():g} Hz down to {Q.rate.min():g} Hz (both axes logarithmic, "
+        f"each panel with an RMS axis of its own): one panel per path at its middle speed "
+        f"({', '.join(f'{p} {v:g} m/s' for p, v in at)}), NESO on (squares); one line per strategy and variant "
+        f"in its colour and line style over its runs that finished on the path (the table's {who}; "
+        f"{' and '.join(vs)}: the first-order variants of K.1-K.2). Above each panel a "
+        f"strip with one row per strategy: a cross where a run diverged ({int(diverged.sum())} of the {len(Q)} "
+        f"runs), a diamond where it finished off the path ({int(off.sum())}); neither is drawn as data. "
+        f"Dotted: the continuous proposed law's RMS_xy on that path at its 1 ms step (K.4's reference{some}); "
+        f"dashed: {TARGET:g}x it, the deployment target. The {len(D) - len(Q)} runs with exact sensing (the "
+        "table's T2 and T3 columns) are not drawn ([PDF](figures/deployed_rates.pdf))."
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    """figures/deployed_rates.{pdf,png} from results/deployed/rates.csv and cells.csv."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..style import LIMIT, plot, top_legend
-
-    C = pd.read_csv(f"{ROOT}/cells.csv")
-    cont = C[(C.strategy == "continuous") & C.neso.astype(bool)]
-    D = D[D.sensing == "qbot2"]
-    paths = list(dict.fromkeys(D.trajectory))
-    fig, axes = plt.subplots(1, len(paths), figsize=(10.0, 3.4), sharey=True)
-    top = D.RMS_xy[~D.lost.astype(bool)].max() * 3
-    for a, p in zip(axes, paths):
-        for c, g in D[D.trajectory == p].groupby("controller", sort=False):
-            g = g.sort_values("rate")
-            ok = g[~g.lost.astype(bool)]
-            (line,) = plot(a, ok.rate, ok.RMS_xy, c, marker="o", ms=3)
-            bad = g[g.lost.astype(bool)]
-            if len(bad):
-                a.plot(bad.rate, [top] * len(bad), "x", color=line.get_color(), ms=6, clip_on=False)
-        (speed,) = D[D.trajectory == p].speed.unique()
-        ref = cont[(cont.trajectory == p) & (cont.speed == speed)].RMS_xy
-        if len(ref):
-            a.axhline(float(ref.iloc[0]), color=LIMIT["color"], lw=0.6, ls=":", label="continuous This Paper")
-            a.axhline(2 * float(ref.iloc[0]), **LIMIT, label="2x the continuous law (target)")
-        a.set_xscale("log")
-        a.set_yscale("log")
-        a.set_ylim(top=top * 1.05)
-        a.set_xlabel("sample rate [Hz]")
-        a.set_title(f"{p}, {speed:g} m/s, NESO on", fontsize=9)
-    axes[0].set_ylabel("RMS_xy [m] (x on top: run lost)")
-    top_legend(fig, list(axes), ncol=4)
-    return fig
-
-
-def main(argv: list[str] | None = None) -> int:
-    """figures/deployed_rates.{pdf,png} from results/deployed/rates.csv and cells.csv."""
     from ..outputs import save_figure
+    from ..style import STYLE
 
-    save_figure(rates_figure(pd.read_csv(RATES)), FIGURE)
+    with plt.rc_context(STYLE):  # savefig reads it too: its tight box holds the legend above the panels
+        save_figure(rates_figure(pd.read_csv(RATES), pd.read_csv(f"{ROOT}/cells.csv")), FIGURE)
     return 0
 
 

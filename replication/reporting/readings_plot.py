@@ -23,6 +23,7 @@ from ..outputs import save_figure
 from ..paper import N_CELL_METRICS as N
 from ..style import INK, MUTED, ON_DARK, STYLE, WIDTH, diverging, ends
 
+NOTE_PT = 5.5  # [pt] the counts beside the bars, their header, the map's numbers
 RESPONSES = {"agree": "winner agrees with the paper", "best": "proposed strategy lowest"}
 
 
@@ -66,9 +67,11 @@ def draw(R: pd.DataFrame):
         ax.axvline(0, color=INK, lw=0.6)
         ax.set_yticks(pos, labels())
         ax.set_xlabel(f"main effect [cell-metrics of {N}]")
+        head = f"diverged\n(on / off,\nof {len(R) // 2})"  # the counts' header, on the axes' top edge
         ax.set_title(
             f"({'ac'[row]}) {what}\ndefault reading {int(default[y])}/{N}; readings range {R[y].min()}-{R[y].max()}"
-            + f"; {int((R.diverged > 0).sum())} with a diverged run"
+            + f"; {int((R.diverged > 0).sum())} with a diverged run",
+            pad=(head.count("\n") + 1) * 1.25 * NOTE_PT + 5,  # above the counts' header
         )
         ax.grid(axis="y", visible=False)
         bad = R.diverged > 0
@@ -81,24 +84,26 @@ def draw(R: pd.DataFrame):
                 xytext=(3, 0),
                 textcoords="offset points",
                 va="center",
-                fontsize=5.5,
+                fontsize=NOTE_PT,
                 color=MUTED,
             )
         ax.annotate(
-            f"diverged\n(on / off,\nof {len(R) // 2})",
+            head,
             (1.0, 1.0),
             xycoords="axes fraction",
             xytext=(3, 2),
             textcoords="offset points",
             va="bottom",
-            fontsize=5.5,
+            fontsize=NOTE_PT,
             color=MUTED,
         )
         M = interactions(R, y)
         lim = np.nanmax(np.abs(M.to_numpy())) or 1.0
         ax = axes[row, 1]
         im = ax.imshow(M.to_numpy(), cmap=cmap, vmin=-lim, vmax=lim)
-        ax.set_xticks(range(len(NAMES)), [str(k) for k in range(1, len(NAMES) + 1)])
+        # two-digit numbers in cells a few points wide: small, and every other one a line lower, so none touch
+        ax.set_xticks(range(len(NAMES)), [("\n" if k % 2 == 0 else "") + str(k) for k in range(1, len(NAMES) + 1)])
+        ax.tick_params(axis="x", labelsize=NOTE_PT + 0.5)
         ax.set_yticks(range(len(NAMES)), labels())
         ax.grid(False)
         for i in range(len(NAMES)):
@@ -106,7 +111,7 @@ def draw(R: pd.DataFrame):
                 v = M.iloc[i, j]
                 if abs(v) >= 0.5:
                     text = ON_DARK if abs(v) > lim / 2 else INK
-                    ax.text(j, i, f"{v:.0f}", ha="center", va="center", fontsize=5.5, color=text)
+                    ax.text(j, i, f"{v:.0f}", ha="center", va="center", fontsize=NOTE_PT, color=text)
         ax.set_xlabel("factor (number as in the rows)")
         ax.set_title(f"({'bd'[row]}) two-way interactions")
         fig.colorbar(im, ax=ax, shrink=0.8, label=f"interaction [cell-metrics of {N}]")

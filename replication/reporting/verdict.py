@@ -20,6 +20,7 @@ caption from the same files.
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import textwrap
 
@@ -33,6 +34,7 @@ from matplotlib.patches import Rectangle  # noqa: E402
 
 from .. import style  # noqa: E402
 from ..analysis.band import BAND_CSV, load_errors  # noqa: E402
+from ..analysis.claims import BY_ID  # noqa: E402
 from ..analysis.features import paper_features  # noqa: E402
 from ..analysis.scorecard import STATUSES  # noqa: E402
 from ..outputs import save_figure  # noqa: E402
@@ -61,6 +63,7 @@ def _status_order(S: pd.DataFrame) -> pd.DataFrame:
 
 
 WRAP = 64  # characters per line of a claim's text in Figure B
+STATUS_WRAP = 20  # characters per line of a status in its column (tests/test_glance.py: inside the column)
 LINE = 0.125  # [in] one line of a row
 ROW_PAD = 0.05  # [in] above and below a row's text
 WIDTHS = {
@@ -80,8 +83,10 @@ def claims_figure(S: pd.DataFrame):
     """The scorecard (results/scorecard.csv): status, claim, the verdicts and the share of the readings."""
     S = _status_order(S)
     texts = [textwrap.wrap(f"{r.id}  {r.claim}", WRAP) for r in S.itertuples()]
+    status = [textwrap.wrap(r.status, STATUS_WRAP) for r in S.itertuples()]
+    rows = [max(len(t), len(st)) for t, st in zip(texts, status)]  # lines of each row
     groups = list(dict.fromkeys(S.status))
-    height = HEAD + GROUP * len(groups) + sum(len(t) * LINE + 2 * ROW_PAD for t in texts) + 0.05
+    height = HEAD + GROUP * len(groups) + sum(n * LINE + 2 * ROW_PAD for n in rows) + 0.05
     width = sum(WIDTHS.values())
     fig = plt.figure(figsize=(width, height))
     ax = fig.add_axes((0, 0, 1, 1))
@@ -95,7 +100,7 @@ def claims_figure(S: pd.DataFrame):
         x = x0[k] + (0.04 if ha == "left" else WIDTHS[k] / 2)
         ax.text(x, HEAD - 0.04, text, ha=ha, va="bottom", fontsize=6.3, color=style.INK, linespacing=1.1)
     y, last = HEAD, None
-    for r, lines in zip(S.itertuples(), texts):
+    for r, lines, st, n_lines in zip(S.itertuples(), texts, status, rows):
         if r.status != last:
             n = int((S.status == r.status).sum())
             ax.add_patch(Rectangle((0, y), width, GROUP, facecolor=style.UNJUDGED, edgecolor="none"))
@@ -110,10 +115,17 @@ def claims_figure(S: pd.DataFrame):
                 color=style.INK,
             )
             y, last = y + GROUP, r.status
-        h = len(lines) * LINE + 2 * ROW_PAD
+        h = n_lines * LINE + 2 * ROW_PAD
         ax.plot([0, width], [y + h, y + h], color=style.TIE_GREY, lw=0.4)
         ax.text(
-            x0["status"] + 0.04, y + h / 2, r.status, ha="left", va="center", fontsize=5.8, color=style.MUTED, wrap=True
+            x0["status"] + 0.04,
+            y + h / 2,
+            "\n".join(st),
+            ha="left",
+            va="center",
+            fontsize=5.8,
+            color=style.MUTED,
+            linespacing=1.1,
         )
         ax.text(
             x0["claim"] + 0.04,
@@ -192,9 +204,38 @@ def _grid(ax, cells: list[list[tuple[str, object]]], rows: list[str], columns: l
         side.set_visible(False)
 
 
+GROUPED = re.compile(r"[(\[][^()\[\]]*[)\]]")  # a bracketed stretch of a choice's text: one piece when wrapped
+NBSP = "\u00a0"  # a space textwrap does not break at
+JUDGES = {"theory": "the theory checks, results/theory.json"}  # a judged_by other than a study's name
+NOTE_WRAP = 150  # characters per line of the note under Figure C (6 pt across its width)
+
+
+def _row_label(text: str, width: int = 58) -> str:
+    """A choice's text wrapped to ``width`` characters, never inside brackets ("RMS(y_ref - y)", "[0.4, 0.6)")."""
+    whole = GROUPED.sub(lambda m: m.group(0).replace(" ", NBSP), text)
+    return "\n".join(textwrap.wrap(whole, width, break_on_hyphens=False)).replace(NBSP, " ")
+
+
+def left_out(claims: list[str], S: pd.DataFrame) -> str:
+    """The scorecard's claims the sensitivity study does not re-evaluate (it judges the claims of the table
+    runs), in Figure B's order, grouped by what judges them instead (claims.BY_ID's judged_by); "" if none."""
+    by: dict[str, list[str]] = {}
+    for c in _status_order(S).id:
+        if c not in claims:
+            by.setdefault(BY_ID[c].judged_by, []).append(c)
+    parts = [f"{', '.join(ids)} ({JUDGES.get(j, f'the {j} study')})" for j, ids in by.items()]
+    return (
+        "Not re-evaluated under the choices (judged on their own runs, not on the table runs; Figure B): "
+        + "; ".join(parts)
+        if parts
+        else ""
+    )
+
+
 def sensitivity_figure(V: pd.DataFrame, S: pd.DataFrame):
-    """Verdicts of results/sensitivity.csv, one row per choice (its whole text), one column per claim in
-    Figure B's order, under their status; framed where the verdict differs from the defaults'."""
+    """Verdicts of results/sensitivity.csv, one row per choice (its whole text), one column per claim it
+    re-evaluates in Figure B's order, under their status, and the claims it does not (left_out) named under
+    them; framed where the verdict differs from the defaults'."""
     order = [c for c in _status_order(S).id if c in set(V.claim)]
     claims = order + [c for c in dict.fromkeys(V.claim) if c not in order]
     choices = list(dict.fromkeys(zip(V.deviation, V.choice)))
@@ -202,7 +243,7 @@ def sensitivity_figure(V: pd.DataFrame, S: pd.DataFrame):
     base = {c: W[("-", "defaults", c)] for c in claims}
     cells = [[(SYMBOL.get(W[(d, ch, c)], W[(d, ch, c)]), W[(d, ch, c)]) for c in claims] for d, ch in choices]
     framed = [[W[(d, ch, c)] != base[c] and ch != "defaults" for c in claims] for d, ch in choices]
-    rows = ["\n".join(textwrap.wrap(f"{d}: {ch}" if d != "-" else ch, 58)) for d, ch in choices]
+    rows = [_row_label(f"{d}: {ch}" if d != "-" else ch) for d, ch in choices]
     lines = sum(r.count("\n") + 1 for r in rows)
     fig, ax = plt.subplots(figsize=(style.WIDTH, 1.2 + 0.13 * lines + 0.06 * len(rows)), layout="constrained")
     _grid(ax, cells, rows, claims, framed)
@@ -223,6 +264,9 @@ def sensitivity_figure(V: pd.DataFrame, S: pd.DataFrame):
             color=style.MUTED,
             clip_on=False,
         )
+    note = left_out(claims, S)
+    if note:  # under everything, across the figure (constrained layout keeps it off the grid)
+        fig.supxlabel("\n".join(textwrap.wrap(note, NOTE_WRAP)), fontsize=6.0, color=style.INK, x=0.0, ha="left")
     return fig
 
 

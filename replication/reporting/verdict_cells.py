@@ -36,7 +36,7 @@ from ..paper import METRICS, PATH_LABEL, PATHS, STRATEGIES, speeds  # noqa: E402
 METRIC_TEX = {"RMS_xy": "RMS$_{xy}$", "RMS_theta": r"RMS$_\theta$"}
 KEY = ["trajectory", "strategy", "speed", "neso"]
 SPREAD = 0.26  # [speed slots] the three strategies and two NESO settings side by side within a speed
-RATIO_TICKS = (0.25, 0.33, 0.5, 0.67, 0.8, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0)  # labelled ratios, where in range
+RATIO_TICKS = (0.25, 0.33, 0.4, 0.5, 0.67, 0.8, 1.0, 1.25, 1.5, 2.0, 2.5, 3.0, 4.0)  # labelled ratios, where in range
 MARGIN = 1.12  # the ratio axis reaches this factor beyond the default reading's extreme cells
 
 
@@ -89,6 +89,42 @@ def _summary(r: np.ndarray) -> dict:
     }
 
 
+NOTE_PT = 5.6  # [pt] the panel's counts, between its title and its top edge
+LINE_PT = 1.35 * NOTE_PT  # [pt] one line of the counts (linespacing 1.1 of the font's line height)
+NOTE_GAP = 6.0  # [pt] from the top edge (clear of the crosses and triangles drawn on it) to the counts
+
+
+def _note(k: dict, off: list[float]) -> str:
+    """A panel's counts (cell_summary's), a line each short enough for a third of the figure's width."""
+    note = (
+        f"median {ratio_text(k['median'])}; below the paper {k['below']}/{k['n']}\nwithin 20 % {k['within']}/{k['n']}"
+    )
+    if off:
+        far = max(off, key=lambda r: abs(math.log(r)))
+        note += f"\nbest fit off the scale: {len(off)}, up to {ratio_text(far)}"
+    return note
+
+
+def _head(row, titles: list[str], notes: list[str]) -> None:
+    """Each panel of a row: its counts above its top edge, outside the data, and its title above them, every
+    title of the row at one height."""
+    lines = max(n.count("\n") + 1 for n in notes)
+    for ax, title, note in zip(row, titles, notes):
+        ax.annotate(
+            note,
+            (0.5, 1.0),
+            xycoords="axes fraction",
+            xytext=(0, NOTE_GAP),
+            textcoords="offset points",
+            ha="center",
+            va="bottom",
+            fontsize=NOTE_PT,
+            color=style.INK,
+            linespacing=1.1,
+        )
+        ax.set_title(title, pad=NOTE_GAP + lines * LINE_PT + 2)
+
+
 def cells_figure(F: pd.DataFrame, B: pd.DataFrame | None, P: pd.DataFrame, errors: pd.DataFrame):
     """F: our features (default reading), B: the best-fit reading's RMS (or None), P: the paper's, errors: F's
     measured errors (results/band.csv)."""
@@ -98,6 +134,7 @@ def cells_figure(F: pd.DataFrame, B: pd.DataFrame | None, P: pd.DataFrame, error
     lo, hi = ratio_range(np.concatenate([ratios(F, P, m).to_numpy() for m in METRICS]))
     for row, m in enumerate(METRICS):
         ours, best = ratios(F, P, m), (ratios(B, P, m) if B is not None else None)
+        notes = []
         for col, p in enumerate(PATHS):
             ax, levels = axes[row, col], speeds(p)
             ax.set_yscale("log")
@@ -132,43 +169,25 @@ def cells_figure(F: pd.DataFrame, B: pd.DataFrame | None, P: pd.DataFrame, error
                             )
             for i, v in enumerate(levels):
                 for n in (False, True):
-                    if agree[(p, v, n, m)] == 0:
+                    if agree[(p, v, n, m)] == 0:  # above the off-scale triangles, which can pile up there
                         x = np.mean([x_of(i, s, n) for s in STRATEGIES])
-                        ax.plot(x, 1.0, **style.MISMATCH, transform=ax.get_xaxis_transform(), clip_on=False)
+                        ax.plot(x, 1.0, **style.MISMATCH, transform=ax.get_xaxis_transform(), clip_on=False, zorder=8)
             k = summ[(p, m)]
             ax.axhline(
                 k["median"], color=style.INK, lw=0.7, ls=(0, (4, 2)), zorder=1.5, label="median, default reading"
             )
-            note = (
-                f"median {ratio_text(k['median'])}; below the paper {k['below']}/{k['n']}; "
-                f"within 20 % {k['within']}/{k['n']}"
-            )
-            if off:
-                far = max(off, key=lambda r: abs(math.log(r)))
-                note += f"\nbest fit off the scale: {len(off)}, up to {ratio_text(far)}"
-            ax.text(
-                0.02,
-                0.03,
-                note,
-                transform=ax.transAxes,
-                fontsize=5.6,
-                va="bottom",
-                ha="left",
-                color=style.INK,
-                bbox=dict(facecolor=style.ON_DARK, edgecolor="none", pad=1.0, alpha=0.85),
-                zorder=7,
-            )
+            notes.append(_note(k, off))
             ax.set_xticks(range(len(levels)), [f"{v:g}" for v in levels])
             ax.set_xlim(-0.5, len(levels) - 0.5)
             ax.set_ylim(lo, hi)
             ax.yaxis.set_major_locator(FixedLocator([t for t in RATIO_TICKS if lo <= t <= hi]))
             ax.yaxis.set_major_formatter(plt.FuncFormatter(lambda y, _: f"{y:g}\u00d7"))
             ax.yaxis.set_minor_locator(NullLocator())
-            ax.set_title(f"{PATH_LABEL[p]}: {METRIC_TEX[m]}", pad=9)
             if row == len(METRICS) - 1:
                 ax.set_xlabel("speed [m/s]")
             if col == 0:
                 ax.set_ylabel("ours / paper")
+        _head(axes[row], [f"{PATH_LABEL[p]}: {METRIC_TEX[m]}" for p in PATHS], notes)
     a = axes[0, 0]
     for n in (False, True):
         a.plot(
@@ -198,7 +217,9 @@ def cells_figure(F: pd.DataFrame, B: pd.DataFrame | None, P: pd.DataFrame, error
             **style.COMPARE,
         )
     a.plot([], [], **style.MISMATCH, label="lowest strategy is not the paper's (default reading)")
-    style.top_legend(fig, list(axes.flat), ncol=4, handlelength=3.2)  # long enough to show each line style
+    style.top_legend(
+        fig, list(axes.flat), ncol=3, handlelength=3.2
+    )  # handles long enough to show each line style; 3 columns fit WIDTH
     return fig
 
 
