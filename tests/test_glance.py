@@ -2,7 +2,8 @@
 synthetic tables whose answer is known: "within 20 %" is 0.8-1.2 of the paper's value, counted the same way
 by the figure and by the readings' summary; the ratio axis is sized on the default reading with the band and
 1 inside; a best-fit cell off the axis is drawn on its edge; the scorecard groups by status, sorts by share
-and prints the whole claim texts."""
+and prints the whole claim texts.  And what a reader of the saved picture sees: no text over the data, over
+another text or outside its column; the sensitivity map names the claims it leaves out."""
 
 from __future__ import annotations
 
@@ -115,4 +116,101 @@ def test_figure_b_groups_by_status_sorts_by_share_and_keeps_whole_claims():
     assert "C1  " + S.claim[0] in joined and not any(t.rstrip().endswith("...") for t in texts)
     assert f"{STATUSES[2]}: 2 of 4" in texts and f"{STATUSES[0]}: 1 of 4" in texts
     assert "90/100" in texts and "10/100" in texts
+    plt.close(fig)
+
+
+# ---- layout: what a reader of the saved PNG sees (text off the data, nothing outside the picture) ----------
+
+
+def _boxes(fig, artists):
+    """Window extents of ``artists`` after a full draw (constrained layout runs in the draw)."""
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    return [a.get_window_extent(r) for a in artists]
+
+
+def _apart(boxes) -> list[tuple[int, int]]:
+    """The index pairs of boxes that overlap."""
+    return [(i, j) for i in range(len(boxes)) for j in range(i) if boxes[i].overlaps(boxes[j])]
+
+
+def test_figure_a_counts_sit_above_each_panel_clear_of_the_data_and_of_each_other():
+    """A default cell at 0.41x (Group 2, right angle, top speed) stays on the axis; the panels' counts are
+    drawn outside every data area, none over another or over a title; the crosses lie above the triangles;
+    the panels share the width instead of leaving gaps."""
+    low = (PATHS[2], STRATEGIES[0], max(s for p, _, s, _ in cells() if p == PATHS[2]))
+    F, P = _tables(lambda p, s, v, n, m: 0.41 if (p, s, v) == low else 0.9 if s == STRATEGIES[0] else 1.1)
+    P.loc[P.strategy == STRATEGIES[-1], METRICS] = 0.5  # the paper's lowest is not ours: a cross on every cell
+    B, _ = _tables(lambda p, s, v, n, m: 10.0 if s == STRATEGIES[1] else 0.9)  # off the scale: triangles
+    with plt.rc_context(verdict.style.STYLE):
+        fig = verdict_cells.cells_figure(F, B, P, _errors(F))
+        panels = list(fig.axes)
+        notes = [t for a in panels for t in a.texts]
+        titles = [a.title for a in panels]
+        boxes = _boxes(fig, [*notes, *titles, *panels])
+    lo, hi = panels[0].get_ylim()
+    assert lo < 0.41 < hi
+    k = len(notes) + len(titles)
+    texts, areas = boxes[:k], boxes[k:]
+    assert len(notes) == len(panels) and not _apart(texts), _apart(texts)
+    assert not any(t.overlaps(a) for t in texts for a in areas)
+    assert all(a.width > 0.25 * fig.bbox.width for a in areas)  # three panels a row, no wide gaps
+    for a in panels:
+        z = {line.get_marker(): line.get_zorder() for line in a.get_lines() if len(line.get_xdata())}
+        assert z["x"] > z["^"], z
+    plt.close(fig)
+
+
+def test_figure_b_keeps_every_status_inside_its_column():
+    S = _scorecard().assign(status=[STATUSES[3], STATUSES[0], STATUSES[3], STATUSES[1]])
+    with plt.rc_context(verdict.style.STYLE):
+        fig = verdict.claims_figure(S)
+    ax = fig.axes[0]
+    status = [t for t in ax.texts if t.get_text().replace("\n", " ") in STATUSES]
+    others = [t for t in ax.texts if t not in status]
+    boxes = _boxes(fig, [*status, *others])
+    claim_x = ax.transData.transform((verdict.WIDTHS["status"], 0))[0]
+    assert len(status) == len(S)
+    assert all(b.x1 < claim_x for b in boxes[: len(status)])
+    assert not any(b.overlaps(o) for b in boxes[: len(status)] for o in boxes[len(status) :])
+    plt.close(fig)
+
+
+def test_figure_c_row_labels_break_outside_brackets():
+    text = "D-RMS: RMS position error as RMS(x_ref - x) + RMS(y_ref - y) over [0.4, 0.6) of the run"
+    for width in (20, 30, 46, 58):
+        lines = verdict._row_label(text, width).split("\n")
+        assert " ".join(lines) == text
+        for group in ("RMS(x_ref - x)", "RMS(y_ref - y)", "[0.4, 0.6)"):
+            assert any(group in line for line in lines), (width, lines)
+
+
+def test_figure_c_names_the_claims_it_does_not_re_evaluate_and_what_judges_them():
+    from replication.analysis.claims import CLAIMS, LEDGER, STUDY_CLAIMS, THEORY_CLAIMS
+
+    S = pd.DataFrame(
+        [dict(id=c.id, status=STATUSES[0], readings_holds=1, readings_judged=1) for c in LEDGER],
+    )
+    ids = [c.id for c in CLAIMS]
+    V = pd.DataFrame(
+        [
+            dict(deviation=d, choice=ch, claim=c, verdict="holds")
+            for d, ch in (("-", "defaults"), ("D-X", "x"))
+            for c in ids
+        ]
+    )
+    note = verdict.left_out(ids, S)
+    theory, study = [c.id for c in THEORY_CLAIMS], STUDY_CLAIMS[0]
+    assert f"{', '.join(theory)} (judged by the theory checks" in note
+    assert f"{study.id} (judged by the {study.judged_by} study" in note
+    assert not any(f" {c} " in f" {note.replace(',', ' ')} " for c in ids)
+    assert verdict.left_out([c.id for c in LEDGER], S) == ""
+    with plt.rc_context(verdict.style.STYLE):
+        fig = verdict.sensitivity_figure(V, S)
+    ax = fig.axes[0]
+    assert [t.get_text() for t in ax.get_xticklabels()] == ids
+    below = fig._supxlabel
+    assert below.get_text().replace("\n", " ") == note
+    box, grid = _boxes(fig, [below, ax])
+    assert not box.overlaps(grid) and fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1
     plt.close(fig)

@@ -206,7 +206,10 @@ def _grid(ax, cells: list[list[tuple[str, object]]], rows: list[str], columns: l
 
 GROUPED = re.compile(r"[(\[][^()\[\]]*[)\]]")  # a bracketed stretch of a choice's text: one piece when wrapped
 NBSP = "\u00a0"  # a space textwrap does not break at
-JUDGES = {"theory": "the theory checks, results/theory.json"}  # a judged_by other than a study's name
+JUDGES = {  # what a judged_by other than a study's name means, for the claims Figure C leaves out
+    "theory": "judged by the theory checks, on runs of their own: results/theory.json",
+    "runs": "judged on the table runs, but missing from results/sensitivity.csv",
+}
 NOTE_WRAP = 150  # characters per line of the note under Figure C (6 pt across its width)
 
 
@@ -217,19 +220,17 @@ def _row_label(text: str, width: int = 58) -> str:
 
 
 def left_out(claims: list[str], S: pd.DataFrame) -> str:
-    """The scorecard's claims the sensitivity study does not re-evaluate (it judges the claims of the table
-    runs), in Figure B's order, grouped by what judges them instead (claims.BY_ID's judged_by); "" if none."""
+    """The scorecard's claims the sensitivity study does not re-evaluate (it judges the ledger's claims of the
+    table runs), in Figure B's order, grouped by what judges them instead (claims.BY_ID's judged_by); "" if
+    none."""
     by: dict[str, list[str]] = {}
     for c in _status_order(S).id:
         if c not in claims:
             by.setdefault(BY_ID[c].judged_by, []).append(c)
-    parts = [f"{', '.join(ids)} ({JUDGES.get(j, f'the {j} study')})" for j, ids in by.items()]
-    return (
-        "Not re-evaluated under the choices (judged on their own runs, not on the table runs; Figure B): "
-        + "; ".join(parts)
-        if parts
-        else ""
-    )
+    parts = [
+        f"{', '.join(ids)} ({JUDGES.get(j, f'judged by the {j} study, on runs of its own')})" for j, ids in by.items()
+    ]
+    return "Not re-evaluated under the choices: " + "; ".join(parts) + "." if parts else ""
 
 
 def sensitivity_figure(V: pd.DataFrame, S: pd.DataFrame):
