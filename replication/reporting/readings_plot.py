@@ -71,7 +71,7 @@ def draw(R: pd.DataFrame):
         ax.set_title(
             f"({'ac'[row]}) {what}\ndefault reading {int(default[y])}/{N}; readings range {R[y].min()}-{R[y].max()}"
             + f"; {int((R.diverged > 0).sum())} with a diverged run",
-            pad=(head.count("\n") + 1) * 1.25 * NOTE_PT + 5,  # above the counts' header
+            pad=(head.count("\n") + 2) * 1.25 * NOTE_PT + 4,  # above the counts' header, a line to spare
         )
         ax.grid(axis="y", visible=False)
         bad = R.diverged > 0
