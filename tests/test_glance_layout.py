@@ -16,7 +16,7 @@ import pandas as pd  # noqa: E402
 
 from replication.analysis.readings import NAMES  # noqa: E402
 from replication.reporting import deployment, readings_plot  # noqa: E402
-from replication.style import STYLE, WIDTH  # noqa: E402
+from replication.style import LOST, STYLE, WIDTH  # noqa: E402
 
 WHO = ["group2", "group1", "proposed", "proposed_dt", "proposed_sp"]
 PATHS = {"circle": (0.5, 1.0), "square": (0.3, 0.01)}  # speed, RMS scale: two decades apart
@@ -69,8 +69,8 @@ def test_each_panel_holds_its_own_curves_and_each_strategy_its_own_strip_row():
             if np.isclose(x, RATES[0] / deployment.KHZ)
         ]
         assert len(at_100) == len(WHO) and len({y for _, y in at_100}) == len(WHO)  # one row each, none hidden
-    diamonds = [line for line in strips[1].get_lines() if line.get_marker() == "d" and len(line.get_xdata())]
-    assert [list(line.get_xdata()) for line in diamonds] == [[RATES[1] / deployment.KHZ]]
+    lost = [line for line in strips[1].get_lines() if line.get_marker() == LOST["marker"] and len(line.get_xdata())]
+    assert [list(line.get_xdata()) for line in lost] == [[RATES[1] / deployment.KHZ]]
     legend = [t.get_text() for t in fig.legends[0].get_texts()]
     assert any("discrete-time" in t for t in legend) and any("target" in t for t in legend), legend
     plt.close(fig)
@@ -112,7 +112,7 @@ def test_the_caption_counts_what_the_files_hold(tmp_path, monkeypatch):
     q = D[D.sensing == "qbot2"]
     assert f"{len(RATES)} rates from {max(RATES)} Hz down to {min(RATES)} Hz" in text
     assert f"a cross where a run diverged ({len(WHO) * len(PATHS)} of the {len(q)} runs)" in text
-    assert "a diamond where it finished off the path (1)" in text
+    assert "a pentagon where it finished off the path (1)" in text
     assert f"The {len(D) - len(q)} runs with exact sensing" in text
     assert "proposed_dt: This Paper, discrete-time" in text and "circle 0.5 m/s, square 0.3 m/s" in text
     assert "figures/deployed_rates.png" in deployment.rates_block()

@@ -19,7 +19,7 @@ RATES = f"{ROOT}/rates.csv"
 FIGURE = "figures/deployed_rates"
 SENSING = "qbot2"  # the profile's sensing: the runs the figure draws (exact sensing is for the bounds only)
 STRIP_ROW = 0.055  # height of one strategy's row of the failure strip, relative to its panel (five rows: a cross
-# and a diamond at one rate stay apart)
+# and a pentagon at one rate stay apart)
 KHZ = 1e3  # [Hz]: the figure's rate axis in kHz, so that its seven tick labels fit a third of the width
 DECIDED = ("holds", "fails")
 TARGET = 2.0  # the deployment goal: RMS_xy within 2x the continuous law's in every cell, no run lost
@@ -245,7 +245,7 @@ def _failures(P: pd.DataFrame, who: list[str]) -> tuple[dict[str, list], dict[st
 def rates_figure(D: pd.DataFrame, C: pd.DataFrame):
     """RMS_xy against the sample rate under the profile (D: rates.csv, its SENSING runs), one panel per path
     on an RMS axis of its own, a line per strategy and variant over the runs that finished on the path; above
-    each panel a failure strip, one row per strategy, a cross where a run diverged and a diamond where it
+    each panel a failure strip, one row per strategy, a cross where a run diverged and a pentagon where it
     finished off the path; the continuous law's RMS_xy on that path (C: cells.csv, dotted) and TARGET times
     it (dashed)."""
     import matplotlib.pyplot as plt
@@ -307,7 +307,7 @@ def rates_caption() -> str:
         f"in its colour and line style over its runs that finished on the path (the table's {who}; "
         f"{' and '.join(vs)}: the first-order variants of K.1-K.2). Above each panel a "
         f"strip with one row per strategy: a cross where a run diverged ({int(diverged.sum())} of the {len(Q)} "
-        f"runs), a diamond where it finished off the path ({int(off.sum())}); neither is drawn as data. "
+        f"runs), a pentagon where it finished off the path ({int(off.sum())}); neither is drawn as data. "
         f"Dotted: the continuous proposed law's RMS_xy on that path at its 1 ms step (K.4's reference{some}); "
         f"dashed: {TARGET:g}x it, the deployment target. The {len(D) - len(Q)} runs with exact sensing (the "
         "table's T2 and T3 columns) are not drawn ([PDF](figures/deployed_rates.pdf))."
