@@ -120,7 +120,7 @@ def failure_strip(
         strip.spines[side].set_color(MUTED)
         strip.spines[side].set_linewidth(0.4)
     if first:
-        label = what if lost is None else f"{what} (x)\n{LOST_WHAT} (\u25c6)"
+        label = what if lost is None else f"{what} (x)\n{LOST_WHAT} (\u2b1f)"  # \u2b1f: style.LOST's pentagon
         strip.set_ylabel(label, rotation=0, ha="right", va="center", fontsize=6, color=MUTED)
         strip.plot([], [], color=INK, **FAILED, label=f"{what} (strip above; colour: strategy)")
         if lost is not None:
