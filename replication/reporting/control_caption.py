@@ -10,7 +10,7 @@ import numpy as np
 from ..paper import PATH_LABEL, STRATEGIES
 from ..style import name
 from . import measure
-from .figbase import BIN, HIRATE, HIRATE_HALF, RESULTS, Runs, hirate_text, span
+from .figbase import BIN, HIRATE, HIRATE_HALF, RESULTS, Runs, hirate_text, record_rate, span
 from .timeseries import time_axis_text
 from .voltages import U_SUPPLY, voltage_scale
 
@@ -84,7 +84,7 @@ def control(traj: str) -> tuple[str, list]:
         ),
     ]
     drawn = hirate_text(lo, f"as min-max envelopes over {BIN} ms")
-    rate = 1 / float(lo("proposed", vs[0], False).config["sim"]["record_dt"])
+    rate = record_rate(lo)
     text = (
         f"Armature voltages u_r, u_l on the {PATH_LABEL[traj]} path, (a-c) NESO off, (d-f) on, {drawn}; voltage "
         f"axes linear within +-{linear:g} V, logarithmic beyond (peaks drawn whole); {time_axis_text(hi)}; dashed: "

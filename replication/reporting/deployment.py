@@ -234,12 +234,16 @@ def _reference(C: pd.DataFrame, path: str, speed: float) -> float:
     return float(r.RMS_xy.iloc[0]) if len(r) else math.nan
 
 
+def _lost(P: pd.DataFrame) -> tuple[pd.Series, pd.Series]:
+    """(the runs of P that diverged, those that finished off the path): rates.csv's lost runs, split."""
+    diverged = P.status != "ok"
+    return diverged, P.lost.astype(bool) & ~diverged
+
+
 def _failures(P: pd.DataFrame, who: list[str]) -> tuple[dict[str, list], dict[str, list]]:
     """({strategy: rates [kHz] of its runs that diverged}, {strategy: rates of those that finished off the
     path}) of one path's runs P."""
-    diverged = P.status != "ok"
-    off = P.lost.astype(bool) & ~diverged
-    return tuple({c: list(P[m & (P.controller == c)].rate / KHZ) for c in who} for m in (diverged, off))
+    return tuple({c: list(P[m & (P.controller == c)].rate / KHZ) for c in who} for m in _lost(P))
 
 
 def rates_figure(D: pd.DataFrame, C: pd.DataFrame):
@@ -293,8 +297,7 @@ def rates_caption() -> str:
     D, C = pd.read_csv(RATES), pd.read_csv(f"{ROOT}/cells.csv")
     Q = D[D.sensing == SENSING]
     at = [(p, float(Q[Q.trajectory == p].speed.iloc[0])) for p in dict.fromkeys(Q.trajectory)]
-    diverged = Q.status != "ok"
-    off = Q.lost.astype(bool) & ~diverged
+    diverged, off = _lost(Q)
     refs = [p for p, v in at if math.isfinite(_reference(C, p, v))]
     some = "" if len(refs) == len(at) else f"; drawn on {', '.join(refs)} only"
     who = "; ".join(f"{c}: {name(c)}" for c in ordered(Q.controller.unique()))

@@ -126,12 +126,16 @@ def by_speed(runs: Runs, values: dict, fmt: str, unit: str = "") -> str:
     return "/".join(f"{values[v]:{fmt}}" for v in runs.speeds()) + (f" {unit}" if unit else "")
 
 
+def record_rate(runs: Runs) -> float:
+    """[Hz] how often ``runs`` were recorded (one run's record_dt: the folder's runs share it)."""
+    return 1 / float(runs(STRATEGIES[0], runs.speeds()[0], False).config["sim"]["record_dt"])
+
+
 def hirate_text(table: Runs, how: str) -> str:
     """How a figure drawn from the 1 kHz record says so: ``how`` it is drawn and why not the tables'
     record (its rate from ``table``'s runs)."""
-    r = table(STRATEGIES[0], table.speeds()[0], False)
-    rate = 1 / float(r.config["sim"]["record_dt"])
     return (
-        f"drawn from the table runs' 1 kHz record (same runs, same metrics as Tables 3-8; their {rate:g} Hz record "
+        f"drawn from the table runs' 1 kHz record (same runs, same metrics as Tables 3-8; their "
+        f"{record_rate(table):g} Hz record "
         f"aliases the proposed law's limit cycle), {how}"
     )
