@@ -1,10 +1,10 @@
 # Replication of Zhao et al. (2025). `make help` lists the targets.
 # results -> figures, tables, claims -> REPORT.md. The first target that needs Python creates .venv.
 # No list is typed here.  targets.mk (committed: read it) lists the targets of the paper's design, the 54
-# run files, Figures 4-18, Tables 3-8 and the studies; .build/deps.mk what each rule reads, the source
-# files of each module and the conf/ files of each target's runs.  `python -m replication make` writes both
-# from the package and conf/, and make rewrites them when those change (about a second); make -n and
-# make -q write nothing (they read the lists as they are).
+# run files, Figures 4-18, Tables 3-8 and the studies, and the conf/ files each target's runs read;
+# .build/deps.mk the source files of each module.  `python -m replication make` writes both from the
+# package and conf/, and make rewrites them when those change (about a second); make -n and make -q write
+# nothing (they read the lists as they are).
 SHELL := /bin/bash
 # A supported interpreter (3.11-3.13: Hydra 1.3.8 and the pinned numba); PYTHON=... chooses another.
 PYTHON ?= $(firstword $(foreach v,3.11 3.12 3.13,$(shell command -v python$(v) 2>/dev/null)))
@@ -24,6 +24,11 @@ export MPLBACKEND := Agg
 export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
+# As many recipes at once as the machine has cores (`make -j1 ...` or `make -jN` overrides; the timings of
+# README.md are measured so); one at a time when clean is a goal, which must not run beside a build.
+ifeq ($(filter clean,$(MAKECMDGOALS)),)
+MAKEFLAGS += -j$(shell nproc 2>/dev/null || echo 2)
+endif
 
 M := replication
 include targets.mk
@@ -40,10 +45,10 @@ ifneq ($(filter-out $(NO_LISTS),$(or $(MAKECMDGOALS),all)),)
 LIST_INPUTS := $(filter-out $(GENERATED_CONF),$(shell find $(M) -name '*.py') $(wildcard conf/*.yaml conf/*/*.yaml))
 .PRECIOUS: targets.mk
 targets.mk: $(LIST_INPUTS) | $(VENV)/.installed
-	$(PY) -m $(M).make targets > $@.tmp && mv $@.tmp $@
+	$(PY) -m $(M).make targets --previous $@ > $@.tmp && mv $@.tmp $@
 $(DEPS_MK): $(LIST_INPUTS) | $(VENV)/.installed
 	@mkdir -p $(@D)
-	$(PY) -m $(M).make deps --previous $@ > $@.tmp && mv $@.tmp $@
+	$(PY) -m $(M).make deps > $@.tmp && mv $@.tmp $@
 endif
 endif
 

@@ -134,7 +134,7 @@ def simulate(trajectory: str = "circle", controller: str = "proposed", reading: 
 
     Notes
     -----
-    The first run of a source tree compiles the closed loop (about a minute, said on stderr); later ones,
+    The first run of a source tree compiles the closed loop (about half a minute, said on stderr); later ones,
     in any process, load it from the cache folder (replication/jit.py).
 
     Examples

@@ -12,7 +12,6 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 CONF_DIR = ROOT / "conf"
-STUDY_DIR = CONF_DIR / "study"
 
 
 def options(group: str) -> list[str]:

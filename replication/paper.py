@@ -51,10 +51,6 @@ def cells() -> list[tuple[str, str, float, bool]]:
     return [(p, c, v, n) for p in PATHS for c in STRATEGIES for v in speeds(p) for n in NESO]
 
 
-def table_number(path: str, neso: bool) -> int:
-    return TABLES[path, neso]
-
-
 # cell-metrics compared per strategy: the table cells of one strategy times the metrics (18 x 2 = 36)
 N_CELL_METRICS = len(cells()) // len(STRATEGIES) * len(METRICS)
 

@@ -49,7 +49,6 @@ COMPARE = dict(mfc="none")  # hollow: the comparison setting a figure names (bes
 # circles and squares mean NESO off / on only (NESO_MARKER); every other factor takes the other shapes
 MARKERS = {"circle": "^", "eight": "D", "square": "v"}  # paths by marker
 FACTOR_MARKERS = ("^", "D", "v", "P", "h", "*")  # the levels of any other factor, in order
-MARKER_NAMES = {"^": "triangles", "D": "diamonds", "v": "down-triangles", "P": "pluses", "h": "hexagons", "*": "stars"}
 DIVERGING = "PiYG_r"  # low (better, a ratio < 1) to high (worse); shares no hue with LINES
 DIVERGING_WORDS = ("green", "pink")  # its low and high ends, as a caption names them
 OVER = "#3b0a26"  # a cell beyond the map's range

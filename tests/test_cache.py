@@ -148,7 +148,7 @@ def test_a_run_says_why_it_compiles_without_a_persistent_cache(tmp_path, capsys,
 
 
 def test_the_first_compilation_says_so(tmp_path, capsys, monkeypatch):
-    """A run that compiles (about a minute, once per source tree) says so before it starts; one that loads
+    """A run that compiles (about half a minute, once per source tree) says so before it starts; one that loads
     the compiled loop from the cache does not."""
     from replication import jit
     from replication.engine import simulation
@@ -180,3 +180,37 @@ def test_an_empty_cache_variable_is_unset_not_the_working_folder(tmp_path, value
     assert not any(p.name == got.name for p in tmp_path.iterdir()), (repr(value), sorted(tmp_path.iterdir()))
     relative = Path(run({**env, "REPLICATION_CACHE_DIR": "rel"}))
     assert relative == tmp_path / "rel" / got.name, relative
+
+
+# a continuous run and a sampled one with the exponential integrator: every entry of COMPILE_STAGES in use
+RUNS = """
+from replication.engine import closed_loop, simulation
+from replication.running.batch import run_many
+from replication.running.compose import compose_all
+sampled = ["digital.sample_time=1e-3", "sim.step=1e-3", "sim.integrator=exponential", "sim.laps=0.002"]
+run_many(compose_all([["controller=group2", "sim.laps=0.002"], sampled]), workers=1)
+used = (closed_loop.closed_loop, closed_loop.inputs, simulation.integrate, simulation.integrate_exponential)
+print(*(sum(sum(getattr(f.stats, k).values()) for f in used) for k in ("cache_hits", "cache_misses")))
+"""
+
+
+def test_warm_compiles_what_the_runs_load_each_function_once(tmp_path):
+    """warm() (two processes, stage by stage) compiles each entry for the argument types its callers pass: a
+    run afterwards loads everything it calls and compiles nothing, and no function of the closed loop was
+    compiled for a second signature (a stage-2 process compiling rhs again because stage 1 guessed its types
+    wrong would leave a second overload in the cache)."""
+    cache = tmp_path / "cache"
+    env = dict(os.environ, REPLICATION_CACHE_DIR=str(cache))
+    warm = [sys.executable, "-m", "replication.running.batch", "--warm"]
+    done = subprocess.run(warm, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert done.returncode == 0 and "[compile] compiling the closed loop" in done.stderr, done.stderr[-2000:]
+    engine = next(cache.glob("*/replication_engine"))
+    names = {p.name.split("-")[0] for p in engine.glob("*.nbi")}
+    assert {"closed_loop.rhs", "closed_loop.digital_update", "simulation.integrate"} <= names, names
+    assert not list(engine.glob("*.2.nbc")), sorted(p.name for p in engine.glob("*.2.nbc"))
+    runs = subprocess.run([sys.executable, "-c", RUNS], cwd=ROOT, env=env, capture_output=True, text=True)
+    assert runs.returncode == 0, runs.stderr[-2000:]
+    hits, misses = map(int, runs.stdout.split()[-2:])
+    assert (hits, misses) == (4, 0), f"after warm a run compiled {misses} of its 4 entries again"
+    again = subprocess.run(warm, cwd=ROOT, env=env, capture_output=True, text=True)
+    assert again.returncode == 0 and again.stderr == "", "a second warm compiled again"

@@ -105,9 +105,10 @@ def trees(tmp_path_factory):
 
 
 def _make_lists(text: str) -> list[str]:
-    """The Make variables of the paper's comparison (not the source lists, the cache folder or the config files
-    of the studies, which run every controller and so read a new one's file)."""
-    return [line for line in text.splitlines() if not line.startswith(("SRC_", "CACHE_DIR", "CONF_study_"))]
+    """The Make variables of the paper's comparison (not the source lists, the cache folder, the config files
+    of the studies, which run every controller and so read a new one's file, or the comments, one of which
+    names the hash of conf/'s structure, which a new file changes)."""
+    return [line for line in text.splitlines() if not line.startswith(("#", "SRC_", "CACHE_DIR", "CONF_study_"))]
 
 
 @pytest.mark.slow

@@ -145,3 +145,31 @@ def test_a_killed_rerun_of_a_sweep_keeps_every_earlier_result(tmp_path):
     assert not missing, f"the killed rerun lost {len(missing)} of 24 earlier results: {missing[:3]}"
     for f in files:
         SimResult.load(f)
+
+
+def test_interrupt_during_warm_stops_its_processes_at_once(tmp_path):
+    """Ctrl-C at a terminal reaches warm() and the two processes it compiles in (one process group): all end
+    within 2 s, mid-compilation, however numba's compiler treats KeyboardInterrupt."""
+    import os
+
+    env = dict(os.environ, REPLICATION_CACHE_DIR=str(tmp_path / "cache"))
+    cmd = [sys.executable, "-m", "replication.running.batch", "--warm"]
+    p = subprocess.Popen(cmd, cwd=ROOT, env=env, stderr=subprocess.PIPE, start_new_session=True)
+    t0 = time.time()
+    while not list((tmp_path / "cache").rglob("*.nbc")) and time.time() - t0 < 60 and p.poll() is None:
+        time.sleep(0.05)
+    time.sleep(2.0)
+    assert p.poll() is None, "warm ended before the interrupt: the test interrupted nothing"
+    os.killpg(p.pid, signal.SIGINT)  # what a terminal's Ctrl-C does: the whole foreground group
+    t0 = time.time()
+    while time.time() - t0 < 2.0:
+        p.poll()  # reaps warm's own process (a zombie still counts as a member of its group)
+        try:
+            os.killpg(p.pid, 0)
+        except ProcessLookupError:
+            break
+        time.sleep(0.05)
+    else:
+        os.killpg(p.pid, signal.SIGKILL)
+        pytest.fail("a process of warm() was still running 2 s after Ctrl-C")
+    assert p.wait(1) != 0

@@ -3,7 +3,7 @@ nothing, and make never deletes a committed file.
 
 - targets.mk (committed) is what `python -m replication make targets` writes from the package; a dry run
   (make -n, make -q) in a fresh copy of the tree, or with stale lists, changes no file; an edit of a value
-  in conf/ keeps the conf lists of .build/deps.mk (no composition), an edit of conf/'s structure composes
+  in conf/ keeps the conf lists of targets.mk (no composition), an edit of conf/'s structure composes
   them again.
 - make never deletes a committed file (with .DELETE_ON_ERROR a truncated result file made make delete
   the tracked figures and tables, and a Ctrl-C during the reading search deleted the tracked
@@ -137,7 +137,15 @@ def test_a_config_edit_reruns_what_reads_it_and_nothing_else(tmp_path):
 
 
 def test_the_committed_target_lists_are_the_package_s():
-    assert (ROOT / "targets.mk").read_text() == make.targets(), "targets.mk is stale: run make (it rewrites it)"
+    """The design's lists, and conf lists composed for conf/'s present structure (the slow test composes them)."""
+    committed = (ROOT / "targets.mk").read_text()
+    assert committed == make.targets(ROOT / "targets.mk"), "targets.mk is stale: run make (it rewrites it)"
+    assert make.STRUCTURE.search(committed).group(1) == make.structure()
+
+
+@pytest.mark.slow
+def test_the_committed_conf_lists_are_what_the_compositions_read():
+    assert (ROOT / "targets.mk").read_text() == make.targets(), "targets.mk is stale: run make targets.mk"
 
 
 def _snapshot(root: Path) -> dict[str, tuple[int, int]]:
@@ -171,7 +179,7 @@ def test_a_dry_run_writes_nothing(tmp_path, venv):
 
 def test_a_value_edit_keeps_the_conf_lists_and_a_structural_edit_composes_them(tmp_path, monkeypatch):
     """Which conf/ files a composition reads depends on conf/'s files, defaults lists, sweeps and runs, not
-    on its values: a value edit keeps the conf lists of .build/deps.mk, any of the others composes them."""
+    on its values: a value edit keeps the conf lists of targets.mk, any of the others composes them."""
     shutil.copytree(ROOT / "conf", tmp_path / "conf")
     monkeypatch.setattr(make, "CONF_DIR", tmp_path / "conf")
     monkeypatch.setattr(make, "GENERATED_CONF", tmp_path / "conf" / "reading" / "best_fit.yaml")
@@ -192,12 +200,13 @@ def test_a_value_edit_keeps_the_conf_lists_and_a_structural_edit_composes_them(t
         assert make.structure() not in seen, f"{what} left the structure unchanged"
         seen.add(make.structure())
     # the conf lists are taken over from the previous file when the structure is its own, composed otherwise
-    previous = tmp_path / "deps.mk"
-    previous.write_text(f"CACHE_DIR := x\n# conf structure {make.structure()}\nCONF_TABLE := conf/a.yaml\n")
+    previous = tmp_path / "targets.mk"
+    header = "# the conf/ files each target's runs read, for conf/ structure"
+    previous.write_text(f"PATHS := x\n{header} {make.structure()}\nCONF_TABLE := conf/a.yaml\n")
     monkeypatch.setattr(make, "conf_lines", lambda: ["CONF_TABLE := composed"])
-    assert make.deps(previous).endswith("CONF_TABLE := conf/a.yaml\n")
-    previous.write_text("# conf structure 0123\nCONF_TABLE := conf/a.yaml\n")
-    assert make.deps(previous).endswith("CONF_TABLE := composed\n")
+    assert make.targets(previous).endswith("CONF_TABLE := conf/a.yaml\n")
+    previous.write_text(f"{header} 0123\nCONF_TABLE := conf/a.yaml\n")
+    assert make.targets(previous).endswith("CONF_TABLE := composed\n")
 
 
 def test_no_tracker_issue_is_named_in_the_code_the_makefile_or_the_tests():

@@ -60,7 +60,15 @@ def control(t, x, px, py, pth, v, w, vdot, wdot, ref, p, dx, out):
     Reads the measured pose (px, py, pth) [m, m, rad], velocities (v, w), their derivatives (vdot, wdot)
     and the controller's states in x; writes the controller-state derivatives into dx[CTRL_FIRST:CTRL_END]
     and its signals into out; returns the commanded voltages (u_r, u_l) [V] (after sim.u_max) and the pose
-    error (e_x, e_y, e_theta) of eq. (14) at the measured pose."""
+    error (e_x, e_y, e_theta) of eq. (14) at the measured pose.  x, dx and out are data pointers.
+
+    Inlined into rhs and digital_update (a call would pass the 157 numbers of the kernel p: +20-35 % per RK4
+    step, measured), but the laws it calls are not: numba copies an inlined function's code once per call
+    site, block by block with all its variables each time (time quadratic in its size), and with the laws
+    inlined control had 358 blocks, 15 s of copying in a compilation of 68 s; without, 60 blocks, and the
+    laws (a handful of numbers each) are compiled once.  Measured: the compilation takes 31 s instead of 68,
+    every result bit-identical, the RK4 step 1 % slower for Groups 1 and 2 and 7 % for the proposed law (old
+    and new builds run side by side: ptnftsmc is a call LLVM does not inline)."""
     xr, yr, thr, vr, wr = ref
     ex, ey, eth = pose_error(px, py, pth, xr, yr, thr)
     if p.run.kinematic == THEOREM1:
@@ -122,8 +130,8 @@ def first_order(x, v, w, ev, ew, p, dx):
     measured (v, w) and the errors (ev, ew), the voltage limit, their observer (the continuous ESO (L6), or
     the discrete one (L11) with the driver model); (u_r, u_l, S_v, S_w).  The paper's NESO, which needs
     dV/dt, does not run (its states stay at their initial values).  Not inlined (control() is, into rhs and
-    digital_update): compiled once, not twice, the closed loop compiles in 80 s instead of 220 s here, and
-    only the variants' runs pay for the call (a few per cent per step; the paper's laws' runs are unchanged)."""
+    digital_update, which both pass it data pointers: one signature), so compiled once; only the variants'
+    runs pay for the call (a few per cent per step; the paper's laws' runs are unchanged)."""
     dvc, dwc = x[X.dv_c], x[X.domega_c]
     sp = p.run.dynamic == PTNFTSMC_SP
     if sp:
@@ -239,7 +247,9 @@ def digital_update(t, x, u, noise, p, dxc, out):
     elif d.dvdt_source != DVDT_MEASURED:  # measured: the plant's acceleration computed above
         raise ValueError("unknown dV/dt source code")
     x[X.v_meas], x[X.w_meas] = v, w
-    u_r, u_l, _ = control(t, x, px, py, pth, v, w, vdot, wdot, (u[2], u[3], u[4], u[5], u[6]), p, dxc, out)
+    u_r, u_l, _ = control(
+        t, pointer(x), px, py, pth, v, w, vdot, wdot, (u[2], u[3], u[4], u[5], u[6]), p, pointer(dxc), pointer(out)
+    )
     for q in range(CTRL_FIRST, CTRL_END):
         x[q] += Ts * dxc[q]
     x[X.u_hold_r], x[X.u_hold_l] = u_r, u_l

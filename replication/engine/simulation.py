@@ -252,10 +252,36 @@ def compile_loop(params) -> None:
     if all(f.signatures for f in loops):
         return
     with interruptible_compilation(*loops):
-        args = (initial_state(params, params.kernel()), params.kernel(), np.zeros((1, 2)), 1, params.sim.step, 0, 1)
-        integrate(*args, np.zeros((1, 3)), 0)
-        if len(loops) > 1:
-            integrate_exponential(*args, np.zeros((1, 3)), 1, *step_table(params))
+        for f in loops:
+            compile_entry(f.__name__, params)
+
+
+# What warm() (running/batch.py) compiles, stage by stage, the entries of a stage in parallel processes: the
+# closed loop's two halves (rhs, through closed_loop, which Python calls; the sampled controller), then the
+# integrators, which call them and load them from the cache.
+COMPILE_STAGES = (("closed_loop", "digital_update"), ("integrate", "integrate_exponential"))
+
+
+def compile_entry(name: str, params) -> None:
+    """Compile (or load from the cache) the entry ``name`` of COMPILE_STAGES for ``params``' kernel type,
+    for the argument types its callers pass (a different type would compile it again, at the call)."""
+    from numba import typeof
+
+    kernel, x, out, u = params.kernel(), np.zeros(N_STATE), np.zeros(N_OUT), (0.0,) * 7  # u: inputs()
+    # the integrators' (x0, p, noise, hold_steps, h, n_steps, rec_every, meas_noise, sample_steps)
+    loop = (x, kernel, np.zeros((1, 2)), 1, params.sim.step, 0, 1, np.zeros((1, 3)), 0)
+    if name == "closed_loop":  # and inputs(), which initial_state calls from Python too
+        calls = [(closed_loop, (0.0, x, u, kernel, x, out)), (inputs, (0.0, 0.0, 0.0, kernel))]
+    elif name == "digital_update":
+        calls = [(digital_update, (0.0, x, u, np.zeros(3), kernel, x, out))]
+    elif name == "integrate":
+        calls = [(integrate, loop)]
+    elif name == "integrate_exponential":
+        calls = [(integrate_exponential, (*loop, *step_table(params)))]
+    else:
+        raise ValueError(f"no compiled entry {name!r}: one of {COMPILE_STAGES}")
+    for function, values in calls:
+        function.compile(tuple(typeof(v) for v in values))
 
 
 def run_params(params, label: str = "", progress: bool = False):

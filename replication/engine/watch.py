@@ -23,19 +23,17 @@ def _progress(n_steps: int, done, stream=sys.stderr) -> None:
 
 @contextmanager
 def interruptible_compilation(*dispatchers):
-    """Let Ctrl-C stop the process while numba compiles ``dispatchers`` for the first time.
+    """Let Ctrl-C stop the process while numba compiles ``dispatchers`` for the first time (none given:
+    while the block runs, for a process that only compiles, as warm()'s: running/batch.py).
 
     Measured: a SIGINT during compilation lands in LLVM's ctypes callbacks, which print "Exception
     ignored" and swallow the KeyboardInterrupt, and the run goes on to the end.  So while any of the
     dispatchers has no compiled signature yet, SIGINT takes the system's default action (the process
     ends at once).  Nothing of ours is open for writing then, and numba writes its cache files under
-    temporary names.  Only the main thread can change a signal's handler; elsewhere this does nothing.
+    temporary names.  Only the main thread can change a signal's handler; elsewhere this does nothing,
+    as where SIGINT is ignored (a background job) or handled by someone else.
     """
-    if (
-        all(d.signatures for d in dispatchers)
-        or threading.current_thread() is not threading.main_thread()
-        or signal.getsignal(signal.SIGINT) is not signal.default_int_handler
-    ):
+    if (dispatchers and all(d.signatures for d in dispatchers)) or not _python_handles_sigint():
         yield
         return
     previous = signal.signal(signal.SIGINT, signal.SIG_DFL)
@@ -43,3 +41,17 @@ def interruptible_compilation(*dispatchers):
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+
+
+def interrupt_at_once() -> None:
+    """SIGINT ends this process at once from now on (as in interruptible_compilation): for the processes
+    that only compile (warm()'s pool)."""
+    if _python_handles_sigint():
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _python_handles_sigint() -> bool:
+    return (
+        threading.current_thread() is threading.main_thread()
+        and signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    )

@@ -89,7 +89,7 @@ def pose_error(x, y, th, xr, yr, thr):
     return c * dx + s * dy, -s * dx + c * dy, d
 
 
-@njit(inline="always")
+@njit()  # not inlined: engine/closed_loop.py control() says why
 def theorem1(ex, ey, eth, z, vr, wr, k):
     """Theorem 1 with block k (params.Theorem1Params): (v_c [m/s], omega_c [rad/s], zeta [m], dz/dt [m/s])
     for integral state z [m]."""

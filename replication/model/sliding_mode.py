@@ -111,7 +111,7 @@ AITSMC_DAMPED, AITSMC_PRINTED = (code(AITSMCParams, "surface", s) for s in ("dam
 ADAPT_LEAKY, ADAPT_INTEGRAL = (code(AITSMCParams, "adaptive_law", a) for a in ("leaky", "integral"))
 
 
-@njit(inline="always")
+@njit()  # not inlined: engine/closed_loop.py control() says why
 def ptnftsmc(e, de, k):
     """Theorem 2, one channel, block k (params.PTNFTSMCParams): (w, S).
 
@@ -132,7 +132,7 @@ def ptnftsmc(e, de, k):
     raise ValueError("unknown reaching code")
 
 
-@njit(inline="always")
+@njit()  # not inlined: engine/closed_loop.py control() says why
 def ftnftsmc(e, de, k):
     """Group 1, one channel, block k (params.FTNFTSMCParams): (w, S).
 
@@ -145,7 +145,7 @@ def ftnftsmc(e, de, k):
     return eq + k.Kp * sig(S, k.c1) + k.Kd * sig(S, k.c2), S
 
 
-@njit(inline="always")
+@njit()  # not inlined: engine/closed_loop.py control() says why
 def aitsmc(e, de, zi, gam, k):
     """Group 2, one channel, block k (params.AITSMCParams), with integral state zi and adaptive gain gam:
     (w, S, dzi/dt, dgam/dt)."""

@@ -171,10 +171,3 @@ def facts() -> dict[str, str]:
         "n_cells": str(len(cells()) * len(METRICS)),
         "pole": f"{electrical_pole():,.0f}",
     }
-
-
-def deployed_sentence() -> str:
-    """The bottom line's sentence on deployment at 1 kHz (REPORT.md section 11.1; reporting/deployment.py)."""
-    from .deployment import sentence
-
-    return sentence()

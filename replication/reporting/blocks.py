@@ -10,7 +10,6 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..analysis.band import PAPER_BAND
 from ..analysis.claims import CLAIMS, EXPECTED, NOT_IN_TABLES, STUDY_CLAIMS, THEORY_CLAIMS
 from ..analysis.readings import DECIDES, FACTORS, MATCH_RATIO, common, deciding, flipped, ranked
 from ..engine.result import load_cell
@@ -403,7 +402,3 @@ def theory_block() -> str:
         f"{r['flips']}: {r['verdict']} (worst / T3 = {r['worst_over_T3']:.3g})" for r in theory["T3_readings"]
     )
     return Path("results/theory.md").read_text().rstrip() + f"\n\nT3 over the readings that change it: {t3}.\n"
-
-
-def paper_band_text() -> str:
-    return PAPER_BAND.describe()

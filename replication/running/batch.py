@@ -27,7 +27,8 @@ from omegaconf import OmegaConf
 
 from ..engine.params import ConfigError, RunParams
 from ..engine.result import TABLE_RECORD, SimResult, folder_name, table_root
-from ..engine.simulation import SimulationDiverged, compile_loop, run_params
+from ..engine.simulation import COMPILE_STAGES, SimulationDiverged, compile_entry, compile_loop, run_params
+from ..engine.watch import interrupt_at_once, interruptible_compilation
 from ..layout import ROOT
 from ..outputs import cannot_write, require_writable
 from ..paper import PATHS as PAPER_PATHS
@@ -107,8 +108,13 @@ class Progress:
         self.stream.flush()
 
 
+def _in_cache(folder: Path, entry: str) -> bool:
+    """Whether the compilation cache ``folder`` holds the integrator ``entry`` (numba's index file of it)."""
+    return any(folder.rglob(f"simulation.{entry}-*.nbi"))
+
+
 def compile_first(params: RunParams) -> None:
-    """compile_loop, in the main thread, announced when it compiles rather than loads (about a minute, once
+    """compile_loop, in the main thread, announced when it compiles rather than loads (about half a minute, once
     per source tree) and when the cache folder could not be used."""
     from ..engine.simulation import integrate
     from ..jit import cache_dir, cache_folder, cache_problem
@@ -118,14 +124,15 @@ def compile_first(params: RunParams) -> None:
         if cache_problem():
             print(
                 f"[compile] the compilation cache {cache_dir()} cannot be written ({cache_problem()}): compiling "
-                "without a persistent cache (about a minute, every run); set REPLICATION_CACHE_DIR to a "
+                "without a persistent cache (about half a minute, every run); set REPLICATION_CACHE_DIR to a "
                 "writable folder",
                 file=sys.stderr,
                 flush=True,
             )
-        elif not any(folder.rglob("simulation.integrate-*.nbi")):
+        elif not _in_cache(folder, "integrate"):
             print(
-                f"[compile] compiling the closed loop for this source tree (about a minute, once; cached in {folder})",
+                f"[compile] compiling the closed loop for this source tree (about half a minute, once; cached in "
+                f"{folder})",
                 file=sys.stderr,
                 flush=True,
             )
@@ -212,9 +219,33 @@ def run_many(
 
 def warm() -> None:
     """Compile the closed loop and both integrators once, so that parallel Make recipes only read the numba
-    cache (the proofs' reduced loops of analysis/theory.py are compiled by the one recipe that runs them)."""
-    sampled = ["digital.sample_time=1e-3", "sim.step=1e-3", "sim.integrator=exponential", "sim.laps=0.002"]
-    run_many(compose_all([[f"controller={c}", "sim.laps=0.002"] for c in STRATEGIES] + [sampled]), workers=1)
+    cache (the proofs' reduced loops of analysis/theory.py are compiled by the one recipe that runs them).
+
+    In two processes, stage by stage (engine/simulation.py COMPILE_STAGES): numba compiles in Python, under
+    one process's GIL; the closed loop's two halves (rhs, digital_update) do not call each other, nor do the
+    two integrators, which load the halves from the cache with the bitcode LLVM inlines from, so the machine
+    code is the one a single process makes.  Measured here: 32-37 s on 2 cores, against 48 s in one process.
+    Nothing to do if both integrators are in the cache (numba's index files); nothing useful without a
+    persistent cache (each process would compile into a folder of its own): the runs compile then."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ..jit import cache_folder, cache_problem
+
+    folder = cache_folder()
+    if cache_problem() or all(_in_cache(folder, f) for f in COMPILE_STAGES[-1]):
+        return
+    print(f"[compile] compiling the closed loop for this source tree in two processes (about half a minute, "
+          f"once; cached in {folder})", file=sys.stderr, flush=True)  # fmt: skip
+    spawn = multiprocessing.get_context("spawn")  # a fresh interpreter: no inherited threads or locks
+    with interruptible_compilation(), ProcessPoolExecutor(2, mp_context=spawn, initializer=interrupt_at_once) as pool:
+        for stage in COMPILE_STAGES:
+            list(pool.map(_compile_entry, stage))
+
+
+def _compile_entry(name: str) -> None:
+    """A warm() process: compile_entry(name) for the default configuration (every kernel has its type)."""
+    compile_entry(name, RunParams.from_cfg(compose_all([[]])[0]))
 
 
 def configuration_changes(overrides: list[str]) -> list[str]:
