@@ -182,23 +182,19 @@ $(DIGITAL_TABLES) &: $(DIGITAL)/.done data/paper_tables.csv $(SRC_reporting.tabl
 # Every figure draws the 54 table runs recorded every 1 ms (the same runs: checked on loading; the tables'
 # 100 Hz record aliases the proposed law's 22-30 Hz limit cycle): the paths' zooms, the error and voltage
 # traces; the voltage figures measure the oscillation again in the same runs at h/2, also recorded every 1 ms
-# (is the cycle the law's or the integrator's?); the numerical floor of the error figures comes from the runs
-# at h/2 recorded at 100 Hz (replication/reporting/floors.py).
+# (is the cycle the law's or the integrator's?), and the numerical floor of the error figures compares the
+# table runs with them at the tables' 10 ms instants (replication/reporting/floors.py).
 FIG_HIRATE := results/hirate_1khz
 FIG_HIRATE_HALF := results/hirate_halfstep
-FIG_HALFSTEP := results/halfstep
 FIG_FLOORS := results/numerical_floor.json
 figures_of = $(foreach n,$(FIGURE_NUMBERS),$(if $(filter %_$(1),$(FIGURE_$(n))),$(call fig,$(n))))
 $(FIG_HIRATE)/.done: $(CONF_TABLE) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms sim.record_dt=1e-3 out_dir=$(FIG_HIRATE)/runs
 	touch $@
-$(FIG_HALFSTEP)/.done: $(CONF_TABLE) $(SRC_running.batch) | $(WARM)
-	$(PY) -m $(M).running.batch --experiment rms sim.step=5e-4 out_dir=$(FIG_HALFSTEP)/runs
-	touch $@
 $(FIG_HIRATE_HALF)/.done: $(CONF_TABLE) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment rms sim.step=5e-4 sim.record_dt=1e-3 out_dir=$(FIG_HIRATE_HALF)/runs
 	touch $@
-$(FIG_FLOORS): $(RESULTS) $(FIG_HALFSTEP)/.done $(SRC_reporting.floors)
+$(FIG_FLOORS): $(RESULTS) $(FIG_HIRATE_HALF)/.done $(SRC_reporting.floors)
 	$(PY) -m $(M).reporting.floors
 $(FIGURES): $(FIG_HIRATE)/.done
 $(call figures_of,control): $(FIG_HIRATE_HALF)/.done

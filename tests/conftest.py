@@ -13,6 +13,16 @@ from replication.engine.params import RunParams
 from replication.running.compose import compose_all
 
 
+def pytest_configure(config):
+    """Ctrl-C as an interactive shell gives it, whoever started the tests: a shell that starts a command in
+    the background (``make test-all &``, nohup) sets SIGINT to ignored, which every process started from it
+    inherits, so the interrupt tests' Ctrl-C would reach processes that ignore it.  A handler (unlike
+    "ignored") is reset to the default action in the processes the tests start, where Python installs its
+    own (KeyboardInterrupt) as it does in a terminal."""
+    if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
 def pytest_sessionstart(session):
     """With pytest-xdist's workers (make test, make test-all): the closed loop is compiled here, once, before
     the workers start (xdist starts them after this hook), and they load it from the cache; otherwise each

@@ -137,8 +137,11 @@ def test_new_controller_and_path_run_and_are_listed(trees):
 @pytest.mark.slow
 def test_the_papers_comparison_is_unchanged(trees):
     base, ext, work = trees
-    lists = [_make_lists(_py(t, "-m", "replication.make", "targets", cwd=work).stdout) for t in (base, ext)]
-    assert lists[0] == lists[1], "the Make lists of the paper's runs, figures and tables changed"
+    # the original tree's lists are the committed targets.mk (make writes it from this tree before any test)
+    ext_lists = _make_lists(_py(ext, "-m", "replication.make", "targets", cwd=work).stdout)
+    assert _make_lists((ROOT / "targets.mk").read_text()) == ext_lists, (
+        "the Make lists of the paper's runs, figures and tables changed (or targets.mk is stale: make rewrites it)"
+    )
     code = "from replication.running.compose import table_overrides; print(len(table_overrides()))"
     assert _py(ext, "-c", code, cwd=work).stdout.strip() == "54"
     outputs = {}

@@ -112,6 +112,32 @@ def test_the_numerical_floor_is_the_decade_above_the_highest_step_set_level_of_e
     assert floors.plot_floor(fl, "pose", "eight") == (1e-6, False)  # its own path's levels, not the circle's
 
 
+class _Run(dict):
+    """A run's signals (r["t"], r["e_x"]) and the config keys floors reads."""
+
+    def __init__(self, step: float, record_dt: float, n: int, e: np.ndarray):
+        every = round(record_dt / step)
+        super().__init__(t=np.arange(n) * every * step, e_x=e)  # as simulation.run_params writes t
+        self.config = {"sim": {"step": step, "record_dt": record_dt}}
+
+
+def test_the_floor_reads_the_half_step_runs_at_the_table_runs_record_instants_only():
+    """The runs at h/2 are recorded every 1 ms; the settled level must come from the samples on the table
+    runs' 10 ms instants (the planted values between them would move the median), and a record that does not
+    fall on those instants is refused."""
+    e = np.arange(1.0, 12.0)  # 11 samples every 10 ms
+    a = _Run(1e-3, 1e-2, 11, e)
+    fine = np.full(101, 1e3)
+    fine[::10] = e
+    b = _Run(5e-4, 1e-3, 101, fine)
+    every = floors._every(a, b)
+    assert every == 10
+    assert floors.settled_level(b, "e_x", every) == floors.settled_level(a, "e_x") == 10.5
+    assert floors.settled_level(b, "e_x") == 1e3
+    with pytest.raises(SystemExit, match="not recorded on the instants"):
+        floors._every(a, _Run(5e-4, 3e-3, 34, np.ones(34)))
+
+
 def test_the_time_axis_breaks_after_the_transient_or_before_the_window_and_is_linear_on_both_sides():
     r = Record(np.linspace(0, 12.2, 1221), window=(0.4, 0.6))  # the window starts at 4.88 s, before 5 s
     assert break_time(r) == pytest.approx(0.4 * 12.2)

@@ -115,8 +115,8 @@ def test_compilation_guard_gives_sigint_its_default_action_only_while_compiling(
 
 def test_a_killed_rerun_of_a_sweep_keeps_every_earlier_result(tmp_path):
     """A rerun replaces each job's result when that job finishes and deletes nothing up front: SIGKILL
-    shortly after the rerun's first job has finished leaves every job with a complete result file (issue
-    19: the sweep used to clear every job's result.npz before running any)."""
+    shortly after the rerun's first job has finished leaves every job with a complete result file (the sweep
+    used to clear every job's result.npz before running any)."""
     cmd = [
         sys.executable,
         "-m",

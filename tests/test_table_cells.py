@@ -173,7 +173,7 @@ def test_the_rebuild_hint_names_the_stamp_of_a_stamped_run_folder(tmp_path):
     without its stamp: the hint for a bad file there must say to delete the stamp, or the user loops."""
     from replication.engine.result import REBUILD, rebuild_hint
 
-    stamped = tmp_path / "results" / "halfstep"
+    stamped = tmp_path / "results" / "hirate_halfstep"
     (stamped / "runs" / "cell").mkdir(parents=True)
     (stamped / ".done").write_text("")
     hint = rebuild_hint(stamped / "runs" / "cell" / "result.npz")

@@ -1,8 +1,10 @@
 """The numerical floor of the error signals of Figures 6/7, 11/12 and 16/17, measured by halving the step.
 
-    python -m replication.reporting.floors [--results results/runs] [--half results/halfstep/runs]
+    python -m replication.reporting.floors [--results results/runs] [--half results/hirate_halfstep/runs]
 
-Reads the 54 table runs (h = 1e-3 s) and the same runs at h/2 (``make`` runs them into results/halfstep/).
+Reads the 54 table runs (h = 1e-3 s, recorded every 10 ms) and the same runs at h/2, recorded every 1 ms for
+the voltage figures (``make`` runs them into results/hirate_halfstep/) and read here at the table runs'
+record instants only (every tenth sample: the same states as a run at h/2 recorded every 10 ms).
 Per path and group of signals (pose errors, velocity errors):
 The settled level of a signal is its median |.| over the last fifth of the run (after the disturbance
 window; on the square from 0.05 T after the last corner).  A level is *set by the step* when halving h moves it by
@@ -33,9 +35,22 @@ STEP_SET = 2.0  # a level that moves by more than this factor when h is halved i
 FILE = "results/numerical_floor.json"
 
 
-def settled_level(r, name: str) -> float:
-    t = r["t"]
-    return float(np.median(np.abs(r[name][t >= SETTLED * t[-1]])))
+def settled_level(r, name: str, every: int = 1) -> float:
+    """The median |r[name]| over t >= SETTLED T, from every ``every``-th recorded sample."""
+    t = r["t"][::every]
+    return float(np.median(np.abs(r[name][::every][t >= SETTLED * t[-1]])))
+
+
+def _every(a, b) -> int:
+    """How many of b's samples per sample of a, b recording on every one of a's instants [s]."""
+    every = max(1, round(a.config["sim"]["record_dt"] / b.config["sim"]["record_dt"]))
+    tb = b["t"][::every]
+    if len(tb) != len(a["t"]) or not np.allclose(tb, a["t"], rtol=0, atol=1e-9):
+        raise SystemExit(
+            f"error: the runs at h/2 (record every {b.config['sim']['record_dt']:g} s) are not recorded on the "
+            f"instants of the table runs (every {a.config['sim']['record_dt']:g} s): run them again (make figures)"
+        )
+    return every
 
 
 def measure(results: str | Path, half: str | Path) -> dict:
@@ -57,9 +72,9 @@ def _group(results, half, p: str, names) -> tuple[float, float, dict]:
         for v in speeds(p):
             for neso in (False, True):
                 a, b = load_cell(results, p, c, v, neso), load_cell(half, p, c, v, neso)
-                step, half_step = a.config["sim"]["step"], b.config["sim"]["step"]
+                step, half_step, every = a.config["sim"]["step"], b.config["sim"]["step"], _every(a, b)
                 for n in names:
-                    la, lb = settled_level(a, n), settled_level(b, n)
+                    la, lb = settled_level(a, n), settled_level(b, n, every)
                     moved = la / lb if lb > 0 else math.inf
                     rows.append(
                         dict(path=p, strategy=c, speed=v, neso=neso, signal=n, level=la, level_half=lb)
@@ -104,7 +119,7 @@ def plot_floor(floors: dict, group: str, path: str) -> tuple[float, bool]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--results", default="results/runs")
-    ap.add_argument("--half", default="results/halfstep/runs")
+    ap.add_argument("--half", default="results/hirate_halfstep/runs")
     ap.add_argument("--out", default=FILE)
     a = ap.parse_args(argv)
     write_text(a.out, json.dumps(measure(a.results, a.half), indent=1, sort_keys=True) + "\n")
