@@ -49,12 +49,12 @@ def test_the_first_screen_points_to_the_answer_and_shows_one_run_before_any_refe
 
 
 def test_the_stated_times_are_the_recorded_measurements():
-    """The first screen says how long make all and the tests take on two cores: the minutes of
-    data/timings.csv (a measurement, with where and when it was made), rounded."""
+    """The first screen says how long make all and the tests take on two cores: the values of
+    data/timings.csv (a measurement in the unit its phrase names, with where and when it was made), rounded."""
     top = "\n".join(README.splitlines()[:40])
     with (ROOT / "data" / "timings.csv").open(newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) >= 3
     for r in rows:
-        phrase = r["phrase"].format(round(float(r["minutes"])))
+        phrase = r["phrase"].format(round(float(r["value"])))
         assert phrase in " ".join(top.split()), f"README's first screen does not say '{phrase}' (data/timings.csv)"
