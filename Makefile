@@ -52,7 +52,6 @@ $(DEPS_MK): $(LIST_INPUTS) | $(VENV)/.installed
 endif
 endif
 
-BASE_CONF := conf/config.yaml conf/reading/default.yaml $(wildcard conf/plant/*.yaml conf/controller/*.yaml)
 # One compilation per source tree (the numba cache folder is named by a hash of the package's sources),
 # filled by a single recipe before any parallel one reads it.
 WARM := $(or $(CACHE_DIR),.numba_cache)/.warm
@@ -115,9 +114,10 @@ $(WARM): | $(VENV)/.installed
 
 results: $(RESULTS) ## The 54 result files under results/runs/ (one per Table 3-8 cell)
 
-# One process per experiment (one compilation load, two threads); each file is written atomically.
+# One process per experiment (one compilation load, two threads); each file is written atomically.  A path's
+# runs read the table runs' conf files but the other paths' (a new controller or path is not among them).
 define results_rule
-$(RUNS_$(1)) &: conf/experiment/$(1).yaml conf/trajectory/$(1).yaml $(BASE_CONF) $(SRC_running.batch) | $(WARM)
+$(RUNS_$(1)) &: $(filter-out $(foreach q,$(filter-out $(1),$(PATHS)),conf/%/$(q).yaml),$(CONF_TABLE)) $(SRC_running.batch) | $(WARM)
 	$(PY) -m $(M).running.batch --experiment $(1)
 endef
 $(foreach p,$(PATHS),$(eval $(call results_rule,$(p))))

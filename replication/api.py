@@ -12,7 +12,10 @@ override text is written or parsed), and validated into ``RunParams`` before any
 from __future__ import annotations
 
 from functools import cache
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the annotation only: the module is imported on first use
+    from .engine.result import SimResult
 
 __all__ = ["parameters", "simulate"]
 
@@ -96,7 +99,9 @@ def parameters(trajectory: str = "circle", controller: str = "proposed", reading
     return RunParams.from_cfg(_compose(*_split(trajectory, controller, reading, overrides)))
 
 
-def simulate(trajectory: str = "circle", controller: str = "proposed", reading: str = "default", **overrides):
+def simulate(
+    trajectory: str = "circle", controller: str = "proposed", reading: str = "default", **overrides
+) -> SimResult:
     """Simulate one closed-loop run of the paper's Section 4 (or of any path and controller of conf/).
 
     Parameters
@@ -105,7 +110,7 @@ def simulate(trajectory: str = "circle", controller: str = "proposed", reading: 
         A path of conf/trajectory/: ``"circle"`` (Section 4.1), ``"eight"`` (4.2), ``"square"`` (4.3).
     controller : str
         A controller of conf/controller/: ``"proposed"`` (PTNFTSMC), ``"group1"`` (FTNFTSMC), ``"group2"``
-        (AITSMC).
+        (AITSMC), or any other file there (``python -m replication simulate --help`` lists them all).
     reading : str
         How the paper's open choices are read, conf/reading/: ``"default"``, ``"literal"`` (everything as
         printed), ``"best_fit"`` (the reading search's best agreement with Tables 3-8; ``make readings``),

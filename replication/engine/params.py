@@ -154,6 +154,12 @@ def trajectory_from_cfg(data: Mapping[str, Any], prefix: str = "trajectory"):
 # ------------------------------------------------------------------------------------------ the run
 @dataclass(frozen=True)
 class RunParams:
+    """Every parameter of one run, validated: one frozen block per conf/ group (``plant``, ``trajectory``,
+    ``controller``, ``observer``, ``disturbance``, ``sim``, ...), each a dataclass whose fields are that
+    group's YAML keys, with their units and ranges.  Vary one with ``dataclasses.replace``; build one from a
+    composed configuration with ``RunParams.from_cfg`` or, without Hydra, ``replication.parameters(...)``.
+    """
+
     plant: PlantParams = block(PlantParams)
     mismatch: MismatchParams = block(MismatchParams)
     trajectory: Any = built(CircleParams, trajectory_from_cfg)  # a registered path's block, chosen by name

@@ -51,6 +51,23 @@ def provenance() -> dict[str, str]:
 
 @dataclass
 class SimResult:
+    """One run: its recorded signals, its metrics, the parameters it ran with and what wrote it.
+
+    Attributes
+    ----------
+    signals : dict of str to ndarray
+        ``"t"`` [s] and every state and output signal (units: ``to_pandas().attrs["units"]``), one sample
+        per ``sim.record_dt``.
+    metrics : dict of str to float
+        ``RMS_xy`` [m] and ``RMS_theta`` [rad] over the RMS window, ``T_sim`` [s], ``steps``.
+    config : dict
+        The resolved parameters (``RunParams.as_dict()``) and the records of the tools that wrote the run.
+    provenance : dict
+        Of a loaded file: the package's source hash and the Python, numpy and numba versions that wrote it.
+
+    ``res["e_x"]`` is ``res.signals["e_x"]``; ``SimResult.load(path)`` reads a result file.
+    """
+
     signals: dict[str, np.ndarray]  # "t" [s] plus every state and output signal, sampled at record_dt
     metrics: dict[str, float]  # RMS_xy [m], RMS_theta [rad], T_sim [s], steps
     config: dict  # the resolved parameters (RunParams.as_dict()) and the writers' RECORDS

@@ -4,9 +4,13 @@ A path is a frozen parameter dataclass (a subclass of ``PathParams``: its fields
 conf/trajectory/<name>.yaml besides ``label`` and ``speeds``, its ``rate`` and ``lap_time`` give the time
 scale at a speed) and a reference function ``f(t, p) -> (x_ref, y_ref, theta_ref, v_ref, omega_ref)`` of
 time t [s] and the kernel p (the path's own block is ``p.<name>``, the speed ``p.run.speed``, the rate
-``p.run.rate``), registered together by ``@register(Params)``.  For every path v_ref = sqrt(dx^2 + dy^2)
-and omega_ref = (dx ddy - dy ddx) / v_ref^2 (Section 4.1), tests/test_paths.py checks both against the
-derivatives of the pose.
+``p.run.rate``), registered together by ``@register(Params)``.  The contract, which tests/test_paths.py
+checks for every registered path:
+
+- v_ref = sqrt(dx^2 + dy^2) and omega_ref = (dx ddy - dy ddx) / v_ref^2 (Section 4.1), the derivatives of
+  the pose, and theta_ref the direction of travel;
+- the mean of v_ref over a lap (``lap_time(speed)``) is ``speed`` (D-SPEED: the paper's speed levels are
+  lap means), and a lap ends where it began.
 """
 
 from __future__ import annotations
