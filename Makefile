@@ -138,9 +138,10 @@ $(foreach n,$(FIGURE_NUMBERS),$(eval $(call figure_rule,$(n))))
 ALL_CONF := $(filter-out $(GENERATED_CONF) conf/study/% conf/hydra/%,$(wildcard conf/*.yaml conf/*/*.yaml conf/*/*/*.yaml))
 # The core: Tables 3-8, Figures 4-18 and the claims ledger read the 54 table runs and the band measured on
 # them alone (each cell at h/8 and on the seeds of analysis/band.py SEEDS: analysis/errors.py).
-# $(WARM) a prerequisite, not order-only: results/band.csv is committed, and in a fresh clone (or after make
-# clean) it must be measured again, not taken as newer than its sources.
-$(BAND): $(SRC_analysis.errors) $(CONF_TABLE) $(WARM)
+# The table runs a prerequisite (the band's `value` column is their features): results/band.csv is committed,
+# and in a fresh clone or after make clean, where the runs are made again, it must be measured again, not
+# taken as newer than its sources; an edit that reruns neither the runs nor the band's sources leaves it.
+$(BAND): $(SRC_analysis.errors) $(CONF_TABLE) $(RESULTS) | $(WARM)
 	@echo "[make] the tie band: the 54 table runs at h/8 and on 7 more seeds (about a minute on 2 cores)"
 	$(PY) -m $(M).analysis.errors
 results/claims.csv results/features.csv results/accuracy.csv &: $(RESULTS) $(SRC_analysis.claims) $(BAND)
@@ -148,8 +149,8 @@ results/claims.csv results/features.csv results/accuracy.csv &: $(RESULTS) $(SRC
 ledger: results/claims.csv ## The claims ledger of the 54 table runs within their own measured band
 # The exploration reads the core and never feeds it: the band of the cells each alternative reading changes
 # (the search's factors and the sensitivity table's variants, each alone) for the search and the sensitivity.
-$(ALT_BAND): $(SRC_analysis.errors) $(ALL_CONF) | $(WARM)
-	$(PY) -m $(M).analysis.errors --alternatives
+$(ALT_BAND): $(SRC_analysis.alternative_band) $(ALL_CONF) | $(WARM)
+	$(PY) -m $(M).analysis.alternative_band
 results/theory.json results/theory.md &: $(SRC_analysis.theory) | $(WARM)
 	$(PY) -m $(M).analysis.theory
 # after the search (order only): most of its runs are the search's, found in the run store

@@ -136,6 +136,30 @@ def test_a_config_edit_reruns_what_reads_it_and_nothing_else(tmp_path):
     assert sensing == {"digital"}, sensing
 
 
+@slow
+def test_an_edit_of_the_exploration_or_a_figure_reruns_none_of_the_core(tmp_path):
+    """The core (the 54 table runs, Tables 3-8, the band measured on them, the ledger) reads no module of the
+    exploration: an edit of the reading factors reruns the search, not the band or the ledger; an edit of
+    the path figures' drawing reruns the figures, not the band.  And an edit elsewhere in the package, which
+    names a new compilation cache, must not remeasure the band by itself: the compilation is an order-only
+    prerequisite of the band (make's database)."""
+    _tree(tmp_path)
+    _all_up_to_date(tmp_path)
+    core = ("analysis.errors", "analysis.claims", "reporting.tables", "running.batch --experiment circle")
+    for edited, reruns in (
+        ("replication/analysis/readings.py", "analysis.search"),
+        ("replication/reporting/pathplots.py", "reporting.figures 04"),
+    ):
+        lines = _would_run(tmp_path, edited).splitlines()
+        assert any(x.endswith(reruns) for x in lines), (edited, lines)
+        ran = [c for c in core if any(x.endswith(f"-m replication.{c}") for x in lines)]
+        assert not ran, (edited, ran)
+    db = _make(tmp_path, "-pq", "results/band.csv").stdout
+    (rule,) = [x for x in db.splitlines() if x.startswith("results/band.csv:")]
+    normal, _, order_only = rule.partition("|")
+    assert ".warm" not in normal and ".warm" in order_only and "results/runs/" in normal, rule
+
+
 def test_the_committed_target_lists_are_the_package_s():
     """The design's lists, and conf lists composed for conf/'s present structure (the slow test composes them)."""
     committed = (ROOT / "targets.mk").read_text()

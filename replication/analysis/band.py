@@ -34,6 +34,7 @@ import pandas as pd
 TIE = "tie"  # a claim whose deciding comparisons are all inside the tie band (neither holds nor fails)
 K_SD = 2.0  # a difference counts beyond the seed spread when it exceeds this many standard deviations
 SEEDS = (0, 1, 2, 3, 4, 5, 6, 7)  # the band's seeds (seed 0: the table's run)
+ALTERNATIVE_SEEDS = 4  # an alternative reading's cells: seeds 0-3 of SEEDS (the table cells: all of them)
 REFINEMENT = 8  # the reference step is h / REFINEMENT
 NAN = math.nan
 TIMES = ("t_pos", "t_vel", "t_recover")  # the settling times: read off the record, so they carry its interval

@@ -11,7 +11,7 @@ The variants are the controllers of conf/controller/ whose dynamic law is first-
 - recorded at every sample (1 ms), for what the variant gives up (limits): the voltage peak, the share of
   samples at the limit, the chattering and S's settling against T3;
 - measured as every ledger cell is (errors.measure): the features of the run at the profile's 10 ms record,
-  of the same run at h/8 and at the first errors.ALTERNATIVE_SEEDS of band.SEEDS (as an alternative reading's
+  of the same run at h/8 and at the first band.ALTERNATIVE_SEEDS of band.SEEDS (as an alternative reading's
   cells: the build's budget), so that each of its values carries its own step error and paired-seed spread
   (band.py; the baselines' cells have all the seeds, compared pairwise on the seeds both have).  Their
   features are features.py's with the variant's own observer where
@@ -51,9 +51,9 @@ from ..outputs import write_text
 from ..paper import cells as paper_cells
 from ..running.batch import simulate_many
 from ..running.compose import cell_key, compose_all, controller_laws, experiment_overrides
-from .band import KEY, SEED_COLS, SEEDS, TIE, load_errors
+from .band import ALTERNATIVE_SEEDS, KEY, SEED_COLS, SEEDS, TIE, load_errors
 from .claims import ledger, measured_table, paper_features
-from .errors import ALTERNATIVE_SEEDS, measure
+from .errors import measure
 from .features import features, initial_period
 from .store import DIVERGED, key
 from .studies.common import S_TOL

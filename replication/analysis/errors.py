@@ -9,8 +9,8 @@ for every feature the claims compare (features.py), one row:
                with its own integrator (the digital one: the exponential integrator at the sample period)
                refines that integrator's step, the controller's sample period unchanged
     step_err   |value - ref|
-    s<seed>    the feature on each seed of band.SEEDS (NaN for a seed not run: the alternative readings run
-               the first ALTERNATIVE_SEEDS of them), paired across cells by seed
+    s<seed>    the feature on each seed of band.SEEDS (NaN for a seed not run: the alternative readings'
+               cells run the first band.ALTERNATIVE_SEEDS of them), paired across cells by seed
     record_dt  the record interval [s] (a settling time's resolution)
 
 The variations are made on the validated parameters (dataclasses.replace of RunParams.sim.step and
@@ -18,8 +18,9 @@ RunParams.seed), never by composing override strings again.  Every run goes thro
 (store.py), so the reading search and the convergence study find the runs they share.
 
     python -m replication errors [--reading default] [--out results/band.csv]      # the 54 cells of a reading
-    python -m replication errors --alternatives [--out results/band_alternatives.csv]
-                                # the cells each alternative reading of the sensitivity table changes, alone
+
+The cells each alternative reading changes are measured by alternative_band.py, apart, so that the core's
+band depends on neither the reading factors nor the sensitivity table's variants.
 """
 
 from __future__ import annotations
@@ -34,10 +35,8 @@ import pandas as pd
 from ..engine.params import RunParams
 from ..outputs import write_text
 from ..running.compose import cell_key, compose_all, table_overrides
-from .band import ALTERNATIVES_CSV, BAND_CSV, KEY, REFINEMENT, SEED_COLS, SEEDS
+from .band import BAND_CSV, KEY, REFINEMENT, SEED_COLS, SEEDS
 from .store import features_of
-
-ALTERNATIVE_SEEDS = 4  # an alternative reading's cells: seeds 0-3 of band.SEEDS (the table cells: all of them)
 
 
 def with_step(p: RunParams, h: float) -> RunParams:
@@ -99,50 +98,15 @@ def reading_cells(reading: str = "default") -> list[tuple[tuple, RunParams]]:
     return [(cell_key(c), RunParams.from_cfg(c)) for c in compose_all(table_overrides(extra))]
 
 
-def alternative_cells() -> list[tuple[str, tuple, RunParams]]:
-    """(alternative, cell key, parameters) of every table cell each alternative reading of the sensitivity
-    table changes, alone (every factor of the search is one of them)."""
-    from .readings import FACTORS
-    from .sensitivity import VARIANTS, variant_sets
-
-    base = dict(reading_cells())
-    post_hoc = {f.alternative for f in FACTORS if f.post_hoc}  # measured on the defaults' runs: no run of their own
-    out = []
-    for v in VARIANTS:
-        if v[1] in post_hoc:
-            continue
-        for c in compose_all(variant_sets(v)):
-            key, p = cell_key(c), RunParams.from_cfg(c)
-            if p != base[key]:
-                out.append((v[1], key, p))
-    return out
-
-
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reading", default="default", help="a conf/reading option: its 54 table cells")
-    ap.add_argument("--alternatives", action="store_true", help="the cells each alternative reading changes, alone")
     ap.add_argument("--out", default=None)
     ap.add_argument("--seeds", type=int, default=len(SEEDS), help="how many of band.SEEDS (a quick check: fewer)")
     ap.add_argument("--refinement", type=int, default=REFINEMENT, help="the reference step is h / this")
     a = ap.parse_args(argv)
-    if a.alternatives:
-        fc = alternative_cells()
-        parts = [
-            measure(
-                [(k, p) for g, k, p in fc if g == v],
-                f"band {v}",
-                SEEDS[: min(a.seeds, ALTERNATIVE_SEEDS)],
-                a.refinement,
-            ).assign(alternative=v)
-            for v in dict.fromkeys(g for g, _, _ in fc)
-        ]
-        E = pd.concat(parts, ignore_index=True)
-        E = E[["alternative", *E.columns.drop("alternative")]]
-        out = a.out or ALTERNATIVES_CSV
-    else:
-        E = measure(reading_cells(a.reading), f"band {a.reading}", SEEDS[: a.seeds], a.refinement)
-        out = a.out or band_path(a.reading)
+    E = measure(reading_cells(a.reading), f"band {a.reading}", SEEDS[: a.seeds], a.refinement)
+    out = a.out or band_path(a.reading)
     write_text(out, E.to_csv(index=False, float_format="%.9g"))
     print(summary(E), file=sys.stderr)
     return 0
