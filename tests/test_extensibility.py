@@ -1,6 +1,7 @@
 """A house you can extend: in a copy of the tree, a fourth controller composed from existing laws is one
 YAML file, and a new path is its YAML file plus one module with its parameter block and reference function.
-Both run and appear in --help; the paper's comparison (the table runs make builds, Tables 3-8, the tie band
+Both run and appear in --help, and the new path meets the contract of the recipe (tests/test_paths.py run on
+the extended tree); the paper's comparison (the table runs make builds, Tables 3-8, the tie band
 measured on the table cells, the claims ledger) is unchanged byte for byte, because it takes its design from
 data/paper_tables.csv: the new controller's runs (a noisier law: the proposed one with sign(S) instead of
 its boundary layer) enter neither the band nor a verdict."""
@@ -34,46 +35,54 @@ dynamic:
 """
 PATH_YAML = """\
 defaults:
-  - /path/sine@_here_
+  - /path/ellipse@_here_
   - _self_
 
-label: sine wave
+label: ellipse
 speeds: [0.25, 0.5]
 """
-PATH_MODULE = '''"""A sine wave x = s t, y = amp sin(k x) along the x axis."""
+PATH_MODULE = '''"""An ellipse x = a sin(phi), y = b (1 - cos(phi)), phi = w t, from the origin heading along x;
+one lap in perimeter / speed, so that the lap-mean of v_ref is the speed (the contract of model/paths/base.py)."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
-import numba as nb
 import numpy as np
 
+from ...jit import njit
 from ...schema import param
 from .base import PathParams, register
 
 
 @dataclass(frozen=True)
-class SineParams(PathParams):
-    name: str = "sine"
-    amp: float = param(0.5, gt=0, unit="m")
-    wavenumber: float = param(1.0, gt=0, unit="1/m")
-    length: float = param(6.0, gt=0, unit="m")
+class EllipseParams(PathParams):
+    name: str = "ellipse"
+    a: float = param(1.5, gt=0, unit="m")  # semi-axis along x
+    b: float = param(1.0, gt=0, unit="m")  # semi-axis along y
+
+    def perimeter(self) -> float:
+        """[m] Ramanujan's second approximation (relative error about 1e-10 at these axes)."""
+        h = ((self.a - self.b) / (self.a + self.b)) ** 2
+        return math.pi * (self.a + self.b) * (1.0 + 3.0 * h / (10.0 + math.sqrt(4.0 - 3.0 * h)))
+
+    def rate(self, speed: float) -> float:
+        return 2.0 * math.pi * speed / self.perimeter()
 
     def lap_time(self, speed: float) -> float:
-        return self.length / speed
+        return 2.0 * math.pi / self.rate(speed)
 
 
-@register(SineParams)
-@nb.njit(cache=True, inline="always")
-def sine(t, p):
-    k, c = p.sine, p.run.speed
-    x = c * t
-    dy = k.amp * k.wavenumber * np.cos(k.wavenumber * x) * c
-    ddy = -k.amp * k.wavenumber**2 * np.sin(k.wavenumber * x) * c * c
-    v2 = c * c + dy * dy
-    return x, k.amp * np.sin(k.wavenumber * x), math.atan2(dy, c), math.sqrt(v2), c * ddy / v2
+@register(EllipseParams)
+@njit(inline="always")
+def ellipse(t, p):
+    k, w = p.ellipse, p.run.rate
+    s, c = np.sin(w * t), np.cos(w * t)
+    v2 = w * w * (k.a * k.a * c * c + k.b * k.b * s * s)
+    # the heading unwrapped: phi plus the angle of the velocity from the direction phi, within (-pi/2, pi/2)
+    theta = w * t + math.atan2((k.b - k.a) * s * c, k.a * c * c + k.b * s * s)
+    return k.a * s, k.b * (1.0 - c), theta, math.sqrt(v2), k.a * k.b * w**3 / v2
 '''
 
 
@@ -98,8 +107,8 @@ def trees(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("extend")
     base, ext, work = _tree(tmp / "base"), _tree(tmp / "ext"), tmp / "work"
     (ext / "conf" / "controller" / "mine.yaml").write_text(CONTROLLER)
-    (ext / "conf" / "trajectory" / "sine.yaml").write_text(PATH_YAML)
-    (ext / "replication" / "model" / "paths" / "sine.py").write_text(PATH_MODULE)
+    (ext / "conf" / "trajectory" / "ellipse.yaml").write_text(PATH_YAML)
+    (ext / "replication" / "model" / "paths" / "ellipse.py").write_text(PATH_MODULE)
     _py(ROOT, "-m", "replication", "batch", f"out_dir={work / 'results' / 'runs'}", cwd=ROOT)
     return base, ext, work
 
@@ -121,17 +130,31 @@ def test_new_controller_and_path_run_and_are_listed(trees):
         "replication",
         "simulate",
         "controller=mine",
-        "trajectory=sine",
+        "trajectory=ellipse",
         "speed_level=1",
         "sim.laps=0.2",
         f"out_dir={out}",
         cwd=work,
     )
     assert "RMS_xy" in done.stdout, done.stdout
-    (f,) = out.glob("sine_mine_v0.5_nesoTrue_*/result.npz")
+    (f,) = out.glob("ellipse_mine_v0.5_nesoTrue_*/result.npz")
     help_text = _py(ext, "-m", "replication", "simulate", "--help", cwd=work).stdout
-    assert "controller=mine (laws theorem1 + ptnftsmc" in help_text and "trajectory.wavenumber " in help_text
-    assert "trajectory=sine (trajectory.*; speed levels [0.25, 0.5] m/s)" in help_text
+    assert "controller=mine (laws theorem1 + ptnftsmc" in help_text and "trajectory.a " in help_text
+    assert "trajectory=ellipse (trajectory.*; speed levels [0.25, 0.5] m/s)" in help_text
+    # the new path meets the recipe's contract: the path tests of this tree, run on the extended one
+    paths = _py(
+        ext,
+        "-m",
+        "pytest",
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        str(ROOT / "tests" / "test_paths.py"),
+        "-k",
+        "ellipse",
+        cwd=work,
+    )
+    assert " passed" in paths.stdout and "failed" not in paths.stdout, paths.stdout[-2000:]
 
 
 @pytest.mark.slow

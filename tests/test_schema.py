@@ -12,6 +12,7 @@ import pytest
 
 from replication.engine.params import LAWS, RunParams
 from replication.model.gains import bandwidth_gains, predefined_time_gains
+from replication.paper import STRATEGIES
 from replication.schema import ConfigError, Range, choices
 
 
@@ -76,11 +77,11 @@ def test_choices_are_enforced(compose_cfg, prefix, cls):
 
 def test_one_kernel_type_for_every_strategy(params_of):
     """Inactive laws enter at their defaults: the three strategies compile to one loop."""
-    types = {str(numba.typeof(params_of(f"controller={c}").kernel())) for c in ("proposed", "group1", "group2")}
+    types = {str(numba.typeof(params_of(f"controller={c}").kernel())) for c in STRATEGIES}
     assert len(types) == 1, types
 
 
-@pytest.mark.parametrize("controller", ["proposed", "group1", "group2"])
+@pytest.mark.parametrize("controller", STRATEGIES)
 def test_kernel_carries_every_yaml_key_and_the_derived_gains(params_of, controller):
     p = params_of(f"controller={controller}", "controller.kinematic.T1=1.5" if controller == "proposed" else "seed=1")
     k = p.kernel()

@@ -13,13 +13,14 @@ import pytest
 from replication.engine.result import SimResult
 from replication.engine.simulation import SimulationDiverged
 from replication.model.metrics import rms_of_signal
+from replication.paper import PATHS, STRATEGIES, speeds
 from replication.running.simulate import run
 
 FAST = ("sim.laps=0.5",)
 
 
-@pytest.mark.parametrize("ctrl", ["proposed", "group1", "group2"])
-@pytest.mark.parametrize("traj,speed", [("circle", 1.0), ("eight", 1.0), ("square", 0.6)])
+@pytest.mark.parametrize("ctrl", STRATEGIES)
+@pytest.mark.parametrize("traj,speed", [(p, max(speeds(p))) for p in PATHS])  # each path at its top speed
 def test_step_halving_changes_rms_below_one_percent(compose_cfg, ctrl, traj, speed):
     o = (f"controller={ctrl}", f"trajectory={traj}", f"speed={speed}", "neso=true")
     a, b = run(compose_cfg(*o)), run(compose_cfg(*o, "sim.step=5e-4"))
