@@ -53,9 +53,11 @@ def classify(verdicts: list[str], paper: str) -> str:
     return STATUSES[2]
 
 
-def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders="", named=None, plausible=None):
-    """A scorecard row; ``named`` {reading: verdict} for the named readings of the search, ``plausible`` the
-    verdicts in the readings that fit the paper as well as the best fit (results/readings.csv plausible)."""
+def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders=(), named=None, plausible=None):
+    """A scorecard row; ``deciders`` the deciding choices, the one that moves the verdict most first (written
+    joined, and the first alone: REPORT reads it, no string is split again); ``named`` {reading: verdict} for
+    the named readings of the search, ``plausible`` the verdicts in the readings that fit the paper as well as
+    the best fit (results/readings.csv plausible)."""
     judged = [v for v in across if v not in UNJUDGED]
     pl = [v for v in (plausible or []) if v not in UNJUDGED]
     return {
@@ -72,7 +74,8 @@ def _row(cid, text, default, across, paper="-", clean="-", digital="-", deciders
         "paper_clean": clean,
         "digital": digital,
         "status": classify(across, paper),
-        "deciding": deciders,
+        "deciding": ", ".join(deciders),
+        "deciding_top": deciders[0] if deciders else "",
     }
 
 
@@ -86,16 +89,16 @@ def scorecard(root: str | Path = "results") -> pd.DataFrame:
     rows = []
     for c in THEORY_CLAIMS:
         verdict = theory[c.id][0]
-        across, deciders = [verdict], ""
+        across, deciders = [verdict], []
         if f"{c.id}_readings" in theory:
             T = pd.DataFrame(theory[f"{c.id}_readings"])
             across = list(T.verdict)
-            deciders = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(T, _factors(T), "verdict"))
+            deciders = [f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(T, _factors(T), "verdict")]
         rows.append(_row(c.id, c.text, verdict, across, deciders=deciders))
     named = {n: R[R.named.str.split().apply(lambda x, n=n: n in x)] for n in NAMED}
     for c in CLAIMS:
         r = L.loc[c.id]
-        dec = ", ".join(f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(R, FACTORS, c.id)[:3])
+        dec = [f"{n} ({100 * d:+.0f} pt)" for n, d in deciding(R, FACTORS, c.id)[:3]]
         clean = r.get("paper_verdict_clean", "") or "-"
         rows.append(
             _row(
@@ -117,10 +120,10 @@ def scorecard(root: str | Path = "results") -> pd.DataFrame:
             continue
         s = json.loads(f.read_text())
         across = [r["verdict"] for r in s.get("readings", [])] or [s["verdict"]]
-        deciders = ""
+        deciders = []
         if s.get("readings"):
             held = sorted({f"{r['reaching']}/{r['exponents']}" for r in s["readings"] if r["verdict"] == "holds"})
-            deciders = "holds with " + ", ".join(held) if held else ""
+            deciders = [f"holds with {held[0]}", *held[1:]] if held else []
         rows.append(_row(c.id, c.text, s["verdict"], across, deciders=deciders))
     return pd.DataFrame(rows)
 

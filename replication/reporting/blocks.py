@@ -67,7 +67,7 @@ def ledger_block() -> str:
         paper = "-" if r.paper in ("-", NOT_IN_TABLES) else r.paper
         if r.paper_clean not in ("", "-"):
             paper += f" ({r.paper_clean})"
-        top = r.deciding.split(", ")[0] if r.deciding else ""  # the choice that moves it most (all: section 9)
+        top = r.deciding_top  # the choice that moves it most (all of them: section 9)
         status = r.status + (f": {top}" if r.status == "depends on reading" and top else "")
         row = [c.id, c.text, f"**{r.default}**{flag}", strict, r.in_literal, r.in_best_fit, across]
         row += [plausible, paper, cell(status)]
