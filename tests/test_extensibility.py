@@ -70,9 +70,6 @@ class EllipseParams(PathParams):
     def rate(self, speed: float) -> float:
         return 2.0 * math.pi * speed / self.perimeter()
 
-    def lap_time(self, speed: float) -> float:
-        return 2.0 * math.pi / self.rate(speed)
-
 
 @register(EllipseParams)
 @njit(inline="always")

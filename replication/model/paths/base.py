@@ -15,6 +15,7 @@ checks for every registered path:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from ...schema import param
@@ -32,8 +33,12 @@ class PathParams:
         return 0.0
 
     def lap_time(self, speed: float) -> float:
-        """Duration [s] of one lap of the reference at ``speed`` [m/s]."""
-        raise NotImplementedError
+        """Duration [s] of one lap of the reference at ``speed`` [m/s]: one turn of its parameter, 2 pi / rate
+        (a path without a rate defines its own)."""
+        rate = self.rate(speed)
+        if rate <= 0.0:
+            raise NotImplementedError(f"{type(self).__name__} has no rate: it must define lap_time")
+        return 2.0 * math.pi / rate
 
 
 PATHS: dict[str, tuple[type, object]] = {}  # name -> (parameter class, reference function); order = codes

@@ -6,7 +6,6 @@ heading is exactly 0.2 t, i.e. 0.5 m/s.  A speed s maps onto w = s / 2.5 (D-SPEE
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,9 +25,6 @@ class CircleParams(PathParams):
 
     def rate(self, speed: float) -> float:
         return speed / self.radius
-
-    def lap_time(self, speed: float) -> float:
-        return 2.0 * math.pi / self.rate(speed)
 
 
 @register(CircleParams)

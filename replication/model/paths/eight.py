@@ -7,7 +7,6 @@ along the lap as 2 a sqrt(cos^2(a t) + cos^2(2 a t)), between 0.68 s and 1.46 s.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Literal
 
@@ -45,9 +44,6 @@ class EightParams(PathParams):
 
     def rate(self, speed: float) -> float:
         return speed / eight_speed_per_rate(self.amp_x, self.amp_y, self.eight_speed)
-
-    def lap_time(self, speed: float) -> float:
-        return 2.0 * math.pi / self.rate(speed)
 
 
 @register(EightParams)
